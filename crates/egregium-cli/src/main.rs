@@ -1,0 +1,3 @@
+//! The `egregium` command-line tool (being written).
+
+fn main() {}

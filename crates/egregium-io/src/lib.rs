@@ -1,0 +1,230 @@
+//! Readers and writers for OBJ, PLY, STL and OFF.
+//!
+//! Every reader produces a [`PolygonSoup`] that keeps what the file holds: vertices in file
+//! order (unreferenced ones included), polygons of any size in file order, and the attributes
+//! the format carries (see [`egregium_core::Attributes`]). Every writer consumes one and keeps
+//! vertex and face order, so that read → write → read is the identity on everything both
+//! formats can hold.
+//!
+//! Bad input never panics: readers return [`Error::Parse`] naming the line or byte offset,
+//! or repair by a documented policy and report a [`Warning`]. Declared counts are capped by
+//! what the remaining bytes can hold before anything is reserved.
+
+pub mod error;
+pub mod obj;
+pub mod off;
+pub mod ply;
+pub mod stl;
+mod text;
+
+use std::io::Write;
+use std::path::Path;
+
+pub use egregium_core::PolygonSoup;
+pub use error::{Error, Location, ParseError, Warning, WarningKind};
+
+/// A mesh file format.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Format {
+    /// Wavefront OBJ.
+    Obj,
+    /// Stanford PLY.
+    Ply,
+    /// STL (stereolithography).
+    Stl,
+    /// Object File Format (OFF, COFF, NOFF).
+    Off,
+}
+
+impl Format {
+    /// All formats.
+    pub const ALL: [Format; 4] = [Format::Obj, Format::Ply, Format::Stl, Format::Off];
+
+    /// The format named by a file extension (case-insensitive), if known.
+    pub fn from_extension(ext: &str) -> Option<Self> {
+        match ext.to_ascii_lowercase().as_str() {
+            "obj" => Some(Self::Obj),
+            "ply" => Some(Self::Ply),
+            "stl" => Some(Self::Stl),
+            "off" | "coff" | "noff" => Some(Self::Off),
+            _ => None,
+        }
+    }
+
+    /// The format of a path, from its extension.
+    ///
+    /// # Errors
+    /// [`Error::UnknownFormat`] when the extension is missing or unknown.
+    pub fn from_path(path: &Path) -> Result<Self, Error> {
+        path.extension()
+            .and_then(|e| e.to_str())
+            .and_then(Self::from_extension)
+            .ok_or_else(|| Error::UnknownFormat {
+                path: path.to_path_buf(),
+            })
+    }
+
+    /// The usual lower-case extension.
+    pub fn extension(self) -> &'static str {
+        match self {
+            Self::Obj => "obj",
+            Self::Ply => "ply",
+            Self::Stl => "stl",
+            Self::Off => "off",
+        }
+    }
+}
+
+impl std::fmt::Display for Format {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Self::Obj => "OBJ",
+            Self::Ply => "PLY",
+            Self::Stl => "STL",
+            Self::Off => "OFF",
+        })
+    }
+}
+
+/// How a file's data is encoded.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Encoding {
+    /// Text.
+    Ascii,
+    /// Binary, little-endian.
+    BinaryLittleEndian,
+    /// Binary, big-endian (PLY only).
+    BinaryBigEndian,
+}
+
+/// What to do with NaN or infinite coordinates.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum NonFinite {
+    /// Fail with a parse error naming the line or byte offset (default): non-finite
+    /// positions poison every measure computed from them.
+    #[default]
+    Reject,
+    /// Keep them as read and report one [`WarningKind::NonFinite`] warning.
+    Keep,
+}
+
+/// Options of the readers.
+#[derive(Clone, Debug, Default)]
+pub struct ReadOptions {
+    /// Read as this format instead of the one the extension names.
+    pub format: Option<Format>,
+    /// Policy for NaN and infinite coordinates.
+    pub non_finite: NonFinite,
+}
+
+/// Options of the writers.
+#[derive(Clone, Debug, Default)]
+pub struct WriteOptions {
+    /// Write as this format instead of the one the extension names.
+    pub format: Option<Format>,
+    /// Text or binary; `None` takes the format's default (OBJ and OFF: text; PLY and STL:
+    /// binary little-endian). OBJ and OFF are text only.
+    pub encoding: Option<Encoding>,
+}
+
+/// A soup as read from a file, with what the reader noticed.
+#[derive(Clone, Debug)]
+pub struct Loaded {
+    /// The shape, as the file holds it.
+    pub soup: PolygonSoup,
+    /// The format it was read as.
+    pub format: Format,
+    /// How its data was encoded.
+    pub encoding: Encoding,
+    /// Repairs and notices, in file order.
+    pub warnings: Vec<Warning>,
+}
+
+/// Reads a mesh file, choosing the format by extension.
+///
+/// # Errors
+/// [`Error::Io`] when the file cannot be read, [`Error::UnknownFormat`] for an unknown
+/// extension, [`Error::Parse`] naming the file and line or byte offset for bad contents.
+pub fn read(path: impl AsRef<Path>) -> Result<Loaded, Error> {
+    read_with(path, &ReadOptions::default())
+}
+
+/// Reads a mesh file with options.
+///
+/// # Errors
+/// As [`read`].
+pub fn read_with(path: impl AsRef<Path>, opts: &ReadOptions) -> Result<Loaded, Error> {
+    let path = path.as_ref();
+    let format = match opts.format {
+        Some(f) => f,
+        None => Format::from_path(path)?,
+    };
+    let bytes = std::fs::read(path).map_err(|source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    read_bytes(&bytes, format, opts).map_err(|e| e.with_path(path))
+}
+
+/// Reads a mesh from bytes in memory (`opts.format` is ignored: `format` says what it is).
+///
+/// # Errors
+/// [`Error::Parse`] (without a path) for bad contents.
+pub fn read_bytes(bytes: &[u8], format: Format, opts: &ReadOptions) -> Result<Loaded, Error> {
+    if bytes.is_empty() {
+        return Err(Error::parse(format, ParseError::file("empty file")));
+    }
+    let r = match format {
+        Format::Obj => obj::read(bytes, opts),
+        Format::Ply => ply::read(bytes, opts),
+        Format::Stl => stl::read(bytes, opts),
+        Format::Off => off::read(bytes, opts),
+    };
+    r.map_err(|e| Error::parse(format, e))
+}
+
+/// Writes a soup to a file, choosing the format by extension.
+///
+/// # Errors
+/// [`Error::Io`] when the file cannot be written, [`Error::UnknownFormat`] for an unknown
+/// extension, [`Error::Unsupported`] when the soup is invalid or holds what the format
+/// cannot store.
+pub fn write(path: impl AsRef<Path>, soup: &PolygonSoup, opts: &WriteOptions) -> Result<(), Error> {
+    let path = path.as_ref();
+    let format = match opts.format {
+        Some(f) => f,
+        None => Format::from_path(path)?,
+    };
+    let file = std::fs::File::create(path).map_err(|source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let mut w = std::io::BufWriter::with_capacity(1 << 20, file);
+    write_to(&mut w, soup, format, opts)
+        .and_then(|()| w.flush().map_err(Error::Stream))
+        .map_err(|e| e.with_path(path))
+}
+
+/// Writes a soup to a stream in the given format (`opts.format` is ignored).
+///
+/// # Errors
+/// [`Error::Stream`] when writing fails, [`Error::Unsupported`] when the soup is invalid or
+/// holds what the format cannot store.
+pub fn write_to(
+    w: &mut dyn Write,
+    soup: &PolygonSoup,
+    format: Format,
+    opts: &WriteOptions,
+) -> Result<(), Error> {
+    soup.validate().map_err(|e| Error::Unsupported {
+        path: None,
+        format,
+        reason: e.to_string(),
+    })?;
+    match format {
+        Format::Obj => obj::write(w, soup, opts),
+        Format::Ply => ply::write(w, soup, opts),
+        Format::Stl => stl::write(w, soup, opts),
+        Format::Off => off::write(w, soup, opts),
+    }
+}

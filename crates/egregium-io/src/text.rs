@@ -1,0 +1,252 @@
+//! Shared helpers of the text readers and writers (OBJ, OFF, ASCII PLY, ASCII STL):
+//! correctly rounded number parsing on byte slices, a line cursor that never allocates, and
+//! shortest round-trip number formatting.
+
+use crate::Location;
+use crate::error::{ParseError, Warning, WarningKind};
+
+/// Strips a UTF-8 byte-order mark (reporting it) and rejects UTF-16/32 text.
+pub(crate) fn strip_bom<'a>(
+    bytes: &'a [u8],
+    warnings: &mut Vec<Warning>,
+) -> Result<&'a [u8], ParseError> {
+    if let Some(rest) = bytes.strip_prefix(b"\xEF\xBB\xBF") {
+        warnings.push(Warning {
+            location: Location::Byte(0),
+            kind: WarningKind::ByteOrderMark,
+            message: "UTF-8 byte-order mark skipped".into(),
+        });
+        return Ok(rest);
+    }
+    if bytes.starts_with(b"\xFF\xFE") || bytes.starts_with(b"\xFE\xFF") {
+        return Err(ParseError::byte(
+            0,
+            "UTF-16 or UTF-32 text is not supported; convert the file to UTF-8 or ASCII",
+        ));
+    }
+    Ok(bytes)
+}
+
+#[inline]
+pub(crate) fn is_space(b: u8) -> bool {
+    b == b' ' || b == b'\t' || b == b'\r' || b == 0x0C || b == 0x0B
+}
+
+/// A position in a text buffer with its 1-based line number. Lines end at `\n`; `\r` is
+/// treated as white space, so CRLF files read like LF files.
+pub(crate) struct Cursor<'a> {
+    pub bytes: &'a [u8],
+    pub pos: usize,
+    pub line: u64,
+}
+
+impl<'a> Cursor<'a> {
+    pub fn new(bytes: &'a [u8]) -> Self {
+        Self {
+            bytes,
+            pos: 0,
+            line: 1,
+        }
+    }
+
+    #[inline]
+    pub fn at_end(&self) -> bool {
+        self.pos >= self.bytes.len()
+    }
+
+    /// Skips spaces and tabs (not newlines).
+    #[inline]
+    pub fn skip_spaces(&mut self) {
+        while self.pos < self.bytes.len() && is_space(self.bytes[self.pos]) {
+            self.pos += 1;
+        }
+    }
+
+    /// Whether only spaces remain before the end of the line (or file).
+    #[inline]
+    pub fn at_line_end(&mut self) -> bool {
+        self.skip_spaces();
+        self.pos >= self.bytes.len() || self.bytes[self.pos] == b'\n'
+    }
+
+    /// The rest of the current line (without the newline), advancing to the next line.
+    pub fn rest_of_line(&mut self) -> &'a [u8] {
+        let start = self.pos;
+        let end =
+            memchr::memchr(b'\n', &self.bytes[start..]).map_or(self.bytes.len(), |i| start + i);
+        self.pos = end;
+        self.next_line();
+        &self.bytes[start..end]
+    }
+
+    /// Moves past the next newline (or to the end).
+    #[inline]
+    pub fn next_line(&mut self) {
+        match memchr::memchr(b'\n', &self.bytes[self.pos.min(self.bytes.len())..]) {
+            Some(i) => {
+                self.pos += i + 1;
+                self.line += 1;
+            }
+            None => self.pos = self.bytes.len(),
+        }
+    }
+
+    /// The next white-space separated token on this line, if any.
+    #[inline]
+    pub fn token(&mut self) -> Option<&'a [u8]> {
+        self.skip_spaces();
+        let start = self.pos;
+        while self.pos < self.bytes.len()
+            && !is_space(self.bytes[self.pos])
+            && self.bytes[self.pos] != b'\n'
+        {
+            self.pos += 1;
+        }
+        (self.pos > start).then(|| &self.bytes[start..self.pos])
+    }
+
+    pub fn error(&self, reason: impl Into<String>) -> ParseError {
+        ParseError::line(self.line, reason)
+    }
+
+    /// Parses the next token as a float (correctly rounded).
+    #[inline]
+    pub fn f64(&mut self, what: &str) -> Result<f64, ParseError> {
+        let line = self.line;
+        let t = self
+            .token()
+            .ok_or_else(|| ParseError::line(line, format!("missing {what}")))?;
+        parse_f64(t).ok_or_else(|| ParseError::line(line, format!("bad {what} `{}`", show(t))))
+    }
+
+    /// Parses the next token as a non-negative integer.
+    #[inline]
+    pub fn u64(&mut self, what: &str) -> Result<u64, ParseError> {
+        let line = self.line;
+        let t = self
+            .token()
+            .ok_or_else(|| ParseError::line(line, format!("missing {what}")))?;
+        parse_u64(t).ok_or_else(|| ParseError::line(line, format!("bad {what} `{}`", show(t))))
+    }
+}
+
+/// Parses a whole token as a float. Accepts what C's `strtod` accepts for decimal input,
+/// including `nan` and `inf` (rejected or kept later by the non-finite policy).
+#[inline]
+pub(crate) fn parse_f64(t: &[u8]) -> Option<f64> {
+    match fast_float2::parse_partial::<f64, _>(t) {
+        Ok((x, n)) if n == t.len() => Some(x),
+        _ => None,
+    }
+}
+
+/// Parses a whole token as an unsigned integer (an optional leading `+`), failing on
+/// overflow.
+#[inline]
+pub(crate) fn parse_u64(t: &[u8]) -> Option<u64> {
+    let t = t.strip_prefix(b"+").unwrap_or(t);
+    if t.is_empty() || t.len() > 20 {
+        return None;
+    }
+    let mut v: u64 = 0;
+    for &b in t {
+        let d = b.wrapping_sub(b'0');
+        if d > 9 {
+            return None;
+        }
+        v = v.checked_mul(10)?.checked_add(d as u64)?;
+    }
+    Some(v)
+}
+
+/// Parses a whole token as a signed integer, failing on overflow.
+#[inline]
+pub(crate) fn parse_i64(t: &[u8]) -> Option<i64> {
+    match t.split_first() {
+        Some((b'-', rest)) => {
+            let v = parse_u64(rest)?;
+            if v <= i64::MAX as u64 + 1 {
+                Some((v as i64).wrapping_neg())
+            } else {
+                None
+            }
+        }
+        _ => i64::try_from(parse_u64(t)?).ok(),
+    }
+}
+
+/// A token shown in an error message: lossy UTF-8, cut to 40 bytes.
+pub(crate) fn show(t: &[u8]) -> String {
+    let cut = &t[..t.len().min(40)];
+    let mut s = String::from_utf8_lossy(cut).into_owned();
+    if t.len() > 40 {
+        s.push('…');
+    }
+    s
+}
+
+/// Appends the shortest decimal text that reads back as exactly `x`.
+#[inline]
+pub(crate) fn push_f64(out: &mut Vec<u8>, x: f64) {
+    if x.is_finite() {
+        let mut b = ryu::Buffer::new();
+        let s = b.format_finite(x);
+        // "1.0" → "1": shorter and still exact.
+        let s = s.strip_suffix(".0").unwrap_or(s);
+        out.extend_from_slice(s.as_bytes());
+    } else if x.is_nan() {
+        out.extend_from_slice(b"nan");
+    } else if x > 0.0 {
+        out.extend_from_slice(b"inf");
+    } else {
+        out.extend_from_slice(b"-inf");
+    }
+}
+
+/// Appends an unsigned integer in decimal.
+#[inline]
+pub(crate) fn push_u64(out: &mut Vec<u8>, mut v: u64) {
+    let mut tmp = [0u8; 20];
+    let mut i = tmp.len();
+    loop {
+        i -= 1;
+        tmp[i] = b'0' + (v % 10) as u8;
+        v /= 10;
+        if v == 0 {
+            break;
+        }
+    }
+    out.extend_from_slice(&tmp[i..]);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_parse_and_print_exactly() {
+        for x in [
+            0.1,
+            -2.5e-33,
+            3.274081e-33,
+            1.0,
+            123456.789,
+            f64::MIN_POSITIVE,
+        ] {
+            let mut out = Vec::new();
+            push_f64(&mut out, x);
+            assert_eq!(
+                parse_f64(&out),
+                Some(x),
+                "{}",
+                String::from_utf8_lossy(&out)
+            );
+        }
+        assert_eq!(parse_u64(b"18446744073709551615"), Some(u64::MAX));
+        assert_eq!(parse_u64(b"18446744073709551616"), None);
+        assert_eq!(parse_i64(b"-9223372036854775808"), Some(i64::MIN));
+        assert_eq!(parse_i64(b"-3"), Some(-3));
+        assert_eq!(parse_f64(b"1.5x"), None);
+        assert_eq!(parse_u64(b""), None);
+    }
+}

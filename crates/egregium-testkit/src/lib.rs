@@ -1,0 +1,141 @@
+//! Test support for egregium: procedural shapes with known topology, the catalogue of test
+//! meshes (`tests/data` in the repository, `../shared/meshes` when present) and closeness
+//! assertions.
+
+use std::path::PathBuf;
+
+use egregium_core::PolygonSoup;
+
+/// The repository root (two levels above this crate).
+pub fn repo_root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .and_then(|p| p.parent())
+        .expect("testkit lives in crates/egregium-testkit")
+        .to_path_buf()
+}
+
+/// A file of the repository's `tests/data`.
+pub fn data(name: &str) -> PathBuf {
+    repo_root().join("tests").join("data").join(name)
+}
+
+/// The shared mesh folder `../shared/meshes` beside the repository, if it exists.
+pub fn shared_meshes() -> Option<PathBuf> {
+    let p = repo_root().parent()?.join("shared").join("meshes");
+    p.is_dir().then_some(p)
+}
+
+/// The shared peers' results folder `../shared/peers/results`, if it exists.
+pub fn shared_peer_results() -> Option<PathBuf> {
+    let p = repo_root()
+        .parent()?
+        .join("shared")
+        .join("peers")
+        .join("results");
+    p.is_dir().then_some(p)
+}
+
+/// An axis-aligned unit cube as 6 quads, outward oriented (counter-clockwise seen from
+/// outside): 8 vertices, 12 edges, χ = 2.
+pub fn cube_quads() -> PolygonSoup {
+    let p = vec![
+        [0.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [1.0, 1.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.0, 0.0, 1.0],
+        [1.0, 0.0, 1.0],
+        [1.0, 1.0, 1.0],
+        [0.0, 1.0, 1.0],
+    ];
+    let f: [[u32; 4]; 6] = [
+        [0, 3, 2, 1],
+        [4, 5, 6, 7],
+        [0, 1, 5, 4],
+        [1, 2, 6, 5],
+        [2, 3, 7, 6],
+        [3, 0, 4, 7],
+    ];
+    PolygonSoup::from_polygons(p, &f)
+}
+
+/// A regular octahedron of circumradius 1, outward oriented: 6 vertices, 8 triangles.
+pub fn octahedron() -> PolygonSoup {
+    let p = vec![
+        [1.0, 0.0, 0.0],
+        [-1.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.0, -1.0, 0.0],
+        [0.0, 0.0, 1.0],
+        [0.0, 0.0, -1.0],
+    ];
+    let f = [
+        [0, 2, 4],
+        [2, 1, 4],
+        [1, 3, 4],
+        [3, 0, 4],
+        [2, 0, 5],
+        [1, 2, 5],
+        [3, 1, 5],
+        [0, 3, 5],
+    ];
+    PolygonSoup::from_triangles(p, &f)
+}
+
+/// An `n × m` grid of unit squares in the plane z = 0, split into two triangles each:
+/// `(n+1)(m+1)` vertices, `2nm` triangles, one boundary loop.
+pub fn grid(n: u32, m: u32) -> PolygonSoup {
+    let mut p = Vec::with_capacity(((n + 1) * (m + 1)) as usize);
+    for j in 0..=m {
+        for i in 0..=n {
+            p.push([i as f64, j as f64, 0.0]);
+        }
+    }
+    let id = |i: u32, j: u32| j * (n + 1) + i;
+    let mut f = Vec::with_capacity((2 * n * m) as usize);
+    for j in 0..m {
+        for i in 0..n {
+            f.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
+            f.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
+        }
+    }
+    PolygonSoup::from_triangles(p, &f)
+}
+
+/// A torus of `n × m` quads split into triangles (major radius 2, minor 1): genus 1, χ = 0.
+pub fn torus(n: u32, m: u32) -> PolygonSoup {
+    let mut p = Vec::new();
+    for j in 0..m {
+        let v = j as f64 / m as f64 * std::f64::consts::TAU;
+        for i in 0..n {
+            let u = i as f64 / n as f64 * std::f64::consts::TAU;
+            let r = 2.0 + v.cos();
+            p.push([r * u.cos(), r * u.sin(), v.sin()]);
+        }
+    }
+    let id = |i: u32, j: u32| (j % m) * n + (i % n);
+    let mut f = Vec::new();
+    for j in 0..m {
+        for i in 0..n {
+            f.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
+            f.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
+        }
+    }
+    PolygonSoup::from_triangles(p, &f)
+}
+
+/// Asserts that two floats agree to a relative tolerance (absolute near zero).
+#[macro_export]
+macro_rules! assert_close {
+    ($a:expr, $b:expr, $rel:expr) => {{
+        let (a, b, rel): (f64, f64, f64) = ($a as f64, $b as f64, $rel as f64);
+        let scale = a.abs().max(b.abs()).max(1e-300);
+        assert!(
+            (a - b).abs() <= rel * scale || (a - b).abs() <= rel,
+            "{} = {a} and {} = {b} differ by more than {rel} relative",
+            stringify!($a),
+            stringify!($b)
+        );
+    }};
+}
