@@ -1,0 +1,130 @@
+#![allow(unsafe_code)] // a counting global allocator needs `unsafe impl GlobalAlloc`
+//! Memory bound of the readers: on every file of the bad-input corpus (`tests/data/bad/FMT/`)
+//! and on the small meshes of `tests/data`, reading allocates at most a small multiple of the
+//! file size. A counting global allocator records the peak of live heap bytes, which is why
+//! this is its own test binary.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::path::Path;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use egregium_io::{Format, NonFinite, ReadOptions, read_bytes};
+
+struct Counting;
+
+static LIVE: AtomicUsize = AtomicUsize::new(0);
+static PEAK: AtomicUsize = AtomicUsize::new(0);
+/// Serialises the measurements: the test harness runs tests on several threads.
+static ONE_AT_A_TIME: Mutex<()> = Mutex::new(());
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        let live = LIVE.fetch_add(layout.size(), Ordering::Relaxed) + layout.size();
+        PEAK.fetch_max(live, Ordering::Relaxed);
+        // SAFETY: forwarded unchanged to the system allocator.
+        unsafe { System.alloc(layout) }
+    }
+
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        LIVE.fetch_sub(layout.size(), Ordering::Relaxed);
+        // SAFETY: forwarded unchanged to the system allocator.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        if new_size > layout.size() {
+            let live = LIVE.fetch_add(new_size - layout.size(), Ordering::Relaxed) + new_size
+                - layout.size();
+            PEAK.fetch_max(live, Ordering::Relaxed);
+        } else {
+            LIVE.fetch_sub(layout.size() - new_size, Ordering::Relaxed);
+        }
+        // SAFETY: forwarded unchanged to the system allocator.
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static A: Counting = Counting;
+
+/// Peak heap bytes allocated while reading `bytes` (above what was live before).
+fn peak_of_read(bytes: &[u8], format: Format) -> usize {
+    let _guard = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let opts = ReadOptions {
+        non_finite: NonFinite::Keep,
+        ..ReadOptions::default()
+    };
+    let base = LIVE.load(Ordering::Relaxed);
+    PEAK.store(base, Ordering::Relaxed);
+    let r = read_bytes(bytes, format, &opts);
+    let peak = PEAK.load(Ordering::Relaxed) - base;
+    drop(r);
+    peak
+}
+
+/// The allowance: a soup stores at most ~3 × 8 bytes per coordinate written as ≥ 2 text
+/// bytes, or 8 bytes of f64 per 4-byte f32; 48× the file size covers both with headroom for
+/// vector doubling, plus 1 MiB for fixed buffers.
+fn allowance(len: usize) -> usize {
+    48 * len + (1 << 20)
+}
+
+fn check_dir(dir: &Path, format: Format) -> usize {
+    let mut n = 0;
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return 0;
+    };
+    for e in entries.flatten() {
+        let path = e.path();
+        if !path.is_file() {
+            continue;
+        }
+        let bytes = std::fs::read(&path).expect("readable test file");
+        let peak = peak_of_read(&bytes, format);
+        assert!(
+            peak <= allowance(bytes.len()),
+            "{}: reading allocated {peak} bytes for a {}-byte file",
+            path.display(),
+            bytes.len()
+        );
+        n += 1;
+    }
+    n
+}
+
+#[test]
+fn bad_inputs_allocate_a_small_multiple_of_the_file_size() {
+    let root = egregium_testkit::data("bad");
+    let mut n = 0;
+    for f in Format::ALL {
+        n += check_dir(&root.join(f.extension()), f);
+    }
+    assert!(n > 0, "no bad-input files found under {}", root.display());
+}
+
+#[test]
+fn good_meshes_allocate_a_small_multiple_of_the_file_size() {
+    let dir = egregium_testkit::data("");
+    let mut n = 0;
+    for e in std::fs::read_dir(&dir).expect("tests/data exists").flatten() {
+        let path = e.path();
+        let Some(f) = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .and_then(Format::from_extension)
+        else {
+            continue;
+        };
+        let bytes = std::fs::read(&path).expect("readable test mesh");
+        let peak = peak_of_read(&bytes, f);
+        assert!(
+            peak <= allowance(bytes.len()),
+            "{}: reading allocated {peak} bytes for a {}-byte file",
+            path.display(),
+            bytes.len()
+        );
+        n += 1;
+    }
+    assert!(n > 0, "no meshes in {}", dir.display());
+}
