@@ -197,6 +197,27 @@ pub struct Attributes {
     pub extra_face: Vec<Property>,
     /// Elements other than vertices and faces, in file order.
     pub extra_elements: Vec<Element>,
+    /// PLY `obj_info` header lines, without the keyword, in file order (kept apart from
+    /// [`comments`](Self::comments) so that both are written back as they were).
+    pub obj_info: Vec<String>,
+    /// Declaration order of elements and properties in the file, so that writers can
+    /// reproduce the layout (PLY). Empty when the file did not say (other formats).
+    pub layout: Layout,
+}
+
+/// The order in which a file (PLY) declared its elements and the vertex and face
+/// properties, by their names in the file — known ones (`x`, `nx`, `red`, `u`,
+/// `vertex_indices` …) and extra ones alike. Writers follow it for the names that still
+/// have data in the soup and append what it does not mention in their default order;
+/// names with no data are skipped. Empty lists mean "no recorded order".
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct Layout {
+    /// Element names in file order (`vertex`, `face` and the extra elements).
+    pub elements: Vec<String>,
+    /// Vertex property names in declaration order.
+    pub vertex_properties: Vec<String>,
+    /// Face property names in declaration order.
+    pub face_properties: Vec<String>,
 }
 
 /// Scalar types of the known properties as a file declared them; `None` where the file did
@@ -213,6 +234,8 @@ pub struct ScalarTypes {
     pub texcoord: Option<ScalarType>,
     /// Types of the face list: `(count, index)`.
     pub face_list: Option<(ScalarType, ScalarType)>,
+    /// Type of the face colour channels.
+    pub face_color: Option<ScalarType>,
 }
 
 impl Attributes {
@@ -293,6 +316,42 @@ impl Attributes {
         }
         for p in &self.extra_face {
             check(&p.name, Some(p.data.len()), n_faces)?;
+        }
+        for e in &self.extra_elements {
+            for p in &e.properties {
+                check(
+                    &format!("{}.{}", e.name, p.name),
+                    Some(p.data.len()),
+                    e.count,
+                )?;
+            }
+        }
+        for (owner, p) in self
+            .extra_vertex
+            .iter()
+            .map(|p| ("vertex", p))
+            .chain(self.extra_face.iter().map(|p| ("face", p)))
+            .chain(
+                self.extra_elements
+                    .iter()
+                    .flat_map(|e| e.properties.iter().map(move |p| (e.name.as_str(), p))),
+            )
+        {
+            if let PropertyData::List {
+                offsets, values, ..
+            } = &p.data
+            {
+                let ok = offsets.first() == Some(&0)
+                    && offsets.windows(2).all(|w| w[0] <= w[1])
+                    && offsets.last().map(|&l| l as usize) == Some(values.len());
+                if !ok {
+                    return Err(Error::AttributeLength {
+                        name: format!("{owner}.{} (list offsets malformed)", p.name),
+                        found: values.len(),
+                        expected: offsets.last().map_or(0, |&l| l as usize),
+                    });
+                }
+            }
         }
         Ok(())
     }

@@ -15,7 +15,8 @@ pub mod ids;
 pub mod soup;
 
 pub use attributes::{
-    Attributes, CornerAttribute, Element, FaceLabels, Property, PropertyData, ScalarType,
+    Attributes, CornerAttribute, Element, FaceLabels, Layout, Property, PropertyData, ScalarType,
+    ScalarTypes,
 };
 pub use error::Error;
 pub use ids::{EdgeId, FaceId, HalfedgeId, VertexId};
