@@ -1,3 +1,62 @@
-//! The `egregium` command-line tool (being written).
+//! The `egregium` command-line tool: a thin layer over the library, one command per
+//! capability. Human-readable output by default, `--json` for machines.
+//!
+//! Exit status: 0 on success, 2 on any error (one line on stderr,
+//! `egregium: FILE: what went wrong (line N)`), 2 for usage errors (clap's default). A
+//! closed stdout (`egregium info x.obj | head -1`) ends the program quietly with status 0.
 
-fn main() {}
+mod args;
+mod commands;
+mod report;
+
+use std::io::{self, BufWriter, Write};
+use std::process::ExitCode;
+
+use clap::Parser;
+
+use crate::args::{AnalyzeArgs, Cli, Command};
+
+/// Exit status for every error, ripgrep style.
+const EXIT_ERROR: u8 = 2;
+
+fn main() -> ExitCode {
+    // Help and version go to stdout with status 0, usage errors to stderr with status 2.
+    let cli = Cli::parse();
+    let stdout = io::stdout();
+    let mut out = BufWriter::new(stdout.lock());
+    let result = run(cli, &mut out).and_then(|()| out.flush().map_err(anyhow::Error::from));
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) if is_broken_pipe(&e) => ExitCode::SUCCESS,
+        Err(e) => {
+            // The library errors' Display already names the file and the line or byte.
+            let _ = writeln!(io::stderr(), "egregium: {}", one_line(&e.to_string()));
+            ExitCode::from(EXIT_ERROR)
+        }
+    }
+}
+
+fn run(cli: Cli, out: &mut dyn Write) -> anyhow::Result<()> {
+    match cli.command {
+        Some(Command::Info(a)) => commands::info(&a, out),
+        Some(Command::Convert(a)) => commands::convert(&a, out),
+        Some(Command::Analyze(a)) => commands::analyze(&a, out),
+        None => commands::analyze(&AnalyzeArgs::default(), out),
+    }
+}
+
+/// Whether the error is stdout having been closed by its reader (only writes to stdout
+/// return a bare `io::Error`; file errors come wrapped in the library's error).
+fn is_broken_pipe(e: &anyhow::Error) -> bool {
+    e.downcast_ref::<io::Error>()
+        .is_some_and(|e| e.kind() == io::ErrorKind::BrokenPipe)
+}
+
+/// Keeps an error message on one line, whatever the operating system or a file put in it.
+fn one_line(s: &str) -> String {
+    s.split(['\n', '\r'])
+        .map(str::trim)
+        .filter(|p| !p.is_empty())
+        .collect::<Vec<_>>()
+        .join(" ")
+}

@@ -1,0 +1,119 @@
+//! The command line, as clap derive types. The doc comments are the `--help` text.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use egregium::io::Format;
+
+/// Representing, storing, analysing and visualising 3D shapes.
+///
+/// Reads OBJ, PLY (ASCII and binary), STL (ASCII and binary) and OFF meshes, reports their
+/// topology and defects, and converts between the formats without reordering anything.
+/// Run `egregium analyze` with no file to analyse the embedded default mesh (spot).
+///
+/// Errors are one line on stderr (`egregium: FILE: what went wrong (line N)`) and exit
+/// status 2; success is 0.
+#[derive(Debug, Parser)]
+#[command(name = "egregium", version, propagate_version = true)]
+pub struct Cli {
+    /// What to do. Without a command, runs `analyze` on the embedded default mesh.
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+/// The commands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Print the topology and defect diagnosis of a mesh file.
+    ///
+    /// The report is computed on the file as given, before any repair: counts, topology
+    /// (components, boundary loops, Euler characteristic, genus, manifoldness, winding),
+    /// defects (non-manifold elements, zero-area, repeated-index and duplicate faces,
+    /// duplicate positions) and geometry (area, signed volume, centroid, bounding box).
+    /// Reader warnings go to stderr.
+    Info(InfoArgs),
+    /// Convert a mesh from one format to another.
+    ///
+    /// Vertex order, face order, polygons and the attributes both formats can hold are
+    /// kept exactly. Formats are told by the file extensions unless --from / --to name them.
+    Convert(ConvertArgs),
+    /// Analyse a mesh (for now: the diagnosis of `info`).
+    ///
+    /// With no FILE, analyses the embedded default mesh spot.obj (Keenan Crane's cow,
+    /// public domain) and says so on stderr.
+    Analyze(AnalyzeArgs),
+}
+
+/// Arguments of `egregium info`.
+#[derive(Debug, Args)]
+pub struct InfoArgs {
+    /// The mesh file (.obj, .ply, .stl, .off).
+    pub file: PathBuf,
+    /// Read as this format instead of the one the extension names.
+    #[arg(long, value_name = "FMT")]
+    pub format: Option<FormatArg>,
+    /// Print the diagnosis as pretty JSON (stable key names) and nothing else on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Arguments of `egregium convert`.
+#[derive(Debug, Args)]
+pub struct ConvertArgs {
+    /// The mesh file to read.
+    #[arg(value_name = "IN")]
+    pub input: PathBuf,
+    /// The mesh file to write (replaced if it exists).
+    #[arg(value_name = "OUT")]
+    pub output: PathBuf,
+    /// Write text (PLY, STL; OBJ and OFF are always text).
+    #[arg(long, conflicts_with = "binary")]
+    pub ascii: bool,
+    /// Write binary little-endian (PLY, STL; the default for them).
+    #[arg(long)]
+    pub binary: bool,
+    /// Read IN as this format instead of the one its extension names.
+    #[arg(long, value_name = "FMT")]
+    pub from: Option<FormatArg>,
+    /// Write OUT as this format instead of the one its extension names.
+    #[arg(long, value_name = "FMT")]
+    pub to: Option<FormatArg>,
+}
+
+/// Arguments of `egregium analyze`.
+#[derive(Debug, Args, Default)]
+pub struct AnalyzeArgs {
+    /// The mesh file (.obj, .ply, .stl, .off); the embedded default mesh when omitted.
+    pub file: Option<PathBuf>,
+    /// Read FILE as this format instead of the one its extension names.
+    #[arg(long, value_name = "FMT", requires = "file")]
+    pub format: Option<FormatArg>,
+    /// Print the analysis as pretty JSON and nothing else on stdout: an object whose
+    /// `diagnosis` member holds the keys of `info --json`.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// A mesh format named on the command line.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum FormatArg {
+    /// Wavefront OBJ.
+    Obj,
+    /// Stanford PLY.
+    Ply,
+    /// STL.
+    Stl,
+    /// OFF (also COFF, NOFF).
+    Off,
+}
+
+impl From<FormatArg> for Format {
+    fn from(f: FormatArg) -> Self {
+        match f {
+            FormatArg::Obj => Format::Obj,
+            FormatArg::Ply => Format::Ply,
+            FormatArg::Stl => Format::Stl,
+            FormatArg::Off => Format::Off,
+        }
+    }
+}

@@ -1,0 +1,224 @@
+//! The commands: each reads its input, makes one library call per capability, and prints.
+
+use std::io::{self, Write};
+use std::path::Path;
+
+use anyhow::Result;
+use egregium::core::diagnosis::diagnose;
+use egregium::io::{Encoding, Format, Loaded, ReadOptions, Warning, WriteOptions};
+use serde_json::{Value, json};
+
+use crate::args::{AnalyzeArgs, ConvertArgs, FormatArg, InfoArgs};
+use crate::report::{Section, diagnosis_sections, write_sections};
+
+/// The default mesh of `analyze`: Keenan Crane's "spot" (public domain).
+const DEFAULT_MESH: &[u8] = include_bytes!("spot.obj");
+/// The name the default mesh goes by in messages and reports.
+const DEFAULT_MESH_NAME: &str = "spot.obj (embedded)";
+
+/// Most reader warnings printed one by one; the rest are counted on one line.
+const MAX_WARNINGS: usize = 20;
+
+/// A mesh as loaded, with the name it goes by in messages.
+pub struct Input {
+    /// The file name as given, or the default mesh's name.
+    pub name: String,
+    /// Whether this is the embedded default mesh.
+    pub embedded: bool,
+    /// What the reader produced.
+    pub loaded: Loaded,
+}
+
+impl Input {
+    /// Reads a mesh file, by extension unless `format` names one, and reports the reader's
+    /// warnings on stderr.
+    fn read(path: &Path, format: Option<FormatArg>) -> Result<Self> {
+        let opts = ReadOptions {
+            format: format.map(Format::from),
+            ..ReadOptions::default()
+        };
+        let loaded = egregium::io::read_with(path, &opts)?;
+        let input = Self {
+            name: path.display().to_string(),
+            embedded: false,
+            loaded,
+        };
+        input.warn();
+        Ok(input)
+    }
+
+    /// The embedded default mesh.
+    fn default_mesh() -> Result<Self> {
+        let loaded = egregium::io::read_bytes(DEFAULT_MESH, Format::Obj, &ReadOptions::default())
+            .map_err(|e| e.with_path(DEFAULT_MESH_NAME))?;
+        let input = Self {
+            name: DEFAULT_MESH_NAME.to_owned(),
+            embedded: true,
+            loaded,
+        };
+        input.warn();
+        Ok(input)
+    }
+
+    /// Prints the reader's warnings on stderr, one line each, at most [`MAX_WARNINGS`].
+    fn warn(&self) {
+        print_warnings(&self.name, &self.loaded.warnings);
+    }
+
+    /// The "Input" section of a human report.
+    fn section(&self) -> Section {
+        Section::new("Input")
+            .line("file", &self.name)
+            .line(
+                "format",
+                format!(
+                    "{} ({})",
+                    self.loaded.format,
+                    encoding_name(self.loaded.encoding)
+                ),
+            )
+            .line("reader warnings", self.loaded.warnings.len().to_string())
+    }
+
+    /// The input as JSON.
+    fn json(&self) -> Value {
+        json!({
+            "file": self.name,
+            "embedded": self.embedded,
+            "format": self.loaded.format.extension(),
+            "encoding": encoding_key(self.loaded.encoding),
+            "n_warnings": self.loaded.warnings.len(),
+        })
+    }
+}
+
+/// Prints reader warnings on stderr: `egregium: warning: FILE: message (line N)`, the first
+/// [`MAX_WARNINGS`] one by one, then how many more there were.
+fn print_warnings(name: &str, warnings: &[Warning]) {
+    let mut err = io::stderr().lock();
+    for w in warnings.iter().take(MAX_WARNINGS) {
+        let _ = writeln!(err, "egregium: warning: {name}: {w}");
+    }
+    if warnings.len() > MAX_WARNINGS {
+        let _ = writeln!(
+            err,
+            "egregium: warning: {name}: {} more warnings not shown ({} in all)",
+            warnings.len() - MAX_WARNINGS,
+            warnings.len()
+        );
+    }
+}
+
+fn encoding_name(e: Encoding) -> &'static str {
+    match e {
+        Encoding::Ascii => "ASCII",
+        Encoding::BinaryLittleEndian => "binary little-endian",
+        Encoding::BinaryBigEndian => "binary big-endian",
+    }
+}
+
+fn encoding_key(e: Encoding) -> &'static str {
+    match e {
+        Encoding::Ascii => "ascii",
+        Encoding::BinaryLittleEndian => "binary_little_endian",
+        Encoding::BinaryBigEndian => "binary_big_endian",
+    }
+}
+
+/// The diagnosis of a loaded mesh, serialized: the keys of `info --json`.
+fn diagnosis_json(loaded: &Loaded) -> Result<Value> {
+    Ok(serde_json::to_value(diagnose(&loaded.soup))?)
+}
+
+/// `egregium info`.
+pub fn info(args: &InfoArgs, out: &mut dyn Write) -> Result<()> {
+    let input = Input::read(&args.file, args.format)?;
+    let diagnosis = diagnosis_json(&input.loaded)?;
+    if args.json {
+        writeln!(out, "{}", serde_json::to_string_pretty(&diagnosis)?)?;
+    } else {
+        let mut sections = vec![input.section()];
+        sections.extend(diagnosis_sections(&diagnosis));
+        write_sections(out, &sections)?;
+    }
+    Ok(())
+}
+
+/// `egregium convert`.
+pub fn convert(args: &ConvertArgs, out: &mut dyn Write) -> Result<()> {
+    let input = Input::read(&args.input, args.from)?;
+    let encoding = if args.ascii {
+        Some(Encoding::Ascii)
+    } else if args.binary {
+        Some(Encoding::BinaryLittleEndian)
+    } else {
+        None
+    };
+    let opts = WriteOptions {
+        format: args.to.map(Format::from),
+        encoding,
+    };
+    egregium::io::write(&args.output, &input.loaded.soup, &opts)?;
+    let soup = &input.loaded.soup;
+    writeln!(
+        out,
+        "{} -> {}: {} vertices, {} faces",
+        input.name,
+        args.output.display(),
+        soup.n_vertices(),
+        soup.n_faces()
+    )?;
+    Ok(())
+}
+
+/// What `analyze` found. Later capabilities (curvature, symmetry, rendering) add members.
+pub struct Analysis {
+    /// What was analysed.
+    pub input: Input,
+    /// The topology and defect diagnosis, serialized.
+    pub diagnosis: Value,
+}
+
+impl Analysis {
+    /// Analyses a loaded mesh.
+    pub fn run(input: Input) -> Result<Self> {
+        let diagnosis = diagnosis_json(&input.loaded)?;
+        Ok(Self { input, diagnosis })
+    }
+
+    /// The whole analysis as one JSON object: `input`, then one member per capability.
+    pub fn json(&self) -> Value {
+        json!({
+            "input": self.input.json(),
+            "diagnosis": self.diagnosis,
+        })
+    }
+
+    /// The human report.
+    pub fn sections(&self) -> Vec<Section> {
+        let mut s = vec![self.input.section()];
+        s.extend(diagnosis_sections(&self.diagnosis));
+        s
+    }
+}
+
+/// `egregium analyze`.
+pub fn analyze(args: &AnalyzeArgs, out: &mut dyn Write) -> Result<()> {
+    let input = match &args.file {
+        Some(path) => Input::read(path, args.format)?,
+        None => {
+            let _ = writeln!(
+                io::stderr(),
+                "egregium: no FILE given: analysing the embedded default mesh spot.obj"
+            );
+            Input::default_mesh()?
+        }
+    };
+    let analysis = Analysis::run(input)?;
+    if args.json {
+        writeln!(out, "{}", serde_json::to_string_pretty(&analysis.json())?)?;
+    } else {
+        write_sections(out, &analysis.sections())?;
+    }
+    Ok(())
+}

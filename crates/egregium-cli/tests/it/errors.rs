@@ -1,0 +1,75 @@
+//! The error policy: one line on stderr naming the file (and the line), exit status 2.
+
+use crate::{Run, TempDir, egregium};
+
+#[track_caller]
+fn one_error_line(r: &Run, file: &str) -> String {
+    assert!(r.stdout.is_empty(), "nothing on stdout: {r:#?}");
+    let lines = r.stderr_lines();
+    assert_eq!(lines.len(), 1, "exactly one stderr line: {r:#?}");
+    let prefix = format!("egregium: {file}: ");
+    assert!(
+        lines[0].starts_with(&prefix),
+        "starts with {prefix:?}: {r:#?}"
+    );
+    lines[0].to_owned()
+}
+
+#[test]
+fn a_bad_obj_names_the_file_and_line() {
+    let t = TempDir::new("err-obj");
+    t.write("bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 x\n");
+    for cmd in ["info", "analyze"] {
+        let r = egregium(t.dir(), [cmd, "bad.obj"]).failure();
+        let line = one_error_line(&r, "bad.obj");
+        assert!(line.ends_with("(line 4)"), "{cmd}: {line}");
+    }
+    let r = egregium(t.dir(), ["convert", "bad.obj", "out.ply"]).failure();
+    one_error_line(&r, "bad.obj");
+    assert!(
+        !t.path("out.ply").exists(),
+        "nothing written on a read error"
+    );
+}
+
+#[test]
+fn a_bad_ply_index_names_the_file_and_line() {
+    let t = TempDir::new("err-ply");
+    t.write(
+        "bad.ply",
+        "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n\
+         property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n\
+         0 0 0\n1 0 0\n0 1 0\n3 0 1 9\n",
+    );
+    let r = egregium(t.dir(), ["info", "bad.ply", "--json"]).failure();
+    let line = one_error_line(&r, "bad.ply");
+    assert!(line.ends_with("(line 13)"), "{line}");
+}
+
+#[test]
+fn a_missing_file_is_one_line() {
+    let t = TempDir::new("err-missing");
+    let r = egregium(t.dir(), ["info", "nope.obj"]).failure();
+    one_error_line(&r, "nope.obj");
+}
+
+#[test]
+fn an_empty_file_is_one_line() {
+    let t = TempDir::new("err-empty");
+    t.write("empty.off", "");
+    let r = egregium(t.dir(), ["info", "empty.off"]).failure();
+    one_error_line(&r, "empty.off");
+}
+
+#[test]
+fn an_unknown_extension_is_one_line() {
+    let t = TempDir::new("err-ext");
+    t.write("mesh.xyz", "v 0 0 0\n");
+    let r = egregium(t.dir(), ["info", "mesh.xyz"]).failure();
+    let line = one_error_line(&r, "mesh.xyz");
+    assert!(line.contains("extension"), "{line}");
+    t.write("cube.obj", crate::CUBE_OBJ);
+    let r = egregium(t.dir(), ["convert", "cube.obj", "out.xyz"]).failure();
+    one_error_line(&r, "out.xyz");
+    assert!(!t.path("out.xyz").exists());
+}
