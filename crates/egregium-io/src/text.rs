@@ -203,6 +203,38 @@ pub(crate) fn push_f64(out: &mut Vec<u8>, x: f64) {
     }
 }
 
+/// Parses a whole token as a 32-bit float, correctly rounded from the decimal text (not via
+/// `f64`, which could round twice). Accepts what [`parse_f64`] accepts.
+#[inline]
+pub(crate) fn parse_f32(t: &[u8]) -> Option<f32> {
+    match fast_float2::parse_partial::<f32, _>(t) {
+        Ok((x, n)) if n == t.len() => Some(x),
+        _ => None,
+    }
+}
+
+/// Appends the shortest decimal text that reads back (as a 32-bit float) as exactly `x`.
+#[inline]
+pub(crate) fn push_f32(out: &mut Vec<u8>, x: f32) {
+    if x.is_finite() {
+        let mut b = ryu::Buffer::new();
+        let s = b.format_finite(x);
+        let s = s.strip_suffix(".0").unwrap_or(s);
+        out.extend_from_slice(s.as_bytes());
+    } else {
+        push_f64(out, f64::from(x));
+    }
+}
+
+/// Appends a signed integer in decimal.
+#[inline]
+pub(crate) fn push_i64(out: &mut Vec<u8>, v: i64) {
+    if v < 0 {
+        out.push(b'-');
+    }
+    push_u64(out, v.unsigned_abs());
+}
+
 /// Appends an unsigned integer in decimal.
 #[inline]
 pub(crate) fn push_u64(out: &mut Vec<u8>, mut v: u64) {
