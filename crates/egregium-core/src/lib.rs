@@ -10,14 +10,18 @@
 
 pub mod attributes;
 pub mod diagnosis;
+pub mod directed_edge;
 pub mod error;
 pub mod ids;
 pub mod soup;
+pub mod surface_mesh;
 
 pub use attributes::{
     Attributes, CornerAttribute, Element, FaceLabels, Layout, Property, PropertyData, ScalarType,
     ScalarTypes,
 };
+pub use directed_edge::DirectedEdgeMesh;
 pub use error::Error;
 pub use ids::{EdgeId, FaceId, HalfedgeId, VertexId};
 pub use soup::PolygonSoup;
+pub use surface_mesh::{BuildReport, SurfaceMesh};

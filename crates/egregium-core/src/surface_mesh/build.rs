@@ -1,0 +1,478 @@
+//! The build core shared by [`SurfaceMesh`](super::SurfaceMesh) and
+//! [`DirectedEdgeMesh`](crate::directed_edge::DirectedEdgeMesh): validation and face skipping,
+//! sort-based twin matching with the cut policy, and the fan pass that splits non-manifold
+//! vertices.
+//!
+//! Cache behaviour: no hashing. The directed edges of all kept corners are bucketed by their
+//! smaller endpoint with one counting sort (CSR), each bucket (a handful of entries) is sorted
+//! by the larger endpoint, and equal keys are the halfedges of one undirected edge. All passes
+//! are sequential over faces or vertices; random access is limited to the per-vertex buckets.
+
+use std::borrow::Cow;
+
+use super::report::{BuildReport, NonManifoldEdge, SkipReason, SkippedFace, WindingConflict};
+use crate::error::Error;
+use crate::ids::{FaceId, VertexId};
+use crate::soup::PolygonSoup;
+
+/// The private sentinel of every connectivity array.
+pub(crate) const NONE: u32 = u32::MAX;
+
+/// The kept faces of a soup, compacted, with the per-vertex counts the later passes need.
+pub(crate) struct Prepared<'a> {
+    /// Corners of the kept faces (input vertex ids).
+    pub indices: Cow<'a, [u32]>,
+    /// Offsets of the kept faces into `indices`.
+    pub offsets: Cow<'a, [u32]>,
+    /// Kept face → soup face; empty when nothing was skipped (identity).
+    pub face_origin: Vec<u32>,
+    /// Number of input vertices.
+    pub n_vertices: u32,
+    /// Number of kept corners around each input vertex (its outgoing face halfedges).
+    pub deg: Vec<u32>,
+    /// CSR start of each vertex's bucket of undirected-edge entries (keyed by the smaller
+    /// endpoint); `n_vertices + 1` entries.
+    pub bucket_start: Vec<u32>,
+    /// Report under construction.
+    pub report: BuildReport,
+}
+
+impl Prepared<'_> {
+    /// Number of kept faces.
+    #[inline]
+    pub fn n_faces(&self) -> usize {
+        self.offsets.len() - 1
+    }
+
+    /// Soup face of kept face `f`.
+    #[inline]
+    pub fn soup_face(&self, f: usize) -> FaceId {
+        if self.face_origin.is_empty() {
+            FaceId(f as u32)
+        } else {
+            FaceId(self.face_origin[f])
+        }
+    }
+
+    /// Soup face holding kept corner `c` (binary search: used on the rare report paths only).
+    fn soup_face_of_corner(&self, c: u32) -> FaceId {
+        let f = self.offsets.partition_point(|&o| o <= c) - 1;
+        self.soup_face(f)
+    }
+}
+
+/// The first vertex that occurs twice in `p`, if any.
+fn repeated_vertex(p: &[u32]) -> Option<u32> {
+    if p.len() <= 16 {
+        for i in 1..p.len() {
+            if p[..i].contains(&p[i]) {
+                return Some(p[i]);
+            }
+        }
+        None
+    } else {
+        let mut s = p.to_vec();
+        s.sort_unstable();
+        s.windows(2).find(|w| w[0] == w[1]).map(|w| w[0])
+    }
+}
+
+/// Validates the soup, skips faces with fewer than three corners or a repeated vertex, and
+/// counts per-vertex degrees and bucket sizes. With `triangles_only`, any polygon that is not
+/// a triangle is an error.
+pub(crate) fn prepare(soup: &PolygonSoup, triangles_only: bool) -> Result<Prepared<'_>, Error> {
+    let n_v = soup.positions.len();
+    let idx = &soup.indices;
+    let offs = &soup.offsets;
+    // Split vertices are appended after the input ones: at most one per corner.
+    if n_v.saturating_add(idx.len()) >= NONE as usize {
+        return Err(Error::TooLarge {
+            what: "vertices",
+            count: n_v.saturating_add(idx.len()),
+        });
+    }
+    // Entries pack a corner id into 31 bits; halfedges (≤ 2 per corner) must fit in u32.
+    if idx.len() >= 1 << 31 {
+        return Err(Error::TooLarge {
+            what: "polygon corners",
+            count: idx.len(),
+        });
+    }
+    if offs.first() != Some(&0) || *offs.last().unwrap_or(&0) as usize != idx.len() {
+        return Err(Error::BadOffsets { face: 0 });
+    }
+    let nv32 = n_v as u32;
+    let mut deg = vec![0u32; n_v];
+    let mut cnt = vec![0u32; n_v + 1];
+    let mut report = BuildReport::default();
+    for f in 0..offs.len() - 1 {
+        let (s, e) = (offs[f] as usize, offs[f + 1] as usize);
+        if e < s {
+            return Err(Error::BadOffsets { face: f });
+        }
+        let p = &idx[s..e];
+        if let Some(&v) = p.iter().find(|&&v| v >= nv32) {
+            return Err(Error::IndexOutOfRange {
+                face: f,
+                vertex: v,
+                n_vertices: n_v,
+            });
+        }
+        if triangles_only && p.len() != 3 {
+            return Err(Error::NotTriangles {
+                face: f,
+                corners: p.len(),
+            });
+        }
+        if let &[a, b, c] = p {
+            if a == b || b == c || a == c {
+                let v = if a == b || a == c { a } else { b };
+                report.skipped_faces.push(SkippedFace {
+                    face: FaceId(f as u32),
+                    reason: SkipReason::RepeatedVertex {
+                        vertex: VertexId(v),
+                    },
+                });
+                continue;
+            }
+            deg[a as usize] += 1;
+            deg[b as usize] += 1;
+            deg[c as usize] += 1;
+            cnt[a.min(b) as usize] += 1;
+            cnt[b.min(c) as usize] += 1;
+            cnt[c.min(a) as usize] += 1;
+            continue;
+        }
+        if p.len() < 3 {
+            report.skipped_faces.push(SkippedFace {
+                face: FaceId(f as u32),
+                reason: SkipReason::TooFewCorners { corners: p.len() },
+            });
+            continue;
+        }
+        if let Some(v) = repeated_vertex(p) {
+            report.skipped_faces.push(SkippedFace {
+                face: FaceId(f as u32),
+                reason: SkipReason::RepeatedVertex {
+                    vertex: VertexId(v),
+                },
+            });
+            continue;
+        }
+        for i in 0..p.len() {
+            let a = p[i];
+            let b = p[if i + 1 == p.len() { 0 } else { i + 1 }];
+            deg[a as usize] += 1;
+            cnt[a.min(b) as usize] += 1;
+        }
+    }
+    // Exclusive prefix sum: cnt becomes the bucket starts.
+    let mut acc = 0u32;
+    for c in cnt.iter_mut() {
+        let n = *c;
+        *c = acc;
+        acc += n;
+    }
+    let (indices, offsets, face_origin) = if report.skipped_faces.is_empty() {
+        (
+            Cow::Borrowed(&idx[..]),
+            Cow::Borrowed(&offs[..]),
+            Vec::new(),
+        )
+    } else {
+        let mut ki = Vec::with_capacity(acc as usize);
+        let mut ko = Vec::with_capacity(offs.len() - report.skipped_faces.len());
+        let mut fo = Vec::with_capacity(ko.capacity());
+        ko.push(0u32);
+        let mut skip = report.skipped_faces.iter().map(|s| s.face.idx()).peekable();
+        for f in 0..offs.len() - 1 {
+            if skip.peek() == Some(&f) {
+                skip.next();
+                continue;
+            }
+            ki.extend_from_slice(&idx[offs[f] as usize..offs[f + 1] as usize]);
+            ko.push(ki.len() as u32);
+            fo.push(f as u32);
+        }
+        (Cow::Owned(ki), Cow::Owned(ko), fo)
+    };
+    report.unreferenced_vertices = deg
+        .iter()
+        .enumerate()
+        .filter(|&(_, &d)| d == 0)
+        .map(|(v, _)| VertexId(v as u32))
+        .collect();
+    Ok(Prepared {
+        indices,
+        offsets,
+        face_origin,
+        n_vertices: nv32,
+        deg,
+        bucket_start: cnt,
+        report,
+    })
+}
+
+/// Sorts a small slice in place (insertion sort), a large one with `sort_unstable`.
+#[inline]
+fn sort_bucket(b: &mut [u64]) {
+    if b.len() > 24 {
+        b.sort_unstable();
+        return;
+    }
+    for i in 1..b.len() {
+        let x = b[i];
+        let mut j = i;
+        while j > 0 && b[j - 1] > x {
+            b[j] = b[j - 1];
+            j -= 1;
+        }
+        b[j] = x;
+    }
+}
+
+/// Matches the face halfedges of the kept corners into undirected edges under the cut
+/// policy, calling `emit(c, partner)` once per resulting edge, in lexicographic order of the
+/// edge's (smaller, larger) input vertex pair, the halfedge of the earliest face first.
+/// `partner` is the opposite face corner, or [`NONE`] when the edge is a boundary edge (of
+/// the input or created by a cut). Records non-manifold edges, winding conflicts and the
+/// number of cut edges in the report.
+///
+/// Corner `c` denotes the directed edge from `indices[c]` to the next corner of its face.
+pub(crate) fn match_edges(prep: &mut Prepared<'_>, mut emit: impl FnMut(u32, u32)) {
+    let n_v = prep.n_vertices as usize;
+    let n = *prep.bucket_start.last().unwrap_or(&0) as usize;
+    let mut entries = vec![0u64; n];
+    {
+        let mut cursor = prep.bucket_start[..n_v].to_vec();
+        let idx = &prep.indices[..];
+        let mut push = |c: usize, a: u32, b: u32| {
+            let (lo, hi, dir) = if a < b { (a, b, 0) } else { (b, a, 1) };
+            let pos = &mut cursor[lo as usize];
+            entries[*pos as usize] = (u64::from(hi) << 32) | ((c as u64) << 1) | dir;
+            *pos += 1;
+        };
+        for w in prep.offsets.windows(2) {
+            let (s, e) = (w[0] as usize, w[1] as usize);
+            if e - s == 3 {
+                let (a, b, c) = (idx[s], idx[s + 1], idx[s + 2]);
+                push(s, a, b);
+                push(s + 1, b, c);
+                push(s + 2, c, a);
+            } else {
+                for c in s..e {
+                    let b = if c + 1 == e { idx[s] } else { idx[c + 1] };
+                    push(c, idx[c], b);
+                }
+            }
+        }
+    }
+    let corner = |x: u64| ((x & 0xffff_ffff) >> 1) as u32;
+    let dir = |x: u64| x & 1;
+    let mut rare: Vec<(u32, usize, usize)> = Vec::new();
+    for lo in 0..n_v {
+        let (s, e) = (
+            prep.bucket_start[lo] as usize,
+            prep.bucket_start[lo + 1] as usize,
+        );
+        let bucket = &mut entries[s..e];
+        sort_bucket(bucket);
+        let mut i = 0;
+        while i < bucket.len() {
+            let hi = bucket[i] >> 32;
+            let mut j = i + 1;
+            while j < bucket.len() && bucket[j] >> 32 == hi {
+                j += 1;
+            }
+            let g = &bucket[i..j];
+            match g.len() {
+                1 => emit(corner(g[0]), NONE),
+                2 if dir(g[0]) != dir(g[1]) => emit(corner(g[0]), corner(g[1])),
+                _ => {
+                    // Rare: winding conflict or non-manifold edge. The first face keeps the
+                    // edge together with the first later face of opposite direction (if
+                    // any); every other face gets its own copy of the edge (a cut).
+                    let d0 = dir(g[0]);
+                    let mate = g[1..].iter().position(|&x| dir(x) != d0).map(|k| k + 1);
+                    emit(corner(g[0]), mate.map_or(NONE, |k| corner(g[k])));
+                    for (k, &x) in g.iter().enumerate().skip(1) {
+                        if Some(k) != mate {
+                            emit(corner(x), NONE);
+                        }
+                    }
+                    prep.report.n_cut_edges += g.len() - 1 - usize::from(mate.is_some());
+                    rare.push((lo as u32, s + i, s + j));
+                }
+            }
+            i = j;
+        }
+    }
+    for (lo, s, e) in rare {
+        let g = &entries[s..e];
+        let hi = (g[0] >> 32) as u32;
+        if g.len() == 2 {
+            let (a, b) = if dir(g[0]) == 0 { (lo, hi) } else { (hi, lo) };
+            prep.report.winding_conflicts.push(WindingConflict {
+                vertices: [VertexId(a), VertexId(b)],
+                faces: [
+                    prep.soup_face_of_corner(corner(g[0])),
+                    prep.soup_face_of_corner(corner(g[1])),
+                ],
+            });
+        } else {
+            prep.report.non_manifold_edges.push(NonManifoldEdge {
+                vertices: [VertexId(lo), VertexId(hi)],
+                faces: g
+                    .iter()
+                    .map(|&x| prep.soup_face_of_corner(corner(x)))
+                    .collect(),
+            });
+        }
+    }
+}
+
+/// The interior (face) halfedge structure the fan pass walks, and what it writes back.
+///
+/// Ids passed in are face halfedges; `twin` answers [`NONE`] where the halfedge has no face
+/// on the other side.
+pub(crate) trait FanGraph {
+    /// Previous halfedge in the face.
+    fn prev(&self, h: u32) -> u32;
+    /// Next halfedge in the face.
+    fn next(&self, h: u32) -> u32;
+    /// The opposite face halfedge, or [`NONE`].
+    fn twin(&self, h: u32) -> u32;
+    /// An outgoing face halfedge of a vertex (any), as left by the face pass.
+    fn any_outgoing(&self, v: u32) -> u32;
+    /// Face halfedge `h` leaves mesh vertex `w` (called only for split vertices' fans).
+    fn set_member(&mut self, h: u32, w: u32);
+    /// The fan of mesh vertex `w` is complete: `start` is its clockwise-most outgoing face
+    /// halfedge (`None` if the fan is closed), `end` its counter-clockwise-most one (any
+    /// member if closed). Vertex `w` may be new (`w == number of vertices so far`).
+    fn set_fan(&mut self, w: u32, start: Option<u32>, end: u32);
+    /// Size of the face halfedge id space (for the visited set).
+    fn n_ids(&self) -> usize;
+}
+
+/// Splits every vertex whose faces form several fans into one vertex per fan, and tells the
+/// graph each fan's extremes. Returns the input vertex of each appended vertex.
+///
+/// Single-fan vertices are checked in vertex order with one walk each. Vertices with several
+/// fans are then processed in corner order: the fan holding the vertex's first corner (in
+/// face order) keeps the input id, every further fan gets a new id, appended in the order of
+/// its first corner.
+pub(crate) fn split_fans<G: FanGraph>(
+    g: &mut G,
+    prep: &mut Prepared<'_>,
+    corner_halfedge: impl Fn(u32) -> u32,
+) -> Vec<u32> {
+    let n_v = prep.n_vertices as usize;
+    // 0: fine, 1: several fans, not yet claimed, 2: several fans, input id claimed.
+    let mut multi: Vec<u8> = Vec::new();
+    for v in 0..n_v {
+        let d = prep.deg[v];
+        if d == 0 {
+            continue;
+        }
+        let h0 = g.any_outgoing(v as u32);
+        // Counter-clockwise (h -> twin(prev(h))) to the end of the fan or back to h0.
+        let mut count = 1u32;
+        let mut h = h0;
+        let mut end = None;
+        while count <= d {
+            let t = g.twin(g.prev(h));
+            if t == NONE {
+                end = Some(h);
+                break;
+            }
+            if t == h0 {
+                break;
+            }
+            h = t;
+            count += 1;
+        }
+        let mut start = None;
+        if end.is_some() {
+            // Clockwise (h -> next(twin(h))) to the start of the fan.
+            let mut h = h0;
+            while count <= d {
+                let t = g.twin(h);
+                if t == NONE {
+                    start = Some(h);
+                    break;
+                }
+                h = g.next(t);
+                count += 1;
+            }
+        }
+        if count == d && (end.is_none() || start.is_some()) {
+            g.set_fan(v as u32, start, end.unwrap_or(h0));
+        } else {
+            debug_assert!(count < d, "fan walk overran the vertex degree");
+            if multi.is_empty() {
+                multi = vec![0u8; n_v];
+            }
+            multi[v] = 1;
+            prep.report.non_manifold_vertices.push(VertexId(v as u32));
+        }
+    }
+    let mut origin = Vec::new();
+    if multi.is_empty() {
+        return origin;
+    }
+    let mut visited = vec![0u64; g.n_ids().div_ceil(64)];
+    let mut next_id = prep.n_vertices;
+    for c in 0..prep.indices.len() as u32 {
+        let v = prep.indices[c as usize];
+        if multi[v as usize] == 0 {
+            continue;
+        }
+        let h = corner_halfedge(c);
+        if visited[h as usize / 64] >> (h % 64) & 1 != 0 {
+            continue;
+        }
+        let w = if multi[v as usize] == 1 {
+            multi[v as usize] = 2;
+            v
+        } else {
+            origin.push(v);
+            next_id += 1;
+            next_id - 1
+        };
+        let cap = prep.deg[v as usize];
+        // Clockwise to the start, if the fan is open.
+        let mut s = h;
+        let mut open = false;
+        for _ in 0..cap {
+            let t = g.twin(s);
+            if t == NONE {
+                open = true;
+                break;
+            }
+            let n = g.next(t);
+            if n == h {
+                break;
+            }
+            s = n;
+        }
+        let start = if open { s } else { h };
+        let mut x = start;
+        let mut steps = 0;
+        let end = loop {
+            visited[x as usize / 64] |= 1 << (x % 64);
+            g.set_member(x, w);
+            steps += 1;
+            let t = g.twin(g.prev(x));
+            if t == NONE || t == start || steps >= cap {
+                debug_assert!(
+                    t == NONE || t == start,
+                    "fan walk overran the vertex degree"
+                );
+                break x;
+            }
+            x = t;
+        };
+        g.set_fan(w, open.then_some(start), end);
+    }
+    origin
+}

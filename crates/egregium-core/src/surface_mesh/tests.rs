@@ -1,0 +1,1008 @@
+//! Tests of the half-edge and directed-edge builds: invariant checkers run on shapes with
+//! known topology, hand-made non-manifold cases and random (often non-manifold) soups, plus
+//! cross-checks of the two representations and of the report against a naive reference.
+
+use std::collections::{BTreeMap, BTreeSet};
+
+use proptest::prelude::*;
+
+use super::*;
+use crate::directed_edge::DirectedEdgeMesh;
+
+/// Converts a testkit soup (built against the library crate, a different type in unit tests)
+/// into this crate's `PolygonSoup`.
+macro_rules! tk {
+    ($e:expr) => {{
+        let s = $e;
+        let polys: Vec<Vec<u32>> = s.polygons().map(<[u32]>::to_vec).collect();
+        PolygonSoup::from_polygons(s.positions.clone(), &polys)
+    }};
+}
+
+/// Per undirected input edge (smaller, larger): the kept soup faces using it, with the
+/// direction (true if the face goes smaller → larger). A naive reference for the report.
+fn edge_table(soup: &PolygonSoup, kept: &[usize]) -> BTreeMap<(u32, u32), Vec<(u32, bool)>> {
+    let mut t: BTreeMap<(u32, u32), Vec<(u32, bool)>> = BTreeMap::new();
+    for &f in kept {
+        let p = soup.polygon(f);
+        for i in 0..p.len() {
+            let (a, b) = (p[i], p[(i + 1) % p.len()]);
+            t.entry((a.min(b), a.max(b)))
+                .or_default()
+                .push((f as u32, a < b));
+        }
+    }
+    t
+}
+
+/// Soup faces the build must keep: at least three corners, no vertex twice.
+fn expected_kept(soup: &PolygonSoup) -> Vec<usize> {
+    (0..soup.n_faces())
+        .filter(|&f| {
+            let p = soup.polygon(f);
+            p.len() >= 3 && p.iter().collect::<BTreeSet<_>>().len() == p.len()
+        })
+        .collect()
+}
+
+/// Checks the report against the soup alone (shared by both representations).
+fn check_report(r: &BuildReport, soup: &PolygonSoup) -> Vec<usize> {
+    let kept = expected_kept(soup);
+    let skipped: Vec<usize> = r.skipped_faces.iter().map(|s| s.face.idx()).collect();
+    let expect_skipped: Vec<usize> = (0..soup.n_faces())
+        .filter(|f| kept.binary_search(f).is_err())
+        .collect();
+    assert_eq!(skipped, expect_skipped, "skipped faces");
+    for s in &r.skipped_faces {
+        let p = soup.polygon(s.face.idx());
+        match s.reason {
+            SkipReason::TooFewCorners { corners } => assert!(corners < 3 && corners == p.len()),
+            SkipReason::RepeatedVertex { vertex } => {
+                assert!(p.iter().filter(|&&v| v == vertex.0).count() >= 2)
+            }
+        }
+    }
+    let table = edge_table(soup, &kept);
+    let nm: Vec<NonManifoldEdge> = table
+        .iter()
+        .filter(|(_, fs)| fs.len() > 2)
+        .map(|(&(a, b), fs)| NonManifoldEdge {
+            vertices: [VertexId(a), VertexId(b)],
+            faces: fs.iter().map(|&(f, _)| FaceId(f)).collect(),
+        })
+        .collect();
+    assert_eq!(r.non_manifold_edges, nm, "non-manifold edges");
+    let wc: Vec<WindingConflict> = table
+        .iter()
+        .filter(|(_, fs)| fs.len() == 2 && fs[0].1 == fs[1].1)
+        .map(|(&(a, b), fs)| WindingConflict {
+            vertices: if fs[0].1 {
+                [VertexId(a), VertexId(b)]
+            } else {
+                [VertexId(b), VertexId(a)]
+            },
+            faces: [FaceId(fs[0].0), FaceId(fs[1].0)],
+        })
+        .collect();
+    assert_eq!(r.winding_conflicts, wc, "winding conflicts");
+    // Cuts: every face beyond a mate pair gets its own edge.
+    let cuts: usize = table
+        .values()
+        .map(|fs| {
+            let mate = fs[1..].iter().any(|x| x.1 != fs[0].1);
+            fs.len() - 1 - usize::from(mate)
+        })
+        .sum();
+    assert_eq!(r.n_cut_edges, cuts, "cut edges");
+    let used: BTreeSet<u32> = kept
+        .iter()
+        .flat_map(|&f| soup.polygon(f).iter().copied())
+        .collect();
+    let unref: Vec<VertexId> = (0..soup.n_vertices() as u32)
+        .filter(|v| !used.contains(v))
+        .map(VertexId)
+        .collect();
+    assert_eq!(r.unreferenced_vertices, unref, "unreferenced vertices");
+    let mut sorted = r.non_manifold_vertices.clone();
+    sorted.sort();
+    sorted.dedup();
+    assert_eq!(
+        sorted, r.non_manifold_vertices,
+        "non-manifold vertices sorted, unique"
+    );
+    assert!(
+        r.is_manifold()
+            == (skipped.is_empty()
+                && nm.is_empty()
+                && wc.is_empty()
+                && r.non_manifold_vertices.is_empty())
+    );
+    kept
+}
+
+/// All invariants of a built [`SurfaceMesh`] against its soup and report.
+fn check_surface(m: &SurfaceMesh, r: &BuildReport, soup: &PolygonSoup) {
+    let kept = check_report(r, soup);
+    let nh = m.n_halfedges();
+    assert_eq!(nh % 2, 0);
+    assert_eq!(m.n_input_vertices(), soup.n_vertices());
+    assert_eq!(m.n_vertices(), soup.n_vertices() + r.n_split_vertices);
+    let mut n_boundary = 0;
+    for h in m.halfedges() {
+        let t = m.twin(h);
+        assert_eq!(m.twin(t), h);
+        assert_eq!(t.0, h.0 ^ 1);
+        assert_eq!(m.edge(h), m.edge(t));
+        assert_eq!(m.next(m.prev(h)), h);
+        assert_eq!(m.prev(m.next(h)), h);
+        assert_eq!(m.head(h), m.tail(m.next(h)));
+        assert_eq!(m.tail(h), m.head(t));
+        assert_eq!(m.face(m.next(h)), m.face(h));
+        assert_ne!(m.head(h), m.tail(h), "loop edge");
+        assert!(m.head(h).idx() < m.n_vertices());
+        assert!(!m.is_isolated(m.head(h)));
+        if m.face(h).is_none() {
+            n_boundary += 1;
+            assert_eq!(h.0 % 2, 1, "boundary halfedges are odd");
+            assert!(m.face(t).is_some(), "an edge without faces");
+            assert!(m.is_boundary_vertex(m.head(h)) && m.is_boundary_vertex(m.tail(h)));
+        }
+    }
+    for e in m.edges() {
+        let [a, b] = m.edge_halfedges(e);
+        assert!(m.face(a).is_some());
+        assert_eq!(m.is_boundary_edge(e), m.face(b).is_none());
+        assert_eq!(m.edge_vertices(e), [m.tail(a), m.head(a)]);
+    }
+    // Faces: each kept soup face once, in order, corners equal to the polygon (same start).
+    assert_eq!(m.n_faces(), kept.len());
+    let mut in_face = vec![false; nh];
+    let mut corners = 0;
+    for f in m.faces() {
+        let sf = m.face_origin(f).idx();
+        assert_eq!(sf, kept[f.idx()], "face order");
+        let poly = soup.polygon(sf);
+        let hs: Vec<HalfedgeId> = m.face_halfedges(f).collect();
+        assert_eq!(
+            hs.len(),
+            poly.len(),
+            "face loop closes with the polygon's size"
+        );
+        assert_eq!(m.face_degree(f), poly.len());
+        assert_eq!(m.next(*hs.last().unwrap()), hs[0]);
+        for &h in &hs {
+            assert_eq!(m.face(h), Some(f));
+            assert!(!in_face[h.idx()]);
+            in_face[h.idx()] = true;
+        }
+        corners += hs.len();
+        let vs: Vec<u32> = m.face_vertices(f).map(|v| m.vertex_origin(v).0).collect();
+        assert_eq!(vs, poly, "corners of face {f}");
+        let nb: Vec<FaceId> = m.face_faces(f).collect();
+        let expect: Vec<FaceId> = hs.iter().filter_map(|&h| m.face(m.twin(h))).collect();
+        assert_eq!(nb, expect);
+    }
+    assert_eq!(corners + n_boundary, nh);
+    // Vertices: the one-ring from the stored halfedge reaches every outgoing halfedge once
+    // (one fan per vertex), boundary halfedge first.
+    let mut out_seen = vec![false; nh];
+    for v in m.vertices() {
+        assert!(m.vertex_origin(v).idx() < soup.n_vertices());
+        if v.idx() < soup.n_vertices() {
+            assert_eq!(m.vertex_origin(v), v);
+        }
+        let Some(h0) = m.vertex_halfedge(v) else {
+            assert!(m.is_isolated(v) && !m.is_boundary_vertex(v));
+            assert_eq!(m.outgoing_halfedges(v).count(), 0);
+            assert!(r.unreferenced_vertices.binary_search(&v).is_ok());
+            continue;
+        };
+        assert_eq!(m.tail(h0), v);
+        let out: Vec<HalfedgeId> = m.outgoing_halfedges(v).collect();
+        assert_eq!(out[0], h0);
+        let nb = out.iter().filter(|&&h| m.face(h).is_none()).count();
+        assert!(nb <= 1, "vertex {v} has {nb} outgoing boundary halfedges");
+        assert_eq!(nb == 1, m.is_boundary_vertex(v));
+        if nb == 1 {
+            assert!(m.face(h0).is_none());
+        }
+        for (i, &h) in out.iter().enumerate() {
+            assert_eq!(m.tail(h), v);
+            assert!(!out_seen[h.idx()]);
+            out_seen[h.idx()] = true;
+            // counter-clockwise: the next outgoing one is twin(prev(h)).
+            assert_eq!(out[(i + 1) % out.len()], m.twin(m.prev(h)));
+        }
+        let heads: Vec<VertexId> = m.vertex_vertices(v).collect();
+        assert_eq!(heads, out.iter().map(|&h| m.head(h)).collect::<Vec<_>>());
+        assert_eq!(m.valence(v), out.len());
+        let faces: Vec<FaceId> = m.vertex_faces(v).collect();
+        assert_eq!(faces.len(), out.len() - nb);
+        for &h in &out {
+            // Cuts can leave two edges between one pair of vertices: any of them will do.
+            let g = m.find_halfedge(v, m.head(h)).unwrap();
+            assert_eq!((m.tail(g), m.head(g)), (v, m.head(h)));
+        }
+    }
+    assert!(
+        out_seen.iter().all(|&s| s),
+        "a halfedge outside its tail's one-ring"
+    );
+    // Boundary loops close and partition the boundary halfedges.
+    let loops = m.boundary_loops();
+    let mut in_loop = vec![false; nh];
+    for l in &loops {
+        assert_eq!(m.next(*l.last().unwrap()), l[0], "boundary loop closes");
+        assert_eq!(l[0], *l.iter().min().unwrap());
+        for &h in l {
+            assert!(m.is_boundary_halfedge(h));
+            assert!(!in_loop[h.idx()]);
+            in_loop[h.idx()] = true;
+        }
+    }
+    assert_eq!(loops.iter().map(Vec::len).sum::<usize>(), n_boundary);
+    // V − E + F against the counts taken from the arrays.
+    let heads: BTreeSet<u32> = m.halfedges().map(|h| m.head(h).0).collect();
+    let isolated = m.vertices().filter(|&v| m.is_isolated(v)).count();
+    let faces: BTreeSet<u32> = m
+        .halfedges()
+        .filter_map(|h| m.face(h))
+        .map(|f| f.0)
+        .collect();
+    assert_eq!(heads.len() + isolated, m.n_vertices());
+    assert_eq!(faces.len(), m.n_faces());
+    assert_eq!(
+        m.euler_characteristic(),
+        (heads.len() + isolated) as i64 - (nh / 2) as i64 + faces.len() as i64
+    );
+    // Edges: the input's undirected edges plus the cuts.
+    assert_eq!(
+        m.n_edges(),
+        edge_table(soup, &kept).len() + r.n_cut_edges,
+        "edges = input edges + cuts"
+    );
+    // Splits: exactly the reported non-manifold vertices got extra copies.
+    let split: BTreeSet<VertexId> = (soup.n_vertices()..m.n_vertices())
+        .map(|v| m.vertex_origin(VertexId::new(v)))
+        .collect();
+    assert_eq!(
+        split.into_iter().collect::<Vec<_>>(),
+        r.non_manifold_vertices
+    );
+    assert_eq!(
+        m.connectivity_bytes(),
+        4 * (4 * nh
+            + m.n_vertices()
+            + m.n_faces()
+            + r.n_split_vertices
+            + if r.skipped_faces.is_empty() {
+                0
+            } else {
+                m.n_faces()
+            })
+    );
+}
+
+/// All invariants of a [`DirectedEdgeMesh`], and its agreement with the [`SurfaceMesh`] of
+/// the same soup.
+fn check_directed(d: &DirectedEdgeMesh, r: &BuildReport, soup: &PolygonSoup) {
+    let (m, rm) = SurfaceMesh::from_soup(soup).unwrap();
+    assert_eq!(r, &rm, "both builds report the same");
+    check_report(r, soup);
+    assert_eq!(d.n_vertices(), m.n_vertices());
+    assert_eq!(d.n_faces(), m.n_faces());
+    assert_eq!(d.n_edges(), m.n_edges());
+    assert_eq!(d.euler_characteristic(), m.euler_characteristic());
+    let nh = d.n_halfedges();
+    assert_eq!(nh, 3 * d.n_faces());
+    let mut n_boundary = 0;
+    for h in (0..nh as u32).map(HalfedgeId) {
+        assert_eq!(d.next(d.prev(h)), h);
+        assert_eq!(d.prev(d.next(h)), h);
+        assert_eq!(d.next(d.next(d.next(h))), h);
+        assert_eq!(d.head(h), d.tail(d.next(h)));
+        assert_eq!(d.face(h), d.face(d.next(h)));
+        assert_eq!(d.face(h).0, h.0 / 3);
+        match d.twin(h) {
+            Some(t) => {
+                assert_eq!(d.twin(t), Some(h));
+                assert_eq!((d.head(t), d.tail(t)), (d.tail(h), d.head(h)));
+                assert_ne!(d.face(t), d.face(h));
+            }
+            None => {
+                n_boundary += 1;
+                assert!(d.is_boundary_vertex(d.tail(h)) && d.is_boundary_vertex(d.head(h)));
+            }
+        }
+    }
+    assert_eq!(d.n_edges() * 2, nh + n_boundary);
+    for f in (0..d.n_faces() as u32).map(FaceId) {
+        let sf = d.face_origin(f);
+        assert_eq!(sf, m.face_origin(f));
+        let vs: Vec<u32> = d
+            .face_vertices(f)
+            .iter()
+            .map(|&v| d.vertex_origin(v).0)
+            .collect();
+        assert_eq!(vs, soup.polygon(sf.idx()));
+        // The same vertex ids (splits included) and the same adjacency as the half-edge mesh.
+        assert_eq!(
+            d.face_vertices(f).to_vec(),
+            m.face_vertices(f).collect::<Vec<_>>()
+        );
+        let hm: Vec<HalfedgeId> = m.face_halfedges(f).collect();
+        for (i, h) in d.face_halfedges(f).into_iter().enumerate() {
+            assert_eq!(h, d.halfedge(f, i));
+            assert_eq!(d.twin(h).map(|t| d.face(t)), m.face(m.twin(hm[i])));
+        }
+        assert_eq!(
+            d.face_faces(f).collect::<Vec<_>>(),
+            m.face_faces(f).collect::<Vec<_>>()
+        );
+    }
+    let mut out_seen = vec![false; nh];
+    for v in (0..d.n_vertices() as u32).map(VertexId) {
+        assert_eq!(d.vertex_origin(v), m.vertex_origin(v));
+        assert_eq!(d.is_isolated(v), m.is_isolated(v));
+        assert_eq!(d.is_boundary_vertex(v), m.is_boundary_vertex(v));
+        let out: Vec<HalfedgeId> = d.outgoing_halfedges(v).collect();
+        assert_eq!(out.first().copied(), d.vertex_halfedge(v));
+        for (i, &h) in out.iter().enumerate() {
+            assert_eq!(d.tail(h), v);
+            assert!(!out_seen[h.idx()]);
+            out_seen[h.idx()] = true;
+            if i > 0 {
+                assert!(!d.is_boundary_halfedge(h), "only the first may lack a twin");
+            }
+        }
+        let nbrs: Vec<VertexId> = d.vertex_vertices(v).collect();
+        let mut a = nbrs.clone();
+        let mut b: Vec<VertexId> = m.vertex_vertices(v).collect();
+        assert_eq!(d.valence(v), b.len());
+        a.sort();
+        b.sort();
+        assert_eq!(a, b, "neighbours of {v}");
+        let mut fa: Vec<FaceId> = d.vertex_faces(v).collect();
+        let mut fb: Vec<FaceId> = m.vertex_faces(v).collect();
+        fa.sort();
+        fb.sort();
+        assert_eq!(fa, fb);
+        for &h in &out {
+            let g = d.find_halfedge(v, d.head(h)).unwrap();
+            assert_eq!((d.tail(g), d.head(g)), (v, d.head(h)));
+        }
+    }
+    assert!(
+        out_seen.iter().all(|&s| s),
+        "a halfedge outside its tail's one-ring"
+    );
+    let loops = d.boundary_loops();
+    let mut in_loop = vec![false; nh];
+    for l in &loops {
+        for (i, &h) in l.iter().enumerate() {
+            assert!(d.is_boundary_halfedge(h));
+            assert!(!in_loop[h.idx()]);
+            in_loop[h.idx()] = true;
+            let n = l[(i + 1) % l.len()];
+            assert_eq!(d.next_boundary(h), Some(n), "boundary loop closes");
+            assert_eq!(d.tail(n), d.head(h));
+        }
+    }
+    assert_eq!(loops.iter().map(Vec::len).sum::<usize>(), n_boundary);
+    let mut la: Vec<usize> = loops.iter().map(Vec::len).collect();
+    let mut lb: Vec<usize> = m.boundary_loops().iter().map(Vec::len).collect();
+    la.sort();
+    lb.sort();
+    assert_eq!(la, lb, "boundary loop lengths agree");
+    let nb = if r.skipped_faces.is_empty() {
+        0
+    } else {
+        d.n_faces()
+    };
+    assert_eq!(
+        d.connectivity_bytes(),
+        4 * (6 * d.n_faces() + d.n_vertices() + r.n_split_vertices + nb)
+    );
+}
+
+fn build(soup: &PolygonSoup) -> (SurfaceMesh, BuildReport) {
+    let (m, r) = SurfaceMesh::from_soup(soup).expect("valid soup");
+    check_surface(&m, &r, soup);
+    if soup.is_triangle_mesh() {
+        let (d, rd) = DirectedEdgeMesh::from_soup(soup).expect("triangle soup");
+        check_directed(&d, &rd, soup);
+    }
+    (m, r)
+}
+
+fn soup(n_vertices: usize, faces: &[&[u32]]) -> PolygonSoup {
+    PolygonSoup::from_polygons(vec![[0.0; 3]; n_vertices], faces)
+}
+
+fn loop_lengths(m: &SurfaceMesh) -> Vec<usize> {
+    let mut l: Vec<usize> = m.boundary_loops().iter().map(Vec::len).collect();
+    l.sort();
+    l
+}
+
+// ----- shapes with known topology -----
+
+#[test]
+fn cube_quads_is_a_sphere() {
+    let s = tk!(egregium_testkit::cube_quads());
+    let (m, r) = build(&s);
+    assert!(r.is_manifold() && r.unreferenced_vertices.is_empty());
+    assert_eq!((m.n_vertices(), m.n_edges(), m.n_faces()), (8, 12, 6));
+    assert_eq!(m.euler_characteristic(), 2);
+    assert!(m.boundary_loops().is_empty());
+    for v in m.vertices() {
+        assert_eq!(m.valence(v), 3);
+        assert_eq!(m.vertex_faces(v).count(), 3);
+    }
+    for f in m.faces() {
+        assert_eq!(m.face_faces(f).count(), 4);
+    }
+    // Face 0 is [0, 3, 2, 1]: its halfedge leaves corner 0.
+    let h = m.face_halfedge(FaceId(0));
+    assert_eq!((m.tail(h), m.head(h)), (VertexId(0), VertexId(3)));
+    assert_eq!(m.connectivity_bytes(), 4 * (4 * 24 + 8 + 6));
+}
+
+#[test]
+fn octahedron_is_a_sphere() {
+    let (m, r) = build(&tk!(egregium_testkit::octahedron()));
+    assert!(r.is_manifold());
+    assert_eq!((m.n_vertices(), m.n_edges(), m.n_faces()), (6, 12, 8));
+    assert_eq!(m.euler_characteristic(), 2);
+    assert!(
+        m.vertices()
+            .all(|v| m.valence(v) == 4 && !m.is_boundary_vertex(v))
+    );
+    // Counter-clockwise one-ring of vertex 4 (the +z apex) seen from outside: 0, 2, 1, 3.
+    let ring: Vec<u32> = m.vertex_vertices(VertexId(4)).map(|v| v.0).collect();
+    let k = ring.iter().position(|&v| v == 0).unwrap();
+    let rot: Vec<u32> = ring[k..].iter().chain(&ring[..k]).copied().collect();
+    assert_eq!(rot, vec![0, 2, 1, 3]);
+}
+
+#[test]
+fn grid_has_one_boundary_loop() {
+    let (n, k) = (5, 3);
+    let (m, r) = build(&tk!(egregium_testkit::grid(n, k)));
+    assert!(r.is_manifold());
+    assert_eq!(m.euler_characteristic(), 1);
+    assert_eq!(loop_lengths(&m), vec![(2 * (n + k)) as usize]);
+    // The corner vertex (n, 0) of the grid: one face, its outgoing boundary halfedge first.
+    let v = VertexId(n);
+    assert!(m.is_boundary_vertex(v));
+    let out: Vec<HalfedgeId> = m.outgoing_halfedges(v).collect();
+    assert!(m.is_boundary_halfedge(out[0]));
+    assert_eq!(m.vertex_faces(v).count(), 1);
+    // The boundary loop runs with the hole on its left: against the faces' winding.
+    let l = &m.boundary_loops()[0];
+    for &h in l {
+        assert!(m.face(m.twin(h)).is_some());
+    }
+    // Interior vertex (1, 1): valence 6.
+    assert_eq!(m.valence(VertexId(n + 2)), 6);
+}
+
+#[test]
+fn torus_has_euler_characteristic_zero() {
+    let (m, r) = build(&tk!(egregium_testkit::torus(7, 5)));
+    assert!(r.is_manifold());
+    assert_eq!(m.euler_characteristic(), 0);
+    assert!(m.boundary_loops().is_empty());
+    assert_eq!(m.n_edges(), 3 * 7 * 5);
+}
+
+// ----- non-manifold cases -----
+
+#[test]
+fn bowtie_vertex_is_split() {
+    let s = soup(5, &[&[0, 1, 2], &[0, 3, 4]]);
+    let (m, r) = build(&s);
+    assert_eq!(r.non_manifold_vertices, vec![VertexId(0)]);
+    assert_eq!(r.n_split_vertices, 1);
+    assert!(r.non_manifold_edges.is_empty() && r.winding_conflicts.is_empty());
+    assert_eq!(m.n_vertices(), 6);
+    assert_eq!(m.vertex_origin(VertexId(5)), VertexId(0));
+    // The first fan (face 0) keeps id 0, the second gets the new id 5.
+    assert_eq!(
+        m.face_vertices(FaceId(0)).collect::<Vec<_>>(),
+        [0, 1, 2].map(VertexId)
+    );
+    assert_eq!(
+        m.face_vertices(FaceId(1)).collect::<Vec<_>>(),
+        [5, 3, 4].map(VertexId)
+    );
+    assert_eq!(loop_lengths(&m), vec![3, 3]);
+    assert_eq!(m.euler_characteristic(), 2);
+}
+
+#[test]
+fn three_triangles_on_one_edge() {
+    let s = soup(5, &[&[0, 1, 2], &[1, 0, 3], &[0, 1, 4]]);
+    let (m, r) = build(&s);
+    assert_eq!(r.non_manifold_edges.len(), 1);
+    assert_eq!(r.non_manifold_edges[0].vertices, [VertexId(0), VertexId(1)]);
+    assert_eq!(r.non_manifold_edges[0].faces, [0, 1, 2].map(FaceId));
+    assert_eq!(r.n_cut_edges, 1);
+    // Faces 0 and 1 keep the edge; face 2 is cut off, and with it copies of 0 and 1.
+    let h = m.find_halfedge(VertexId(0), VertexId(1)).unwrap();
+    assert_eq!(m.face(h), Some(FaceId(0)));
+    assert_eq!(m.face(m.twin(h)), Some(FaceId(1)));
+    assert_eq!(r.non_manifold_vertices, vec![VertexId(0), VertexId(1)]);
+    assert_eq!(m.n_vertices(), 7);
+    assert_eq!(m.n_edges(), 8);
+    assert_eq!(m.euler_characteristic(), 2); // a disk of two triangles + a lone triangle
+    assert_eq!(loop_lengths(&m), vec![3, 4]);
+}
+
+#[test]
+fn flipped_neighbour_is_a_winding_conflict() {
+    let s = soup(4, &[&[0, 1, 2], &[0, 1, 3]]);
+    let (m, r) = build(&s);
+    assert_eq!(
+        r.winding_conflicts,
+        vec![WindingConflict {
+            vertices: [VertexId(0), VertexId(1)],
+            faces: [FaceId(0), FaceId(1)],
+        }]
+    );
+    assert_eq!(r.n_cut_edges, 1);
+    assert_eq!(r.non_manifold_vertices, vec![VertexId(0), VertexId(1)]);
+    assert_eq!(m.n_vertices(), 6);
+    assert_eq!(loop_lengths(&m), vec![3, 3]);
+}
+
+#[test]
+fn mobius_strip_is_cut_into_a_disk() {
+    // Four quads around a band with a half twist: a_i = i, b_i = 4 + i.
+    let s = soup(
+        8,
+        &[
+            &[0, 1, 5, 4],
+            &[1, 2, 6, 5],
+            &[2, 3, 7, 6],
+            &[3, 4, 0, 7], // closes rung 3 to rung 0 flipped
+        ],
+    );
+    let (m, r) = build(&s);
+    assert_eq!(
+        r.winding_conflicts,
+        vec![WindingConflict {
+            vertices: [VertexId(4), VertexId(0)],
+            faces: [FaceId(0), FaceId(3)],
+        }]
+    );
+    assert_eq!(r.non_manifold_vertices, vec![VertexId(0), VertexId(4)]);
+    assert_eq!(m.n_vertices(), 10);
+    assert_eq!(m.euler_characteristic(), 1);
+    assert_eq!(loop_lengths(&m), vec![10]);
+}
+
+#[test]
+fn duplicate_face_in_a_closed_mesh_is_cut_off() {
+    let mut s = tk!(egregium_testkit::octahedron());
+    let p = s.polygon(2).to_vec();
+    s.push_polygon(&p);
+    let (m, r) = build(&s);
+    assert_eq!(r.non_manifold_edges.len(), 3);
+    assert_eq!(r.n_cut_edges, 3);
+    assert_eq!(r.non_manifold_vertices.len(), 3);
+    // The octahedron stays closed; the duplicate becomes a lone triangle.
+    assert_eq!(m.euler_characteristic(), 2 + 1);
+    assert_eq!(loop_lengths(&m), vec![3]);
+}
+
+#[test]
+fn double_cone_apex_is_split() {
+    // Two closed tetrahedra sharing only vertex 0.
+    let s = soup(
+        7,
+        &[
+            &[0, 2, 1],
+            &[0, 3, 2],
+            &[0, 1, 3],
+            &[1, 2, 3],
+            &[0, 5, 4],
+            &[0, 6, 5],
+            &[0, 4, 6],
+            &[4, 5, 6],
+        ],
+    );
+    let (m, r) = build(&s);
+    assert_eq!(r.non_manifold_vertices, vec![VertexId(0)]);
+    assert_eq!(m.n_vertices(), 8);
+    assert_eq!(m.euler_characteristic(), 4);
+    assert!(m.boundary_loops().is_empty());
+}
+
+#[test]
+fn unreferenced_and_degenerate() {
+    let s = soup(
+        7,
+        &[
+            &[0, 1, 2],
+            &[1, 1, 2],
+            &[0, 2, 3],
+            &[3, 4],
+            &[0, 3, 5, 2, 6, 3],
+        ],
+    );
+    let (m, r) = build(&s);
+    assert_eq!(
+        r.skipped_faces,
+        vec![
+            SkippedFace {
+                face: FaceId(1),
+                reason: SkipReason::RepeatedVertex {
+                    vertex: VertexId(1)
+                },
+            },
+            SkippedFace {
+                face: FaceId(3),
+                reason: SkipReason::TooFewCorners { corners: 2 },
+            },
+            SkippedFace {
+                face: FaceId(4),
+                reason: SkipReason::RepeatedVertex {
+                    vertex: VertexId(3)
+                },
+            },
+        ]
+    );
+    assert_eq!(r.unreferenced_vertices, [4, 5, 6].map(VertexId));
+    assert_eq!(m.n_faces(), 2);
+    assert_eq!(m.face_origin(FaceId(1)), FaceId(2));
+    assert!(m.is_isolated(VertexId(4)) && m.vertex_halfedge(VertexId(6)).is_none());
+    assert_eq!(m.n_vertices(), 7);
+    assert_eq!(m.euler_characteristic(), 1 + 3);
+}
+
+#[test]
+fn large_polygon_and_mixed_sizes() {
+    // A hexagon fanned by quads and a triangle, sharing edges.
+    let s = soup(
+        9,
+        &[
+            &[0, 1, 2, 3, 4, 5],
+            &[1, 0, 6, 7],
+            &[2, 1, 7],
+            &[3, 2, 7, 8],
+        ],
+    );
+    let (m, r) = build(&s);
+    assert!(r.is_manifold());
+    assert_eq!(m.face_degree(FaceId(0)), 6);
+    assert_eq!(m.euler_characteristic(), 1);
+    assert_eq!(loop_lengths(&m).len(), 1);
+    // Repeated vertex in a long polygon (> 16 corners) is found too.
+    let mut big: Vec<u32> = (0..20).collect();
+    big[19] = 3;
+    let s = PolygonSoup::from_polygons(vec![[0.0; 3]; 20], &[big]);
+    let (_, r) = build(&s);
+    assert_eq!(
+        r.skipped_faces[0].reason,
+        SkipReason::RepeatedVertex {
+            vertex: VertexId(3)
+        }
+    );
+}
+
+#[test]
+fn empty_soup() {
+    let (m, r) = build(&PolygonSoup::new());
+    assert_eq!((m.n_vertices(), m.n_edges(), m.n_faces()), (0, 0, 0));
+    assert!(r.is_manifold());
+    let (d, _) = DirectedEdgeMesh::from_soup(&PolygonSoup::new()).unwrap();
+    assert_eq!(d.n_faces(), 0);
+}
+
+#[test]
+fn structural_errors() {
+    let s = soup(3, &[&[0, 1, 2], &[0, 1, 3]]);
+    assert_eq!(
+        SurfaceMesh::from_soup(&s).unwrap_err(),
+        Error::IndexOutOfRange {
+            face: 1,
+            vertex: 3,
+            n_vertices: 3
+        }
+    );
+    let mut s = soup(3, &[&[0, 1, 2]]);
+    s.offsets = vec![0, 4];
+    assert_eq!(
+        SurfaceMesh::from_soup(&s).unwrap_err(),
+        Error::BadOffsets { face: 0 }
+    );
+    let mut s = soup(4, &[&[0, 1, 2], &[0, 2, 3]]);
+    s.offsets = vec![0, 4, 3, 6];
+    assert_eq!(
+        SurfaceMesh::from_soup(&s).unwrap_err(),
+        Error::BadOffsets { face: 1 }
+    );
+    let q = tk!(egregium_testkit::cube_quads());
+    assert_eq!(
+        DirectedEdgeMesh::from_soup(&q).unwrap_err(),
+        Error::NotTriangles {
+            face: 0,
+            corners: 4
+        }
+    );
+    let s = soup(3, &[&[0, 1, 2], &[0, 1]]);
+    assert_eq!(
+        DirectedEdgeMesh::from_soup(&s).unwrap_err(),
+        Error::NotTriangles {
+            face: 1,
+            corners: 2
+        }
+    );
+}
+
+#[test]
+fn directed_edge_on_grid_and_torus() {
+    let s = tk!(egregium_testkit::grid(4, 3));
+    let (d, r) = DirectedEdgeMesh::from_soup(&s).unwrap();
+    check_directed(&d, &r, &s);
+    assert_eq!(d.boundary_loops().len(), 1);
+    assert_eq!(d.boundary_loops()[0].len(), 14);
+    // Corner vertex (4, 0) has one face and two neighbours, vertex 0 two faces.
+    assert_eq!(d.valence(VertexId(4)), 2);
+    assert_eq!(d.vertex_faces(VertexId(4)).count(), 1);
+    assert_eq!(d.valence(VertexId(0)), 3);
+    assert_eq!(d.vertex_faces(VertexId(0)).count(), 2);
+    let s = tk!(egregium_testkit::torus(6, 4));
+    let (d, r) = DirectedEdgeMesh::from_soup(&s).unwrap();
+    check_directed(&d, &r, &s);
+    assert_eq!(d.euler_characteristic(), 0);
+    assert!(d.boundary_loops().is_empty());
+    assert_eq!(d.connectivity_bytes(), 4 * (6 * 48 + 24));
+}
+
+#[test]
+fn directed_edge_bowtie_and_conflict() {
+    let s = soup(6, &[&[0, 1, 2], &[0, 3, 4], &[1, 0, 5], &[0, 1, 4]]);
+    let (d, r) = DirectedEdgeMesh::from_soup(&s).unwrap();
+    check_directed(&d, &r, &s);
+    assert_eq!(r.non_manifold_edges.len(), 1);
+    let h = d.halfedge(FaceId(3), 0);
+    assert!(d.twin(h).is_none(), "the third face on edge 0-1 is cut");
+    assert_eq!(
+        d.twin(d.halfedge(FaceId(0), 0)),
+        Some(d.halfedge(FaceId(2), 0))
+    );
+}
+
+// ----- manifold input keeps its ids under any face order and vertex numbering -----
+
+fn permuted(s: &PolygonSoup, vperm: &[u32], fperm: &[usize], rot: &[usize]) -> PolygonSoup {
+    let polys: Vec<Vec<u32>> = fperm
+        .iter()
+        .enumerate()
+        .map(|(i, &f)| {
+            let p = s.polygon(f);
+            let k = rot[i % rot.len()] % p.len();
+            p[k..]
+                .iter()
+                .chain(&p[..k])
+                .map(|&v| vperm[v as usize])
+                .collect()
+        })
+        .collect();
+    PolygonSoup::from_polygons(s.positions.clone(), &polys)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    #[test]
+    fn manifold_shapes_keep_ids(
+        seed in 0usize..4,
+        vkeys in prop::collection::vec(any::<u32>(), 200),
+        fkeys in prop::collection::vec(any::<u32>(), 200),
+        rot in prop::collection::vec(0usize..4, 1..8),
+    ) {
+        let (s, chi, loops) = match seed {
+            0 => (tk!(egregium_testkit::torus(6, 5)), 0, 0),
+            1 => (tk!(egregium_testkit::grid(5, 4)), 1, 1),
+            2 => (tk!(egregium_testkit::cube_quads()), 2, 0),
+            _ => (tk!(egregium_testkit::octahedron()), 2, 0),
+        };
+        let mut vperm: Vec<u32> = (0..s.n_vertices() as u32).collect();
+        vperm.sort_by_key(|&v| vkeys[v as usize]);
+        let mut fperm: Vec<usize> = (0..s.n_faces()).collect();
+        fperm.sort_by_key(|&f| fkeys[f]);
+        let p = permuted(&s, &vperm, &fperm, &rot);
+        let (m, r) = build(&p);
+        prop_assert!(r.is_manifold());
+        prop_assert_eq!(m.n_vertices(), s.n_vertices());
+        prop_assert_eq!(m.euler_characteristic(), chi);
+        prop_assert_eq!(m.boundary_loops().len(), loops);
+        for f in m.faces() {
+            let vs: Vec<u32> = m.face_vertices(f).map(|v| v.0).collect();
+            prop_assert_eq!(&vs[..], p.polygon(f.idx()));
+        }
+    }
+
+    #[test]
+    fn random_soups(
+        n_v in 1u32..10,
+        faces in prop::collection::vec(prop::collection::vec(0u32..10, 0..7), 0..24),
+    ) {
+        let faces: Vec<Vec<u32>> = faces
+            .into_iter()
+            .map(|p| p.into_iter().map(|v| v % n_v).collect())
+            .collect();
+        let s = PolygonSoup::from_polygons(vec![[0.0; 3]; n_v as usize + 2], &faces);
+        build(&s);
+    }
+
+    #[test]
+    fn random_triangle_soups(
+        n_v in 3u32..9,
+        faces in prop::collection::vec(prop::array::uniform3(0u32..9), 0..24),
+    ) {
+        let faces: Vec<[u32; 3]> = faces.into_iter().map(|t| t.map(|v| v % n_v)).collect();
+        let s = PolygonSoup::from_triangles(vec![[0.0; 3]; n_v as usize + 1], &faces);
+        build(&s);
+    }
+
+    #[test]
+    fn perturbed_shapes(
+        seed in 0usize..4,
+        ops in prop::collection::vec((0u8..5, any::<u32>(), any::<u32>()), 0..8),
+    ) {
+        // A manifold shape, damaged: faces flipped, duplicated, removed, vertices merged
+        // (bowties and non-manifold edges), faces given a repeated corner.
+        let s = match seed {
+            0 => tk!(egregium_testkit::torus(4, 3)),
+            1 => tk!(egregium_testkit::grid(3, 3)),
+            2 => tk!(egregium_testkit::cube_quads()),
+            _ => tk!(egregium_testkit::octahedron()),
+        };
+        let nv = s.n_vertices() as u32;
+        let mut polys: Vec<Vec<u32>> = s.polygons().map(<[u32]>::to_vec).collect();
+        for (op, a, b) in ops {
+            if polys.is_empty() {
+                break;
+            }
+            let i = a as usize % polys.len();
+            match op {
+                0 => polys[i].reverse(),
+                1 => {
+                    let p = polys[i].clone();
+                    polys.push(p);
+                }
+                2 => {
+                    polys.remove(i);
+                }
+                3 => {
+                    let (x, y) = (a % nv, b % nv);
+                    for p in &mut polys {
+                        for v in p.iter_mut() {
+                            if *v == x {
+                                *v = y;
+                            }
+                        }
+                    }
+                }
+                _ => {
+                    let k = b as usize % polys[i].len();
+                    let v0 = polys[i][0];
+                    polys[i][k] = v0;
+                }
+            }
+        }
+        let s = PolygonSoup::from_polygons(s.positions.clone(), &polys);
+        build(&s);
+    }
+}
+
+// ----- speed (release, run with `--ignored --nocapture`) -----
+
+/// Minimal reader of a binary little-endian PLY with `float x y z` vertices and
+/// `uchar int vertex_indices` faces (the layout of igea_loop1.ply).
+fn read_simple_ply(path: &std::path::Path) -> Option<PolygonSoup> {
+    let bytes = std::fs::read(path).ok()?;
+    let end = bytes.windows(11).position(|w| w == b"end_header\n")? + 11;
+    let header = std::str::from_utf8(&bytes[..end]).ok()?;
+    let count = |name: &str| -> Option<usize> {
+        header
+            .lines()
+            .find(|l| l.starts_with(&format!("element {name} ")))?
+            .split_whitespace()
+            .nth(2)?
+            .parse()
+            .ok()
+    };
+    let (nv, nf) = (count("vertex")?, count("face")?);
+    let mut pos = Vec::with_capacity(nv);
+    let mut at = end;
+    let f32_at = |i: usize| f32::from_le_bytes(bytes[i..i + 4].try_into().unwrap());
+    for _ in 0..nv {
+        pos.push([
+            f64::from(f32_at(at)),
+            f64::from(f32_at(at + 4)),
+            f64::from(f32_at(at + 8)),
+        ]);
+        at += 12;
+    }
+    let mut tris = Vec::with_capacity(nf);
+    for _ in 0..nf {
+        assert_eq!(bytes[at], 3);
+        let i = |k: usize| {
+            u32::from_le_bytes(bytes[at + 1 + 4 * k..at + 5 + 4 * k].try_into().unwrap())
+        };
+        tris.push([i(0), i(1), i(2)]);
+        at += 13;
+    }
+    Some(PolygonSoup::from_triangles(pos, &tris))
+}
+
+fn time_builds(name: &str, s: &PolygonSoup) {
+    let reps = 5;
+    let mut best = f64::MAX;
+    let mut best_de = f64::MAX;
+    let mut out = None;
+    for _ in 0..reps {
+        let t = std::time::Instant::now();
+        let built = SurfaceMesh::from_soup(s).unwrap();
+        best = best.min(t.elapsed().as_secs_f64());
+        out = Some(built);
+        let t = std::time::Instant::now();
+        let d = DirectedEdgeMesh::from_soup(s).unwrap();
+        best_de = best_de.min(t.elapsed().as_secs_f64());
+        drop(d);
+    }
+    let (m, r) = out.unwrap();
+    let (d, _) = DirectedEdgeMesh::from_soup(s).unwrap();
+    let nf = s.n_faces() as f64;
+    println!(
+        "{name}: {} faces, {} vertices; SurfaceMesh {:.1} ms, {:.1} B/face; DirectedEdgeMesh {:.1} ms, {:.1} B/face; manifold {}, χ {}",
+        s.n_faces(),
+        s.n_vertices(),
+        best * 1e3,
+        m.connectivity_bytes() as f64 / nf,
+        best_de * 1e3,
+        d.connectivity_bytes() as f64 / nf,
+        r.is_manifold(),
+        m.euler_characteristic()
+    );
+    assert!(m.connectivity_bytes() as f64 / nf <= 64.0);
+    assert_eq!(m.n_faces(), s.n_faces());
+}
+
+fn shuffle_faces(s: &PolygonSoup) -> PolygonSoup {
+    // A fixed pseudo-random permutation (xorshift keys).
+    let mut x = 0x9e37_79b9_7f4a_7c15_u64;
+    let mut keys: Vec<(u64, usize)> = (0..s.n_faces())
+        .map(|f| {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x, f)
+        })
+        .collect();
+    keys.sort_unstable();
+    let polys: Vec<&[u32]> = keys.iter().map(|&(_, f)| s.polygon(f)).collect();
+    PolygonSoup::from_polygons(s.positions.clone(), &polys)
+}
+
+#[test]
+#[ignore = "timing: run in release with --ignored --nocapture"]
+fn speed_build() {
+    let torus = tk!(egregium_testkit::torus(1000, 537));
+    time_builds("torus 1000x537", &torus);
+    time_builds("torus 1000x537, shuffled faces", &shuffle_faces(&torus));
+    let igea = egregium_testkit::shared_meshes()
+        .map(|p| p.join("igea_loop1.ply"))
+        .and_then(|p| read_simple_ply(&p));
+    if let Some(igea) = igea {
+        time_builds("igea_loop1", &igea);
+        time_builds("igea_loop1, shuffled faces", &shuffle_faces(&igea));
+        let (m, r) = SurfaceMesh::from_soup(&igea).unwrap();
+        check_surface(&m, &r, &igea);
+    }
+}
