@@ -1,0 +1,5 @@
+//! Integration tests of egregium-io: one test binary, one module per format.
+
+mod obj;
+mod off;
+mod stl;
