@@ -162,13 +162,18 @@ pub fn convert(args: &ConvertArgs, out: &mut dyn Write) -> Result<()> {
     let soup = &input.loaded.soup;
     writeln!(
         out,
-        "{} -> {}: {} vertices, {} faces",
+        "{} -> {}: {}, {}",
         input.name,
         args.output.display(),
-        soup.n_vertices(),
-        soup.n_faces()
+        count(soup.n_vertices(), "vertex", "vertices"),
+        count(soup.n_faces(), "face", "faces")
     )?;
     Ok(())
+}
+
+/// `n thing` or `n things`.
+fn count(n: usize, one: &str, many: &str) -> String {
+    format!("{n} {}", if n == 1 { one } else { many })
 }
 
 /// What `analyze` found. Later capabilities (curvature, symmetry, rendering) add members.

@@ -28,6 +28,7 @@ const DIAGNOSIS_SECTIONS: &[(&str, &[(&str, &str)])] = &[
             ("n_boundary_edges", "boundary edges"),
             ("n_boundary_loops", "boundary loops"),
             ("boundary_loop_lengths", "boundary loop lengths"),
+            ("n_boundary_components", "boundary components"),
             ("euler_characteristic", "Euler characteristic"),
             ("genus", "genus"),
             ("is_edge_manifold", "edge-manifold"),
@@ -45,6 +46,9 @@ const DIAGNOSIS_SECTIONS: &[(&str, &[(&str, &str)])] = &[
             ("n_faces_repeated_index", "faces with a repeated index"),
             ("n_duplicate_faces", "duplicate faces"),
             ("n_duplicate_vertex_positions", "duplicate vertex positions"),
+            ("n_nonfinite_vertices", "non-finite vertices"),
+            ("n_faces_under_3_corners", "faces with under 3 corners"),
+            ("n_faces_invalid", "invalid faces"),
         ],
     ),
     (
@@ -55,6 +59,8 @@ const DIAGNOSIS_SECTIONS: &[(&str, &[(&str, &str)])] = &[
             ("centroid_area_weighted", "centroid (area-weighted)"),
             ("bbox_min", "bounding box min"),
             ("bbox_max", "bounding box max"),
+            ("bbox_diagonal", "bounding box diagonal"),
+            ("mean_unique_edge_length", "mean edge length"),
         ],
     ),
 ];
@@ -143,8 +149,8 @@ pub fn write_sections(w: &mut dyn Write, sections: &[Section]) -> io::Result<()>
 }
 
 /// A value for humans: yes/no for booleans, "n/a" for null, numbers with at most 10
-/// significant digits, lists in brackets (long ones cut, with their length), maps as
-/// `key: value` pairs.
+/// significant digits, lists in brackets (long ones cut, with their length; "none" when
+/// empty), maps and lists of pairs as `key: value` pairs.
 pub fn format_value(v: &Value) -> String {
     match v {
         Value::Null => "n/a".to_owned(),
@@ -157,12 +163,12 @@ pub fn format_value(v: &Value) -> String {
             }
         }
         Value::String(s) => s.clone(),
+        Value::Array(items) if items.is_empty() => "none".to_owned(),
         Value::Array(items) => {
             // A list of [key, value] pairs (e.g. a histogram as pairs) reads as a map.
-            let pairs = !items.is_empty()
-                && items
-                    .iter()
-                    .all(|i| matches!(i, Value::Array(p) if p.len() == 2 && !p[0].is_array()));
+            let pairs = items
+                .iter()
+                .all(|i| matches!(i, Value::Array(p) if p.len() == 2 && !p[0].is_array()));
             let shown: Vec<String> = items
                 .iter()
                 .take(MAX_LIST_ITEMS)
@@ -250,6 +256,7 @@ mod tests {
         assert_eq!(format_value(&json!(null)), "n/a");
         assert_eq!(format_value(&json!(true)), "yes");
         assert_eq!(format_value(&json!(7)), "7");
+        assert_eq!(format_value(&json!([])), "none");
         assert_eq!(format_value(&json!([0.5, 1.0, -2.0])), "[0.5, 1, -2]");
         assert_eq!(format_value(&json!({"3": 10, "4": 2})), "3: 10, 4: 2");
         assert_eq!(format_value(&json!([[3, 10], [4, 2]])), "3: 10, 4: 2");

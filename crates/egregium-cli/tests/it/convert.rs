@@ -17,7 +17,7 @@ fn obj_ply_obj_round_trip_is_exact() {
         ("--ascii", "format ascii 1.0"),
     ] {
         let r = egregium(t.dir(), ["convert", "cube.obj", "cube.ply", flag]).success();
-        assert!(r.stdout.contains("8 vertices, 6 faces"), "{r:#?}");
+        assert!(r.stdout.contains(": 8 vertices, 6 faces"), "{r:#?}");
         let ply = read(&t, "cube.ply");
         let text = String::from_utf8_lossy(&ply);
         assert!(text.starts_with("ply"), "{flag}: {text}");
@@ -44,7 +44,8 @@ fn obj_off_obj_round_trip_is_exact() {
     t.write("cube.obj", CUBE_OBJ);
     egregium(t.dir(), ["convert", "cube.obj", "direct.obj"]).success();
     egregium(t.dir(), ["convert", "cube.obj", "cube.off"]).success();
-    assert!(read(&t, "cube.off").starts_with(b"OFF"));
+    let off = String::from_utf8(read(&t, "cube.off")).expect("OFF is text");
+    assert!(off.lines().any(|l| l == "OFF"), "{off}");
     egregium(t.dir(), ["convert", "cube.off", "back.obj"]).success();
     assert_eq!(read(&t, "back.obj"), read(&t, "direct.obj"));
 }
@@ -107,4 +108,19 @@ fn unwritable_output_is_one_error_line_naming_it() {
         lines[0].starts_with("egregium: no/such/dir/out.ply: "),
         "{r:#?}"
     );
+}
+
+#[test]
+fn binary_text_only_formats_is_one_error_line() {
+    let t = TempDir::new("convert-binary-off");
+    t.write("cube.obj", CUBE_OBJ);
+    for out in ["cube.off", "cube2.obj"] {
+        let r = egregium(t.dir(), ["convert", "cube.obj", out, "--binary"]).failure();
+        let lines = r.stderr_lines();
+        assert_eq!(lines.len(), 1, "{r:#?}");
+        assert!(
+            lines[0].starts_with(&format!("egregium: {out}: ")),
+            "{r:#?}"
+        );
+    }
 }

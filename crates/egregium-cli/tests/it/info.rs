@@ -91,8 +91,10 @@ fn human_report_groups_the_keys_under_headings() {
         .lines()
         .filter(|l| !l.is_empty() && !l.starts_with(' '))
         .collect();
+    // Keys the CLI does not know yet follow under "Other".
+    let known = headings.strip_suffix(&["Other"]).unwrap_or(&headings);
     assert_eq!(
-        headings,
+        known,
         ["Input", "Counts", "Topology", "Defects", "Geometry"],
         "{r:#?}"
     );
