@@ -52,6 +52,9 @@ pub struct InfoArgs {
     /// Read as this format instead of the one the extension names.
     #[arg(long, value_name = "FMT")]
     pub format: Option<FormatArg>,
+    /// Keep NaN and infinite coordinates (with a warning) instead of failing on them.
+    #[arg(long)]
+    pub keep_non_finite: bool,
     /// Print the diagnosis as pretty JSON (stable key names) and nothing else on stdout.
     #[arg(long)]
     pub json: bool,
@@ -75,6 +78,9 @@ pub struct ConvertArgs {
     /// Read IN as this format instead of the one its extension names.
     #[arg(long, value_name = "FMT")]
     pub from: Option<FormatArg>,
+    /// Keep NaN and infinite coordinates (with a warning) instead of failing on them.
+    #[arg(long)]
+    pub keep_non_finite: bool,
     /// Write OUT as this format instead of the one its extension names.
     #[arg(long, value_name = "FMT")]
     pub to: Option<FormatArg>,
@@ -88,6 +94,9 @@ pub struct AnalyzeArgs {
     /// Read FILE as this format instead of the one its extension names.
     #[arg(long, value_name = "FMT", requires = "file")]
     pub format: Option<FormatArg>,
+    /// Keep NaN and infinite coordinates (with a warning) instead of failing on them.
+    #[arg(long, requires = "file")]
+    pub keep_non_finite: bool,
     /// Print the analysis as pretty JSON and nothing else on stdout: an object whose
     /// `diagnosis` member holds the keys of `info --json`.
     #[arg(long)]

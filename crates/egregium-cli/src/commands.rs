@@ -5,7 +5,7 @@ use std::path::Path;
 
 use anyhow::Result;
 use egregium::core::diagnosis::diagnose;
-use egregium::io::{Encoding, Format, Loaded, ReadOptions, Warning, WriteOptions};
+use egregium::io::{Encoding, Format, Loaded, NonFinite, ReadOptions, Warning, WriteOptions};
 use serde_json::{Value, json};
 
 use crate::args::{AnalyzeArgs, ConvertArgs, FormatArg, InfoArgs};
@@ -30,12 +30,16 @@ pub struct Input {
 }
 
 impl Input {
-    /// Reads a mesh file, by extension unless `format` names one, and reports the reader's
-    /// warnings on stderr.
-    fn read(path: &Path, format: Option<FormatArg>) -> Result<Self> {
+    /// Reads a mesh file, by extension unless `format` names one, keeping or rejecting
+    /// non-finite coordinates, and reports the reader's warnings on stderr.
+    fn read(path: &Path, format: Option<FormatArg>, keep_non_finite: bool) -> Result<Self> {
         let opts = ReadOptions {
             format: format.map(Format::from),
-            ..ReadOptions::default()
+            non_finite: if keep_non_finite {
+                NonFinite::Keep
+            } else {
+                NonFinite::Reject
+            },
         };
         let loaded = egregium::io::read_with(path, &opts)?;
         let input = Self {
@@ -132,7 +136,7 @@ fn diagnosis_json(loaded: &Loaded) -> Result<Value> {
 
 /// `egregium info`.
 pub fn info(args: &InfoArgs, out: &mut dyn Write) -> Result<()> {
-    let input = Input::read(&args.file, args.format)?;
+    let input = Input::read(&args.file, args.format, args.keep_non_finite)?;
     let diagnosis = diagnosis_json(&input.loaded)?;
     if args.json {
         writeln!(out, "{}", serde_json::to_string_pretty(&diagnosis)?)?;
@@ -146,7 +150,7 @@ pub fn info(args: &InfoArgs, out: &mut dyn Write) -> Result<()> {
 
 /// `egregium convert`.
 pub fn convert(args: &ConvertArgs, out: &mut dyn Write) -> Result<()> {
-    let input = Input::read(&args.input, args.from)?;
+    let input = Input::read(&args.input, args.from, args.keep_non_finite)?;
     let encoding = if args.ascii {
         Some(Encoding::Ascii)
     } else if args.binary {
@@ -210,7 +214,7 @@ impl Analysis {
 /// `egregium analyze`.
 pub fn analyze(args: &AnalyzeArgs, out: &mut dyn Write) -> Result<()> {
     let input = match &args.file {
-        Some(path) => Input::read(path, args.format)?,
+        Some(path) => Input::read(path, args.format, args.keep_non_finite)?,
         None => {
             let _ = writeln!(
                 io::stderr(),

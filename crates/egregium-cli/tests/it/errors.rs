@@ -73,3 +73,55 @@ fn an_unknown_extension_is_one_line() {
     one_error_line(&r, "out.xyz");
     assert!(!t.path("out.xyz").exists());
 }
+
+/// Files under `dir`, recursively, sorted.
+fn files_under(dir: &std::path::Path) -> Vec<std::path::PathBuf> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap_or_else(|e| panic!("{}: {e}", d.display())) {
+            let p = e.expect("read dir entry").path();
+            if p.is_dir() {
+                stack.push(p);
+            } else {
+                out.push(p);
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+#[test]
+fn the_bad_input_corpus_gives_one_error_line_or_a_report() {
+    // Every file of tests/data/bad either fails with exactly one line naming it and
+    // status 2, or loads (repaired by a documented policy) with warnings naming it.
+    let data = crate::test_data();
+    let files = files_under(&data.join("bad"));
+    assert!(
+        !files.is_empty(),
+        "no bad-input corpus in {}",
+        data.display()
+    );
+    for path in files {
+        let rel = path.strip_prefix(&data).expect("under tests/data");
+        let name = rel.display().to_string();
+        let r = egregium(&data, ["info".as_ref(), rel.as_os_str(), "--json".as_ref()]);
+        match r.code {
+            Some(2) => {
+                one_error_line(&r, &name);
+            }
+            Some(0) => {
+                crate::assert_diagnosis_keys(&r.json(), &name);
+                let lines = r.stderr_lines();
+                assert!(lines.len() <= 21, "{name}: warnings capped: {r:#?}");
+                let prefix = format!("egregium: warning: {name}: ");
+                assert!(
+                    lines.iter().all(|l| l.starts_with(&prefix)),
+                    "{name}: warnings name the file: {r:#?}"
+                );
+            }
+            _ => panic!("{name}: exit status 0 or 2 expected: {r:#?}"),
+        }
+    }
+}

@@ -134,3 +134,20 @@ fn format_option_overrides_the_extension() {
         .json();
     assert_eq!(d["n_vertices"], 8);
 }
+
+#[test]
+fn non_finite_coordinates_fail_unless_kept() {
+    let t = TempDir::new("info-nan");
+    t.write("nan.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv nan 0 0\nf 1 2 3\n");
+    let r = egregium(t.dir(), ["info", "nan.obj", "--json"]).failure();
+    assert_eq!(r.stderr_lines().len(), 1, "{r:#?}");
+    assert!(r.stderr.trim_end().ends_with("(line 4)"), "{r:#?}");
+    let r = egregium(t.dir(), ["info", "nan.obj", "--json", "--keep-non-finite"]).success();
+    assert!(
+        r.stderr.starts_with("egregium: warning: nan.obj: "),
+        "kept with a warning: {r:#?}"
+    );
+    let d = r.json();
+    assert_eq!(d["n_vertices"], 4);
+    assert_eq!(d["n_nonfinite_vertices"], 1);
+}
