@@ -20,6 +20,7 @@ pub use attributes::{
     Attributes, CornerAttribute, Element, FaceLabels, Layout, Property, PropertyData, ScalarType,
     ScalarTypes,
 };
+pub use diagnosis::{Diagnosis, diagnose};
 pub use directed_edge::DirectedEdgeMesh;
 pub use error::Error;
 pub use ids::{EdgeId, FaceId, HalfedgeId, VertexId};
