@@ -1,0 +1,3 @@
+//! Integration tests of the facade: library calls on real mesh files.
+
+mod diagnosis;
