@@ -261,8 +261,9 @@ struct Parser<'a> {
 
 impl<'a> Parser<'a> {
     fn new(b: &'a [u8], non_finite: NonFinite) -> Self {
-        // Estimates only, bounded by a fraction of the input: a v line has at least 6 bytes
-        // and typical meshes (F ≈ 2V, ~35 bytes per v, ~22 per f) have ~80 bytes per vertex.
+        // Estimates only, bounded by a fraction of the input (together < 0.85 × its size):
+        // typical triangle meshes (F ≈ 2V, ~30 bytes per `v`, ~22 per `f`) have ~75 bytes
+        // per vertex, ~12 per corner, ~37 per face. Excess capacity is released at the end.
         let n = b.len();
         Self {
             b,
@@ -271,14 +272,14 @@ impl<'a> Parser<'a> {
             stmt: 1,
             non_finite,
             in_header: true,
-            positions: Vec::with_capacity(n / 80),
+            positions: Vec::with_capacity(n / 64),
             weights: None,
             colors: None,
             texcoords: None,
             normals: None,
-            indices: Vec::with_capacity(n / 16),
+            indices: Vec::with_capacity(n / 12),
             offsets: {
-                let mut o = Vec::with_capacity(n / 48 + 1);
+                let mut o = Vec::with_capacity(n / 32 + 1);
                 o.push(0);
                 o
             },
@@ -461,6 +462,21 @@ impl<'a> Parser<'a> {
                     self.comment();
                     continue;
                 }
+                // Fast paths for the bulk of large files: `v x y z` and `f a b c …` with
+                // plain positive indices. Anything unusual falls back to the general path,
+                // which re-reads the statement from its start.
+                b'v' if self.b.get(self.pos + 1) == Some(&b' ') => {
+                    self.in_header = false;
+                    if self.fast_vertex() {
+                        continue;
+                    }
+                }
+                b'f' if self.b.get(self.pos + 1) == Some(&b' ') => {
+                    self.in_header = false;
+                    if self.fast_face() {
+                        continue;
+                    }
+                }
                 _ => {}
             }
             let kw = self.token().unwrap_or_default();
@@ -476,6 +492,134 @@ impl<'a> Parser<'a> {
             }
         }
         Ok(())
+    }
+
+    /// Moves past the line end at `p` (a `\n`, or the end of the file).
+    #[inline]
+    fn finish_line_at(&mut self, p: usize) {
+        if p < self.b.len() {
+            self.pos = p + 1;
+            self.line += 1;
+        } else {
+            self.pos = p;
+        }
+    }
+
+    /// `v x y z` with single-line plain syntax and finite numbers, no weights or colours
+    /// seen so far; returns `false` (having changed nothing) for anything else.
+    #[inline]
+    fn fast_vertex(&mut self) -> bool {
+        if self.weights.is_some()
+            || self.colors.is_some()
+            || self.positions.len() as u64 >= MAX_INDEX
+        {
+            return false;
+        }
+        let b = self.b;
+        let mut p = self.pos + 2;
+        let mut xyz = [0.0; 3];
+        for x in &mut xyz {
+            while p < b.len() && b[p] == b' ' {
+                p += 1;
+            }
+            match fast_float2::parse_partial::<f64, _>(&b[p..]) {
+                Ok((v, n)) if n > 0 => {
+                    *x = v;
+                    p += n;
+                }
+                _ => return false,
+            }
+            if p < b.len() && !matches!(b[p], b' ' | b'\n' | b'\r') {
+                return false;
+            }
+        }
+        while p < b.len() && b[p] == b' ' {
+            p += 1;
+        }
+        if p < b.len() && b[p] == b'\r' {
+            p += 1;
+        }
+        if (p < b.len() && b[p] != b'\n') || !xyz.iter().all(|x| x.is_finite()) {
+            return false;
+        }
+        self.positions.push(xyz);
+        self.finish_line_at(p);
+        true
+    }
+
+    /// `f a b c …` with plain positive indices of at most 9 digits on one line; returns
+    /// `false` (having changed nothing) for anything else.
+    #[inline]
+    fn fast_face(&mut self) -> bool {
+        let b = self.b;
+        let mut p = self.pos + 2;
+        let start = self.indices.len();
+        let mut max = self.max_ref[Kind::Vertex as usize].index;
+        loop {
+            while p < b.len() && b[p] == b' ' {
+                p += 1;
+            }
+            if p >= b.len() || b[p] == b'\n' {
+                break;
+            }
+            if b[p] == b'\r' && b.get(p + 1) == Some(&b'\n') {
+                p += 1;
+                break;
+            }
+            let s = p;
+            let mut v: u64 = 0;
+            while p < b.len() {
+                let d = b[p].wrapping_sub(b'0');
+                if d > 9 {
+                    break;
+                }
+                v = v.wrapping_mul(10).wrapping_add(d as u64);
+                p += 1;
+            }
+            if p == s
+                || p - s > 9
+                || v == 0
+                || (p < b.len() && !matches!(b[p], b' ' | b'\n' | b'\r'))
+            {
+                self.indices.truncate(start);
+                return false;
+            }
+            max = max.max(v);
+            self.indices.push((v - 1) as u32);
+        }
+        let n = self.indices.len() - start;
+        let Ok(end) = u32::try_from(self.indices.len()) else {
+            self.indices.truncate(start);
+            return false;
+        };
+        if n == 0 {
+            return false;
+        }
+        if n < 3 {
+            self.degenerate.add(self.stmt);
+        }
+        let m = &mut self.max_ref[Kind::Vertex as usize];
+        if max > m.index {
+            *m = MaxRef {
+                index: max,
+                line: self.stmt,
+            };
+        }
+        for col in [&mut self.tex_corners, &mut self.normal_corners]
+            .into_iter()
+            .flatten()
+        {
+            col.resize(col.len() + n, NONE);
+        }
+        if self.labels_active {
+            let n_faces = self.offsets.len() - 1;
+            self.objects.assign(n_faces);
+            self.groups.assign(n_faces);
+            self.materials.assign(n_faces);
+        }
+        self.offsets.push(end);
+        self.finish_line_at(p);
+        true
     }
 
     fn comment(&mut self) {
@@ -844,7 +988,12 @@ impl<'a> Parser<'a> {
         }));
 
         let n_v = self.positions.len();
-        let indices = self.indices;
+        let mut positions = self.positions;
+        let mut indices = self.indices;
+        let mut offsets = self.offsets;
+        shrink(&mut positions);
+        shrink(&mut indices);
+        shrink(&mut offsets);
         let per_vertex = |corners: &[u32], n_values: usize| {
             n_values == n_v && corners.iter().zip(&indices).all(|(c, v)| c == v)
         };
@@ -874,15 +1023,22 @@ impl<'a> Parser<'a> {
         }
         Ok(Loaded {
             soup: PolygonSoup {
-                positions: self.positions,
+                positions,
                 indices,
-                offsets: self.offsets,
+                offsets,
                 attributes,
             },
             format: Format::Obj,
             encoding: Encoding::Ascii,
             warnings,
         })
+    }
+}
+
+/// Releases the capacity that the up-front estimate left unused, when it matters.
+fn shrink<T>(v: &mut Vec<T>) {
+    if v.capacity() - v.len() > v.len() / 4 + 4096 {
+        v.shrink_to_fit();
     }
 }
 
@@ -1369,6 +1525,36 @@ mod tests {
             vec![NONE, NONE, NONE, 0, 0, 0, 0, 0, 0, NONE, NONE, 0]
         );
         assert!(a.vertex_normals.is_none() && a.vertex_texcoords.is_none());
+    }
+
+    #[test]
+    fn fast_and_general_paths_agree() {
+        // Plain lines take the fast path, the others the general one; mixing must keep the
+        // corner columns aligned and give the same values.
+        let l = round_trip(
+            "v 0 0 0\nvt 0 0\nvn 0 0 1\nf 1 1 1\nf 1/1 1 1//1\nf 1 1 1\nv 1 2 3 # c\nv\t4 5 6\n",
+        );
+        let a = &l.soup.attributes;
+        let t = &a.corner_texcoords.as_ref().unwrap().corners;
+        assert_eq!(t, &[NONE, NONE, NONE, 0, NONE, NONE, NONE, NONE, NONE]);
+        let n = &a.corner_normals.as_ref().unwrap().corners;
+        assert_eq!(n, &[NONE, NONE, NONE, NONE, NONE, 0, NONE, NONE, NONE]);
+        assert_eq!(l.soup.positions[1..], [[1.0, 2.0, 3.0], [4.0, 5.0, 6.0]]);
+        // Ten-digit indices, leading zeros, a sign, CR line ends: general path, same result.
+        let fast = ok("v 0 0 0\nv 1 0 0\nf 1 2 1\n").soup;
+        for s in [
+            "v 0 0 0\nv 1 0 0\nf 0000000001 2 1\n",
+            "v 0 0 0\nv 1 0 0\nf +1 2 1\n",
+            "v 0 0 0\r\nv 1 0 0\r\nf 1 2 1\r\n",
+            "v 0 0 0\nv 1 0 0\nf 1 2 1 \r\n",
+            "v 0 0 0\nv 1 0 0\nf 1\t2 1\n",
+            "v +0 0 0e0\nv 1 0. 0\nf -2 -1 1\n",
+        ] {
+            assert_eq!(ok(s).soup, fast, "{s:?}");
+        }
+        // Index maxima are tracked on both paths.
+        assert_eq!(err_line("v 0 0 0\nf 1 1 2\nf 1/1 1 1\n").0, 2);
+        assert_eq!(err_line("v 0 0 0\nvt 0 0\nf 1/1 1 1\nf 1 1 2\n").0, 4);
     }
 
     #[test]
