@@ -774,6 +774,25 @@ fn read_fixed<const BE: bool>(
         layout.retain(|&(_, _, d)| !matches!(d, Dest::Pos(_)));
     }
     let start = src.pos;
+    if let (Some([a, b, c]), true) = (pos_f32, layout.is_empty()) {
+        // Only `float x y z` (in any order, with no other property): the positions stay in
+        // registers from the bytes to the vector.
+        for (r, bytes) in data.chunks_exact(row_size).enumerate() {
+            let p = [
+                f64::from(from_bytes!(f32, BE, &bytes[a..])),
+                f64::from(from_bytes!(f32, BE, &bytes[b..])),
+                f64::from(from_bytes!(f32, BE, &bytes[c..])),
+            ];
+            if !(p[0].is_finite() && p[1].is_finite() && p[2].is_finite()) {
+                let row = Row { p, ..Row::NEW };
+                sink.finish(plan, &row, r, || src.at(start + r * row_size))?;
+            } else {
+                sink.positions.push(p);
+            }
+        }
+        src.pos += len;
+        return Ok(());
+    }
     for (r, bytes) in data.chunks_exact(row_size.max(1)).enumerate() {
         let mut row = Row::NEW;
         if let Some([a, b, c]) = pos_f32 {
@@ -808,7 +827,36 @@ fn read_faces_u8<const BE: bool>(
         sink.n_vertices
     };
     let idx = |q: usize| from_bytes!(u32, BE, &b[q..]);
-    for f in 0..el.count {
+    let mut f = 0;
+    while f < el.count {
+        // A run of valid triangles, 13 bytes each: no per-face length or bounds checks.
+        let run = (el.count - f).min((b.len() - p) / 13);
+        let base = sink.indices.len();
+        if u32::try_from(base + 3 * run).is_ok() {
+            // Local vectors: their lengths stay in registers.
+            let mut indices = std::mem::take(&mut sink.indices);
+            let mut offsets = std::mem::take(&mut sink.offsets);
+            let mut k = 0;
+            for t in b[p..p + 13 * run].chunks_exact(13) {
+                let i0 = from_bytes!(u32, BE, &t[1..]);
+                let i1 = from_bytes!(u32, BE, &t[5..]);
+                let i2 = from_bytes!(u32, BE, &t[9..]);
+                if t[0] != 3 || u64::from(i0.max(i1).max(i2)) >= limit {
+                    break;
+                }
+                indices.extend_from_slice(&[i0, i1, i2]);
+                k += 1;
+                offsets.push((base + 3 * k) as u32);
+            }
+            sink.indices = indices;
+            sink.offsets = offsets;
+            f += k;
+            p += 13 * k;
+            if f == el.count {
+                break;
+            }
+        }
+        // One face of any other kind (or an error).
         let Some(&n) = b.get(p) else {
             return Err(in_row(src.truncated(p), &el.name, f, &el.props[0].name));
         };
@@ -829,19 +877,6 @@ fn read_faces_u8<const BE: bool>(
                 &el.props[0].name,
             ));
         }
-        if n == 3 {
-            let (i0, i1, i2) = (idx(p + 1), idx(p + 5), idx(p + 9));
-            if u64::from(i0) < limit && u64::from(i1) < limit && u64::from(i2) < limit {
-                sink.indices.extend_from_slice(&[i0, i1, i2]);
-                p += 13;
-                let end = u32::try_from(sink.indices.len()).map_err(|_| ParseError {
-                    location: src.at(p - 13),
-                    reason: format!("face {f}: more than u32::MAX polygon corners in all"),
-                })?;
-                sink.offsets.push(end);
-                continue;
-            }
-        }
         for k in 0..n {
             let q = p + 1 + 4 * k;
             let v = idx(q);
@@ -857,6 +892,7 @@ fn read_faces_u8<const BE: bool>(
         }
         sink.end_polygon(f, src.at(p))?;
         p += need;
+        f += 1;
     }
     src.pos = p;
     Ok(())

@@ -2,4 +2,5 @@
 
 mod obj;
 mod off;
+mod ply;
 mod stl;
