@@ -642,3 +642,76 @@ pub fn write(w: &mut dyn Write, soup: &PolygonSoup, opts: &WriteOptions) -> Resu
     w.write_all(&out)?;
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn kw(t: &str) -> Result<(bool, bool, bool), ParseError> {
+        parse_keyword(t.as_bytes(), 1).map(|k| (k.st, k.color, k.normal))
+    }
+
+    #[test]
+    fn keywords() {
+        assert_eq!(kw("OFF").unwrap(), (false, false, false));
+        assert_eq!(kw("off").unwrap(), (false, false, false));
+        assert_eq!(kw("COFF").unwrap(), (false, true, false));
+        assert_eq!(kw("NOFF").unwrap(), (false, false, true));
+        assert_eq!(kw("CNOFF").unwrap(), (false, true, true));
+        assert_eq!(kw("NCOFF").unwrap(), (false, true, true));
+        assert_eq!(kw("STCNOFF").unwrap(), (true, true, true));
+        for bad in ["CCOFF", "4OFF", "nOFF", "XOFF", "OF", "PLY"] {
+            assert!(kw(bad).is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn colour_rule_integers_or_floats() {
+        let c = |s: &[&str]| {
+            let t: Vec<&[u8]> = s.iter().map(|x| x.as_bytes()).collect();
+            parse_color(&t, 1)
+        };
+        assert_eq!(
+            c(&["255", "0", "51"]).unwrap(),
+            ([1.0, 0.0, 0.2, 1.0], true)
+        );
+        assert_eq!(
+            c(&["1", "0", "0.5", "1"]).unwrap(),
+            ([1.0, 0.0, 0.5, 1.0], false)
+        );
+        assert_eq!(c(&["1", "1", "1e0"]).unwrap(), ([1.0; 4], false));
+        assert!(c(&["256", "0", "0"]).is_err());
+        assert!(c(&["1", "x", "0"]).is_err());
+    }
+
+    #[test]
+    fn colours_are_written_so_that_they_read_back() {
+        for (ty, c, expect_int) in [
+            (Some(ScalarType::U8), [1.0, 0.0, 51.0 / 255.0, 1.0], true),
+            (Some(ScalarType::U8), [0.5, 0.0, 0.0, 1.0], false),
+            (None, [1.0, 0.0, 0.0, 1.0], false),
+        ] {
+            let as_int = int_colors(ty, &[c]);
+            assert_eq!(as_int, expect_int);
+            let mut out = Vec::new();
+            push_color(&mut out, &c, as_int);
+            let text = String::from_utf8(out).unwrap();
+            let t: Vec<&[u8]> = text.split_whitespace().map(str::as_bytes).collect();
+            assert_eq!(parse_color(&t, 1).unwrap(), (c, as_int), "{text}");
+        }
+    }
+
+    #[test]
+    fn reservations_are_capped_by_the_bytes() {
+        // 10¹⁰ faces declared: above u32::MAX, an error before anything is reserved.
+        let e = read(b"OFF\n3 10000000000\n", &ReadOptions::default()).unwrap_err();
+        assert!(e.reason.contains("exceeds u32::MAX"), "{}", e.reason);
+        // u32::MAX of each: fails at the end of the data, having reserved little.
+        let e = read(
+            b"OFF 4294967295 4294967295 0\n0 0 0\n",
+            &ReadOptions::default(),
+        )
+        .unwrap_err();
+        assert_eq!(e.location, Location::Line(2));
+    }
+}

@@ -155,67 +155,44 @@ fn starts_with_solid(bytes: &[u8]) -> bool {
         .is_some_and(|p| p.eq_ignore_ascii_case(b"solid"))
 }
 
-/// A coordinate type the welder works on.
-trait Coord: Copy + PartialEq {
-    /// Bit pattern for hashing, with `−0.0` mapped to `+0.0` so that equal numbers hash
-    /// equal.
-    fn key(self) -> u64;
-    fn is_nan(self) -> bool;
-    fn to_f64(self) -> f64;
+/// Bit pattern of a coordinate for hashing, with `−0.0` mapped to `+0.0` so that equal
+/// numbers hash equal.
+#[inline]
+fn key(x: f64) -> u64 {
+    if x == 0.0 { 0 } else { x.to_bits() }
 }
 
-impl Coord for f32 {
-    #[inline]
-    fn key(self) -> u64 {
-        if self == 0.0 {
-            0
-        } else {
-            self.to_bits() as u64
-        }
-    }
-    #[inline]
-    fn is_nan(self) -> bool {
-        f32::is_nan(self)
-    }
-    #[inline]
-    fn to_f64(self) -> f64 {
-        self as f64
-    }
+#[inline]
+fn has_nan(p: &[f64; 3]) -> bool {
+    p[0].is_nan() || p[1].is_nan() || p[2].is_nan()
 }
 
-impl Coord for f64 {
-    #[inline]
-    fn key(self) -> u64 {
-        if self == 0.0 { 0 } else { self.to_bits() }
-    }
-    #[inline]
-    fn is_nan(self) -> bool {
-        f64::is_nan(self)
-    }
-    #[inline]
-    fn to_f64(self) -> f64 {
-        self
-    }
-}
-
-/// Welds points by exact equality, numbering them by first appearance: an open-addressing
-/// hash table (linear probing) of vertex numbers, the points themselves in a separate
-/// array. Measured faster than `std::collections::HashMap` with a cheap hasher because the
-/// table holds 4-byte slots (more of it stays in cache) and never stores keys twice.
-struct Welder<T> {
+/// Welds points by exact equality (`==` on `f64`; binary STL's `f32` values convert to
+/// `f64` exactly, so this is `f32` equality for them), numbering them by first appearance.
+///
+/// An open-addressing hash table (linear probing, load ≤ 5/8) of 4-byte vertex numbers
+/// beside the points themselves, which are the output positions (no key is stored twice).
+/// The table lookups are random accesses and dominate the time (one cache miss per
+/// corner), so the table is kept as small as the load bound allows. (Measured and dropped:
+/// a software prefetch of the slots a few facets ahead, and a small direct-mapped cache of
+/// recent vertices; neither was faster on `igea_loop1`.)
+struct Welder {
     table: Vec<u32>,
     shift: u32,
-    points: Vec<[T; 3]>,
+    points: Vec<[f64; 3]>,
     /// Points with a NaN coordinate (never in the table).
     n_nan: usize,
 }
 
 const EMPTY: u32 = u32::MAX;
 
-impl<T: Coord> Welder<T> {
+impl Welder {
     /// A welder sized for about `expected` distinct points (it grows beyond).
     fn new(expected: usize) -> Self {
-        let bits = (expected.max(8) * 2).next_power_of_two().trailing_zeros();
+        // Load at most 5/8 for `expected` points.
+        let bits = (expected.max(8) * 8 / 5)
+            .next_power_of_two()
+            .trailing_zeros();
         Self {
             table: vec![EMPTY; 1 << bits],
             shift: 64 - bits,
@@ -225,31 +202,34 @@ impl<T: Coord> Welder<T> {
     }
 
     #[inline]
-    fn hash(p: &[T; 3]) -> u64 {
-        let h = p[0].key().wrapping_mul(0x9E37_79B9_7F4A_7C15)
-            ^ p[1]
-                .key()
+    fn hash(p: &[f64; 3]) -> u64 {
+        let h = key(p[0]).wrapping_mul(0x9E37_79B9_7F4A_7C15)
+            ^ key(p[1])
                 .wrapping_mul(0xC2B2_AE3D_27D4_EB4F)
                 .rotate_left(21)
-            ^ p[2]
-                .key()
+            ^ key(p[2])
                 .wrapping_mul(0x1656_67B1_9E37_79F9)
                 .rotate_left(42);
         (h ^ (h >> 29)).wrapping_mul(0xBF58_476D_1CE4_E5B9)
     }
 
+    #[inline]
+    fn slot(&self, p: &[f64; 3]) -> usize {
+        (Self::hash(p) >> self.shift) as usize
+    }
+
     /// The number of `p`, a new one when it was not seen before.
     #[inline]
-    fn insert(&mut self, p: [T; 3]) -> u32 {
+    fn insert(&mut self, p: [f64; 3]) -> u32 {
         // The caller keeps the number of corners (so of points) below u32::MAX.
         let new_id = self.points.len() as u32;
-        if p[0].is_nan() || p[1].is_nan() || p[2].is_nan() {
+        if has_nan(&p) {
             self.points.push(p);
             self.n_nan += 1;
             return new_id;
         }
         let mask = self.table.len() - 1;
-        let mut i = (Self::hash(&p) >> self.shift) as usize;
+        let mut i = self.slot(&p);
         loop {
             let id = self.table[i];
             if id == EMPTY {
@@ -273,22 +253,15 @@ impl<T: Coord> Welder<T> {
         self.shift = 64 - bits;
         let mask = self.table.len() - 1;
         for (id, p) in self.points.iter().enumerate() {
-            if p[0].is_nan() || p[1].is_nan() || p[2].is_nan() {
+            if has_nan(p) {
                 continue;
             }
-            let mut i = (Self::hash(p) >> self.shift) as usize;
+            let mut i = self.slot(p);
             while self.table[i] != EMPTY {
                 i = (i + 1) & mask;
             }
             self.table[i] = id as u32;
         }
-    }
-
-    fn into_positions(self) -> Vec<[f64; 3]> {
-        self.points
-            .into_iter()
-            .map(|p| [p[0].to_f64(), p[1].to_f64(), p[2].to_f64()])
-            .collect()
     }
 }
 
@@ -340,16 +313,24 @@ fn read_binary(bytes: &[u8], n: u64, opts: &ReadOptions) -> Result<Loaded, Parse
     // The size rule bounds n by the file size, so these allocations are at most a small
     // multiple of it (about 0.5 + 0.24 + 0.08 bytes of output per input byte).
     let n = n as usize;
-    // A closed triangle mesh has about half as many vertices as triangles.
-    let mut welder = Welder::<f32>::new(n / 2 + 1);
+    // A closed triangle mesh has about half as many vertices as triangles; a little more
+    // with boundaries.
+    let mut welder = Welder::new(n / 2 + n / 16 + 16);
     let mut indices = Vec::with_capacity(3 * n);
     let reject = opts.non_finite == NonFinite::Reject;
     let mut n_non_finite = 0usize;
     let mut first_non_finite = Location::File;
+    let corner = |rec: &[u8], o: usize| {
+        [
+            f32_at(rec, o) as f64,
+            f32_at(rec, o + 4) as f64,
+            f32_at(rec, o + 8) as f64,
+        ]
+    };
     for (f, rec) in bytes[HEADER..].chunks_exact(FACET).enumerate() {
         for k in 0..3 {
             let o = 12 + 12 * k;
-            let p = [f32_at(rec, o), f32_at(rec, o + 4), f32_at(rec, o + 8)];
+            let p = corner(rec, o);
             if !(p[0].is_finite() && p[1].is_finite() && p[2].is_finite()) {
                 let at = (HEADER + FACET * f + o) as u64;
                 if reject {
@@ -371,7 +352,7 @@ fn read_binary(bytes: &[u8], n: u64, opts: &ReadOptions) -> Result<Loaded, Parse
     }
     let offsets = (0..=n as u32).map(|f| 3 * f).collect();
     let mut soup = PolygonSoup {
-        positions: welder.into_positions(),
+        positions: welder.points,
         indices,
         offsets,
         ..PolygonSoup::new()
@@ -428,7 +409,7 @@ fn read_ascii(bytes: &[u8], opts: &ReadOptions) -> Result<Loaded, ParseError> {
     // A facet of the shortest form `facet normal 0 0 0 outer loop vertex 0 0 0 (×3) endloop
     // endfacet` has more than 60 bytes; reserve for that many, bounded by the file size.
     let expected = text.len() / 64 + 1;
-    let mut welder = Welder::<f64>::new(expected / 2 + 1);
+    let mut welder = Welder::new(expected / 2 + 1);
     let mut soup = PolygonSoup::new();
     soup.indices.reserve(3 * expected);
     soup.offsets.reserve(expected);
@@ -541,7 +522,7 @@ fn read_ascii(bytes: &[u8], opts: &ReadOptions) -> Result<Loaded, ParseError> {
     }
     let n_faces = soup.n_faces();
     let n_corners = soup.indices.len();
-    soup.positions = welder.into_positions();
+    soup.positions = welder.points;
     warnings.push(welded_warning(n_corners, n_faces, soup.positions.len()));
     if n_non_finite > 0 {
         warnings.push(non_finite_warning(n_non_finite, first_non_finite));
@@ -734,4 +715,120 @@ fn write_ascii(w: &mut dyn Write, soup: &PolygonSoup) -> Result<(), Error> {
     }
     w.write_all(&out)?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn welder_numbers_by_first_appearance_and_grows() {
+        let mut w = Welder::new(1);
+        let n = 10_000u32;
+        // Every point twice, interleaved: numbers follow the first appearance.
+        for i in 0..n {
+            assert_eq!(w.insert([i as f64, 0.5, -1.0]), i);
+            if i > 0 {
+                assert_eq!(w.insert([(i - 1) as f64, 0.5, -1.0]), i - 1);
+            }
+        }
+        assert_eq!(w.points.len(), n as usize);
+        assert!(w.table.len() * 5 >= w.points.len() * 8, "load bound kept");
+    }
+
+    #[test]
+    fn welder_signed_zero_equal_nan_never() {
+        let mut w = Welder::new(4);
+        assert_eq!(w.insert([0.0, -0.0, 1.0]), 0);
+        assert_eq!(w.insert([-0.0, 0.0, 1.0]), 0);
+        assert!(
+            w.points[0][1].is_sign_negative(),
+            "first appearance's value kept"
+        );
+        let nan = [f64::NAN, 0.0, 0.0];
+        assert_eq!(w.insert(nan), 1);
+        assert_eq!(w.insert(nan), 2);
+        assert_eq!(w.insert([f64::INFINITY; 3]), 3);
+        assert_eq!(w.insert([f64::INFINITY; 3]), 3);
+    }
+
+    #[test]
+    fn solid_prefix_detection() {
+        assert!(starts_with_solid(b"solid x"));
+        assert!(starts_with_solid(b"\xEF\xBB\xBF \r\n SOLID"));
+        assert!(!starts_with_solid(b"soli"));
+        assert!(!starts_with_solid(b"\0solid"));
+    }
+
+    #[test]
+    fn header_comment_cuts_at_nul_and_trims() {
+        let mut h = [b' '; 80];
+        h[..5].copy_from_slice(b"abc \0");
+        h[5] = b'x';
+        assert_eq!(header_comment(&h).as_deref(), Some("abc"));
+        assert_eq!(header_comment(&[0; 80]), None);
+        assert_eq!(header_comment(&[b' '; 80]), None);
+    }
+
+    #[test]
+    fn facet_normals() {
+        let n = normal([0.0; 3], [2.0, 0.0, 0.0], [0.0, 3.0, 0.0]);
+        assert_eq!(n, [0.0, 0.0, 1.0]);
+        assert_eq!(normal([1.0; 3], [1.0; 3], [2.0; 3]), [0.0; 3]);
+        assert_eq!(normal([f64::NAN; 3], [1.0; 3], [2.0; 3]), [0.0; 3]);
+    }
+
+    #[test]
+    fn size_rule_is_computed_without_overflow() {
+        // Count u32::MAX with only the header: 84 + 50·(2³²−1) does not fit 32 bits.
+        let mut b = vec![0u8; 84];
+        b[80..84].copy_from_slice(&u32::MAX.to_le_bytes());
+        let e = read(&b, &ReadOptions::default()).unwrap_err();
+        assert_eq!(e.location, Location::Byte(80));
+        assert!(e.reason.contains("4294967295 facets"), "{}", e.reason);
+        assert!(e.reason.contains("214748364834 bytes"), "{}", e.reason);
+    }
+
+    #[test]
+    fn ascii_loop_with_more_than_three_vertices_is_a_polygon() {
+        let t = b"solid\nfacet normal 0 0 1 outer loop vertex 0 0 0 vertex 1 0 0 vertex 1 1 0 \
+                  vertex 0 1 0 endloop endfacet endsolid";
+        let l = read(t, &ReadOptions::default()).unwrap();
+        assert_eq!(l.soup.polygon(0), &[0, 1, 2, 3]);
+        assert!(l.soup.attributes.comments.is_empty());
+        // The missing newline after `endsolid` is fine; a missing `endsolid` warns.
+        let t = b"solid s\nfacet normal 0 0 1 outer loop vertex 0 0 0 vertex 1 0 0 vertex 1 1 0 \
+                  endloop endfacet\n";
+        let l = read(t, &ReadOptions::default()).unwrap();
+        assert!(
+            l.warnings
+                .iter()
+                .any(|w| w.kind == WarningKind::Inconsistent)
+        );
+        assert_eq!(l.soup.attributes.comments, vec!["s".to_string()]);
+    }
+
+    #[test]
+    fn writer_skips_polygons_below_three_corners_and_keeps_the_header() {
+        let mut soup = PolygonSoup::from_polygons(
+            vec![[0.0; 3], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
+            &[vec![0, 1, 2], vec![0, 1], vec![]],
+        );
+        soup.attributes.comments.push("é".repeat(50));
+        let mut out = Vec::new();
+        write(&mut out, &soup, &WriteOptions::default()).unwrap();
+        assert_eq!(out.len(), 84 + 50);
+        let back = read(&out, &ReadOptions::default()).unwrap();
+        // 50 two-byte characters cut to 80 bytes at a character boundary.
+        assert_eq!(back.soup.attributes.comments, vec!["é".repeat(40)]);
+        assert_eq!(back.soup.n_faces(), 1);
+        let big = WriteOptions {
+            encoding: Some(Encoding::BinaryBigEndian),
+            ..WriteOptions::default()
+        };
+        assert!(matches!(
+            write(&mut Vec::new(), &soup, &big),
+            Err(Error::Unsupported { .. })
+        ));
+    }
 }

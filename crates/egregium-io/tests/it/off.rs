@@ -341,3 +341,30 @@ proptest! {
         prop_assert_eq!(back, soup);
     }
 }
+
+/// A valid COFF file with face colours, to mutate.
+const SEED: &str = "# seed\nCOFF\n4 2 0\n0 0 0 255 0 0 255\n1 0 0 0 255 0 255\n\
+                    1 1 0 0 0 255 255\n0 1 0 1 1 1 1\n3 0 1 2 0.5 0.5 0.5\n4 0 1 2 3\n";
+
+proptest! {
+    /// Any bytes, and any single-byte edit of a valid file, give a valid soup or an error;
+    /// a soup that is read is written and read back identically.
+    #[test]
+    fn arbitrary_and_mutated_bytes_never_panic(
+        junk in proptest::collection::vec(any::<u8>(), 0..200),
+        at in 0usize..SEED.len(),
+        byte in any::<u8>(),
+    ) {
+        let mut mutated = SEED.as_bytes().to_vec();
+        mutated[at] = byte;
+        for bytes in [junk, mutated] {
+            let opts = ReadOptions { non_finite: NonFinite::Keep, ..ReadOptions::default() };
+            if let Ok(l) = read_bytes(&bytes, Format::Off, &opts) {
+                prop_assert!(l.soup.validate().is_ok());
+                let back = read_bytes(&write(&l.soup), Format::Off, &opts).unwrap();
+                // NaN != NaN: compare the text instead of the soups.
+                prop_assert_eq!(write(&back.soup), write(&l.soup));
+            }
+        }
+    }
+}

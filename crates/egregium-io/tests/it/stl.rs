@@ -409,9 +409,13 @@ fn stl_timing() {
         eprintln!("skipped: {path} not found");
         return;
     };
+    let reps: usize = std::env::var("EGREGIUM_BENCH_REPS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(7);
     let mut best = f64::INFINITY;
     let mut v = 0;
-    for _ in 0..7 {
+    for _ in 0..reps {
         let t = std::time::Instant::now();
         let l = reread(&bytes);
         best = best.min(t.elapsed().as_secs_f64());
@@ -419,8 +423,35 @@ fn stl_timing() {
     }
     let n = (bytes.len() - 84) / 50;
     eprintln!(
-        "{path}: {n} facets → {v} vertices, read + weld best of 7: {:.1} ms ({:.1} Mfacets/s)",
+        "{path}: {n} facets → {v} vertices, read + weld best of {reps}: {:.1} ms ({:.1} \
+         Mfacets/s)",
         best * 1e3,
         n as f64 / best / 1e6
     );
+}
+
+proptest::proptest! {
+    /// Any bytes, and any single-byte edit of a valid binary or ASCII file, give a valid
+    /// soup or an error; a soup that is read is written and read back to the same bytes.
+    #[test]
+    fn arbitrary_and_mutated_bytes_never_panic(
+        junk in proptest::collection::vec(proptest::prelude::any::<u8>(), 0..300),
+        at in 0usize..1000,
+        byte in proptest::prelude::any::<u8>(),
+    ) {
+        let soup = egregium_testkit::octahedron();
+        for seed in [binary(&soup), ascii(&soup)] {
+            let mut mutated = seed.clone();
+            let i = at % mutated.len();
+            mutated[i] = byte;
+            for bytes in [&junk, &mutated] {
+                if let Ok(l) = read_bytes(bytes, Format::Stl, &keep()) {
+                    proptest::prop_assert!(l.soup.validate().is_ok());
+                    let w = ascii(&l.soup);
+                    let back = read_bytes(&w, Format::Stl, &keep()).unwrap();
+                    proptest::prop_assert_eq!(ascii(&back.soup), w);
+                }
+            }
+        }
+    }
 }
