@@ -5,7 +5,8 @@
 //! into a bucket of its smaller endpoint and accumulates the measures of the fan triangles,
 //! one over the buckets (edge matching by sorting each small bucket, union-find of faces and
 //! of corners), and one over the corners (vertex manifoldness). No hashing: edges are matched
-//! by a counting sort on the smaller endpoint, duplicates by sorting keys.
+//! by a counting sort on the smaller endpoint, duplicate faces and positions by a counting
+//! sort into small buckets (smallest corner; a hash of the coordinate bits) sorted one by one.
 //!
 //! # Topology is that of the stored polygons
 //!
@@ -186,9 +187,9 @@ pub struct Diagnosis {
 ///
 /// Never panics and never fails: faces that the soup's invariants do not allow (malformed
 /// offsets, out-of-range indices; see [`PolygonSoup::validate`]) are counted in
-/// [`Diagnosis::n_faces_invalid`] and otherwise ignored. Runs in `O(corners + vertices ·
-/// log)` time: a few sequential passes plus a sort of the vertex positions and of the face
-/// keys; about 0.1–0.3 s for a million triangles in release builds on one core.
+/// [`Diagnosis::n_faces_invalid`] and otherwise ignored. Runs in time linear in corners
+/// and vertices (plus the sorting of small buckets): about 0.3 s of one core for the
+/// 1.07 M triangles of `igea_loop1.ply` in a release build.
 ///
 /// An empty soup gives zero counts, `false` for `is_watertight` and
 /// `is_winding_consistent`, `None` for the genus, centroid, bounding box and mean edge
