@@ -291,6 +291,55 @@ struct Txt<'a> {
 }
 
 impl Txt<'_> {
+    /// Whether the byte at `i` ends a token.
+    #[inline(always)]
+    fn ends_token(&self, i: usize) -> bool {
+        self.c
+            .bytes
+            .get(i)
+            .is_none_or(|&b| b == b'\n' || text::is_space(b))
+    }
+
+    /// The next token as a plain decimal integer (`-`? digits, at most 18), without a
+    /// separate scan for the token's end; `None` leaves the cursor for the careful path.
+    #[inline(always)]
+    fn fast_int(&mut self) -> Option<i64> {
+        self.c.skip_spaces();
+        let b = self.c.bytes;
+        let mut i = self.c.pos;
+        let neg = b.get(i) == Some(&b'-');
+        i += usize::from(neg);
+        let start = i;
+        let mut v: i64 = 0;
+        while let Some(&c) = b.get(i) {
+            let d = c.wrapping_sub(b'0');
+            if d > 9 {
+                break;
+            }
+            v = v * 10 + i64::from(d);
+            i += 1;
+        }
+        if i == start || i - start > 18 || !self.ends_token(i) {
+            return None;
+        }
+        self.c.pos = i;
+        Some(if neg { -v } else { v })
+    }
+
+    /// The next token as a float, parsed in place; `None` leaves the cursor for the
+    /// careful path.
+    #[inline(always)]
+    fn fast_float<T: fast_float2::FastFloat>(&mut self) -> Option<T> {
+        self.c.skip_spaces();
+        let rest = &self.c.bytes[self.c.pos..];
+        let (x, n) = fast_float2::parse_partial::<T, _>(rest).ok()?;
+        if n == 0 || !self.ends_token(self.c.pos + n) {
+            return None;
+        }
+        self.c.pos += n;
+        Some(x)
+    }
+
     fn token(&mut self) -> Result<&[u8], ParseError> {
         let line = self.c.line;
         self.c.token().ok_or_else(|| {
@@ -348,6 +397,9 @@ impl Source for Txt<'_> {
     fn scalar(&mut self, ty: ScalarType) -> Result<f64, ParseError> {
         match ty {
             ScalarType::F32 => {
+                if let Some(x) = self.fast_float::<f32>() {
+                    return Ok(f64::from(x));
+                }
                 let line = self.c.line;
                 let t = self.token()?;
                 text::parse_f32(t)
@@ -355,6 +407,9 @@ impl Source for Txt<'_> {
                     .ok_or_else(|| ParseError::line(line, format!("bad number `{}`", show(t))))
             }
             ScalarType::F64 => {
+                if let Some(x) = self.fast_float::<f64>() {
+                    return Ok(x);
+                }
                 let line = self.c.line;
                 let t = self.token()?;
                 text::parse_f64(t)
@@ -366,6 +421,14 @@ impl Source for Txt<'_> {
 
     #[inline]
     fn int(&mut self, ty: ScalarType) -> Result<i64, ParseError> {
+        let (lo, hi) = int_range(ty);
+        let at = self.c.pos;
+        if let Some(v) = self.fast_int() {
+            if v >= lo && v <= hi {
+                return Ok(v);
+            }
+            self.c.pos = at; // the careful path reports it
+        }
         let line = self.c.line;
         let t = self.token()?;
         let v = text::parse_i64(t).ok_or_else(|| {
@@ -374,7 +437,6 @@ impl Source for Txt<'_> {
                 format!("`{}` is not an integer (type `{}`)", show(t), type_name(ty)),
             )
         })?;
-        let (lo, hi) = int_range(ty);
         if v < lo || v > hi {
             return Err(ParseError::line(
                 line,
