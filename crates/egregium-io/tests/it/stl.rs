@@ -397,12 +397,50 @@ fn shared_meshes_weld_to_the_reference_vertex_counts() {
     }
 }
 
-/// Read + weld time of a 1M-triangle binary STL (`igea_loop1.ply` converted); run with
-/// `cargo test --release -p egregium-io --test it -- --ignored --nocapture stl_timing`.
-/// Set `EGREGIUM_STL_BENCH` to a binary STL file to time that instead.
+/// A cheap multiply-xor hasher for the std `HashMap` comparison in [`stl_timing`].
+#[derive(Default)]
+struct MulHasher(u64);
+
+impl std::hash::Hasher for MulHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for b in bytes {
+            self.write_u64(*b as u64);
+        }
+    }
+    fn write_u64(&mut self, x: u64) {
+        self.0 = (self.0.rotate_left(21) ^ x).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    }
+}
+
+/// The corners of a binary STL as f32 bit patterns (−0.0 as +0.0), for the comparisons.
+fn corner_keys(bytes: &[u8]) -> impl Iterator<Item = [u32; 3]> + '_ {
+    bytes[84..].chunks_exact(50).flat_map(|r| {
+        (0..3).map(move |k| {
+            let at = |o: usize| {
+                let x = f32::from_le_bytes(r[o..o + 4].try_into().unwrap());
+                if x == 0.0 { 0 } else { x.to_bits() }
+            };
+            let o = 12 + 12 * k;
+            [at(o), at(o + 4), at(o + 8)]
+        })
+    })
+}
+
+/// Read + weld time of a 1M-triangle binary STL (`igea_loop1.ply` converted), beside a
+/// weld with `std::collections::HashMap` and a cheap hasher and an unwelded pass over the
+/// same corners (the floor: reading and storing them), interleaved so that load on the
+/// machine hits all three alike. Run with `cargo test --release -p egregium-io --test it
+/// -- --ignored --nocapture stl_timing`; set `EGREGIUM_STL_BENCH` to time another binary
+/// STL file and `EGREGIUM_BENCH_REPS` for the number of repetitions (best of them is shown).
 #[test]
 #[ignore = "timing; run in release"]
 fn stl_timing() {
+    use std::collections::HashMap;
+    use std::hash::BuildHasherDefault;
+    use std::time::Instant;
     let path = std::env::var("EGREGIUM_STL_BENCH")
         .unwrap_or_else(|_| "/tmp/stlwork/igea_loop1.stl".into());
     let Ok(bytes) = std::fs::read(&path) else {
@@ -413,21 +451,58 @@ fn stl_timing() {
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(7);
-    let mut best = f64::INFINITY;
-    let mut v = 0;
-    for _ in 0..reps {
-        let t = std::time::Instant::now();
-        let l = reread(&bytes);
-        best = best.min(t.elapsed().as_secs_f64());
-        v = l.soup.n_vertices();
-    }
     let n = (bytes.len() - 84) / 50;
-    eprintln!(
-        "{path}: {n} facets → {v} vertices, read + weld best of {reps}: {:.1} ms ({:.1} \
-         Mfacets/s)",
-        best * 1e3,
-        n as f64 / best / 1e6
-    );
+    let mut best = [f64::INFINITY; 3];
+    let mut v = [0; 3];
+    for _ in 0..reps {
+        let t = Instant::now();
+        let l = reread(&bytes);
+        best[0] = best[0].min(t.elapsed().as_secs_f64());
+        v[0] = l.soup.n_vertices();
+        drop(l);
+
+        let t = Instant::now();
+        let mut map: HashMap<[u32; 3], u32, BuildHasherDefault<MulHasher>> =
+            HashMap::with_capacity_and_hasher(n / 2 + n / 16, Default::default());
+        let mut pos: Vec<[f64; 3]> = Vec::with_capacity(n / 2 + n / 16);
+        let mut idx = Vec::with_capacity(3 * n);
+        for k in corner_keys(&bytes) {
+            let next = pos.len() as u32;
+            let id = *map.entry(k).or_insert_with(|| {
+                pos.push(k.map(|b| f32::from_bits(b) as f64));
+                next
+            });
+            idx.push(id);
+        }
+        best[1] = best[1].min(t.elapsed().as_secs_f64());
+        v[1] = pos.len();
+        drop((map, pos, idx));
+
+        let t = Instant::now();
+        let pos: Vec<[f64; 3]> = corner_keys(&bytes)
+            .map(|k| k.map(|b| f32::from_bits(b) as f64))
+            .collect();
+        let idx: Vec<u32> = (0..pos.len() as u32).collect();
+        best[2] = best[2].min(t.elapsed().as_secs_f64());
+        v[2] = idx.len();
+        drop((pos, idx));
+    }
+    assert_eq!(v[0], v[1], "both welds agree");
+    for (what, (t, v)) in [
+        "egregium stl::read (welded)",
+        "std HashMap weld (cheap hasher)",
+        "unwelded corners (floor)",
+    ]
+    .iter()
+    .zip(best.iter().zip(v))
+    {
+        eprintln!(
+            "{path}: {n} facets, {what}: {v} vertices, best of {reps}: {:.1} ms ({:.1} \
+             Mfacets/s)",
+            t * 1e3,
+            n as f64 / t / 1e6
+        );
+    }
 }
 
 proptest::proptest! {
