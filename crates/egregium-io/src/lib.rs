@@ -208,8 +208,8 @@ pub fn write(path: impl AsRef<Path>, soup: &PolygonSoup, opts: &WriteOptions) ->
 /// Writes a soup to a stream in the given format (`opts.format` is ignored).
 ///
 /// # Errors
-/// [`Error::Stream`] when writing fails, [`Error::Unsupported`] when the soup is invalid or
-/// holds what the format cannot store.
+/// [`Error::Stream`] when writing fails, [`Error::Unsupported`] when the soup is invalid,
+/// empty (no vertex and no face), or holds what the format cannot store.
 pub fn write_to(
     w: &mut dyn Write,
     soup: &PolygonSoup,
@@ -221,6 +221,14 @@ pub fn write_to(
         format,
         reason: e.to_string(),
     })?;
+    // An empty file is not a mesh to any reader, so an empty soup is not written.
+    if soup.n_vertices() == 0 && soup.n_faces() == 0 {
+        return Err(Error::Unsupported {
+            path: None,
+            format,
+            reason: "the soup is empty: no vertex and no face to write".into(),
+        });
+    }
     match format {
         Format::Obj => obj::write(w, soup, opts),
         Format::Ply => ply::write(w, soup, opts),
