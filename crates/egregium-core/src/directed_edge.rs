@@ -55,7 +55,7 @@ fn de_next(h: u32) -> u32 {
 
 #[inline]
 fn de_prev(h: u32) -> u32 {
-    if h % 3 == 0 { h + 2 } else { h - 1 }
+    if h.is_multiple_of(3) { h + 2 } else { h - 1 }
 }
 
 impl FanGraph for DeFans<'_> {
@@ -70,10 +70,6 @@ impl FanGraph for DeFans<'_> {
     #[inline]
     fn twin(&self, h: u32) -> u32 {
         self.twin[h as usize]
-    }
-    #[inline]
-    fn any_outgoing(&self, v: u32) -> u32 {
-        self.out[v as usize]
     }
     #[inline]
     fn set_member(&mut self, h: u32, w: u32) {
@@ -126,9 +122,6 @@ impl DirectedEdgeMesh {
             .map(|t| [t[0], t[1], t[2]])
             .collect();
         let mut out = vec![NONE; prep.n_vertices as usize];
-        for (c, &v) in prep.indices.iter().enumerate() {
-            out[v as usize] = c as u32;
-        }
         let split_origin = {
             let mut g = DeFans {
                 twin: &twin,

@@ -1,5 +1,5 @@
 //! Mesh core of egregium: element ids, the [`PolygonSoup`] that readers produce, the
-//! half-edge [`SurfaceMesh`](surface_mesh::SurfaceMesh) built from it, and the topology
+//! half-edge [`SurfaceMesh`] built from it, and the topology
 //! diagnosis of a soup as given.
 //!
 //! Conventions (pinned for the whole project):

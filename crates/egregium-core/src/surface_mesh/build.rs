@@ -20,6 +20,8 @@ pub(crate) const NONE: u32 = u32::MAX;
 
 /// The kept faces of a soup, compacted, with the per-vertex counts the later passes need.
 pub(crate) struct Prepared<'a> {
+    /// Whether every kept face is a triangle (then `offsets` is `0, 3, 6, …`).
+    pub all_triangles: bool,
     /// Corners of the kept faces (input vertex ids).
     pub indices: Cow<'a, [u32]>,
     /// Offsets of the kept faces into `indices`.
@@ -105,34 +107,29 @@ pub(crate) fn prepare(soup: &PolygonSoup, triangles_only: bool) -> Result<Prepar
     let mut deg = vec![0u32; n_v];
     let mut cnt = vec![0u32; n_v + 1];
     let mut report = BuildReport::default();
-    for f in 0..offs.len() - 1 {
-        let (s, e) = (offs[f] as usize, offs[f + 1] as usize);
-        if e < s {
-            return Err(Error::BadOffsets { face: f });
-        }
-        let p = &idx[s..e];
-        if let Some(&v) = p.iter().find(|&&v| v >= nv32) {
-            return Err(Error::IndexOutOfRange {
-                face: f,
-                vertex: v,
-                n_vertices: n_v,
-            });
-        }
-        if triangles_only && p.len() != 3 {
-            return Err(Error::NotTriangles {
-                face: f,
-                corners: p.len(),
-            });
-        }
-        if let &[a, b, c] = p {
-            if a == b || b == c || a == c {
-                let v = if a == b || a == c { a } else { b };
-                report.skipped_faces.push(SkippedFace {
-                    face: FaceId(f as u32),
-                    reason: SkipReason::RepeatedVertex {
-                        vertex: VertexId(v),
-                    },
+    let skip_repeated = |report: &mut BuildReport, f: usize, v: u32| {
+        report.skipped_faces.push(SkippedFace {
+            face: FaceId(f as u32),
+            reason: SkipReason::RepeatedVertex {
+                vertex: VertexId(v),
+            },
+        });
+    };
+    // Triangle soups (the common case) take a loop without offsets.
+    let all_triangles = idx.len() == 3 * (offs.len() - 1)
+        && offs.iter().enumerate().all(|(i, &o)| o as usize == 3 * i);
+    if all_triangles {
+        for (f, t) in idx.chunks_exact(3).enumerate() {
+            let (a, b, c) = (t[0], t[1], t[2]);
+            if a.max(b).max(c) >= nv32 {
+                return Err(Error::IndexOutOfRange {
+                    face: f,
+                    vertex: *t.iter().find(|&&v| v >= nv32).unwrap_or(&a),
+                    n_vertices: n_v,
                 });
+            }
+            if a == b || b == c || a == c {
+                skip_repeated(&mut report, f, if a == b || a == c { a } else { b });
                 continue;
             }
             deg[a as usize] += 1;
@@ -141,29 +138,44 @@ pub(crate) fn prepare(soup: &PolygonSoup, triangles_only: bool) -> Result<Prepar
             cnt[a.min(b) as usize] += 1;
             cnt[b.min(c) as usize] += 1;
             cnt[c.min(a) as usize] += 1;
-            continue;
         }
-        if p.len() < 3 {
-            report.skipped_faces.push(SkippedFace {
-                face: FaceId(f as u32),
-                reason: SkipReason::TooFewCorners { corners: p.len() },
-            });
-            continue;
-        }
-        if let Some(v) = repeated_vertex(p) {
-            report.skipped_faces.push(SkippedFace {
-                face: FaceId(f as u32),
-                reason: SkipReason::RepeatedVertex {
-                    vertex: VertexId(v),
-                },
-            });
-            continue;
-        }
-        for i in 0..p.len() {
-            let a = p[i];
-            let b = p[if i + 1 == p.len() { 0 } else { i + 1 }];
-            deg[a as usize] += 1;
-            cnt[a.min(b) as usize] += 1;
+    } else {
+        for f in 0..offs.len() - 1 {
+            let (s, e) = (offs[f] as usize, offs[f + 1] as usize);
+            if e < s {
+                return Err(Error::BadOffsets { face: f });
+            }
+            let p = &idx[s..e];
+            if let Some(&v) = p.iter().find(|&&v| v >= nv32) {
+                return Err(Error::IndexOutOfRange {
+                    face: f,
+                    vertex: v,
+                    n_vertices: n_v,
+                });
+            }
+            if triangles_only && p.len() != 3 {
+                return Err(Error::NotTriangles {
+                    face: f,
+                    corners: p.len(),
+                });
+            }
+            if p.len() < 3 {
+                report.skipped_faces.push(SkippedFace {
+                    face: FaceId(f as u32),
+                    reason: SkipReason::TooFewCorners { corners: p.len() },
+                });
+                continue;
+            }
+            if let Some(v) = repeated_vertex(p) {
+                skip_repeated(&mut report, f, v);
+                continue;
+            }
+            for i in 0..p.len() {
+                let a = p[i];
+                let b = p[if i + 1 == p.len() { 0 } else { i + 1 }];
+                deg[a as usize] += 1;
+                cnt[a.min(b) as usize] += 1;
+            }
         }
     }
     // Exclusive prefix sum: cnt becomes the bucket starts.
@@ -203,6 +215,7 @@ pub(crate) fn prepare(soup: &PolygonSoup, triangles_only: bool) -> Result<Prepar
         .map(|(v, _)| VertexId(v as u32))
         .collect();
     Ok(Prepared {
+        all_triangles,
         indices,
         offsets,
         face_origin,
@@ -247,19 +260,21 @@ pub(crate) fn match_edges(prep: &mut Prepared<'_>, mut emit: impl FnMut(u32, u32
         let mut cursor = prep.bucket_start[..n_v].to_vec();
         let idx = &prep.indices[..];
         let mut push = |c: usize, a: u32, b: u32| {
-            let (lo, hi, dir) = if a < b { (a, b, 0) } else { (b, a, 1) };
+            let (lo, hi, dir) = (a.min(b), a.max(b), u64::from(a > b));
             let pos = &mut cursor[lo as usize];
             entries[*pos as usize] = (u64::from(hi) << 32) | ((c as u64) << 1) | dir;
             *pos += 1;
         };
-        for w in prep.offsets.windows(2) {
-            let (s, e) = (w[0] as usize, w[1] as usize);
-            if e - s == 3 {
-                let (a, b, c) = (idx[s], idx[s + 1], idx[s + 2]);
-                push(s, a, b);
-                push(s + 1, b, c);
-                push(s + 2, c, a);
-            } else {
+        if prep.all_triangles {
+            for (f, t) in idx.chunks_exact(3).enumerate() {
+                let s = 3 * f;
+                push(s, t[0], t[1]);
+                push(s + 1, t[1], t[2]);
+                push(s + 2, t[2], t[0]);
+            }
+        } else {
+            for w in prep.offsets.windows(2) {
+                let (s, e) = (w[0] as usize, w[1] as usize);
                 for c in s..e {
                     let b = if c + 1 == e { idx[s] } else { idx[c + 1] };
                     push(c, idx[c], b);
@@ -270,40 +285,44 @@ pub(crate) fn match_edges(prep: &mut Prepared<'_>, mut emit: impl FnMut(u32, u32
     let corner = |x: u64| ((x & 0xffff_ffff) >> 1) as u32;
     let dir = |x: u64| x & 1;
     let mut rare: Vec<(u32, usize, usize)> = Vec::new();
-    for lo in 0..n_v {
-        let (s, e) = (
-            prep.bucket_start[lo] as usize,
-            prep.bucket_start[lo + 1] as usize,
-        );
+    for (lo, w) in prep.bucket_start.windows(2).enumerate() {
+        let (s, e) = (w[0] as usize, w[1] as usize);
         let bucket = &mut entries[s..e];
         sort_bucket(bucket);
+        let len = bucket.len();
         let mut i = 0;
-        while i < bucket.len() {
-            let hi = bucket[i] >> 32;
-            let mut j = i + 1;
-            while j < bucket.len() && bucket[j] >> 32 == hi {
+        while i < len {
+            let x = bucket[i];
+            let same = |y: u64| (x ^ y) >> 32 == 0;
+            if i + 1 == len || !same(bucket[i + 1]) {
+                emit(corner(x), NONE);
+                i += 1;
+                continue;
+            }
+            let y = bucket[i + 1];
+            if (i + 2 == len || !same(bucket[i + 2])) && dir(x) != dir(y) {
+                emit(corner(x), corner(y));
+                i += 2;
+                continue;
+            }
+            // Rare: winding conflict or non-manifold edge. The first face keeps the edge
+            // together with the first later face of opposite direction (if any); every
+            // other face gets its own copy of the edge (a cut).
+            let mut j = i + 2;
+            while j < len && same(bucket[j]) {
                 j += 1;
             }
             let g = &bucket[i..j];
-            match g.len() {
-                1 => emit(corner(g[0]), NONE),
-                2 if dir(g[0]) != dir(g[1]) => emit(corner(g[0]), corner(g[1])),
-                _ => {
-                    // Rare: winding conflict or non-manifold edge. The first face keeps the
-                    // edge together with the first later face of opposite direction (if
-                    // any); every other face gets its own copy of the edge (a cut).
-                    let d0 = dir(g[0]);
-                    let mate = g[1..].iter().position(|&x| dir(x) != d0).map(|k| k + 1);
-                    emit(corner(g[0]), mate.map_or(NONE, |k| corner(g[k])));
-                    for (k, &x) in g.iter().enumerate().skip(1) {
-                        if Some(k) != mate {
-                            emit(corner(x), NONE);
-                        }
-                    }
-                    prep.report.n_cut_edges += g.len() - 1 - usize::from(mate.is_some());
-                    rare.push((lo as u32, s + i, s + j));
+            let d0 = dir(g[0]);
+            let mate = g[1..].iter().position(|&y| dir(y) != d0).map(|k| k + 1);
+            emit(corner(g[0]), mate.map_or(NONE, |k| corner(g[k])));
+            for (k, &y) in g.iter().enumerate().skip(1) {
+                if Some(k) != mate {
+                    emit(corner(y), NONE);
                 }
             }
+            prep.report.n_cut_edges += g.len() - 1 - usize::from(mate.is_some());
+            rare.push((lo as u32, s + i, s + j));
             i = j;
         }
     }
@@ -342,8 +361,6 @@ pub(crate) trait FanGraph {
     fn next(&self, h: u32) -> u32;
     /// The opposite face halfedge, or [`NONE`].
     fn twin(&self, h: u32) -> u32;
-    /// An outgoing face halfedge of a vertex (any), as left by the face pass.
-    fn any_outgoing(&self, v: u32) -> u32;
     /// Face halfedge `h` leaves mesh vertex `w` (called only for split vertices' fans).
     fn set_member(&mut self, h: u32, w: u32);
     /// The fan of mesh vertex `w` is complete: `start` is its clockwise-most outgoing face
@@ -357,24 +374,28 @@ pub(crate) trait FanGraph {
 /// Splits every vertex whose faces form several fans into one vertex per fan, and tells the
 /// graph each fan's extremes. Returns the input vertex of each appended vertex.
 ///
-/// Single-fan vertices are checked in vertex order with one walk each. Vertices with several
-/// fans are then processed in corner order: the fan holding the vertex's first corner (in
-/// face order) keeps the input id, every further fan gets a new id, appended in the order of
-/// its first corner.
+/// Pass 1 visits the vertices in the order of their first corner (faces in order), so that
+/// the walks follow the face order's memory locality, and checks with one walk each that a
+/// vertex has a single fan. Vertices with several fans are then processed in corner order:
+/// the fan holding the vertex's first corner (in face order) keeps the input id, every
+/// further fan gets a new id, appended in the order of its first corner.
 pub(crate) fn split_fans<G: FanGraph>(
     g: &mut G,
     prep: &mut Prepared<'_>,
     corner_halfedge: impl Fn(u32) -> u32,
 ) -> Vec<u32> {
+    const SEEN: u32 = 1 << 31;
     let n_v = prep.n_vertices as usize;
     // 0: fine, 1: several fans, not yet claimed, 2: several fans, input id claimed.
     let mut multi: Vec<u8> = Vec::new();
-    for v in 0..n_v {
+    for c in 0..prep.indices.len() as u32 {
+        let v = prep.indices[c as usize] as usize;
         let d = prep.deg[v];
-        if d == 0 {
+        if d & SEEN != 0 {
             continue;
         }
-        let h0 = g.any_outgoing(v as u32);
+        prep.deg[v] = d | SEEN;
+        let h0 = corner_halfedge(c);
         // Counter-clockwise (h -> twin(prev(h))) to the end of the fan or back to h0.
         let mut count = 1u32;
         let mut h = h0;
@@ -416,6 +437,10 @@ pub(crate) fn split_fans<G: FanGraph>(
             prep.report.non_manifold_vertices.push(VertexId(v as u32));
         }
     }
+    for d in &mut prep.deg {
+        *d &= !SEEN;
+    }
+    prep.report.non_manifold_vertices.sort_unstable();
     let mut origin = Vec::new();
     if multi.is_empty() {
         return origin;

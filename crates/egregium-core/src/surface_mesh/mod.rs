@@ -18,8 +18,8 @@
 //!   the halfedges `2e` and `2e + 1`. Halfedge `2e` belongs to the earliest face using the edge;
 //!   `2e + 1` belongs to the other face or is a boundary halfedge, so boundary halfedges are
 //!   always odd.
-//! - Edges are numbered in lexicographic order of their (smaller, larger) input vertex pair;
-//!   copies made by the cut policy follow the edge they were cut from.
+//! - Edges are numbered in order of first appearance: walking the faces in order, and each
+//!   face's corners in order, an edge gets the next id when it is first met.
 //! - Boundary halfedges (no face) run around each hole with the hole on their left, i.e.
 //!   opposite to the faces' winding; `next` links them into closed boundary loops.
 //! - A boundary vertex's outgoing halfedge is its outgoing boundary halfedge, so a one-ring
@@ -91,10 +91,6 @@ impl FanGraph for HeFans<'_> {
         }
     }
     #[inline]
-    fn any_outgoing(&self, v: u32) -> u32 {
-        self.out[v as usize]
-    }
-    #[inline]
     fn set_member(&mut self, h: u32, w: u32) {
         let p = self.prev[h as usize];
         self.head[p as usize] = w;
@@ -148,6 +144,9 @@ impl SurfaceMesh {
     ///   [`vertex_origin`](Self::vertex_origin)).
     /// - **Unreferenced vertices** are kept as isolated vertices (no outgoing halfedge).
     ///
+    /// A cut edge whose endpoints stay connected through other edges leaves two edges between
+    /// the same two vertices (a multi-edge); everything else about the mesh stays valid.
+    ///
     /// So an input vertex that is manifold keeps its id, and a manifold soup gives a mesh
     /// whose vertex and face ids are the soup's, each face starting at the soup polygon's
     /// first corner ([`face_halfedge`](Self::face_halfedge) leaves corner 0).
@@ -163,41 +162,86 @@ impl SurfaceMesh {
     pub fn from_soup(soup: &PolygonSoup) -> Result<(SurfaceMesh, BuildReport), Error> {
         let mut prep = prepare(soup, false)?;
         let n_corners = prep.indices.len();
-        // Corner → halfedge: edges in bucket order, 2e the first face's, 2e+1 the other.
+        // Corner → partner corner (NONE: boundary or cut).
         let mut corner_he = vec![NONE; n_corners];
         let mut n_edges = 0u32;
         match_edges(&mut prep, |c, p| {
-            corner_he[c as usize] = 2 * n_edges;
             if p != NONE {
-                corner_he[p as usize] = 2 * n_edges + 1;
+                corner_he[c as usize] = p;
+                corner_he[p as usize] = c;
             }
             n_edges += 1;
         });
         let n_he = 2 * n_edges as usize;
-        let mut next = vec![NONE; n_he];
-        let mut prev = vec![NONE; n_he];
-        let mut head = vec![NONE; n_he];
+        // Every halfedge's next, prev and head are written below (face halfedges in the face
+        // pass, boundary ones in the fan pass); zeroed memory needs no memset.
+        let mut next = vec![0; n_he];
+        let mut prev = vec![0; n_he];
+        let mut head = vec![0; n_he];
         let mut face = vec![NONE; n_he];
         let n_f = prep.n_faces();
-        let mut f_he = Vec::with_capacity(n_f);
+        let mut f_he = vec![0u32; n_f];
         let mut out = vec![NONE; prep.n_vertices as usize];
         {
+            // Edges are numbered in order of first appearance (faces in order, corners in
+            // order), so that this pass writes the halfedge arrays almost sequentially. A
+            // corner whose partner comes later marks the partner's slot with ASSIGNED | e; the
+            // slot of each visited corner then holds its halfedge.
+            const ASSIGNED: u32 = 1 << 31;
             let idx = &prep.indices[..];
-            for (f, w) in prep.offsets.windows(2).enumerate() {
-                let (s, e) = (w[0] as usize, w[1] as usize);
-                let mut hp = corner_he[e - 1];
-                for c in s..e {
-                    let h = corner_he[c];
-                    let hn = if c + 1 == e { idx[s] } else { idx[c + 1] };
-                    head[h as usize] = hn;
-                    face[h as usize] = f as u32;
-                    prev[h as usize] = hp;
-                    next[hp as usize] = h;
-                    out[idx[c] as usize] = h;
-                    hp = h;
+            let mut e_next = 0u32;
+            let mut number = |corner_he: &mut [u32], c: usize| -> u32 {
+                let v = corner_he[c];
+                let h = if v == NONE {
+                    e_next += 1;
+                    2 * (e_next - 1)
+                } else if v & ASSIGNED != 0 {
+                    2 * (v & !ASSIGNED) + 1
+                } else {
+                    corner_he[v as usize] = ASSIGNED | e_next;
+                    e_next += 1;
+                    2 * (e_next - 1)
+                };
+                corner_he[c] = h;
+                h
+            };
+            if prep.all_triangles {
+                for (f, (t, fh)) in idx.chunks_exact(3).zip(f_he.iter_mut()).enumerate() {
+                    let c = 3 * f;
+                    let h0 = number(&mut corner_he, c);
+                    let h1 = number(&mut corner_he, c + 1);
+                    let h2 = number(&mut corner_he, c + 2);
+                    for (h, hn, hp, v) in
+                        [(h0, h1, h2, t[1]), (h1, h2, h0, t[2]), (h2, h0, h1, t[0])]
+                    {
+                        let h = h as usize;
+                        head[h] = v;
+                        face[h] = f as u32;
+                        next[h] = hn;
+                        prev[h] = hp;
+                    }
+                    *fh = h0;
                 }
-                f_he.push(corner_he[s]);
+            } else {
+                for (f, w) in prep.offsets.windows(2).enumerate() {
+                    let (s, e) = (w[0] as usize, w[1] as usize);
+                    for c in s..e {
+                        number(&mut corner_he, c);
+                    }
+                    let mut hp = corner_he[e - 1];
+                    for c in s..e {
+                        let h = corner_he[c];
+                        let hn = if c + 1 == e { idx[s] } else { idx[c + 1] };
+                        head[h as usize] = hn;
+                        face[h as usize] = f as u32;
+                        prev[h as usize] = hp;
+                        next[hp as usize] = h;
+                        hp = h;
+                    }
+                    f_he[f] = corner_he[s];
+                }
             }
+            debug_assert_eq!(e_next, n_edges);
         }
         let split_origin = {
             let mut g = HeFans {
