@@ -9,12 +9,16 @@
 //! | `v x y z r g b` | positions + [`vertex_colors`](egregium_core::Attributes::vertex_colors), alpha 1 |
 //! | `v x y z r g b a` | positions + `vertex_colors` with alpha `a` |
 //! | `vt u [v [w]]` | [`corner_texcoords`](egregium_core::Attributes::corner_texcoords) values `[u, v, w]` (missing ones 0) |
-//! | `vn x y z` | [`corner_normals`](egregium_core::Attributes::corner_normals) values |
+//! | `vn x y z` | [`corner_normals`](egregium_core::Attributes::corner_normals) values (both: per-vertex attributes instead when they are per vertex, see below) |
 //! | `f v`, `f v/vt`, `f v//vn`, `f v/vt/vn` | polygons; the `vt`/`vn` index of every corner (or [`CornerAttribute::NONE`]) |
 //! | `o`, `g`, `usemtl` | [`face_objects`](egregium_core::Attributes::face_objects), [`face_groups`](egregium_core::Attributes::face_groups), [`face_materials`](egregium_core::Attributes::face_materials) |
 //! | `mtllib a.mtl b.mtl` | [`material_libraries`](egregium_core::Attributes::material_libraries), one entry per file name |
 //! | `#` lines before the first statement | [`comments`](egregium_core::Attributes::comments) |
-//! | `l`, `p`, `s`, `vp`, `cstype`, … any other statement | skipped, one [`WarningKind::Ignored`] warning per keyword |
+//! | `l`, `p`, `s`, `vp`, `cstype`, … any other statement | skipped, one [`WarningKind::Ignored`] warning per keyword (32 keywords, then one for the rest) |
+//!
+//! A line whose first token does not look like a keyword (an ASCII letter or `_`, then
+//! letters, digits or `_`) is an error: that is binary data, UTF-16 without a byte-order
+//! mark, or another format, not an OBJ statement egregium merely does not know.
 //!
 //! Conventions and policies:
 //!
@@ -82,6 +86,7 @@
 //! - Not stored (OBJ has no place for them) and silently dropped: face colours, extra PLY
 //!   properties and elements, PLY `obj_info` lines and layout, and the declared scalar
 //!   types (PLY `float` comes back as `f64`; values are unchanged).
+//! - An empty soup is written as one line end (an empty file is not a valid mesh file).
 //! - Hand-made soups may come back in a normalised form that compares unequal: label names
 //!   are renumbered in order of first use and unused names dropped; an attribute that is
 //!   present but empty (zero vertices), or labels that are all `NONE`, come back as `None`;
@@ -1272,6 +1277,14 @@ pub fn write(w: &mut dyn Write, soup: &PolygonSoup, opts: &WriteOptions) -> Resu
         out.push(b'\n');
         flush(&mut out, false)?;
     }
+    if soup.n_vertices() == 0
+        && soup.n_faces() == 0
+        && a.comments.is_empty()
+        && a.material_libraries.is_empty()
+    {
+        // Nothing to say; a line end keeps the file from being empty, which readers reject.
+        out.push(b'\n');
+    }
     flush(&mut out, true)
 }
 
@@ -1988,6 +2001,17 @@ mod tests {
     }
 
     #[test]
+    fn empty_soup_is_written_as_a_non_empty_file() {
+        // The file of corpus row 10 reads as an empty soup; what is written must read back
+        // through `read_bytes`, which rejects empty input.
+        let l = ok("g a\no b\nusemtl m\ng\n");
+        let text = write_vec(&l.soup);
+        assert_eq!(text, b"\n");
+        let back = crate::read_bytes(&text, Format::Obj, &ReadOptions::default()).unwrap();
+        assert_eq!(back.soup, l.soup);
+    }
+
+    #[test]
     fn writer_emits_large_blocks() {
         struct Counting(Vec<usize>);
         impl Write for Counting {
@@ -2244,7 +2268,7 @@ mod tests {
                 if let Ok(l) = read(&bytes, &keep) {
                     prop_assert!(l.soup.validate().is_ok());
                     let text = write_vec(&l.soup);
-                    let back = read(&text, &keep);
+                    let back = crate::read_bytes(&text, Format::Obj, &keep);
                     prop_assert!(back.is_ok(), "{:?}", back);
                     let back = back.unwrap().soup;
                     prop_assert_eq!(write_vec(&back), text);
