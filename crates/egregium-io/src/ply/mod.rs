@@ -42,7 +42,10 @@
 //! values are rounded to `float` where that is the recorded type. Extra properties must fit
 //! their declared type; otherwise the writer fails with [`Error::Unsupported`]. Types the
 //! soup does not record default to `double`, colours to `uchar`, the face list to
-//! `list uchar int`.
+//! `list uchar int`. Integer colour types are written as `round(255 c)`, clamped to the
+//! type's range. Attributes PLY has no standard place for (OBJ's per-corner texture
+//! coordinates and normals, vertex weights `w`, face groups, objects and materials) are
+//! not written.
 //!
 //! # Policies for bad input
 //! Errors name the line (header, ASCII body) or the byte offset (binary body):
@@ -95,7 +98,7 @@ pub fn read(bytes: &[u8], opts: &ReadOptions) -> Result<Loaded, ParseError> {
 /// # Errors
 /// [`Error::Unsupported`] when the soup cannot be written as PLY (an extra value that does
 /// not fit its declared type, a list longer than its count type allows, clashing or
-/// malformed names, a comment with a line break, more than `u32::MAX` entries);
+/// malformed names, a comment with a line break, an invalid soup);
 /// [`Error::Stream`] when writing fails.
 pub fn write(w: &mut dyn Write, soup: &PolygonSoup, opts: &WriteOptions) -> Result<(), Error> {
     write::write(w, soup, opts)

@@ -597,24 +597,21 @@ impl ElemPlan {
     }
 }
 
-/// Empty columns for the extra properties of an element, with room for `count` rows.
+/// Empty columns for the extra properties of an element (room is reserved by [`reserve`]
+/// once the declared count has been checked against the file size).
 fn columns(el: &ElementDecl, plan: &ElemPlan) -> Vec<Column> {
     el.props
         .iter()
         .zip(&plan.dests)
         .filter(|(_, d)| matches!(d, Dest::Extra(_)))
         .map(|(p, _)| match p.kind {
-            PropKind::Scalar(t) => Column::Scalar(t, Vec::with_capacity(el.count)),
-            PropKind::List(c, t) => {
-                let mut offsets = Vec::with_capacity(el.count + 1);
-                offsets.push(0);
-                Column::List {
-                    count_ty: c,
-                    item_ty: t,
-                    offsets,
-                    values: Vec::new(),
-                }
-            }
+            PropKind::Scalar(t) => Column::Scalar(t, Vec::new()),
+            PropKind::List(c, t) => Column::List {
+                count_ty: c,
+                item_ty: t,
+                offsets: vec![0],
+                values: Vec::new(),
+            },
         })
         .collect()
 }
@@ -984,7 +981,7 @@ fn read_binary<const BE: bool>(
                 ),
             });
         }
-        reserve(el, plan, sink, src.remaining() / 4);
+        reserve(el, plan, cols, sink, src.remaining() / 4);
         if el.all_scalar() {
             read_fixed(src, el, plan, cols, sink)?;
         } else if let (Role::Face, [p]) = (plan.role, el.props.as_slice())
@@ -998,9 +995,22 @@ fn read_binary<const BE: bool>(
     Ok(())
 }
 
-/// Reserves room for an element's known values; `max_corners` caps the corner guess.
-fn reserve(el: &ElementDecl, plan: &ElemPlan, sink: &mut Sink, max_corners: usize) {
+/// Reserves room for an element's values, once its count has been checked against the
+/// remaining bytes; `max_corners` caps the corner guess.
+fn reserve(
+    el: &ElementDecl,
+    plan: &ElemPlan,
+    cols: &mut [Column],
+    sink: &mut Sink,
+    max_corners: usize,
+) {
     let n = el.count;
+    for c in cols {
+        match c {
+            Column::Scalar(_, v) => v.reserve_exact(n),
+            Column::List { offsets, .. } => offsets.reserve_exact(n),
+        }
+    }
     match plan.role {
         Role::Vertex => {
             sink.positions.reserve_exact(n);
@@ -1046,7 +1056,7 @@ fn read_ascii(
                 el.name, el.count
             )));
         }
-        reserve(el, plan, sink, left / 2);
+        reserve(el, plan, cols, sink, left / 2);
         read_rows(src, el, plan, cols, sink)?;
     }
     Ok(())

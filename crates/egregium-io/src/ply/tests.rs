@@ -686,3 +686,50 @@ fn writer_widens_and_refuses_what_does_not_fit() {
         Some((ScalarType::U16, ScalarType::U16))
     );
 }
+
+#[test]
+fn edited_soups_follow_the_layout_where_it_still_applies() {
+    let mut s = rd(RICH.as_bytes()).expect("reads").soup;
+    let a = &mut s.attributes;
+    a.vertex_normals = None;
+    a.vertex_colors.as_mut().unwrap()[2][3] = 0.0; // needs alpha now
+    a.extra_vertex.push(Property {
+        name: "label".into(),
+        data: PropertyData::Scalar {
+            ty: ScalarType::U16,
+            values: vec![1.0, 2.0, 3.0],
+        },
+    });
+    let text = wr(&s, Encoding::Ascii);
+    let text = String::from_utf8_lossy(&text);
+    let vertex_props: Vec<&str> = text
+        .lines()
+        .skip_while(|l| !l.starts_with("element vertex"))
+        .skip(1)
+        .take_while(|l| l.starts_with("property"))
+        .map(|l| l.rsplit(' ').next().unwrap())
+        .collect();
+    assert_eq!(
+        vertex_props,
+        [
+            "confidence",
+            "z",
+            "y",
+            "x",
+            "red",
+            "green",
+            "blue",
+            "s",
+            "t",
+            "neighbours",
+            "alpha",
+            "label"
+        ]
+    );
+    let back = rd(text.as_bytes()).expect("reads").soup;
+    assert_eq!(back.positions, s.positions);
+    assert_eq!(back.attributes.vertex_normals, None);
+    assert_eq!(back.attributes.vertex_colors, s.attributes.vertex_colors);
+    assert_eq!(back.attributes.extra_vertex, s.attributes.extra_vertex);
+    assert_round_trips(&back);
+}

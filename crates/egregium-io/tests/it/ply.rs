@@ -531,3 +531,16 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn fuzz_found_extra_element_with_billions_of_rows() {
+    // Found by `cargo fuzz run read_ply`: extra-property columns were reserved from the
+    // declared count (8e9) before the count was checked against the file size. Now nothing
+    // is reserved before the body is read, and the short vertex row is reported.
+    let (loc, reason) = fails("fuzz_billions_in_extra_element.ply");
+    assert_eq!(loc, Location::Line(11), "{reason}");
+    assert!(
+        reason.contains("row 0, property `z`: missing value"),
+        "{reason}"
+    );
+}
