@@ -316,7 +316,8 @@ impl Txt<'_> {
             if d > 9 {
                 break;
             }
-            v = v * 10 + i64::from(d);
+            // Wraps only past 18 digits, which are refused below.
+            v = v.wrapping_mul(10).wrapping_add(i64::from(d));
             i += 1;
         }
         if i == start || i - start > 18 || !self.ends_token(i) {

@@ -733,3 +733,14 @@ fn edited_soups_follow_the_layout_where_it_still_applies() {
     assert_eq!(back.attributes.extra_vertex, s.attributes.extra_vertex);
     assert_round_trips(&back);
 }
+
+#[test]
+fn long_integers_fail_cleanly() {
+    // Found by fuzzing: a 30-digit integer overflowed the in-place digit loop.
+    let e = err_of(&format!("{TRI_HEAD}3 0 1 000000000000000000000000000002\n"));
+    assert_eq!(e.location, Location::Line(13));
+    let l = rd(format!("{TRI_HEAD}3 0 1 00000000000000002\n").as_bytes()).expect("17 digits");
+    assert_eq!(l.soup.indices, [0, 1, 2]);
+    let e = err_of(&format!("{TRI_HEAD}3 0 1 99999999999999999999999999\n"));
+    assert!(e.reason.contains("not an integer"), "{e:?}");
+}
