@@ -107,11 +107,12 @@ impl DirectedEdgeMesh {
     pub fn from_soup(soup: &PolygonSoup) -> Result<(DirectedEdgeMesh, BuildReport), Error> {
         let mut prep = prepare(soup, true)?;
         let n = prep.indices.len();
-        let mut twin = vec![NONE; n];
+        // `match_edges` emits every corner exactly once: zeroed memory (no memset) will do.
+        let mut twin = vec![0; n];
         let mut n_edges = 0u32;
         match_edges(&mut prep, |c, p| {
+            twin[c as usize] = p;
             if p != NONE {
-                twin[c as usize] = p;
                 twin[p as usize] = c;
             }
             n_edges += 1;

@@ -162,23 +162,25 @@ impl SurfaceMesh {
     pub fn from_soup(soup: &PolygonSoup) -> Result<(SurfaceMesh, BuildReport), Error> {
         let mut prep = prepare(soup, false)?;
         let n_corners = prep.indices.len();
-        // Corner → partner corner (NONE: boundary or cut).
-        let mut corner_he = vec![NONE; n_corners];
+        // Corner → partner corner (NONE: boundary or cut). `match_edges` emits every corner
+        // exactly once, so zeroed memory (no memset) will do.
+        let mut corner_he = vec![0; n_corners];
         let mut n_edges = 0u32;
         match_edges(&mut prep, |c, p| {
+            corner_he[c as usize] = p;
             if p != NONE {
-                corner_he[c as usize] = p;
                 corner_he[p as usize] = c;
             }
             n_edges += 1;
         });
         let n_he = 2 * n_edges as usize;
         // Every halfedge's next, prev and head are written below (face halfedges in the face
-        // pass, boundary ones in the fan pass); zeroed memory needs no memset.
+        // pass, boundary ones in the fan pass), and its face in the face pass (NONE for the
+        // twin of an unpaired corner): zeroed memory needs no memset.
         let mut next = vec![0; n_he];
         let mut prev = vec![0; n_he];
         let mut head = vec![0; n_he];
-        let mut face = vec![NONE; n_he];
+        let mut face = vec![0; n_he];
         let n_f = prep.n_faces();
         let mut f_he = vec![0u32; n_f];
         let mut out = vec![NONE; prep.n_vertices as usize];
@@ -190,9 +192,10 @@ impl SurfaceMesh {
             const ASSIGNED: u32 = 1 << 31;
             let idx = &prep.indices[..];
             let mut e_next = 0u32;
-            let mut number = |corner_he: &mut [u32], c: usize| -> u32 {
+            let mut number = |corner_he: &mut [u32], face: &mut [u32], c: usize| -> u32 {
                 let v = corner_he[c];
                 let h = if v == NONE {
+                    face[(2 * e_next + 1) as usize] = NONE;
                     e_next += 1;
                     2 * (e_next - 1)
                 } else if v & ASSIGNED != 0 {
@@ -208,9 +211,9 @@ impl SurfaceMesh {
             if prep.all_triangles {
                 for (f, (t, fh)) in idx.chunks_exact(3).zip(f_he.iter_mut()).enumerate() {
                     let c = 3 * f;
-                    let h0 = number(&mut corner_he, c);
-                    let h1 = number(&mut corner_he, c + 1);
-                    let h2 = number(&mut corner_he, c + 2);
+                    let h0 = number(&mut corner_he, &mut face, c);
+                    let h1 = number(&mut corner_he, &mut face, c + 1);
+                    let h2 = number(&mut corner_he, &mut face, c + 2);
                     for (h, hn, hp, v) in
                         [(h0, h1, h2, t[1]), (h1, h2, h0, t[2]), (h2, h0, h1, t[0])]
                     {
@@ -226,7 +229,7 @@ impl SurfaceMesh {
                 for (f, w) in prep.offsets.windows(2).enumerate() {
                     let (s, e) = (w[0] as usize, w[1] as usize);
                     for c in s..e {
-                        number(&mut corner_he, c);
+                        number(&mut corner_he, &mut face, c);
                     }
                     let mut hp = corner_he[e - 1];
                     for c in s..e {

@@ -942,7 +942,7 @@ fn read_simple_ply(path: &std::path::Path) -> Option<PolygonSoup> {
 }
 
 fn time_builds(name: &str, s: &PolygonSoup) {
-    let reps = 5;
+    let reps = 10;
     let mut best = f64::MAX;
     let mut best_de = f64::MAX;
     let mut out = None;
