@@ -20,7 +20,7 @@
 //!   are not all present, scalar and of one type is not mapped: its properties stay extras.
 //! - Element `face`: the first integer list named `vertex_indices` or `vertex_index` →
 //!   polygons; `red green blue [alpha]` → `face_colors`. A `face` element without such a
-//!   list is kept whole as an extra element (with an [`WarningKind::Ignored`] warning).
+//!   list is kept whole as an extra element (with a [`WarningKind::Ignored`](crate::WarningKind::Ignored) warning).
 //! - Every other vertex or face property → `extra_vertex` / `extra_face`, every other
 //!   element (`edge`, `material`, `tristrips` …) → `extra_elements`, with values as `f64`
 //!   and their declared types. The types of the known properties are recorded in
@@ -57,10 +57,10 @@
 //! ASCII row with more or fewer values than properties, or a non-integer value for an
 //! integer property; a face index that is negative or not below the vertex count (the
 //! error names the face and the offset or line); more than `u32::MAX` vertices or corners.
-//! Repaired or kept, with one summarising [`Warning`]: faces with 0–2 corners
-//! ([`WarningKind::DegenerateFace`]); NaN or infinite positions under
-//! [`NonFinite::Keep`](crate::NonFinite) ([`WarningKind::NonFinite`]; rejected by default);
-//! bytes or text after the last element ([`WarningKind::Inconsistent`]). Elements without
+//! Repaired or kept, with one summarising [`Warning`](crate::Warning): faces with 0–2 corners
+//! ([`WarningKind::DegenerateFace`](crate::WarningKind::DegenerateFace)); NaN or infinite positions under
+//! [`NonFinite::Keep`](crate::NonFinite) ([`WarningKind::NonFinite`](crate::WarningKind::NonFinite); rejected by default);
+//! bytes or text after the last element ([`WarningKind::Inconsistent`](crate::WarningKind::Inconsistent)). Elements without
 //! properties occupy no bytes and no lines.
 
 mod header;
@@ -72,8 +72,6 @@ mod write;
 use std::io::Write;
 
 use crate::{Error, Loaded, ParseError, PolygonSoup, ReadOptions, WriteOptions};
-#[allow(unused_imports)] // for the module documentation's links
-use crate::{Warning, WarningKind};
 
 /// Reads a PLY file (ASCII or binary) from bytes.
 ///
