@@ -109,16 +109,6 @@ impl<'a> Cursor<'a> {
         ParseError::line(self.line, reason)
     }
 
-    /// Parses the next token as a float (correctly rounded).
-    #[inline]
-    pub fn f64(&mut self, what: &str) -> Result<f64, ParseError> {
-        let line = self.line;
-        let t = self
-            .token()
-            .ok_or_else(|| ParseError::line(line, format!("missing {what}")))?;
-        parse_f64(t).ok_or_else(|| ParseError::line(line, format!("bad {what} `{}`", show(t))))
-    }
-
     /// Parses the next token as a non-negative integer.
     #[inline]
     pub fn u64(&mut self, what: &str) -> Result<u64, ParseError> {
