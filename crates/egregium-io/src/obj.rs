@@ -1074,9 +1074,10 @@ const CHUNK: usize = 1 << 20;
 ///
 /// # Errors
 /// [`Error::Unsupported`] when the soup is invalid, `opts.encoding` asks for binary, or the
-/// soup holds what OBJ cannot say (a vertex with both a weight and a colour, both per-vertex
-/// and per-corner normals or texture coordinates, a face without label after a labelled
-/// one, names the reader would read differently); [`Error::Stream`] when writing fails.
+/// soup holds what OBJ cannot say (a face without corners, a vertex with both a weight and
+/// a colour, both per-vertex and per-corner normals or texture coordinates, a face without
+/// label after a labelled one, names the reader would read differently); [`Error::Stream`]
+/// when writing fails.
 pub fn write(w: &mut dyn Write, soup: &PolygonSoup, opts: &WriteOptions) -> Result<(), Error> {
     let unsupported = |reason: String| Error::Unsupported {
         path: None,
@@ -1090,6 +1091,12 @@ pub fn write(w: &mut dyn Write, soup: &PolygonSoup, opts: &WriteOptions) -> Resu
         return Err(unsupported("OBJ is a text format only".into()));
     }
     soup.validate().map_err(|e| unsupported(e.to_string()))?;
+    if let Some(f) = soup.offsets.windows(2).position(|w| w[0] == w[1]) {
+        // A bare `f` line is an error to every OBJ reader, this one included.
+        return Err(unsupported(format!(
+            "face {f} has no corner; OBJ cannot store an empty face"
+        )));
+    }
     let a = &soup.attributes;
     if a.vertex_normals.is_some() && a.corner_normals.is_some() {
         return Err(unsupported(

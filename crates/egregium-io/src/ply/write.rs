@@ -67,11 +67,40 @@ fn fits(ty: ScalarType, v: f64) -> bool {
 
 /// `ty` if every value fits it, otherwise `double`.
 fn or_double<'v>(ty: ScalarType, mut values: impl Iterator<Item = &'v f64>) -> ScalarType {
-    if ty.is_integer() && !values.all(|&v| fits(ty, v)) {
-        ScalarType::F64
-    } else {
+    let exact = |v: f64| match ty {
+        ScalarType::F64 => true,
+        // NaN payloads aside, a value survives float32 only if it is a float32.
+        ScalarType::F32 => v.is_nan() || f64::from(v as f32) == v,
+        _ => fits(ty, v),
+    };
+    if values.all(|&v| exact(v)) {
         ty
+    } else {
+        ScalarType::F64
     }
+}
+
+/// The type to write colour channels (in [0, 1]) as: the recorded type when every value
+/// survives it exactly (integers hold `k / 255`), else `uchar` when every value is some
+/// `k / 255`, else the narrowest float that holds them all. Colours are never quantised.
+fn color_type<'v>(
+    recorded: Option<ScalarType>,
+    values: impl Iterator<Item = &'v [f64; 4]> + Clone,
+) -> ScalarType {
+    let survives = |ty: ScalarType| {
+        values.clone().flatten().all(|&c| {
+            if ty.is_integer() {
+                color_int(c, ty) / 255.0 == c
+            } else {
+                ty == ScalarType::F64 || c.is_nan() || f64::from(c as f32) == c
+            }
+        })
+    };
+    [recorded, Some(ScalarType::U8), Some(ScalarType::F32)]
+        .into_iter()
+        .flatten()
+        .find(|&t| survives(t))
+        .unwrap_or(ScalarType::F64)
 }
 
 /// An integer type able to hold `max` (non-negative): `ty` if it does, else the next wider
@@ -233,7 +262,7 @@ fn plan<'a>(soup: &'a PolygonSoup) -> Result<Vec<WElem<'a>>, Error> {
         names.iter().any(|n| n == "alpha") && !extras.iter().any(|p| p.name == "alpha")
     };
     if let Some(c) = &a.vertex_colors {
-        let ty = st.color.unwrap_or(ScalarType::U8);
+        let ty = color_type(st.color, c.iter());
         let alpha = recorded_alpha(&layout.vertex_properties, &a.extra_vertex)
             || c.iter().any(|c| c[3] != 1.0);
         let n = if alpha { 4 } else { 3 };
@@ -286,7 +315,7 @@ fn plan<'a>(soup: &'a PolygonSoup) -> Result<Vec<WElem<'a>>, Error> {
         Src::Polygons,
     ));
     if let Some(c) = &a.face_colors {
-        let ty = st.face_color.unwrap_or(ScalarType::U8);
+        let ty = color_type(st.face_color, c.iter());
         let alpha =
             recorded_alpha(&layout.face_properties, &a.extra_face) || c.iter().any(|c| c[3] != 1.0);
         let n = if alpha { 4 } else { 3 };

@@ -3,4 +3,5 @@
 mod obj;
 mod off;
 mod ply;
+mod roundtrip;
 mod stl;

@@ -265,7 +265,7 @@ fn fertility_reads_and_round_trips() {
 
 fn arb_soup() -> impl Strategy<Value = PolygonSoup> {
     (
-        0usize..12,
+        1usize..12, // an empty soup is not writable (write_to refuses it)
         any::<(bool, bool, bool, bool, bool)>(),
         0usize..4,
     )
