@@ -10,6 +10,7 @@
 //! or repair by a documented policy and report a [`Warning`]. Declared counts are capped by
 //! what the remaining bytes can hold before anything is reserved.
 
+mod dropped;
 pub mod error;
 pub mod obj;
 pub mod off;
@@ -20,6 +21,7 @@ mod text;
 use std::io::Write;
 use std::path::Path;
 
+pub use dropped::dropped_by;
 pub use egregium_core::PolygonSoup;
 pub use error::{Error, Location, ParseError, Warning, WarningKind};
 
