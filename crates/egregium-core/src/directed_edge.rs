@@ -22,7 +22,10 @@
 use crate::error::Error;
 use crate::ids::{FaceId, HalfedgeId, VertexId};
 use crate::soup::PolygonSoup;
-use crate::surface_mesh::{BuildReport, FanGraph, NONE, match_edges, prepare, split_fans};
+use crate::surface_mesh::{
+    BuildReport, FanGraph, NONE, OPEN, Prepared, match_edges, match_manifold_triangles, prepare,
+    split_fans,
+};
 
 /// A triangle mesh in directed-edge form: connectivity only (positions stay in the soup).
 ///
@@ -106,6 +109,41 @@ impl DirectedEdgeMesh {
     /// [`Error::BadOffsets`], [`Error::IndexOutOfRange`], [`Error::TooLarge`].
     pub fn from_soup(soup: &PolygonSoup) -> Result<(DirectedEdgeMesh, BuildReport), Error> {
         let mut prep = prepare(soup, true)?;
+        // Fast path (no defects): the twins are the partner corners, and each vertex's
+        // outgoing halfedge is its fan's first corner (closed) or its clockwise-most corner.
+        if let Some(m) = match_manifold_triangles(&prep, true) {
+            let mesh = DirectedEdgeMesh {
+                tris: prep
+                    .indices
+                    .chunks_exact(3)
+                    .map(|t| [t[0], t[1], t[2]])
+                    .collect(),
+                n_edges: (m.partner.len() as u32 + m.n_boundary) / 2,
+                twin: m.partner,
+                v_out: m
+                    .fan
+                    .iter()
+                    .map(|&x| if x == NONE { NONE } else { x & !OPEN })
+                    .collect(),
+                n_input_vertices: prep.n_vertices,
+                split_origin: Vec::new(),
+                face_origin: std::mem::take(&mut prep.face_origin),
+            };
+            return Ok((mesh, prep.report));
+        }
+        Ok(Self::from_prepared(prep))
+    }
+
+    /// [`from_soup`](Self::from_soup) without the fast path (tests compare the two).
+    #[cfg(test)]
+    pub(crate) fn from_soup_general(
+        soup: &PolygonSoup,
+    ) -> Result<(DirectedEdgeMesh, BuildReport), Error> {
+        Ok(Self::from_prepared(prepare(soup, true)?))
+    }
+
+    /// The general build: sort-based twin matching with the cut policy, then the fan pass.
+    fn from_prepared(mut prep: Prepared<'_>) -> (DirectedEdgeMesh, BuildReport) {
         let n = prep.indices.len();
         // `match_edges` emits every corner exactly once: zeroed memory (no memset) will do.
         let mut twin = vec![0; n];
@@ -141,7 +179,7 @@ impl DirectedEdgeMesh {
             split_origin,
             face_origin: std::mem::take(&mut prep.face_origin),
         };
-        Ok((mesh, prep.report))
+        (mesh, prep.report)
     }
 
     // ----- counts -----

@@ -7,6 +7,10 @@
 //! smaller endpoint with one counting sort (CSR), each bucket (a handful of entries) is sorted
 //! by the larger endpoint, and equal keys are the halfedges of one undirected edge. All passes
 //! are sequential over faces or vertices; random access is limited to the per-vertex buckets.
+//!
+//! Fast path ([`match_manifold_triangles`]): for a triangle soup without edge or vertex
+//! defects (the common case), one bucket of corners per vertex gives twins and fans at once;
+//! any defect sends the build to the general path above, so results never depend on the path.
 
 use std::borrow::Cow;
 
@@ -32,9 +36,6 @@ pub(crate) struct Prepared<'a> {
     pub n_vertices: u32,
     /// Number of kept corners around each input vertex (its outgoing face halfedges).
     pub deg: Vec<u32>,
-    /// CSR start of each vertex's bucket of undirected-edge entries (keyed by the smaller
-    /// endpoint); `n_vertices + 1` entries.
-    pub bucket_start: Vec<u32>,
     /// Report under construction.
     pub report: BuildReport,
 }
@@ -80,7 +81,7 @@ fn repeated_vertex(p: &[u32]) -> Option<u32> {
 }
 
 /// Validates the soup, skips faces with fewer than three corners or a repeated vertex, and
-/// counts per-vertex degrees and bucket sizes. With `triangles_only`, any polygon that is not
+/// counts per-vertex degrees. With `triangles_only`, any polygon that is not
 /// a triangle is an error.
 pub(crate) fn prepare(soup: &PolygonSoup, triangles_only: bool) -> Result<Prepared<'_>, Error> {
     let n_v = soup.positions.len();
@@ -105,7 +106,6 @@ pub(crate) fn prepare(soup: &PolygonSoup, triangles_only: bool) -> Result<Prepar
     }
     let nv32 = n_v as u32;
     let mut deg = vec![0u32; n_v];
-    let mut cnt = vec![0u32; n_v + 1];
     let mut report = BuildReport::default();
     let skip_repeated = |report: &mut BuildReport, f: usize, v: u32| {
         report.skipped_faces.push(SkippedFace {
@@ -135,9 +135,6 @@ pub(crate) fn prepare(soup: &PolygonSoup, triangles_only: bool) -> Result<Prepar
             deg[a as usize] += 1;
             deg[b as usize] += 1;
             deg[c as usize] += 1;
-            cnt[a.min(b) as usize] += 1;
-            cnt[b.min(c) as usize] += 1;
-            cnt[c.min(a) as usize] += 1;
         }
     } else {
         for f in 0..offs.len() - 1 {
@@ -170,20 +167,10 @@ pub(crate) fn prepare(soup: &PolygonSoup, triangles_only: bool) -> Result<Prepar
                 skip_repeated(&mut report, f, v);
                 continue;
             }
-            for i in 0..p.len() {
-                let a = p[i];
-                let b = p[if i + 1 == p.len() { 0 } else { i + 1 }];
+            for &a in p {
                 deg[a as usize] += 1;
-                cnt[a.min(b) as usize] += 1;
             }
         }
-    }
-    // Exclusive prefix sum: cnt becomes the bucket starts.
-    let mut acc = 0u32;
-    for c in cnt.iter_mut() {
-        let n = *c;
-        *c = acc;
-        acc += n;
     }
     let (indices, offsets, face_origin) = if report.skipped_faces.is_empty() {
         (
@@ -192,7 +179,7 @@ pub(crate) fn prepare(soup: &PolygonSoup, triangles_only: bool) -> Result<Prepar
             Vec::new(),
         )
     } else {
-        let mut ki = Vec::with_capacity(acc as usize);
+        let mut ki = Vec::with_capacity(idx.len());
         let mut ko = Vec::with_capacity(offs.len() - report.skipped_faces.len());
         let mut fo = Vec::with_capacity(ko.capacity());
         ko.push(0u32);
@@ -221,7 +208,6 @@ pub(crate) fn prepare(soup: &PolygonSoup, triangles_only: bool) -> Result<Prepar
         face_origin,
         n_vertices: nv32,
         deg,
-        bucket_start: cnt,
         report,
     })
 }
@@ -254,11 +240,27 @@ fn sort_bucket(b: &mut [u64]) {
 /// Corner `c` denotes the directed edge from `indices[c]` to the next corner of its face.
 pub(crate) fn match_edges(prep: &mut Prepared<'_>, mut emit: impl FnMut(u32, u32)) {
     let n_v = prep.n_vertices as usize;
-    let n = *prep.bucket_start.last().unwrap_or(&0) as usize;
+    let idx = &prep.indices[..];
+    // CSR start of each vertex's bucket of undirected-edge entries (keyed by the smaller
+    // endpoint); `n_vertices + 1` entries.
+    let mut bucket_start = vec![0u32; n_v + 1];
+    for w in prep.offsets.windows(2) {
+        let (s, e) = (w[0] as usize, w[1] as usize);
+        for c in s..e {
+            let b = if c + 1 == e { idx[s] } else { idx[c + 1] };
+            bucket_start[idx[c].min(b) as usize] += 1;
+        }
+    }
+    let mut acc = 0u32;
+    for c in bucket_start.iter_mut() {
+        let n = *c;
+        *c = acc;
+        acc += n;
+    }
+    let n = acc as usize;
     let mut entries = vec![0u64; n];
     {
-        let mut cursor = prep.bucket_start[..n_v].to_vec();
-        let idx = &prep.indices[..];
+        let mut cursor = bucket_start[..n_v].to_vec();
         let mut push = |c: usize, a: u32, b: u32| {
             let (lo, hi, dir) = (a.min(b), a.max(b), u64::from(a > b));
             let pos = &mut cursor[lo as usize];
@@ -285,7 +287,7 @@ pub(crate) fn match_edges(prep: &mut Prepared<'_>, mut emit: impl FnMut(u32, u32
     let corner = |x: u64| ((x & 0xffff_ffff) >> 1) as u32;
     let dir = |x: u64| x & 1;
     let mut rare: Vec<(u32, usize, usize)> = Vec::new();
-    for (lo, w) in prep.bucket_start.windows(2).enumerate() {
+    for (lo, w) in bucket_start.windows(2).enumerate() {
         let (s, e) = (w[0] as usize, w[1] as usize);
         let bucket = &mut entries[s..e];
         sort_bucket(bucket);
@@ -500,4 +502,185 @@ pub(crate) fn split_fans<G: FanGraph>(
         g.set_fan(w, open.then_some(start), end);
     }
     origin
+}
+
+/// Largest vertex degree (kept corners at a vertex) the manifold fast path handles; a vertex
+/// with more sends the whole build to the general path.
+const FAST_MAX_DEG: usize = 64;
+
+/// Flag of [`ManifoldTriangles::fan`] entries whose fan is open (the vertex is on the boundary).
+pub(crate) const OPEN: u32 = 1 << 31;
+
+/// The twins and fans of a triangle soup without defects, from [`match_manifold_triangles`].
+pub(crate) struct ManifoldTriangles {
+    /// Corner → opposite corner (the other face's corner of the same edge, reversed), or
+    /// [`NONE`] on the boundary. Corner `c` denotes the directed edge from `indices[c]` to the
+    /// next corner of its face.
+    pub partner: Vec<u32>,
+    /// Per input vertex: [`NONE`] if isolated; for a closed fan its first corner (in face
+    /// order); for an open fan [`OPEN`] | its clockwise-most corner (the one whose edge has no
+    /// partner) with `open_at_start`, else [`OPEN`] | the corner before its
+    /// counter-clockwise-most corner (whose edge, into the vertex, has no partner).
+    pub fan: Vec<u32>,
+    /// Number of corners without a partner.
+    pub n_boundary: u32,
+}
+
+/// The corner before corner `c` in its triangle.
+#[inline]
+fn tri_prev(c: u32) -> u32 {
+    if c.is_multiple_of(3) { c + 2 } else { c - 1 }
+}
+
+/// Fast path of the build for the common case: all kept faces are triangles, every edge has
+/// one face or two of opposite direction, and every vertex has a single fan (and degree at
+/// most [`FAST_MAX_DEG`]). Returns `None` as soon as any of this fails; the caller then runs
+/// the general path ([`match_edges`], [`split_fans`]), which this result equals otherwise.
+///
+/// One counting sort buckets the corners by their vertex (in face order within a bucket), and
+/// each bucket alone then gives both the twins and the fan: corner `j` at `v` leaves along
+/// `v → w_j` (`w_j` its next corner's vertex) and corner `i` at `v` arrives along `u_i → v`
+/// (`u_i` its previous corner's vertex). The twin of `v → w_j` is the edge `w_j → v` of the
+/// corner `i` with `u_i == w_j`, the clockwise neighbour of `j` in the fan. With the `w` and
+/// the `u` of a bucket each distinct, every edge at `v` is manifold and these links form
+/// disjoint paths and cycles; one path or one cycle covering the bucket is a single fan.
+/// All random access is thus limited to one bucket and the faces around its vertex.
+pub(crate) fn match_manifold_triangles(
+    prep: &Prepared<'_>,
+    open_at_start: bool,
+) -> Option<ManifoldTriangles> {
+    debug_assert!(prep.all_triangles);
+    let idx = &prep.indices[..];
+    let n_c = idx.len();
+    // pos[v]: inclusive prefix sum of the degrees (the end of v's bucket); the scatter below
+    // runs over the corners backwards and decrements, leaving pos[v] at the bucket's start
+    // and the corners of each bucket in face order. pos[n_v] is the total.
+    let mut pos: Vec<u32> = Vec::with_capacity(prep.deg.len() + 1);
+    let mut acc = 0u32;
+    for &d in &prep.deg {
+        acc += d;
+        pos.push(acc);
+    }
+    pos.push(acc);
+    let mut bucket = vec![0u32; n_c];
+    for (f, t) in idx.chunks_exact(3).enumerate().rev() {
+        let c = 3 * f as u32;
+        for k in (0..3).rev() {
+            let p = &mut pos[t[k] as usize];
+            *p -= 1;
+            bucket[*p as usize] = c + k as u32;
+        }
+    }
+    // Every corner's partner is written once, from the bucket of its vertex.
+    let mut partner = vec![0u32; n_c];
+    let mut fan = Vec::with_capacity(prep.deg.len());
+    let mut n_boundary = 0u32;
+    // Per entry of a bucket: w, u and the previous corner (whose edge is u -> v).
+    let mut ws = [0u32; FAST_MAX_DEG];
+    let mut us = [0u32; FAST_MAX_DEG];
+    // Hash table u -> entry index, emptied (key NONE) after each bucket.
+    const SLOTS: usize = 256;
+    let mut table = [(NONE, 0u8); SLOTS];
+    let slot = |u: u32| (u.wrapping_mul(0x9E37_79B1) >> 24) as usize;
+    let mut cps = [0u32; FAST_MAX_DEG];
+    // Clockwise neighbour (index in the bucket) of each entry, if any.
+    let mut pred = [0u8; FAST_MAX_DEG];
+    for w in pos.windows(2) {
+        let b = &bucket[w[0] as usize..w[1] as usize];
+        let d = b.len();
+        if d == 0 {
+            fan.push(NONE);
+            continue;
+        }
+        if d > FAST_MAX_DEG {
+            return None;
+        }
+        for (((&c, w), u), cp) in b.iter().zip(&mut ws).zip(&mut us).zip(&mut cps) {
+            let base = c / 3 * 3;
+            let n = if c - base == 2 { base } else { c + 1 };
+            let p = if c == base { base + 2 } else { c - 1 };
+            *w = idx[n as usize];
+            *u = idx[p as usize];
+            *cp = p;
+        }
+        // `is_pred`: entries that are some entry's clockwise neighbour; each may be only one.
+        let mut is_pred = 0u64;
+        let mut n_start = 0;
+        let mut start = 0;
+        // The entry i with u_i == w_j, found in a small hash table of the u's (a scan of the
+        // bucket if two u's share a slot, which also catches repeated u's).
+        let mut collided = false;
+        for (i, &u) in us[..d].iter().enumerate() {
+            let s = slot(u);
+            collided |= table[s].0 != NONE;
+            table[s] = (u, i as u8);
+        }
+        for (j, (&wj, pj)) in ws[..d].iter().zip(&mut pred).enumerate() {
+            let mask = if collided {
+                let mut mask = 0u64;
+                for (k, &u) in us[..d].iter().enumerate() {
+                    mask |= u64::from(u == wj) << k;
+                }
+                mask
+            } else {
+                let (u, i) = table[slot(wj)];
+                u64::from(u == wj) << i
+            };
+            if mask == 0 {
+                partner[b[j] as usize] = NONE;
+                n_start += 1;
+                start = j;
+            } else if mask & (mask - 1) == 0 && is_pred & mask == 0 {
+                is_pred |= mask;
+                let i = mask.trailing_zeros() as usize;
+                *pj = i as u8;
+                partner[b[j] as usize] = cps[i];
+            } else {
+                // An edge traversed twice in one direction: not manifold.
+                return None;
+            }
+        }
+        for &u in &us[..d] {
+            table[slot(u)].0 = NONE;
+        }
+        // The links form paths and cycles; walk clockwise through the one holding entry 0
+        // (closed: all entries have a clockwise neighbour) or through the single path, from
+        // its counter-clockwise-most entry (the one that is nobody's clockwise neighbour) to
+        // `start`. It must cover the bucket.
+        let mut count = 1;
+        let out = match n_start {
+            0 => {
+                let mut x = pred[0] as usize;
+                while x != 0 && count <= d {
+                    x = pred[x] as usize;
+                    count += 1;
+                }
+                b[0]
+            }
+            1 => {
+                let end = (!is_pred).trailing_zeros() as usize;
+                let mut x = end;
+                while x != start && count <= d {
+                    x = pred[x] as usize;
+                    count += 1;
+                }
+                OPEN | if open_at_start {
+                    b[start]
+                } else {
+                    tri_prev(b[end])
+                }
+            }
+            _ => return None,
+        };
+        if count != d {
+            return None;
+        }
+        fan.push(out);
+        n_boundary += n_start;
+    }
+    Some(ManifoldTriangles {
+        partner,
+        fan,
+        n_boundary,
+    })
 }

@@ -408,9 +408,14 @@ fn check_directed(d: &DirectedEdgeMesh, r: &BuildReport, soup: &PolygonSoup) {
 fn build(soup: &PolygonSoup) -> (SurfaceMesh, BuildReport) {
     let (m, r) = SurfaceMesh::from_soup(soup).expect("valid soup");
     check_surface(&m, &r, soup);
+    // The manifold-triangle fast path gives exactly what the general path gives.
+    let general = SurfaceMesh::from_soup_general(soup).expect("valid soup");
+    assert_eq!((&m, &r), (&general.0, &general.1), "fast path differs");
     if soup.is_triangle_mesh() {
         let (d, rd) = DirectedEdgeMesh::from_soup(soup).expect("triangle soup");
         check_directed(&d, &rd, soup);
+        let general = DirectedEdgeMesh::from_soup_general(soup).expect("triangle soup");
+        assert_eq!((&d, &rd), (&general.0, &general.1), "fast path differs");
     }
     (m, r)
 }
