@@ -4,9 +4,9 @@ use std::io::{self, Write};
 use std::path::Path;
 
 use anyhow::Result;
-use egregium::core::diagnosis::diagnose;
+use egregium::core::diagnosis::{Diagnosis, diagnose};
 use egregium::io::{Encoding, Format, Loaded, NonFinite, ReadOptions, Warning, WriteOptions};
-use serde_json::{Value, json};
+use serde::Serialize;
 
 use crate::args::{AnalyzeArgs, ConvertArgs, FormatArg, InfoArgs};
 use crate::report::{Section, diagnosis_sections, write_sections};
@@ -69,6 +69,17 @@ impl Input {
         print_warnings(&self.name, &self.loaded.warnings);
     }
 
+    /// What the analysis reports about its input.
+    fn summary(&self) -> InputSummary {
+        InputSummary {
+            file: self.name.clone(),
+            embedded: self.embedded,
+            format: self.loaded.format.extension(),
+            encoding: encoding_key(self.loaded.encoding),
+            n_warnings: self.loaded.warnings.len(),
+        }
+    }
+
     /// The "Input" section of a human report.
     fn section(&self) -> Section {
         Section::new("Input")
@@ -83,17 +94,21 @@ impl Input {
             )
             .line("reader warnings", self.loaded.warnings.len().to_string())
     }
+}
 
-    /// The input as JSON.
-    fn json(&self) -> Value {
-        json!({
-            "file": self.name,
-            "embedded": self.embedded,
-            "format": self.loaded.format.extension(),
-            "encoding": encoding_key(self.loaded.encoding),
-            "n_warnings": self.loaded.warnings.len(),
-        })
-    }
+/// The input of an analysis, as `analyze --json` prints it.
+#[derive(Debug, Serialize)]
+pub struct InputSummary {
+    /// The file name as given, or the default mesh's name.
+    pub file: String,
+    /// Whether this is the embedded default mesh.
+    pub embedded: bool,
+    /// The format read, as its extension (`obj`, `ply`, `stl`, `off`).
+    pub format: &'static str,
+    /// `ascii`, `binary_little_endian` or `binary_big_endian`.
+    pub encoding: &'static str,
+    /// How many warnings the reader reported.
+    pub n_warnings: usize,
 }
 
 /// Prints reader warnings on stderr: `egregium: warning: FILE: message (line N)`, the first
@@ -129,20 +144,21 @@ fn encoding_key(e: Encoding) -> &'static str {
     }
 }
 
-/// The diagnosis of a loaded mesh, serialized: the keys of `info --json`.
-fn diagnosis_json(loaded: &Loaded) -> Result<Value> {
-    Ok(serde_json::to_value(diagnose(&loaded.soup))?)
+/// Sections of the human report for a diagnosis, from its serialized form.
+fn diagnosis_report(d: &Diagnosis) -> Result<Vec<Section>> {
+    Ok(diagnosis_sections(&serde_json::to_value(d)?))
 }
 
 /// `egregium info`.
 pub fn info(args: &InfoArgs, out: &mut dyn Write) -> Result<()> {
     let input = Input::read(&args.file, args.format, args.keep_non_finite)?;
-    let diagnosis = diagnosis_json(&input.loaded)?;
+    let diagnosis = diagnose(&input.loaded.soup);
     if args.json {
+        // Serialized from the struct itself, so the keys keep their declaration order.
         writeln!(out, "{}", serde_json::to_string_pretty(&diagnosis)?)?;
     } else {
         let mut sections = vec![input.section()];
-        sections.extend(diagnosis_sections(&diagnosis));
+        sections.extend(diagnosis_report(&diagnosis)?);
         write_sections(out, &sections)?;
     }
     Ok(())
@@ -162,6 +178,15 @@ pub fn convert(args: &ConvertArgs, out: &mut dyn Write) -> Result<()> {
         format: args.to.map(Format::from),
         encoding,
     };
+    // Say what the target format cannot hold before writing it (the writer leaves it out).
+    let target = opts.format.or_else(|| Format::from_path(&args.output).ok());
+    if let Some(format) = target {
+        let mut err = io::stderr().lock();
+        for what in egregium::io::dropped_by(format, &input.loaded.soup) {
+            // Each entry reads "FORMAT cannot hold …; not written".
+            let _ = writeln!(err, "egregium: warning: {}: {what}", args.output.display());
+        }
+    }
     egregium::io::write(&args.output, &input.loaded.soup, &opts)?;
     let soup = &input.loaded.soup;
     writeln!(
@@ -180,34 +205,23 @@ fn count(n: usize, one: &str, many: &str) -> String {
     format!("{n} {}", if n == 1 { one } else { many })
 }
 
-/// What `analyze` found. Later capabilities (curvature, symmetry, rendering) add members.
+/// What `analyze` found, as `analyze --json` prints it: `input`, then one member per
+/// capability. Later capabilities (curvature, symmetry, rendering) add members.
+#[derive(Debug, Serialize)]
 pub struct Analysis {
     /// What was analysed.
-    pub input: Input,
-    /// The topology and defect diagnosis, serialized.
-    pub diagnosis: Value,
+    pub input: InputSummary,
+    /// The topology and defect diagnosis (the keys of `info --json`).
+    pub diagnosis: Diagnosis,
 }
 
 impl Analysis {
     /// Analyses a loaded mesh.
-    pub fn run(input: Input) -> Result<Self> {
-        let diagnosis = diagnosis_json(&input.loaded)?;
-        Ok(Self { input, diagnosis })
-    }
-
-    /// The whole analysis as one JSON object: `input`, then one member per capability.
-    pub fn json(&self) -> Value {
-        json!({
-            "input": self.input.json(),
-            "diagnosis": self.diagnosis,
-        })
-    }
-
-    /// The human report.
-    pub fn sections(&self) -> Vec<Section> {
-        let mut s = vec![self.input.section()];
-        s.extend(diagnosis_sections(&self.diagnosis));
-        s
+    pub fn run(input: &Input) -> Self {
+        Self {
+            input: input.summary(),
+            diagnosis: diagnose(&input.loaded.soup),
+        }
     }
 }
 
@@ -223,11 +237,13 @@ pub fn analyze(args: &AnalyzeArgs, out: &mut dyn Write) -> Result<()> {
             Input::default_mesh()?
         }
     };
-    let analysis = Analysis::run(input)?;
+    let analysis = Analysis::run(&input);
     if args.json {
-        writeln!(out, "{}", serde_json::to_string_pretty(&analysis.json())?)?;
+        writeln!(out, "{}", serde_json::to_string_pretty(&analysis)?)?;
     } else {
-        write_sections(out, &analysis.sections())?;
+        let mut sections = vec![input.section()];
+        sections.extend(diagnosis_report(&analysis.diagnosis)?);
+        write_sections(out, &sections)?;
     }
     Ok(())
 }

@@ -17,6 +17,10 @@ fn obj_ply_obj_round_trip_is_exact() {
         ("--ascii", "format ascii 1.0"),
     ] {
         let r = egregium(t.dir(), ["convert", "cube.obj", "cube.ply", flag]).success();
+        assert!(
+            r.stderr.is_empty(),
+            "PLY holds everything the cube has: {r:#?}"
+        );
         assert!(r.stdout.contains(": 8 vertices, 6 faces"), "{r:#?}");
         let ply = read(&t, "cube.ply");
         let text = String::from_utf8_lossy(&ply);
@@ -123,4 +127,21 @@ fn binary_text_only_formats_is_one_error_line() {
             "{r:#?}"
         );
     }
+}
+
+#[test]
+fn what_the_target_cannot_hold_is_a_warning_naming_it() {
+    let t = TempDir::new("convert-dropped");
+    t.write(
+        "cube.obj",
+        CUBE_OBJ.replace("f 1 4 3 2", "g box\nf 1 4 3 2"),
+    );
+    let r = egregium(t.dir(), ["convert", "cube.obj", "cube.ply"]).success();
+    let lines = r.stderr_lines();
+    assert_eq!(lines.len(), 1, "{r:#?}");
+    assert!(
+        lines[0].starts_with("egregium: warning: cube.ply: PLY cannot hold ")
+            && lines[0].contains("group"),
+        "{r:#?}"
+    );
 }

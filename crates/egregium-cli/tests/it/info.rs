@@ -13,6 +13,12 @@ fn json_of_a_generated_cube_has_every_key_and_the_right_values() {
     t.write("cube.obj", CUBE_OBJ);
     let r = egregium(t.dir(), ["info", "cube.obj", "--json"]).success();
     assert!(r.stderr.is_empty(), "{r:#?}");
+    // Keys in the order the Diagnosis declares them, not sorted.
+    assert!(
+        r.stdout.starts_with("{\n  \"n_vertices\": 8,\n"),
+        "{}",
+        r.stdout
+    );
     let d = r.json();
     assert_diagnosis_keys(&d, "cube.obj");
     assert_eq!(d["n_vertices"], 8);
