@@ -58,7 +58,9 @@
 //! `f32`, so positions are rounded to the nearest `f32`; ASCII writes the shortest decimal
 //! text that reads back as the same `f64`. A triangle soup whose vertices are all
 //! referenced, pairwise distinct and numbered by first appearance (what the reader
-//! produces) reads back identical after a write.
+//! produces) reads back identical after a write. ASCII solid names are written as the
+//! reader reads them: first line only, control characters (a binary header's NULs) as
+//! spaces, trimmed.
 
 use std::io::Write;
 
@@ -656,14 +658,24 @@ fn push_xyz(out: &mut Vec<u8>, p: [f64; 3]) {
     }
 }
 
+/// A name as the ASCII reader reads it back: its first line, control characters (binary
+/// headers often hold NULs) turned into spaces, trimmed.
+fn solid_name(s: &str) -> String {
+    let line = s.lines().next().unwrap_or("");
+    let clean: String = line
+        .chars()
+        .map(|c| if c.is_control() && c != '\t' { ' ' } else { c })
+        .collect();
+    clean.trim().to_string()
+}
+
 fn write_ascii(w: &mut dyn Write, soup: &PolygonSoup) -> Result<(), Error> {
-    let default_name = first_comment(soup);
+    let default_name = solid_name(first_comment(soup));
     let objects = soup.attributes.face_objects.as_ref();
-    let name_of = |f: usize| -> &str {
+    let name_of = |f: usize| -> String {
         objects
             .and_then(|o| o.name(f))
-            .map(|s| s.lines().next().unwrap_or("").trim_end())
-            .unwrap_or(default_name)
+            .map_or_else(|| default_name.clone(), solid_name)
     };
     let label_of = |f: usize| objects.map_or(FaceLabels::NONE, |o| o.labels[f]);
     let mut out = Vec::with_capacity(1 << 16);
@@ -673,7 +685,11 @@ fn write_ascii(w: &mut dyn Write, soup: &PolygonSoup) -> Result<(), Error> {
     // One solid per run of faces with the same object label (one solid in all without
     // labels).
     loop {
-        let name = if n == 0 { default_name } else { name_of(f) };
+        let name = if n == 0 {
+            default_name.clone()
+        } else {
+            name_of(f)
+        };
         let label = if n == 0 {
             FaceLabels::NONE
         } else {

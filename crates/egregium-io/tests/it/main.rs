@@ -1,5 +1,6 @@
 //! Integration tests of egregium-io: one test binary, one module per format.
 
+mod corpus;
 mod obj;
 mod off;
 mod ply;

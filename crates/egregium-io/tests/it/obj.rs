@@ -2,49 +2,26 @@
 //! empty file, BOM, UTF-16, `u32::MAX`, faces of 0–2 corners, NaN/Inf), round trips of the
 //! repository's and `../shared/meshes`' OBJ files, PLY → OBJ → soup, and the parse timing.
 
+use crate::corpus::{self, keep};
 use egregium_io::{
-    Error, Format, Loaded, Location, NonFinite, PolygonSoup, ReadOptions, WarningKind,
-    WriteOptions, read, read_bytes, read_with, write_to,
+    Format, Loaded, Location, PolygonSoup, ReadOptions, WarningKind, read, read_bytes, read_with,
 };
 
 fn bad(name: &str) -> std::path::PathBuf {
-    egregium_testkit::data(&format!("bad/obj/{name}"))
+    corpus::bad(Format::Obj, name)
 }
 
-/// Reads a corpus file that must fail; returns the location and reason, checking that the
-/// error names the file and says OBJ.
+/// Reads a corpus file that must fail; returns the location and reason.
 fn fails(name: &str) -> (Location, String) {
     fails_with(name, &ReadOptions::default())
 }
 
 fn fails_with(name: &str, opts: &ReadOptions) -> (Location, String) {
-    let path = bad(name);
-    match read_with(&path, opts) {
-        Err(Error::Parse {
-            path: Some(p),
-            format: Format::Obj,
-            location,
-            reason,
-        }) => {
-            assert_eq!(p, path);
-            (location, reason)
-        }
-        Err(e) => panic!("{name}: unexpected error {e}"),
-        Ok(l) => panic!("{name}: read {} faces, expected an error", l.soup.n_faces()),
-    }
-}
-
-fn keep() -> ReadOptions {
-    ReadOptions {
-        non_finite: NonFinite::Keep,
-        ..ReadOptions::default()
-    }
+    corpus::fails_with(Format::Obj, name, opts)
 }
 
 fn obj_text(soup: &PolygonSoup) -> Vec<u8> {
-    let mut out = Vec::new();
-    write_to(&mut out, soup, Format::Obj, &WriteOptions::default()).unwrap();
-    out
+    corpus::encode(soup, Format::Obj, None)
 }
 
 /// read → write → read gives an equal soup, and writing again gives the same bytes.

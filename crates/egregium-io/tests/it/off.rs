@@ -1,6 +1,7 @@
 //! OFF: the bad-input corpus (`tests/data/bad/off`), the real `fertility.off` when
 //! `../shared/meshes` is present, and round trips (fixed and property-based).
 
+use crate::corpus;
 use egregium_core::ScalarType;
 use egregium_io::{
     Encoding, Error, Format, Loaded, Location, NonFinite, PolygonSoup, ReadOptions, WarningKind,
@@ -9,30 +10,16 @@ use egregium_io::{
 use proptest::prelude::*;
 
 fn bad(name: &str) -> std::path::PathBuf {
-    egregium_testkit::data(&format!("bad/off/{name}"))
+    corpus::bad(Format::Off, name)
 }
 
+/// Reads a corpus file that must fail; returns the location and reason.
 fn fails(name: &str) -> (Location, String) {
-    let path = bad(name);
-    match read(&path) {
-        Err(Error::Parse {
-            path: Some(p),
-            format: Format::Off,
-            location,
-            reason,
-        }) => {
-            assert_eq!(p, path);
-            (location, reason)
-        }
-        Err(e) => panic!("{name}: unexpected error {e}"),
-        Ok(l) => panic!("{name}: read {} faces, expected an error", l.soup.n_faces()),
-    }
+    corpus::fails_with(Format::Off, name, &ReadOptions::default())
 }
 
 fn write(soup: &PolygonSoup) -> Vec<u8> {
-    let mut out = Vec::new();
-    write_to(&mut out, soup, Format::Off, &WriteOptions::default()).unwrap();
-    out
+    corpus::encode(soup, Format::Off, None)
 }
 
 fn reread(bytes: &[u8]) -> Loaded {

@@ -3,46 +3,21 @@
 //! round trips of the repository's and `../shared/meshes`' PLY files in every encoding, and
 //! a property test of read → write → read over random soups with random extra properties.
 
+use crate::corpus::{self, keep};
 use egregium_core::{Element, Property, PropertyData, ScalarType};
 use egregium_io::{
-    Encoding, Error, Format, Loaded, Location, NonFinite, PolygonSoup, ReadOptions, WarningKind,
-    WriteOptions, read, read_bytes, read_with, write_to,
+    Encoding, Format, Loaded, Location, PolygonSoup, ReadOptions, WarningKind, WriteOptions, read,
+    read_bytes, read_with, write_to,
 };
 use proptest::prelude::*;
 
 fn bad(name: &str) -> std::path::PathBuf {
-    egregium_testkit::data(&format!("bad/ply/{name}"))
+    corpus::bad(Format::Ply, name)
 }
 
-fn keep() -> ReadOptions {
-    ReadOptions {
-        non_finite: NonFinite::Keep,
-        ..ReadOptions::default()
-    }
-}
-
-/// Reads a corpus file that must fail; checks the error names the file and says PLY.
+/// Reads a corpus file that must fail; returns the location and reason.
 fn fails_with(name: &str, opts: &ReadOptions) -> (Location, String) {
-    let path = bad(name);
-    match read_with(&path, opts) {
-        Err(e @ Error::Parse { .. }) => {
-            let shown = e.to_string();
-            let Error::Parse {
-                path: Some(p),
-                format: Format::Ply,
-                location,
-                reason,
-            } = e
-            else {
-                panic!("{name}: error without path or format: {shown}");
-            };
-            assert_eq!(p, path);
-            assert!(shown.contains(name) && shown.contains(&location.to_string()));
-            (location, reason)
-        }
-        Err(e) => panic!("{name}: unexpected error {e}"),
-        Ok(l) => panic!("{name}: read {} faces, expected an error", l.soup.n_faces()),
-    }
+    corpus::fails_with(Format::Ply, name, opts)
 }
 
 fn fails(name: &str) -> (Location, String) {

@@ -229,3 +229,16 @@ fn an_empty_face_read_from_ply_is_refused_by_the_obj_writer() {
         assert_eq!(back.soup.offsets, l.soup.offsets, "{f}");
     }
 }
+
+/// A binary STL header with control bytes (as binary files often have) becomes a solid name
+/// the ASCII reader accepts: found by the `stl` property test.
+#[test]
+fn binary_header_with_control_bytes_converts_to_ascii_stl() {
+    let mut s = egregium_testkit::octahedron();
+    s.attributes.comments = vec!["made by\0\u{1} tool\u{7f}".into()];
+    let ascii = Some(Encoding::Ascii);
+    let text = crate::corpus::encode(&s, Format::Stl, ascii);
+    let back = read_bytes(&text, Format::Stl, &ReadOptions::default()).expect("reads back");
+    assert_eq!(back.soup.attributes.comments, ["made by   tool"]);
+    assert_eq!(crate::corpus::encode(&back.soup, Format::Stl, ascii), text);
+}

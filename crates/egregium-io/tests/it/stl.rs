@@ -1,55 +1,27 @@
 //! STL: the bad-input corpus (`tests/data/bad/stl`, rows of perf-reliability.md §2.2), the
 //! real meshes of `../shared/meshes` when present, round trips, and the read + weld timing.
 
+use crate::corpus::{self, keep};
 use egregium_io::{
-    Encoding, Error, Format, Loaded, Location, NonFinite, PolygonSoup, ReadOptions, WarningKind,
-    WriteOptions, read, read_bytes, read_with, write_to,
+    Encoding, Format, Loaded, Location, PolygonSoup, ReadOptions, WarningKind, read, read_bytes,
+    read_with,
 };
 
 fn bad(name: &str) -> std::path::PathBuf {
-    egregium_testkit::data(&format!("bad/stl/{name}"))
+    corpus::bad(Format::Stl, name)
 }
 
-/// Reads a corpus file that must fail; returns the location and reason, checking that the
-/// error names the file.
+/// Reads a corpus file that must fail; returns the location and reason.
 fn fails(name: &str) -> (Location, String) {
-    let path = bad(name);
-    match read(&path) {
-        Err(Error::Parse {
-            path: Some(p),
-            format: Format::Stl,
-            location,
-            reason,
-        }) => {
-            assert_eq!(p, path);
-            (location, reason)
-        }
-        Err(e) => panic!("{name}: unexpected error {e}"),
-        Ok(l) => panic!("{name}: read {} faces, expected an error", l.soup.n_faces()),
-    }
-}
-
-fn keep() -> ReadOptions {
-    ReadOptions {
-        non_finite: NonFinite::Keep,
-        ..ReadOptions::default()
-    }
+    corpus::fails_with(Format::Stl, name, &ReadOptions::default())
 }
 
 fn binary(soup: &PolygonSoup) -> Vec<u8> {
-    let mut out = Vec::new();
-    write_to(&mut out, soup, Format::Stl, &WriteOptions::default()).unwrap();
-    out
+    corpus::encode(soup, Format::Stl, None)
 }
 
 fn ascii(soup: &PolygonSoup) -> Vec<u8> {
-    let mut out = Vec::new();
-    let opts = WriteOptions {
-        encoding: Some(Encoding::Ascii),
-        ..WriteOptions::default()
-    };
-    write_to(&mut out, soup, Format::Stl, &opts).unwrap();
-    out
+    corpus::encode(soup, Format::Stl, Some(Encoding::Ascii))
 }
 
 fn reread(bytes: &[u8]) -> Loaded {
