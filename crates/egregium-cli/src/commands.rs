@@ -5,7 +5,9 @@ use std::path::Path;
 
 use anyhow::Result;
 use egregium::core::diagnosis::{Diagnosis, diagnose};
-use egregium::io::{Encoding, Format, Loaded, NonFinite, ReadOptions, Warning, WriteOptions};
+use egregium::io::{
+    Encoding, Format, Loaded, NonFinite, ReadOptions, Warning, WarningKind, WriteOptions,
+};
 use serde::Serialize;
 
 use crate::args::{AnalyzeArgs, ConvertArgs, FormatArg, InfoArgs};
@@ -66,7 +68,14 @@ impl Input {
 
     /// Prints the reader's warnings on stderr, one line each, at most [`MAX_WARNINGS`].
     fn warn(&self) {
-        print_warnings(&self.name, &self.loaded.warnings);
+        let warnings: Vec<Warning> = self.warnings().cloned().collect();
+        print_warnings(&self.name, &warnings);
+    }
+
+    /// The reader's warnings, less its notes on what the loading convention did (the STL
+    /// weld), which the report shows instead: they are no defect of the file.
+    fn warnings(&self) -> impl Iterator<Item = &Warning> {
+        self.loaded.warnings.iter().filter(|w| !is_note(w))
     }
 
     /// What the analysis reports about its input.
@@ -76,13 +85,13 @@ impl Input {
             embedded: self.embedded,
             format: self.loaded.format.extension(),
             encoding: encoding_key(self.loaded.encoding),
-            n_warnings: self.loaded.warnings.len(),
+            n_warnings: self.warnings().count(),
         }
     }
 
     /// The "Input" section of a human report.
     fn section(&self) -> Section {
-        Section::new("Input")
+        let section = Section::new("Input")
             .line("file", &self.name)
             .line(
                 "format",
@@ -92,8 +101,18 @@ impl Input {
                     encoding_name(self.loaded.encoding)
                 ),
             )
-            .line("reader warnings", self.loaded.warnings.len().to_string())
+            .line("reader warnings", self.warnings().count().to_string());
+        self.loaded
+            .warnings
+            .iter()
+            .filter(|w| is_note(w))
+            .fold(section, |s, w| s.line("note", &w.message))
     }
+}
+
+/// Whether a reader warning only notes what the loading convention did.
+fn is_note(w: &Warning) -> bool {
+    w.kind == WarningKind::Welded
 }
 
 /// The input of an analysis, as `analyze --json` prints it.

@@ -5,6 +5,10 @@ use std::path::PathBuf;
 
 use crate::Format;
 
+/// Appended to the readers' errors about NaN or infinite coordinates.
+pub(crate) const KEEP_HINT: &str =
+    " (rejected by default; NonFinite::Keep, or --keep-non-finite, keeps it)";
+
 /// Where in a file something was found.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Location {

@@ -440,7 +440,7 @@ impl<'a> Parser<'a> {
             match self.non_finite {
                 NonFinite::Reject => {
                     return Err(self.err(format!(
-                        "non-finite number (NaN or infinity) in `{keyword}` (ReadOptions::non_finite = Keep keeps it)"
+                        "non-finite number (NaN or infinity) in `{keyword}` (rejected by default; NonFinite::Keep, or --keep-non-finite, keeps it)"
                     )));
                 }
                 NonFinite::Keep => self.non_finite_seen.add(self.stmt),

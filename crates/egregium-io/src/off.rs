@@ -54,7 +54,8 @@
 //!
 //! Keeps vertex and face order. Writes `[ST][C][N]OFF` according to the soup's vertex
 //! texture coordinates, colours and normals, face colours after each face's indices, and
-//! the comments first; numbers as the shortest text that reads back as the same `f64`, so
+//! the comments right after the keyword line (which stays the first line, as many readers
+//! require); numbers as the shortest text that reads back as the same `f64`, so
 //! read → write → read is exact for everything OFF holds. Colours are written as integers
 //! 0–255 when their scalar type is an integer type and every channel is exactly `k/255`,
 //! otherwise as floats (always with a decimal point or exponent, so that they read back as
@@ -336,7 +337,13 @@ pub fn read(bytes: &[u8], opts: &ReadOptions) -> Result<Loaded, ParseError> {
             if reject {
                 return Err(ParseError::line(
                     line,
-                    format!("non-finite coordinate ({} {} {})", p[0], p[1], p[2]),
+                    format!(
+                        "non-finite coordinate ({} {} {}){}",
+                        p[0],
+                        p[1],
+                        p[2],
+                        crate::error::KEEP_HINT
+                    ),
                 ));
             }
             if n_non_finite == 0 {
@@ -570,13 +577,6 @@ pub fn write(w: &mut dyn Write, soup: &PolygonSoup, opts: &WriteOptions) -> Resu
     }
     let a = &soup.attributes;
     let mut out = Vec::with_capacity(1 << 16);
-    for c in &a.comments {
-        for l in c.split('\n') {
-            out.extend_from_slice(b"# ");
-            out.extend_from_slice(l.trim_end().as_bytes());
-            out.push(b'\n');
-        }
-    }
     let normals = a.vertex_normals.as_deref();
     let colors = a.vertex_colors.as_deref();
     let texcoords = a.vertex_texcoords.as_deref();
@@ -590,6 +590,15 @@ pub fn write(w: &mut dyn Write, soup: &PolygonSoup, opts: &WriteOptions) -> Resu
         out.push(b'N');
     }
     out.extend_from_slice(b"OFF\n");
+    // Comments after the keyword: many readers (libigl's readOFF among them) need `OFF` on
+    // the first line.
+    for c in &a.comments {
+        for l in c.split('\n') {
+            out.extend_from_slice(b"# ");
+            out.extend_from_slice(l.trim_end().as_bytes());
+            out.push(b'\n');
+        }
+    }
     push_u64(&mut out, soup.n_vertices() as u64);
     out.push(b' ');
     push_u64(&mut out, soup.n_faces() as u64);

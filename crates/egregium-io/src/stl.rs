@@ -339,7 +339,7 @@ fn read_binary(bytes: &[u8], n: u64, opts: &ReadOptions) -> Result<Loaded, Parse
                     return Err(ParseError::byte(
                         at,
                         format!(
-                            "non-finite coordinate ({} {} {}) in corner {k} of facet {f}",
+                            "non-finite coordinate ({} {} {}) in corner {k} of facet {f} (rejected by default; NonFinite::Keep, or --keep-non-finite, keeps it)",
                             p[0], p[1], p[2]
                         ),
                     ));
@@ -487,7 +487,13 @@ fn read_ascii(bytes: &[u8], opts: &ReadOptions) -> Result<Loaded, ParseError> {
                     if reject {
                         return Err(ParseError::line(
                             line,
-                            format!("non-finite coordinate ({} {} {})", p[0], p[1], p[2]),
+                            format!(
+                                "non-finite coordinate ({} {} {}){}",
+                                p[0],
+                                p[1],
+                                p[2],
+                                crate::error::KEEP_HINT
+                            ),
                         ));
                     }
                     if n_non_finite == 0 {

@@ -107,7 +107,10 @@ fn bad_inputs_allocate_a_small_multiple_of_the_file_size() {
 fn good_meshes_allocate_a_small_multiple_of_the_file_size() {
     let dir = egregium_testkit::data("");
     let mut n = 0;
-    for e in std::fs::read_dir(&dir).expect("tests/data exists").flatten() {
+    for e in std::fs::read_dir(&dir)
+        .expect("tests/data exists")
+        .flatten()
+    {
         let path = e.path();
         let Some(f) = path
             .extension()

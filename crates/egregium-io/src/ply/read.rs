@@ -679,7 +679,7 @@ impl Sink {
                         return Err(ParseError {
                             location: loc(),
                             reason: format!(
-                                "vertex {index} has a NaN or infinite coordinate {:?} (read with NonFinite::Keep to load it)",
+                                "vertex {index} has a NaN or infinite coordinate {:?} (rejected by default; NonFinite::Keep, or --keep-non-finite, keeps it)",
                                 row.p
                             ),
                         });

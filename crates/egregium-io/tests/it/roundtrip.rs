@@ -242,3 +242,37 @@ fn binary_header_with_control_bytes_converts_to_ascii_stl() {
     assert_eq!(back.soup.attributes.comments, ["made by   tool"]);
     assert_eq!(crate::corpus::encode(&back.soup, Format::Stl, ascii), text);
 }
+
+/// A write the format refuses leaves an existing file as it was and no partial file.
+#[test]
+fn a_refused_write_leaves_the_target_untouched() {
+    let dir = std::env::temp_dir().join(format!("egregium-write-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("kept.off");
+    std::fs::write(&out, b"old contents").unwrap();
+    let binary = WriteOptions {
+        encoding: Some(Encoding::BinaryLittleEndian),
+        ..WriteOptions::default()
+    };
+    let e = egregium_io::write(&out, &egregium_testkit::octahedron(), &binary)
+        .expect_err("OFF is text only");
+    assert!(e.to_string().contains("kept.off"), "{e}");
+    assert_eq!(std::fs::read(&out).unwrap(), b"old contents");
+    let left: Vec<_> = std::fs::read_dir(&dir).unwrap().flatten().collect();
+    assert_eq!(left.len(), 1, "a partial file was left behind");
+    egregium_io::write(
+        &out,
+        &egregium_testkit::octahedron(),
+        &WriteOptions::default(),
+    )
+    .unwrap();
+    let (back, octa) = (
+        egregium_io::read(&out).unwrap().soup,
+        egregium_testkit::octahedron(),
+    );
+    assert_eq!(
+        (back.positions, back.indices),
+        (octa.positions, octa.indices)
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
