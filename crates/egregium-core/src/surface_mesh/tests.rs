@@ -625,6 +625,43 @@ fn double_cone_apex_is_split() {
 }
 
 #[test]
+fn high_valence_fans() {
+    // Vertex 0 has valence n, above the fast path's per-vertex cap (64 corners).
+    let n = 100u32;
+    let rim = |i: u32| 1 + i % n;
+    // Open disk around 0 (faces in a scrambled order), and the closed bipyramid.
+    let mut disk: Vec<Vec<u32>> = (0..n - 1).map(|i| vec![0, rim(i), rim(i + 1)]).collect();
+    disk.sort_by_key(|f| (f[1] * 37) % n);
+    let bipyramid: Vec<Vec<u32>> = (0..n)
+        .flat_map(|i| [vec![0, rim(i), rim(i + 1)], vec![n + 1, rim(i + 1), rim(i)]])
+        .collect();
+    let make = |nv: u32, faces: &[Vec<u32>]| {
+        let faces: Vec<&[u32]> = faces.iter().map(Vec::as_slice).collect();
+        soup(nv as usize, &faces)
+    };
+    let (m, r) = build(&make(n + 1, &disk));
+    assert!(r.is_manifold());
+    assert_eq!(m.valence(VertexId(0)), n as usize);
+    let (m, r) = build(&make(n + 2, &bipyramid));
+    assert!(r.is_manifold());
+    assert_eq!(m.euler_characteristic(), 2);
+    // Defects at the big vertex: a second disk on the apex (bowtie), a flipped face, a
+    // duplicated face.
+    let mut bowtie = bipyramid[..2 * n as usize].to_vec();
+    bowtie.extend((0..n).map(|i| vec![0, n + 2 + (i + 1) % n, n + 2 + i]));
+    let (_, r) = build(&make(2 * n + 2, &bowtie));
+    assert_eq!(r.non_manifold_vertices, vec![VertexId(0)]);
+    let mut flipped = bipyramid.clone();
+    flipped[4].reverse();
+    let (_, r) = build(&make(n + 2, &flipped));
+    assert!(!r.winding_conflicts.is_empty());
+    let mut doubled = bipyramid.clone();
+    doubled.push(bipyramid[6].clone());
+    let (_, r) = build(&make(n + 2, &doubled));
+    assert!(!r.non_manifold_edges.is_empty());
+}
+
+#[test]
 fn unreferenced_and_degenerate() {
     let s = soup(
         7,
@@ -1009,5 +1046,31 @@ fn speed_build() {
         time_builds("igea_loop1, shuffled faces", &shuffle_faces(&igea));
         let (m, r) = SurfaceMesh::from_soup(&igea).unwrap();
         check_surface(&m, &r, &igea);
+    }
+}
+
+/// One build of igea_loop1 for instruction counts: `EGREGIUM_BUILD=sm|de|sm-shuffled|de-shuffled`
+/// picks it; run under `valgrind --tool=callgrind --toggle-collect='*from_soup*'`.
+#[test]
+#[ignore]
+fn callgrind_build() {
+    let Some(igea) = egregium_testkit::shared_meshes()
+        .map(|p| p.join("igea_loop1.ply"))
+        .and_then(|p| read_simple_ply(&p))
+    else {
+        return;
+    };
+    let which = std::env::var("EGREGIUM_BUILD").unwrap_or_else(|_| "sm".into());
+    let s = if which.ends_with("shuffled") {
+        shuffle_faces(&igea)
+    } else {
+        igea
+    };
+    if which.starts_with("de") {
+        let (d, _) = DirectedEdgeMesh::from_soup(&s).unwrap();
+        assert_eq!(d.n_faces(), s.n_faces());
+    } else {
+        let (m, _) = SurfaceMesh::from_soup(&s).unwrap();
+        assert_eq!(m.n_faces(), s.n_faces());
     }
 }
