@@ -524,6 +524,9 @@ pub(crate) struct ManifoldTriangles {
     pub fan: Vec<u32>,
     /// Number of corners without a partner.
     pub n_boundary: u32,
+    /// The corner buckets' allocation (one `u32` per corner), handed on so that the caller
+    /// can reuse its already touched pages instead of faulting in fresh ones.
+    pub scratch: Vec<u32>,
 }
 
 /// The corner before corner `c` in its triangle.
@@ -682,5 +685,6 @@ pub(crate) fn match_manifold_triangles(
         partner,
         fan,
         n_boundary,
+        scratch: bucket,
     })
 }

@@ -195,7 +195,10 @@ impl SurfaceMesh {
         let n_f = n_c / 3;
         // Edges are numbered in order of first appearance: a corner starts a new edge unless
         // its partner comes earlier (then it is that edge's odd halfedge).
-        let mut ch: Vec<u32> = Vec::with_capacity(n_c);
+        // Fresh pages cost a fault each (about a third of the build on 1 M faces): the
+        // bucket allocation, no longer needed, holds the corner → halfedge map.
+        let mut ch: Vec<u32> = m.scratch;
+        ch.clear();
         let mut e = 0u32;
         for (c, &p) in partner.iter().enumerate() {
             let h = if p == NONE || p as usize > c {
