@@ -1,3 +1,37 @@
-//! Shape analysis (issue 4, in progress): what is left of a shape when translation, scale and
-//! rotation are filtered away — centroids, scales, PCA frames with sign rules — and the
-//! alignment of shapes in correspondence.
+//! Shape analysis (issue 4, in progress): what is left of a shape when translation, scale
+//! and rotation are filtered away (Kendall), after Laga et al., *3D Shape Analysis*, §2.2.
+//!
+//! - [`normalize`](normalize::normalize) — the similarity that takes a mesh to a canonical
+//!   pose: centre ([`Center`]: vertex mean, surface centroid, Voronoi-weighted vertices,
+//!   enclosed solid), size ([`Scale`]: unit area, unit bounding sphere about the centre,
+//!   unit minimal enclosing sphere) and rotation ([`Rotate`]: PCA of the surface or the
+//!   vertices with a deterministic third-moment sign rule and a proper rotation), with the
+//!   ambiguities the shape leaves reported, not hidden.
+//! - [`procrustes`](procrustes::procrustes) and
+//!   [`full_procrustes`](procrustes::full_procrustes) — alignment of configurations in
+//!   correspondence and Kendall's shape distances.
+//! - [`min_enclosing_sphere`] (Welzl) and the small dense linear algebra they need
+//!   ([`linalg`]: symmetric 3×3 eigen-decomposition by Jacobi rotations, signed 3×3 SVD).
+//!
+//! Conventions (those of the workspace): `f64` coordinates, polygons fan-triangulated from
+//! their first corner where triangles are needed, vertex measures over referenced vertices
+//! only. Not yet here (issue 4): planar reflection symmetry (Podolak et al.; it will add a
+//! `Rotate` variant) and the deformation energies.
+
+pub mod error;
+pub mod linalg;
+pub mod measure;
+pub mod normalize;
+pub mod procrustes;
+pub mod sphere;
+
+pub use error::Error;
+pub use measure::{centroid, covariance, enclosed_volume, vertex_voronoi_areas};
+pub use normalize::{
+    Ambiguity, Center, Moments, Normalization, NormalizeOptions, Rotate, Scale, SignRule, normalize,
+};
+pub use procrustes::{
+    FullProcrustes, Procrustes, ProcrustesOptions, Reflection, Scaling, Similarity,
+    full_procrustes, procrustes,
+};
+pub use sphere::{Sphere, min_enclosing_sphere};

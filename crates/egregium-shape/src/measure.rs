@@ -1,0 +1,480 @@
+//! Moments of a polygon soup: centroids (vertex mean, surface, Voronoi-weighted vertices,
+//! enclosed solid), covariances (vertices, continuous surface) and third moments along a
+//! direction.
+//!
+//! # Conventions
+//!
+//! - **Faces** take part when they have at least three corners; they are fan-triangulated
+//!   from their first corner, `(c0,c1,c2), (c0,c2,c3), …` (the project's convention).
+//!   Faces with fewer corners contribute nothing.
+//! - **Vertex** measures run over the *referenced* vertices: those that a face taking part
+//!   uses. Unreferenced (stray) vertices are ignored, as in the peers' `pca_vertex_*`.
+//! - **Surface** measures are exact integrals over the fan triangles of a uniform area
+//!   density: for a triangle with corners `a, b, c` and area `A`, `∫ x dA = A (a+b+c)/3`,
+//!   `∫ x xᵀ dA = A/12 (Σ v vᵀ + (Σ v)(Σ v)ᵀ)` and, for `s_i = v_i · e`,
+//!   `∫ (x·e)³ dA = A/10 Σ_{i≤j≤k} s_i s_j s_k`.
+//! - Sums are blocked compensated sums (see `linalg::Blocked`): ~1e-14 relative.
+//! - Second and third moments are taken about the measure's own mean, computed first, so
+//!   that a mesh far from the origin loses no digits to cancellation.
+
+use egregium_core::PolygonSoup;
+
+use crate::error::Error;
+use crate::linalg::{Blocked, Mat3, Sum, cross, dot, norm, sub};
+use crate::normalize::{Center, Moments};
+
+/// The centroid of a soup by the given definition (see [`Center`] for each).
+///
+/// # Errors
+/// As [`normalize`](crate::normalize::normalize) for the same centre: invalid soup,
+/// non-finite positions, no area or no referenced vertex, not closed or zero volume.
+pub fn centroid(soup: &PolygonSoup, center: Center) -> Result<[f64; 3], Error> {
+    check_soup(soup)?;
+    let surface = surface_mean(soup)?;
+    Ok(match center {
+        Center::Vertex => vertex_mean(soup, &referenced(soup))?.0,
+        Center::Area => surface.centroid,
+        Center::Voronoi => weighted_vertex_mean(soup, &voronoi_areas(soup))?,
+        Center::Volume => solid_mean(soup, surface.area)?.0,
+    })
+}
+
+/// The signed volume the surface encloses, by signed tetrahedra (see [`Center::Volume`]).
+///
+/// # Errors
+/// As [`centroid`] with [`Center::Volume`].
+pub fn enclosed_volume(soup: &PolygonSoup) -> Result<f64, Error> {
+    check_soup(soup)?;
+    let surface = surface_mean(soup)?;
+    Ok(solid_mean(soup, surface.area)?.1)
+}
+
+/// The mean and covariance matrix of the measure the PCA uses (see [`Moments`]): for
+/// [`Moments::Surface`] the surface centroid and `∫ (x−c)(x−c)ᵀ dA / A`, for
+/// [`Moments::Vertex`] the vertex mean and `Σ (x−m)(x−m)ᵀ / n` over referenced vertices.
+///
+/// # Errors
+/// Invalid soup, non-finite positions, no area (surface) or no referenced vertex.
+pub fn covariance(soup: &PolygonSoup, moments: Moments) -> Result<([f64; 3], Mat3), Error> {
+    check_soup(soup)?;
+    match moments {
+        Moments::Surface => {
+            let s = surface_mean(soup)?;
+            Ok((s.centroid, surface_covariance(soup, s.centroid, s.area)))
+        }
+        Moments::Vertex => {
+            let mask = referenced(soup);
+            let (m, n) = vertex_mean(soup, &mask)?;
+            Ok((m, vertex_covariance(soup, &mask, m, n)))
+        }
+    }
+}
+
+/// The mixed Voronoi area of every vertex (0 for unreferenced ones), libigl's
+/// `massmatrix(VORONOI)` diagonal on the fan triangles (Meyer et al. 2003): in a
+/// non-obtuse triangle each corner gets its Voronoi cell, in an obtuse one the obtuse
+/// corner gets `A/2` and the others `A/4`. They sum to the surface area.
+///
+/// # Errors
+/// [`Error::InvalidSoup`] for malformed offsets or indices.
+pub fn vertex_voronoi_areas(soup: &PolygonSoup) -> Result<Vec<f64>, Error> {
+    check_soup(soup)?;
+    Ok(voronoi_areas(soup))
+}
+
+/// Checks the soup's offsets and indices (the rest of the work indexes without failing).
+pub(crate) fn check_soup(soup: &PolygonSoup) -> Result<(), Error> {
+    let n = soup.positions.len();
+    let offsets_ok = soup.offsets.first() == Some(&0)
+        && soup.offsets.last().map(|&o| o as usize) == Some(soup.indices.len())
+        && soup.offsets.windows(2).all(|w| w[0] <= w[1]);
+    // max() vectorises where a short-circuiting all() does not
+    let indices_ok = soup
+        .indices
+        .iter()
+        .copied()
+        .max()
+        .is_none_or(|m| (m as usize) < n);
+    if offsets_ok && indices_ok {
+        return Ok(());
+    }
+    match soup.validate() {
+        Err(e) => Err(Error::InvalidSoup(e)),
+        // unreachable in practice: validate checks a superset of the above
+        Ok(()) => Err(Error::InvalidSoup(egregium_core::Error::BadOffsets {
+            face: 0,
+        })),
+    }
+}
+
+/// Calls `f(a, b, c)` for every fan triangle of every face with three corners or more.
+#[inline]
+pub(crate) fn for_each_triangle(
+    soup: &PolygonSoup,
+    mut f: impl FnMut([f64; 3], [f64; 3], [f64; 3]),
+) {
+    let (pos, idx) = (&soup.positions, &soup.indices);
+    for w in soup.offsets.windows(2) {
+        let (s, e) = (w[0] as usize, w[1] as usize);
+        if e < s + 3 {
+            continue;
+        }
+        let a = pos[idx[s] as usize];
+        for k in s + 1..e - 1 {
+            f(a, pos[idx[k] as usize], pos[idx[k + 1] as usize]);
+        }
+    }
+}
+
+/// Marks the referenced vertices (used by a face with at least three corners).
+pub(crate) fn referenced(soup: &PolygonSoup) -> Vec<bool> {
+    let mut r = vec![false; soup.positions.len()];
+    for w in soup.offsets.windows(2) {
+        let (s, e) = (w[0] as usize, w[1] as usize);
+        if e >= s + 3 {
+            for &i in &soup.indices[s..e] {
+                r[i as usize] = true;
+            }
+        }
+    }
+    r
+}
+
+/// The first vertex that takes part (referenced, or all when `mask` is `None`) and has a
+/// non-finite coordinate, as an error; `Ok` when there is none.
+pub(crate) fn find_non_finite(soup: &PolygonSoup, mask: Option<&[bool]>) -> Result<(), Error> {
+    let owned;
+    let mask = match mask {
+        Some(m) => m,
+        None => {
+            owned = referenced(soup);
+            &owned
+        }
+    };
+    match soup
+        .positions
+        .iter()
+        .zip(mask)
+        .position(|(p, &m)| m && !p.iter().all(|x| x.is_finite()))
+    {
+        Some(vertex) => Err(Error::NonFinite { vertex }),
+        None => Ok(()),
+    }
+}
+
+/// Total area and area-weighted centroid of the fan triangles.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct SurfaceMean {
+    pub area: f64,
+    pub centroid: [f64; 3],
+}
+
+/// Area and surface centroid (`∫ x dA / A`). Errors when a position is non-finite or the
+/// area is zero.
+pub(crate) fn surface_mean(soup: &PolygonSoup) -> Result<SurfaceMean, Error> {
+    let mut acc = Blocked::<4>::new();
+    for_each_triangle(soup, |a, b, c| {
+        let area = 0.5 * norm(cross(sub(b, a), sub(c, a)));
+        let w = area / 3.0;
+        acc.add(&[
+            area,
+            w * (a[0] + b[0] + c[0]),
+            w * (a[1] + b[1] + c[1]),
+            w * (a[2] + b[2] + c[2]),
+        ]);
+    });
+    let [area, x, y, z] = acc.value();
+    if !(area.is_finite() && x.is_finite() && y.is_finite() && z.is_finite()) {
+        return Err(not_finite(soup));
+    }
+    if area.is_nan() || area <= 0.0 {
+        return Err(Error::Empty {
+            what: "no face with positive area",
+        });
+    }
+    Ok(SurfaceMean {
+        area,
+        centroid: [x / area, y / area, z / area],
+    })
+}
+
+/// Mean of the referenced vertices and their number.
+pub(crate) fn vertex_mean(soup: &PolygonSoup, mask: &[bool]) -> Result<([f64; 3], usize), Error> {
+    let mut acc = Blocked::<3>::new();
+    let mut n = 0usize;
+    for (p, _) in soup.positions.iter().zip(mask).filter(|(_, m)| **m) {
+        acc.add(p);
+        n += 1;
+    }
+    if n == 0 {
+        return Err(Error::Empty {
+            what: "no referenced vertex",
+        });
+    }
+    let s = acc.value();
+    if !s.iter().all(|x| x.is_finite()) {
+        find_non_finite(soup, Some(mask))?;
+        return Err(Error::Overflow);
+    }
+    let k = n as f64;
+    Ok(([s[0] / k, s[1] / k, s[2] / k], n))
+}
+
+/// Mixed Voronoi vertex areas (Meyer, Desbrun, Schröder & Barr 2003), libigl's
+/// `massmatrix(VORONOI)` on the fan triangles: in a non-obtuse triangle each corner gets its
+/// Voronoi cell, `(|ab|² cot C + |ac|² cot B)/8` at `a`; in an obtuse one the obtuse corner
+/// gets `A/2` and the others `A/4`. Triangles of zero area contribute nothing.
+///
+/// egregium-geom will own the mass matrices; this private copy keeps the crates independent
+/// while that crate is being written (the values are those of libigl, which the tests
+/// check against the peers' totals and extremes).
+pub(crate) fn voronoi_areas(soup: &PolygonSoup) -> Vec<f64> {
+    let mut w = vec![0.0; soup.positions.len()];
+    let (pos, idx) = (&soup.positions, &soup.indices);
+    for o in soup.offsets.windows(2) {
+        let (s, e) = (o[0] as usize, o[1] as usize);
+        if e < s + 3 {
+            continue;
+        }
+        let i0 = idx[s] as usize;
+        for k in s + 1..e - 1 {
+            let (i1, i2) = (idx[k] as usize, idx[k + 1] as usize);
+            let (a, b, c) = (pos[i0], pos[i1], pos[i2]);
+            let area = 0.5 * norm(cross(sub(b, a), sub(c, a)));
+            if area.is_nan() || area <= 0.0 {
+                continue;
+            }
+            // squared lengths of the sides opposite a, b, c
+            let (la, lb, lc) = (
+                dot(sub(b, c), sub(b, c)),
+                dot(sub(c, a), sub(c, a)),
+                dot(sub(a, b), sub(a, b)),
+            );
+            let q = if la > lb + lc {
+                [0.5 * area, 0.25 * area, 0.25 * area]
+            } else if lb > lc + la {
+                [0.25 * area, 0.5 * area, 0.25 * area]
+            } else if lc > la + lb {
+                [0.25 * area, 0.25 * area, 0.5 * area]
+            } else {
+                // cot of the angle at a: (b−a)·(c−a) / (2A)
+                let inv = 1.0 / (2.0 * area);
+                let cot_a = dot(sub(b, a), sub(c, a)) * inv;
+                let cot_b = dot(sub(c, b), sub(a, b)) * inv;
+                let cot_c = dot(sub(a, c), sub(b, c)) * inv;
+                [
+                    (lc * cot_c + lb * cot_b) / 8.0,
+                    (la * cot_a + lc * cot_c) / 8.0,
+                    (lb * cot_b + la * cot_a) / 8.0,
+                ]
+            };
+            w[i0] += q[0];
+            w[i1] += q[1];
+            w[i2] += q[2];
+        }
+    }
+    w
+}
+
+/// Weighted mean of the vertices, `Σ w_v x_v / Σ w_v`.
+pub(crate) fn weighted_vertex_mean(soup: &PolygonSoup, w: &[f64]) -> Result<[f64; 3], Error> {
+    let mut acc = Blocked::<4>::new();
+    for (p, &w) in soup.positions.iter().zip(w) {
+        if w != 0.0 {
+            acc.add(&[w, w * p[0], w * p[1], w * p[2]]);
+        }
+    }
+    let [s, x, y, z] = acc.value();
+    if !(s.is_finite() && x.is_finite() && y.is_finite() && z.is_finite()) {
+        return Err(not_finite(soup));
+    }
+    if s.is_nan() || s <= 0.0 {
+        return Err(Error::Empty {
+            what: "no face with positive area",
+        });
+    }
+    Ok([x / s, y / s, z / s])
+}
+
+/// Checks that every stored polygon edge is used exactly twice, once in each direction.
+pub(crate) fn check_closed(soup: &PolygonSoup) -> Result<(), Error> {
+    // (edge = min << 32 | max, runs max → min); sorted, equal edges are adjacent
+    let mut keys: Vec<(u64, bool)> = Vec::with_capacity(soup.indices.len());
+    for w in soup.offsets.windows(2) {
+        let (s, e) = (w[0] as usize, w[1] as usize);
+        if e < s + 3 {
+            continue;
+        }
+        let p = &soup.indices[s..e];
+        for i in 0..p.len() {
+            let (a, b) = (p[i], p[(i + 1) % p.len()]);
+            let (lo, hi) = (u64::from(a.min(b)), u64::from(a.max(b)));
+            keys.push((lo << 32 | hi, a > b));
+        }
+    }
+    if keys.is_empty() {
+        return Err(Error::Empty {
+            what: "no face with three corners",
+        });
+    }
+    keys.sort_unstable();
+    let mut i = 0;
+    while i < keys.len() {
+        let edge = keys[i].0;
+        let mut j = i + 1;
+        while j < keys.len() && keys[j].0 == edge {
+            j += 1;
+        }
+        let problem = match j - i {
+            1 => Some("a boundary edge"),
+            2 if keys[i].1 == keys[i + 1].1 => Some("wound the same way by both faces"),
+            2 => None,
+            _ => Some("used more than twice"),
+        };
+        if let Some(problem) = problem {
+            return Err(Error::NotClosed {
+                a: (edge >> 32) as u32,
+                b: (edge & 0xFFFF_FFFF) as u32,
+                problem,
+            });
+        }
+        i = j;
+    }
+    Ok(())
+}
+
+/// The first corner of the first face that takes part (three corners or more).
+fn first_corner(soup: &PolygonSoup) -> Option<[f64; 3]> {
+    soup.offsets
+        .windows(2)
+        .find(|w| w[1] >= w[0] + 3)
+        .map(|w| soup.positions[soup.indices[w[0] as usize] as usize])
+}
+
+/// What to say when sums are not finite: a non-finite vertex, or else overflow.
+fn not_finite(soup: &PolygonSoup) -> Error {
+    match find_non_finite(soup, None) {
+        Err(e) => e,
+        Ok(()) => Error::Overflow,
+    }
+}
+
+/// Signed volume and centroid of the solid a closed surface encloses: a sum of signed
+/// tetrahedra `(o, a, b, c)` over the fan triangles, `o` the first corner of the first face
+/// (on a closed surface the result does not depend on `o`; taking it on the surface keeps
+/// the rounding relative to the shape's size rather than to its distance from the origin).
+pub(crate) fn solid_mean(soup: &PolygonSoup, area: f64) -> Result<([f64; 3], f64), Error> {
+    check_closed(soup)?;
+    let o = first_corner(soup).ok_or(Error::Empty {
+        what: "no face with three corners",
+    })?;
+    let mut acc = Blocked::<4>::new();
+    let mut abs = Sum::default();
+    for_each_triangle(soup, |a, b, c| {
+        let (a, b, c) = (sub(a, o), sub(b, o), sub(c, o));
+        let v = dot(a, cross(b, c)) / 6.0;
+        abs.add(v.abs());
+        let w = v / 4.0;
+        acc.add(&[
+            v,
+            w * (a[0] + b[0] + c[0]),
+            w * (a[1] + b[1] + c[1]),
+            w * (a[2] + b[2] + c[2]),
+        ]);
+    });
+    let [vol, x, y, z] = acc.value();
+    if !(vol.is_finite() && x.is_finite() && y.is_finite() && z.is_finite()) {
+        return Err(not_finite(soup));
+    }
+    // zero to rounding: below 1e-12 of the volume scale A^{3/2}, or below what the rounding
+    // of the tetrahedra (~ε each, summed) could produce
+    let threshold = (1e-12 * area.powf(1.5)).max(64.0 * f64::EPSILON * abs.value());
+    if vol.abs() <= threshold {
+        return Err(Error::ZeroVolume {
+            volume: vol,
+            threshold,
+        });
+    }
+    Ok(([o[0] + x / vol, o[1] + y / vol, o[2] + z / vol], vol))
+}
+
+/// `∫ (x−c)(x−c)ᵀ dA / A`: the covariance of the uniform area measure about `c`.
+pub(crate) fn surface_covariance(soup: &PolygonSoup, c: [f64; 3], area: f64) -> Mat3 {
+    let mut acc = Blocked::<6>::new();
+    for_each_triangle(soup, |a, b, d| {
+        let w = 0.5 * norm(cross(sub(b, a), sub(d, a))) / 12.0;
+        let (p, q, r) = (sub(a, c), sub(b, c), sub(d, c));
+        let s = [p[0] + q[0] + r[0], p[1] + q[1] + r[1], p[2] + q[2] + r[2]];
+        let m = |i: usize, j: usize| p[i] * p[j] + q[i] * q[j] + r[i] * r[j] + s[i] * s[j];
+        acc.add(&[
+            w * m(0, 0),
+            w * m(0, 1),
+            w * m(0, 2),
+            w * m(1, 1),
+            w * m(1, 2),
+            w * m(2, 2),
+        ]);
+    });
+    sym_from(acc.value(), 1.0 / area)
+}
+
+/// `Σ (x−c)(x−c)ᵀ / n` over the referenced vertices.
+pub(crate) fn vertex_covariance(soup: &PolygonSoup, mask: &[bool], c: [f64; 3], n: usize) -> Mat3 {
+    let mut acc = Blocked::<6>::new();
+    for (p, _) in soup.positions.iter().zip(mask).filter(|(_, m)| **m) {
+        let q = sub(*p, c);
+        acc.add(&[
+            q[0] * q[0],
+            q[0] * q[1],
+            q[0] * q[2],
+            q[1] * q[1],
+            q[1] * q[2],
+            q[2] * q[2],
+        ]);
+    }
+    sym_from(acc.value(), 1.0 / n as f64)
+}
+
+fn sym_from(v: [f64; 6], k: f64) -> Mat3 {
+    let v = v.map(|x| x * k);
+    [[v[0], v[1], v[2]], [v[1], v[3], v[4]], [v[2], v[4], v[5]]]
+}
+
+/// Third moments `∫ ((x−c)·e_k)³ dA / A` of the surface along two directions.
+pub(crate) fn surface_third_moments(
+    soup: &PolygonSoup,
+    c: [f64; 3],
+    e: [[f64; 3]; 2],
+    area: f64,
+) -> [f64; 2] {
+    let mut acc = Blocked::<2>::new();
+    for_each_triangle(soup, |a, b, d| {
+        let w = 0.5 * norm(cross(sub(b, a), sub(d, a))) / 10.0;
+        let (p, q, r) = (sub(a, c), sub(b, c), sub(d, c));
+        let h3 = |e: [f64; 3]| {
+            let (s, t, u) = (dot(p, e), dot(q, e), dot(r, e));
+            // the complete homogeneous symmetric polynomial of degree 3,
+            // Σ_{i≤j≤k} s_i s_j s_k = (s + t + u)(s² + t² + u²) + s t u
+            (s + t + u) * (s * s + t * t + u * u) + s * t * u
+        };
+        acc.add(&[w * h3(e[0]), w * h3(e[1])]);
+    });
+    acc.value().map(|x| x / area)
+}
+
+/// Third moments `Σ ((x−c)·e_k)³ / n` of the referenced vertices along two directions.
+pub(crate) fn vertex_third_moments(
+    soup: &PolygonSoup,
+    mask: &[bool],
+    c: [f64; 3],
+    e: [[f64; 3]; 2],
+    n: usize,
+) -> [f64; 2] {
+    let mut acc = Blocked::<2>::new();
+    for (p, _) in soup.positions.iter().zip(mask).filter(|(_, m)| **m) {
+        let q = sub(*p, c);
+        let (s, t) = (dot(q, e[0]), dot(q, e[1]));
+        acc.add(&[s * s * s, t * t * t]);
+    }
+    acc.value().map(|x| x / n as f64)
+}

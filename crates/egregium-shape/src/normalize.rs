@@ -1,0 +1,435 @@
+//! Normalization for translation, scale and rotation (Laga et al. §2.2.1): the similarity
+//! `x ↦ s·R·(x − c)` that takes a shape to a canonical pose.
+//!
+//! ```
+//! use egregium_shape::normalize::{normalize, NormalizeOptions};
+//! # let soup = egregium_core::PolygonSoup::from_triangles(
+//! #     vec![[0.0, 0.0, 0.0], [4.0, 0.0, 0.0], [0.0, 2.0, 0.0], [0.0, 0.0, 1.0]],
+//! #     &[[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]]);
+//! let n = normalize(&soup, &NormalizeOptions::default())?;
+//! let mut p = soup.positions.clone();
+//! n.apply(&mut p); // centred at the surface centroid, unit area, principal axes on x, y, z
+//! # Ok::<(), egregium_shape::Error>(())
+//! ```
+//!
+//! Symmetry-based rotation (Podolak et al.'s principal symmetry axes) is not here yet; it
+//! will be a further [`Rotate`] variant.
+
+use std::cell::OnceCell;
+
+use egregium_core::PolygonSoup;
+
+use crate::error::Error;
+use crate::linalg::{IDENTITY, Mat3, cross, dot, mat_vec, norm, scale, sub, symmetric_eigen};
+use crate::measure;
+use crate::sphere::{Sphere, min_enclosing_sphere};
+
+/// Which point is moved to the origin.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Center {
+    /// The mean of the referenced vertices (unreferenced vertices are ignored). Depends on
+    /// the sampling: dense regions pull it.
+    Vertex,
+    /// The centroid of the surface with uniform area density, `∫ x dA / A`, exact over the
+    /// fan triangles (the peers' `centroid_area_weighted`, trimesh's `centroid`).
+    #[default]
+    Area,
+    /// The mean of the vertices weighted by their mixed Voronoi areas (Meyer et al. 2003;
+    /// libigl's `massmatrix(VORONOI)`). Close to [`Center::Area`], and what a per-vertex
+    /// integration with the lumped mass matrix gives.
+    Voronoi,
+    /// The centroid of the solid the surface encloses (uniform density), from signed
+    /// tetrahedra. Needs a closed, consistently wound surface; an error otherwise, and when
+    /// the enclosed volume is zero to rounding. A negative volume (inward-facing normals)
+    /// gives the same centroid.
+    Volume,
+}
+
+/// How the size is normalised: the factor `s` such that the result has unit size.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Scale {
+    /// Unit surface area: `s = 1/√A`.
+    #[default]
+    Area,
+    /// Unit bounding-sphere radius about the chosen centre: `s = 1/max_v ‖x_v − c‖` over the
+    /// referenced vertices (the farthest point of a polygonal surface from any point is a
+    /// vertex).
+    Sphere,
+    /// Unit radius of the minimal enclosing sphere of the referenced vertices (Welzl; its
+    /// centre, reported in [`Normalization::sphere`], is in general not the chosen centre).
+    MinSphere,
+    /// No scaling: `s = 1`.
+    None,
+}
+
+/// How the rotation is normalised.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Rotate {
+    /// Principal component analysis: the principal axes go onto x, y, z in order of
+    /// decreasing variance, with the sign rule of [`Normalization::sign_rules`].
+    #[default]
+    Pca,
+    /// No rotation: `R = I`.
+    None,
+}
+
+/// Which distribution the PCA and its third-moment sign rule measure.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Moments {
+    /// The surface with uniform area density, exact over the fan triangles; independent of
+    /// how finely the surface is sampled. The covariance is taken about the surface
+    /// centroid (the peers' `pca_surface_*`).
+    #[default]
+    Surface,
+    /// The referenced vertices with equal weights, covariance divided by their number,
+    /// about their mean (the peers' `pca_vertex_*`).
+    Vertex,
+}
+
+/// Options of [`normalize`]. The defaults normalise by the surface measure throughout:
+/// area centroid, unit area, surface PCA.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NormalizeOptions {
+    /// Translation.
+    pub center: Center,
+    /// Scale.
+    pub scale: Scale,
+    /// Rotation.
+    pub rotate: Rotate,
+    /// What the PCA measures.
+    pub moments: Moments,
+    /// Eigenvalues `λᵢ ≥ λᵢ₊₁` with `(λᵢ − λᵢ₊₁)/λ₀` below this are reported as
+    /// [`Ambiguity::CloseEigenvalues`]: their axes are fixed by details (tessellation, noise
+    /// of this relative size) rather than the overall form, and a tiny change of the shape
+    /// can swap or turn them. Default `1e-3`.
+    pub eigen_gap: f64,
+    /// A third moment along an axis whose skewness `|m₃| / λ^{3/2}` is below this is
+    /// reported as [`Ambiguity::SignUndetermined`] and the sign falls back to the next rule.
+    /// Default `1e-3`.
+    pub skew_threshold: f64,
+}
+
+impl Default for NormalizeOptions {
+    fn default() -> Self {
+        Self {
+            center: Center::default(),
+            scale: Scale::default(),
+            rotate: Rotate::default(),
+            moments: Moments::default(),
+            eigen_gap: 1e-3,
+            skew_threshold: 1e-3,
+        }
+    }
+}
+
+/// How the sign of a principal axis was decided.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+pub enum SignRule {
+    /// The axis points to the side that holds more mass far out: the third moment
+    /// `∫ ((x − m)·e)³` (surface) or `Σ ((x − m)·e)³` (vertices) about the measure's mean
+    /// `m` is positive.
+    ThirdMoment,
+    /// The third moment was ~0: the axis points to the side that reaches farther from the
+    /// mean, `max ((x − m)·e) > −min ((x − m)·e)` over the referenced vertices.
+    Extent,
+    /// Both were ~0: the largest-magnitude component of the axis is positive (the peers'
+    /// convention; deterministic, but not invariant under rotation of the input).
+    Component,
+    /// The third axis: `e₂ = e₀ × e₁`, so that the rotation is proper (det +1).
+    Determinant,
+    /// No rotation was asked for.
+    None,
+}
+
+/// Something about the normalization that is not determined by the shape.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "serde", serde(tag = "kind", rename_all = "snake_case"))]
+pub enum Ambiguity {
+    /// Eigenvalues `axes.0` and `axes.1` (consecutive) are nearly equal: the axes in their
+    /// plane are not determined by the shape.
+    CloseEigenvalues {
+        /// The two axes (indices into the eigenvalues).
+        axes: (usize, usize),
+        /// `(λ_a − λ_b)/λ₀`.
+        relative_gap: f64,
+    },
+    /// The third-moment sign rule could not decide the axis's sign.
+    SignUndetermined {
+        /// The axis (0 or 1).
+        axis: usize,
+        /// Its skewness `m₃ / λ^{3/2}`.
+        skewness: f64,
+        /// The rule that decided instead.
+        resolved_by: SignRule,
+    },
+}
+
+/// A normalizing similarity, `x ↦ scale · rotation · (x − centroid)`, and what it was
+/// computed from.
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct Normalization {
+    /// The same map as a 4×4 homogeneous matrix, row-major, acting on column vectors
+    /// `(x, y, z, 1)ᵀ`: `[[s·R, −s·R·c], [0, 0, 0, 1]]`.
+    pub transform: [[f64; 4]; 4],
+    /// The point moved to the origin (of the chosen [`Center`]).
+    pub centroid: [f64; 3],
+    /// The scale factor `s` (> 0).
+    pub scale: f64,
+    /// The rotation `R`; its rows are the principal axes `e₀, e₁, e₂` in input
+    /// coordinates (the identity for [`Rotate::None`]). A proper rotation, det +1.
+    pub rotation: Mat3,
+    /// Eigenvalues of the covariance, descending, in the input's units (length²), for
+    /// [`Rotate::Pca`]; `None` otherwise.
+    pub eigenvalues: Option<[f64; 3]>,
+    /// Skewness `m₃ / λ^{3/2}` along `e₀` and `e₁` after the sign rule (≥ 0 where the
+    /// third moment decided), for [`Rotate::Pca`].
+    pub skewness: Option<[f64; 2]>,
+    /// How the sign of each axis was decided.
+    pub sign_rules: [SignRule; 3],
+    /// The minimal enclosing sphere of the referenced vertices (input coordinates), for
+    /// [`Scale::MinSphere`].
+    pub sphere: Option<Sphere>,
+    /// What the shape did not determine; empty when the normalization is unique.
+    pub ambiguities: Vec<Ambiguity>,
+}
+
+impl Normalization {
+    /// The normalized position of the point `p`.
+    #[inline]
+    pub fn transform_point(&self, p: [f64; 3]) -> [f64; 3] {
+        scale(mat_vec(&self.rotation, sub(p, self.centroid)), self.scale)
+    }
+
+    /// Applies the map to positions in place.
+    pub fn apply(&self, positions: &mut [[f64; 3]]) {
+        for p in positions {
+            *p = self.transform_point(*p);
+        }
+    }
+
+    /// Rotates normals (or any direction vectors) in place; translation and the positive
+    /// uniform scale do not change directions, so unit normals stay unit.
+    pub fn apply_to_normals(&self, normals: &mut [[f64; 3]]) {
+        for n in normals {
+            *n = mat_vec(&self.rotation, *n);
+        }
+    }
+
+    /// Applies the map to a soup: all positions (unreferenced ones too), and the vertex and
+    /// corner normals it carries. Nothing else changes (the rotation is proper, so the
+    /// winding keeps its meaning; texture coordinates and colours are not geometry).
+    pub fn apply_to_soup(&self, soup: &mut PolygonSoup) {
+        self.apply(&mut soup.positions);
+        if let Some(n) = &mut soup.attributes.vertex_normals {
+            self.apply_to_normals(n);
+        }
+        if let Some(n) = &mut soup.attributes.corner_normals {
+            self.apply_to_normals(&mut n.values);
+        }
+    }
+}
+
+/// Computes the normalizing similarity of a polygon soup.
+///
+/// Faces are fan-triangulated from their first corner; faces with fewer than three corners
+/// and unreferenced vertices take no part (see the [`measure`](crate::measure) module
+/// conventions, repeated on [`Center`], [`Scale`], [`Moments`]).
+///
+/// The rotation (for [`Rotate::Pca`]) has as rows the eigenvectors of the covariance in
+/// order of decreasing eigenvalue. Signs: `e₀` and `e₁` each by the first [`SignRule`] that
+/// decides (third moment, then extent, then component), `e₂ = e₀ × e₁`. Near-equal
+/// eigenvalues and undecided third moments are listed in
+/// [`Normalization::ambiguities`]; on a shape without them the result is invariant under
+/// similarity transforms and renumbering of the input to rounding (~1e-13 of the size).
+///
+/// Runs in a few linear passes over the faces: for 1 M triangles about 30 ms with the
+/// default options in a release build of one core.
+///
+/// # Errors
+/// [`Error::InvalidSoup`] for malformed offsets or indices; [`Error::NonFinite`] when a
+/// vertex taking part has a NaN or infinite coordinate, [`Error::Overflow`] when the
+/// moments of finite coordinates overflow; [`Error::Empty`] when there is no face with
+/// positive area (required by every option: the input must be a surface); [`Error::NotClosed`]
+/// and [`Error::ZeroVolume`] for [`Center::Volume`] on a surface that encloses no solid;
+/// [`Error::ZeroSize`] when the scale is zero (all referenced vertices at one point).
+pub fn normalize(soup: &PolygonSoup, opts: &NormalizeOptions) -> Result<Normalization, Error> {
+    measure::check_soup(soup)?;
+    // the surface mean is needed by the default centre, area scale and surface PCA, and
+    // rejects soups without area early; once it is finite, so is every referenced vertex
+    let surface = measure::surface_mean(soup)?;
+    // the referenced vertices, computed only where a vertex measure needs them
+    let mask: OnceCell<Vec<bool>> = OnceCell::new();
+    let mask = || mask.get_or_init(|| measure::referenced(soup)).as_slice();
+    let vertex = if opts.center == Center::Vertex
+        || (opts.rotate == Rotate::Pca && opts.moments == Moments::Vertex)
+    {
+        Some(measure::vertex_mean(soup, mask())?)
+    } else {
+        None
+    };
+    let centroid = match (opts.center, vertex) {
+        (Center::Vertex, Some((v, _))) => v,
+        (Center::Voronoi, _) => measure::weighted_vertex_mean(soup, &measure::voronoi_areas(soup))?,
+        (Center::Volume, _) => measure::solid_mean(soup, surface.area)?.0,
+        _ => surface.centroid,
+    };
+
+    let mut sphere = None;
+    let referenced_points = || {
+        soup.positions
+            .iter()
+            .zip(mask())
+            .filter(|(_, m)| **m)
+            .map(|(p, _)| *p)
+    };
+    let size = match opts.scale {
+        Scale::Area => surface.area.sqrt(),
+        Scale::None => 1.0,
+        Scale::Sphere => referenced_points()
+            .map(|p| norm(sub(p, centroid)))
+            .fold(0.0, f64::max),
+        Scale::MinSphere => {
+            let pts: Vec<[f64; 3]> = referenced_points().collect();
+            let s = min_enclosing_sphere(&pts).ok_or(Error::Empty {
+                what: "no referenced vertex",
+            })?;
+            sphere = Some(s);
+            s.radius
+        }
+    };
+    if !size.is_finite() {
+        return Err(Error::Overflow);
+    }
+    if size <= 0.0 {
+        return Err(Error::ZeroSize { which: "input" });
+    }
+
+    let mut out = Normalization {
+        transform: [[0.0; 4]; 4],
+        centroid,
+        scale: 1.0 / size,
+        rotation: IDENTITY,
+        eigenvalues: None,
+        skewness: None,
+        sign_rules: [SignRule::None; 3],
+        sphere,
+        ambiguities: Vec::new(),
+    };
+    if opts.rotate == Rotate::Pca {
+        pca(soup, opts, surface, vertex, &mask, &mut out)?;
+    }
+    let (r, s, c) = (out.rotation, out.scale, out.centroid);
+    let t = scale(mat_vec(&r, c), -s);
+    for i in 0..3 {
+        out.transform[i] = [s * r[i][0], s * r[i][1], s * r[i][2], t[i]];
+    }
+    out.transform[3] = [0.0, 0.0, 0.0, 1.0];
+    Ok(out)
+}
+
+/// The PCA frame with its sign rules, into `out`.
+fn pca<'a>(
+    soup: &PolygonSoup,
+    opts: &NormalizeOptions,
+    surface: measure::SurfaceMean,
+    vertex: Option<([f64; 3], usize)>,
+    mask: &dyn Fn() -> &'a [bool],
+    out: &mut Normalization,
+) -> Result<(), Error> {
+    let (mean, cov) = match (opts.moments, vertex) {
+        (Moments::Vertex, Some((m, n))) => (m, measure::vertex_covariance(soup, mask(), m, n)),
+        _ => (
+            surface.centroid,
+            measure::surface_covariance(soup, surface.centroid, surface.area),
+        ),
+    };
+    if !cov.iter().flatten().all(|x| x.is_finite()) {
+        return Err(Error::Overflow);
+    }
+    let eig = symmetric_eigen(&cov);
+    let l = eig.values;
+    let l0 = l[0].max(0.0);
+    for i in 0..2 {
+        let gap = if l0 > 0.0 {
+            (l[i] - l[i + 1]) / l0
+        } else {
+            0.0
+        };
+        if gap < opts.eigen_gap {
+            out.ambiguities.push(Ambiguity::CloseEigenvalues {
+                axes: (i, i + 1),
+                relative_gap: gap,
+            });
+        }
+    }
+    let mut e = eig.vectors;
+    let m3 = match (opts.moments, vertex) {
+        (Moments::Vertex, Some((_, n))) => {
+            measure::vertex_third_moments(soup, mask(), mean, [e[0], e[1]], n)
+        }
+        _ => measure::surface_third_moments(soup, mean, [e[0], e[1]], surface.area),
+    };
+    if !m3.iter().all(|x| x.is_finite()) {
+        return Err(Error::Overflow);
+    }
+    let mut skew = [0.0; 2];
+    for k in 0..2 {
+        let sd3 = l[k].max(0.0).powf(1.5);
+        let s = if sd3 > 0.0 { m3[k] / sd3 } else { 0.0 };
+        let (flip, rule) = if s.abs() >= opts.skew_threshold {
+            (s < 0.0, SignRule::ThirdMoment)
+        } else {
+            let rule = extent_sign(soup, mask(), mean, e[k], l[k], opts.skew_threshold);
+            out.ambiguities.push(Ambiguity::SignUndetermined {
+                axis: k,
+                skewness: s,
+                resolved_by: rule.1,
+            });
+            rule
+        };
+        if flip {
+            e[k] = scale(e[k], -1.0);
+        }
+        skew[k] = if flip { -s } else { s };
+        out.sign_rules[k] = rule;
+    }
+    e[2] = cross(e[0], e[1]);
+    // e₀ ⟂ e₁ to rounding: renormalise the product
+    e[2] = scale(e[2], 1.0 / norm(e[2]));
+    out.sign_rules[2] = SignRule::Determinant;
+    out.rotation = e;
+    out.eigenvalues = Some(l);
+    out.skewness = Some(skew);
+    Ok(())
+}
+
+/// The extent rule (and the component fallback): whether to flip `e`, and the rule used.
+fn extent_sign(
+    soup: &PolygonSoup,
+    mask: &[bool],
+    mean: [f64; 3],
+    e: [f64; 3],
+    lambda: f64,
+    threshold: f64,
+) -> (bool, SignRule) {
+    let (mut lo, mut hi) = (0.0f64, 0.0f64);
+    for (p, _) in soup.positions.iter().zip(mask).filter(|(_, m)| **m) {
+        let s = dot(sub(*p, mean), e);
+        lo = lo.min(s);
+        hi = hi.max(s);
+    }
+    // decided when the two reaches differ by more than `threshold` standard deviations
+    // (the skewness threshold, reused: both are relative sizes of an asymmetry)
+    let sd = lambda.max(0.0).sqrt();
+    if (hi + lo).abs() > threshold * sd {
+        return (hi + lo < 0.0, SignRule::Extent);
+    }
+    let k = (0..3)
+        .max_by(|&i, &j| e[i].abs().total_cmp(&e[j].abs()))
+        .unwrap_or(0);
+    (e[k] < 0.0, SignRule::Component)
+}

@@ -1,0 +1,146 @@
+//! Integration tests of egregium-shape: normalization invariance and agreement with the
+//! peers' reference values, Procrustes and Kendall distances.
+
+// matrix formulas read best with explicit indices
+#![allow(clippy::needless_range_loop)]
+
+mod normalize;
+mod procrustes;
+
+use egregium_core::PolygonSoup;
+
+/// A deterministic xorshift64* generator (no dependency, fixed seeds).
+pub struct Rng(pub u64);
+
+impl Rng {
+    /// Uniform in [0, 1).
+    pub fn uniform(&mut self) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        (self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// Uniform in [lo, hi).
+    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.uniform()
+    }
+
+    /// Standard normal (Box–Muller).
+    pub fn normal(&mut self) -> f64 {
+        let u = 1.0 - self.uniform();
+        let v = self.uniform();
+        (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
+    }
+
+    /// An index in `0..n`.
+    pub fn below(&mut self, n: usize) -> usize {
+        ((self.uniform() * n as f64) as usize).min(n - 1)
+    }
+
+    /// A uniformly random rotation (from a random unit quaternion), row-major.
+    pub fn rotation(&mut self) -> [[f64; 3]; 3] {
+        let q = loop {
+            let q = [self.normal(), self.normal(), self.normal(), self.normal()];
+            let n = q.iter().map(|x| x * x).sum::<f64>().sqrt();
+            if n > 1e-3 {
+                break q.map(|x| x / n);
+            }
+        };
+        let [w, x, y, z] = q;
+        [
+            [
+                1.0 - 2.0 * (y * y + z * z),
+                2.0 * (x * y - w * z),
+                2.0 * (x * z + w * y),
+            ],
+            [
+                2.0 * (x * y + w * z),
+                1.0 - 2.0 * (x * x + z * z),
+                2.0 * (y * z - w * x),
+            ],
+            [
+                2.0 * (x * z - w * y),
+                2.0 * (y * z + w * x),
+                1.0 - 2.0 * (x * x + y * y),
+            ],
+        ]
+    }
+}
+
+/// `r · p`.
+pub fn rotate(r: &[[f64; 3]; 3], p: [f64; 3]) -> [f64; 3] {
+    [0, 1, 2].map(|i| r[i][0] * p[0] + r[i][1] * p[1] + r[i][2] * p[2])
+}
+
+/// Euclidean distance.
+pub fn dist(a: [f64; 3], b: [f64; 3]) -> f64 {
+    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+}
+
+/// Bounding-box diagonal of all positions.
+pub fn bbox_diagonal(p: &[[f64; 3]]) -> f64 {
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for q in p {
+        for d in 0..3 {
+            lo[d] = lo[d].min(q[d]);
+            hi[d] = hi[d].max(q[d]);
+        }
+    }
+    dist(lo, hi)
+}
+
+/// Reads a mesh of `tests/data`.
+pub fn load(name: &str) -> PolygonSoup {
+    egregium_io::read(egregium_testkit::data(name))
+        .unwrap_or_else(|e| panic!("{name}: {e}"))
+        .soup
+}
+
+/// A testkit torus bent and stretched so that its principal axes are distinct and no axis
+/// has a vanishing third moment (the plain torus is symmetric: every sign is ambiguous).
+pub fn bent_torus() -> PolygonSoup {
+    let mut s = egregium_testkit::torus(48, 24);
+    for p in &mut s.positions {
+        let [x, y, z] = *p;
+        *p = [
+            1.3 * x + 0.1 * y * y,
+            0.8 * y + 0.06 * x * x + 0.05 * x * z,
+            0.5 * z + 0.03 * x * x + 0.02 * y * z,
+        ];
+    }
+    s
+}
+
+/// The soup with vertices renumbered by a random permutation, faces shuffled and each
+/// triangle's corners cyclically rotated (which keeps the triangle; polygons with more
+/// corners keep their first corner, which fixes their fan triangulation). Returns the soup
+/// and `new_index[old]`.
+pub fn renumber(s: &PolygonSoup, rng: &mut Rng) -> (PolygonSoup, Vec<usize>) {
+    let n = s.n_vertices();
+    let mut perm: Vec<usize> = (0..n).collect();
+    for i in (1..n).rev() {
+        perm.swap(i, rng.below(i + 1));
+    }
+    // perm[new] = old
+    let mut new_of = vec![0usize; n];
+    for (new, &old) in perm.iter().enumerate() {
+        new_of[old] = new;
+    }
+    let positions = perm.iter().map(|&old| s.positions[old]).collect();
+    let mut faces: Vec<Vec<u32>> = s
+        .polygons()
+        .map(|p| p.iter().map(|&v| new_of[v as usize] as u32).collect())
+        .collect();
+    for i in (1..faces.len()).rev() {
+        faces.swap(i, rng.below(i + 1));
+    }
+    for f in &mut faces {
+        if f.len() == 3 {
+            let k = rng.below(3);
+            f.rotate_left(k);
+        }
+    }
+    (PolygonSoup::from_polygons(positions, &faces), new_of)
+}
