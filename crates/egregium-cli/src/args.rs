@@ -42,6 +42,13 @@ pub enum Command {
     /// With no FILE, analyses the embedded default mesh spot.obj (Keenan Crane's cow,
     /// public domain) and says so on stderr.
     Analyze(AnalyzeArgs),
+    /// Render a mesh to a PNG picture: shaded views, wireframe, defects, scalar fields.
+    ///
+    /// Headless and deterministic (a CPU rasterizer, no GPU). The views are framed
+    /// automatically on the mesh; --scalar colours the surface by a per-vertex field, with a
+    /// colour bar. Faces that cannot be drawn (NaN corners, repeated or out-of-range
+    /// indices, zero area) are skipped and counted.
+    Render(crate::render_cmd::RenderArgs),
 }
 
 /// Arguments of `egregium info`.

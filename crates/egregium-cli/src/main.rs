@@ -7,6 +7,7 @@
 
 mod args;
 mod commands;
+mod render_cmd;
 mod report;
 
 use std::io::{self, BufWriter, Write};
@@ -41,6 +42,7 @@ fn run(cli: Cli, out: &mut dyn Write) -> anyhow::Result<()> {
         Some(Command::Info(a)) => commands::info(&a, out),
         Some(Command::Convert(a)) => commands::convert(&a, out),
         Some(Command::Analyze(a)) => commands::analyze(&a, out),
+        Some(Command::Render(a)) => render_cmd::render(&a, out),
         None => commands::analyze(&AnalyzeArgs::default(), out),
     }
 }

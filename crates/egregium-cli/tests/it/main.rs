@@ -6,6 +6,7 @@ mod basics;
 mod convert;
 mod errors;
 mod info;
+mod render;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};

@@ -1,0 +1,204 @@
+//! `egregium render`.
+
+use egregium_render::Image;
+
+use crate::{CUBE_OBJ, TempDir, egregium, test_data};
+
+fn spot() -> String {
+    test_data().join("spot.obj").display().to_string()
+}
+
+fn picture(t: &TempDir, name: &str) -> Image {
+    Image::read_png(t.path(name)).unwrap_or_else(|e| panic!("{name}: {e}"))
+}
+
+/// How many pixels differ from white.
+fn drawn(img: &Image) -> usize {
+    img.pixels()
+        .chunks(3)
+        .filter(|p| *p != [255, 255, 255])
+        .count()
+}
+
+#[test]
+fn renders_spot_in_every_view() {
+    let t = TempDir::new("render-views");
+    for (view, size, want) in [
+        ("front", "160x120", (160, 120)),
+        ("side", "160x120", (160, 120)),
+        ("top", "120x120", (120, 120)),
+        ("iso", "200x150", (200, 150)),
+        ("turntable", "300x100", (300, 100)),
+    ] {
+        let out = format!("{view}.png");
+        let r = egregium(
+            t.dir(),
+            [
+                "render",
+                &spot(),
+                "-o",
+                &out,
+                "--view",
+                view,
+                "--size",
+                size,
+                "--views",
+                "3",
+            ],
+        )
+        .success();
+        assert!(r.stdout.contains("5856 of 5856 triangles drawn"), "{r:#?}");
+        assert!(r.stderr.is_empty(), "{r:#?}");
+        let img = picture(&t, &out);
+        assert_eq!((img.width(), img.height()), want, "{view}");
+        let n = drawn(&img);
+        let total = (want.0 * want.1) as usize;
+        assert!(
+            n > total / 10 && n < total * 9 / 10,
+            "{view}: {n} of {total} pixels drawn"
+        );
+    }
+    // Deterministic: the same command writes the same bytes.
+    egregium(
+        t.dir(),
+        ["render", &spot(), "-o", "again.png", "--size", "200x150"],
+    )
+    .success();
+    assert_eq!(
+        std::fs::read(t.path("iso.png")).unwrap(),
+        std::fs::read(t.path("again.png")).unwrap()
+    );
+}
+
+#[test]
+fn scalar_from_csv_gets_a_colour_map_and_a_bar() {
+    let t = TempDir::new("render-scalar");
+    t.write("cube.obj", CUBE_OBJ);
+    // One row per vertex, in file order: x - 0.5, signed.
+    let mut csv = String::from("id,\"height\",signed\n");
+    for (i, x) in [0, 1, 1, 0, 0, 1, 1, 0].iter().enumerate() {
+        csv.push_str(&format!("{i},{},{}\n", i / 4, f64::from(*x) - 0.5));
+    }
+    t.write("values.csv", csv);
+    let r = egregium(
+        t.dir(),
+        [
+            "render",
+            "cube.obj",
+            "-o",
+            "s.png",
+            "--scalar",
+            "values.csv:signed",
+            "--size",
+            "240x160",
+        ],
+    )
+    .success();
+    assert!(
+        r.stdout.contains("diverging -5.000000e-1 to 5.000000e-1"),
+        "{r:#?}"
+    );
+    let img = picture(&t, "s.png");
+    // The colour bar's ends: Moreland blue at the bottom, red at the top, in the right strip.
+    let strip: Vec<[u8; 3]> = (180..240)
+        .flat_map(|x| (0..160).map(move |y| (x, y)))
+        .map(|(x, y)| img.pixel(x, y))
+        .collect();
+    assert!(
+        strip.contains(&[59, 76, 192]) && strip.contains(&[180, 4, 38]),
+        "no bar"
+    );
+    let r = egregium(
+        t.dir(),
+        [
+            "render",
+            "cube.obj",
+            "-o",
+            "h.png",
+            "--scalar",
+            "values.csv:height",
+            "--wireframe",
+        ],
+    )
+    .success();
+    assert!(r.stdout.contains("viridis"), "{r:#?}");
+    assert_eq!(picture(&t, "h.png").width(), 1024, "default size");
+}
+
+#[test]
+fn bad_scalar_arguments_are_one_line_errors() {
+    let t = TempDir::new("render-errors");
+    t.write("cube.obj", CUBE_OBJ);
+    t.write("short.csv", "v\n1\n2\n");
+    t.write("text.csv", "v\n1\n2\nthree\n4\n5\n6\n7\n8\n");
+    for (scalar, says) in [
+        ("gaussian", "not available yet"),
+        (
+            "short.csv:v",
+            "2 rows of values, but the mesh has 8 vertices",
+        ),
+        ("short.csv:w", "no column \"w\" (columns: v)"),
+        (
+            "text.csv:v",
+            "\"three\" in column \"v\" is not a number (line 4)",
+        ),
+        ("missing.csv:v", "missing.csv"),
+        ("nocolumn", "expected CSV:COLUMN"),
+    ] {
+        let r = egregium(
+            t.dir(),
+            ["render", "cube.obj", "-o", "x.png", "--scalar", scalar],
+        )
+        .failure();
+        let lines = r.stderr_lines();
+        assert_eq!(lines.len(), 1, "{r:#?}");
+        assert!(
+            lines[0].starts_with("egregium: ") && lines[0].contains(says),
+            "{scalar}: {r:#?}"
+        );
+        assert!(!t.path("x.png").exists(), "{scalar}: no picture on error");
+    }
+    egregium(
+        t.dir(),
+        ["render", "cube.obj", "-o", "x.png", "--size", "12"],
+    )
+    .failure();
+    egregium(t.dir(), ["render", "cube.obj"]).failure(); // -o is required
+}
+
+#[test]
+fn defects_are_counted_and_an_empty_mesh_is_a_blank_picture() {
+    let t = TempDir::new("render-defects");
+    t.write(
+        "square.obj",
+        "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n",
+    );
+    let r = egregium(
+        t.dir(),
+        [
+            "render",
+            "square.obj",
+            "-o",
+            "d.png",
+            "--highlight-defects",
+            "--view",
+            "front",
+            "--size",
+            "64x64",
+        ],
+    )
+    .success();
+    assert!(
+        r.stdout.contains("4 boundary and 0 non-manifold edges"),
+        "{r:#?}"
+    );
+    t.write("points.obj", "v 0 0 0\nv 1 0 0\n");
+    let r = egregium(
+        t.dir(),
+        ["render", "points.obj", "-o", "e.png", "--size", "32x16"],
+    )
+    .success();
+    assert!(r.stderr.contains("nothing to draw"), "{r:#?}");
+    let img = picture(&t, "e.png");
+    assert_eq!(drawn(&img), 0);
+}
