@@ -1,7 +1,43 @@
-//! Discrete differential geometry on egregium meshes (issue 3, in progress): the lazily
-//! filled `Geometry` cache, vertex normals, Laplace–Beltrami operators and curvatures.
+//! Discrete differential geometry on egregium meshes (issue 3, first slice): the lazily
+//! filled [`Geometry`] cache, vertex normals, Laplace–Beltrami operators and curvature
+//! scalars.
 //!
 //! Conventions (pinned in DESIGN.md): `L` is the positive semi-definite cotangent matrix,
 //! `L_ij = −½(cot α_ij + cot β_ij)`, `L_ii = −Σ_j L_ij`; `M` the lumped mass (mixed
 //! Voronoi by default); `Δ ≈ −M⁻¹L`. With outward normals a sphere of radius r has
-//! H = +1/r and K = 1/r².
+//! H = +1/r and K = 1/r². Every algorithm here needs triangles: polygon soups are
+//! fan-triangulated from each polygon's first corner by [`TriangleMesh::from_soup`].
+//!
+//! ```
+//! use egregium_core::PolygonSoup;
+//! use egregium_geom::{TriangleMesh, curvature, laplacian::MassKind};
+//!
+//! // A regular octahedron.
+//! let p = vec![[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 1.0, 0.0],
+//!              [0.0, -1.0, 0.0], [0.0, 0.0, 1.0], [0.0, 0.0, -1.0]];
+//! let f = [[0, 2, 4], [2, 1, 4], [1, 3, 4], [3, 0, 4],
+//!          [2, 0, 5], [1, 2, 5], [3, 1, 5], [0, 3, 5]];
+//! let tm = TriangleMesh::from_soup(&PolygonSoup::from_triangles(p, &f)).unwrap();
+//! let geom = tm.geometry().unwrap();
+//! let area: f64 = geom.vertex_areas(MassKind::MixedVoronoi).iter().sum();
+//! assert!((area - geom.surface_area()).abs() < 1e-12);
+//! // Gauss–Bonnet: the angle defects sum to 2πχ = 4π.
+//! let total = curvature::total_angle_defect(&geom);
+//! assert!((total - 4.0 * std::f64::consts::PI).abs() < 1e-12);
+//! let l = geom.cotan_laplacian();
+//! assert!(l.matvec(&[1.0; 6]).iter().all(|x| x.abs() < 1e-12));
+//! ```
+
+pub mod curvature;
+pub mod error;
+pub mod geometry;
+pub mod laplacian;
+pub mod normals;
+pub mod sparse;
+
+pub use curvature::{Curvatures, Undefined, curvatures};
+pub use error::Error;
+pub use geometry::{Geometry, TriangleMesh, mesh_positions};
+pub use laplacian::{MassKind, cotan_laplacian, mass_matrix, uniform_laplacian, vertex_areas};
+pub use normals::{NormalWeighting, VertexNormals, vertex_normals};
+pub use sparse::{CsrError, SparseMatrix};

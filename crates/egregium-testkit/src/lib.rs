@@ -139,3 +139,76 @@ macro_rules! assert_close {
         );
     }};
 }
+
+/// An icosphere of radius `r` centred at the origin: the regular icosahedron with every
+/// triangle split `4^level` times (edge midpoints projected onto the sphere), outward
+/// oriented. `10·4^level + 2` vertices, `20·4^level` triangles, χ = 2; its triangles are
+/// nearly equilateral (all angles acute), so the mesh is Delaunay.
+pub fn icosphere(level: u32, r: f64) -> PolygonSoup {
+    let t = (1.0 + 5f64.sqrt()) / 2.0;
+    let mut p: Vec<[f64; 3]> = vec![
+        [-1.0, t, 0.0],
+        [1.0, t, 0.0],
+        [-1.0, -t, 0.0],
+        [1.0, -t, 0.0],
+        [0.0, -1.0, t],
+        [0.0, 1.0, t],
+        [0.0, -1.0, -t],
+        [0.0, 1.0, -t],
+        [t, 0.0, -1.0],
+        [t, 0.0, 1.0],
+        [-t, 0.0, -1.0],
+        [-t, 0.0, 1.0],
+    ];
+    let mut f: Vec<[u32; 3]> = vec![
+        [0, 11, 5],
+        [0, 5, 1],
+        [0, 1, 7],
+        [0, 7, 10],
+        [0, 10, 11],
+        [1, 5, 9],
+        [5, 11, 4],
+        [11, 10, 2],
+        [10, 7, 6],
+        [7, 1, 8],
+        [3, 9, 4],
+        [3, 4, 2],
+        [3, 2, 6],
+        [3, 6, 8],
+        [3, 8, 9],
+        [4, 9, 5],
+        [2, 4, 11],
+        [6, 2, 10],
+        [8, 6, 7],
+        [9, 8, 1],
+    ];
+    let unit = |x: [f64; 3]| {
+        let l = (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]).sqrt();
+        [x[0] / l, x[1] / l, x[2] / l]
+    };
+    for q in p.iter_mut() {
+        *q = unit(*q);
+    }
+    for _ in 0..level {
+        let mut mid = std::collections::HashMap::new();
+        let mut nf = Vec::with_capacity(4 * f.len());
+        let mut midpoint = |a: u32, b: u32, p: &mut Vec<[f64; 3]>| -> u32 {
+            *mid.entry((a.min(b), a.max(b))).or_insert_with(|| {
+                let (x, y) = (p[a as usize], p[b as usize]);
+                p.push(unit([x[0] + y[0], x[1] + y[1], x[2] + y[2]]));
+                (p.len() - 1) as u32
+            })
+        };
+        for &[a, b, c] in &f {
+            let ab = midpoint(a, b, &mut p);
+            let bc = midpoint(b, c, &mut p);
+            let ca = midpoint(c, a, &mut p);
+            nf.extend_from_slice(&[[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]);
+        }
+        f = nf;
+    }
+    for q in p.iter_mut() {
+        *q = [q[0] * r, q[1] * r, q[2] * r];
+    }
+    PolygonSoup::from_triangles(p, &f)
+}

@@ -1,0 +1,94 @@
+//! Benchmarks of egregium-geom at three sizes (icospheres of 20·4^k triangles, k = 4, 6, 7:
+//! 5 k, 82 k and 328 k faces) and on `../shared/meshes/igea_loop1.ply` (1.07 M faces) when
+//! present: the cotangent Laplacian + mixed Voronoi mass (the comparison with libigl's
+//! `cotmatrix` + `massmatrix`), vertex normals, and all curvature scalars. Each iteration
+//! starts from a fresh `Geometry` (empty caches) over an already built half-edge mesh;
+//! `build_and_lm` adds the half-edge build from the soup.
+
+use std::sync::OnceLock;
+
+use divan::Bencher;
+use egregium_core::PolygonSoup;
+use egregium_geom::{Geometry, MassKind, NormalWeighting, TriangleMesh, curvatures};
+
+fn main() {
+    divan::main();
+}
+
+const LEVELS: [u32; 3] = [4, 6, 7];
+
+fn sphere(level: u32) -> TriangleMesh {
+    TriangleMesh::from_soup(&egregium_testkit::icosphere(level, 1.0)).unwrap()
+}
+
+fn igea() -> Option<&'static (PolygonSoup, TriangleMesh)> {
+    static M: OnceLock<Option<(PolygonSoup, TriangleMesh)>> = OnceLock::new();
+    M.get_or_init(|| {
+        let p = egregium_testkit::shared_meshes()?.join("igea_loop1.ply");
+        let soup = egregium_io::read(&p).ok()?.soup;
+        let tm = TriangleMesh::from_soup(&soup).ok()?;
+        Some((soup, tm))
+    })
+    .as_ref()
+}
+
+fn lm(tm: &TriangleMesh) -> usize {
+    let g = Geometry::new(&tm.mesh, &tm.positions).unwrap();
+    let l = g.cotan_laplacian();
+    let m = g.vertex_areas(MassKind::MixedVoronoi);
+    l.nnz() + m.len()
+}
+
+#[divan::bench(args = LEVELS)]
+fn laplacian_and_mass(bencher: Bencher, level: u32) {
+    let tm = sphere(level);
+    bencher.bench_local(|| lm(divan::black_box(&tm)));
+}
+
+#[divan::bench(args = LEVELS)]
+fn normals_area(bencher: Bencher, level: u32) {
+    let tm = sphere(level);
+    bencher.bench_local(|| {
+        let g = Geometry::new(&tm.mesh, &tm.positions).unwrap();
+        g.vertex_normals(NormalWeighting::Area).normals.len()
+    });
+}
+
+#[divan::bench(args = LEVELS)]
+fn curvature_scalars(bencher: Bencher, level: u32) {
+    let tm = sphere(level);
+    bencher.bench_local(|| {
+        let g = Geometry::new(&tm.mesh, &tm.positions).unwrap();
+        curvatures(&g).mean.len()
+    });
+}
+
+#[divan::bench(sample_count = 10, sample_size = 1)]
+fn igea_loop1_laplacian_and_mass(bencher: Bencher) {
+    let Some((_, tm)) = igea() else { return };
+    bencher.bench_local(|| lm(tm));
+}
+
+#[divan::bench(sample_count = 5, sample_size = 1)]
+fn igea_loop1_build_and_lm(bencher: Bencher) {
+    let Some((soup, _)) = igea() else { return };
+    bencher.bench_local(|| lm(&TriangleMesh::from_soup(soup).unwrap()));
+}
+
+#[divan::bench(sample_count = 10, sample_size = 1)]
+fn igea_loop1_normals(bencher: Bencher) {
+    let Some((_, tm)) = igea() else { return };
+    bencher.bench_local(|| {
+        let g = Geometry::new(&tm.mesh, &tm.positions).unwrap();
+        g.vertex_normals(NormalWeighting::Area).normals.len()
+    });
+}
+
+#[divan::bench(sample_count = 5, sample_size = 1)]
+fn igea_loop1_curvatures(bencher: Bencher) {
+    let Some((_, tm)) = igea() else { return };
+    bencher.bench_local(|| {
+        let g = Geometry::new(&tm.mesh, &tm.positions).unwrap();
+        curvatures(&g).mean.len()
+    });
+}

@@ -1,0 +1,36 @@
+//! The error type of egregium-geom.
+
+/// What can go wrong when setting up a geometry computation. Every variant names the
+/// offending element.
+#[derive(Debug, thiserror::Error, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum Error {
+    /// The positions slice does not have one entry per mesh vertex.
+    #[error("{found} positions for a mesh of {expected} vertices")]
+    PositionCount {
+        /// `mesh.n_vertices()`.
+        expected: usize,
+        /// The length of the positions slice.
+        found: usize,
+    },
+    /// A face is not a triangle (the algorithms of this crate are triangle-only; build from a
+    /// soup with [`TriangleMesh::from_soup`](crate::TriangleMesh::from_soup), which
+    /// fan-triangulates).
+    #[error("face {face} has {corners} corners; a triangle mesh is needed")]
+    NotTriangle {
+        /// The mesh face.
+        face: u32,
+        /// Its number of corners.
+        corners: usize,
+    },
+    /// A vertex that belongs to a face has a NaN or infinite coordinate.
+    #[error("vertex {vertex} has a non-finite coordinate")]
+    NonFinitePosition {
+        /// The mesh vertex.
+        vertex: u32,
+    },
+    /// The soup could not be turned into a mesh (structural defect: bad offsets, index out
+    /// of range, too large).
+    #[error(transparent)]
+    Mesh(#[from] egregium_core::Error),
+}

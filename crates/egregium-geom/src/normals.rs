@@ -1,0 +1,77 @@
+//! Vertex normals: uniform, area-weighted and angle-weighted averages of the face normals.
+
+use egregium_core::VertexId;
+
+use crate::geometry::{Geometry, norm};
+
+/// How face normals are weighted in a vertex normal (libigl's `PER_VERTEX_NORMALS_WEIGHTING_TYPE`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum NormalWeighting {
+    /// Every incident face counts the same (libigl `UNIFORM`).
+    Uniform = 0,
+    /// Weighted by face area (libigl `AREA`; trimesh and Open3D weight by angle instead).
+    #[default]
+    Area = 1,
+    /// Weighted by the face's interior angle at the vertex (libigl `ANGLE`, Thürmer and
+    /// Wüthrich 1998; also trimesh's `vertex_normals`).
+    Angle = 2,
+}
+
+/// Unit vertex normals and the vertices that have none.
+#[derive(Clone, Debug, PartialEq)]
+pub struct VertexNormals {
+    /// One unit normal per mesh vertex; **NaN** (all three components) for every vertex in
+    /// [`undefined`](Self::undefined), and only for those.
+    pub normals: Vec<[f64; 3]>,
+    /// Vertices without a normal, ascending: isolated vertices, vertices whose faces are all
+    /// degenerate, and vertices where the weighted sum cancels to zero (e.g. two faces back
+    /// to back).
+    pub undefined: Vec<VertexId>,
+}
+
+/// Unit vertex normals: the normalized weighted sum of the unit normals of the incident
+/// non-degenerate faces (degenerate faces, see [`Geometry`], contribute nothing). Equal to
+/// libigl's `per_vertex_normals` with the same weighting (tested to 1e-9 on real meshes);
+/// where libigl would return NaN (0/0), the vertex is listed in
+/// [`VertexNormals::undefined`].
+///
+/// Cost: one pass over the faces (scatter into the vertices) and one over the vertices.
+pub fn vertex_normals(geom: &Geometry<'_>, weighting: NormalWeighting) -> VertexNormals {
+    let n = geom.n_vertices();
+    let mut acc = vec![[0.0f64; 3]; n];
+    let fnorm = geom.face_normals();
+    let area = geom.face_areas();
+    let angles = match weighting {
+        NormalWeighting::Angle => Some(geom.corner_angles()),
+        _ => None,
+    };
+    for (f, (t, nf)) in geom.triangles().iter().zip(fnorm).enumerate() {
+        // A degenerate face's normal is [0, 0, 0]: it adds nothing whatever its weight.
+        for k in 0..3 {
+            let w = match weighting {
+                NormalWeighting::Uniform => 1.0,
+                NormalWeighting::Area => area[f],
+                NormalWeighting::Angle => angles.map_or(0.0, |a| a[f][k]),
+            };
+            let a = &mut acc[t[k] as usize];
+            a[0] += w * nf[0];
+            a[1] += w * nf[1];
+            a[2] += w * nf[2];
+        }
+    }
+    let mut undefined = Vec::new();
+    for (v, a) in acc.iter_mut().enumerate() {
+        let l = norm(*a);
+        if l > 0.0 && l.is_finite() {
+            let inv = 1.0 / l;
+            *a = [a[0] * inv, a[1] * inv, a[2] * inv];
+        } else {
+            *a = [f64::NAN; 3];
+            undefined.push(VertexId(v as u32));
+        }
+    }
+    VertexNormals {
+        normals: acc,
+        undefined,
+    }
+}

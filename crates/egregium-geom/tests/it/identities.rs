@@ -1,0 +1,294 @@
+//! Operator identities: L·1 = 0, symmetry, PSD, Σ M = area, Gauss–Bonnet, exact cotangent
+//! values on meshes whose angles are known.
+
+use std::f64::consts::{PI, TAU};
+
+use egregium_geom::curvature::{self, euler_characteristic_of_faces, total_angle_defect};
+use egregium_geom::{MassKind, NormalWeighting, TriangleMesh, uniform_laplacian};
+use egregium_testkit::{cube_quads, grid, icosphere, octahedron, torus};
+
+use crate::{Rng, data_mesh};
+
+/// The closed meshes of `tests/data` and the procedural ones, with their χ.
+fn closed_meshes() -> Vec<(&'static str, TriangleMesh, i64)> {
+    vec![
+        ("spot.obj", data_mesh("spot.obj"), 2),
+        ("fertility.off", data_mesh("fertility.off"), -6),
+        ("torus_binary.stl", data_mesh("torus_binary.stl"), 0),
+        ("spot_quad.obj", data_mesh("spot_quad.obj"), 2),
+        ("icosphere(3)", tm(&icosphere(3, 1.0)), 2),
+        ("torus(20,10)", tm(&torus(20, 10)), 0),
+        ("cube", tm(&cube_quads()), 2),
+    ]
+}
+
+fn tm(s: &egregium_core::PolygonSoup) -> TriangleMesh {
+    TriangleMesh::from_soup(s).unwrap()
+}
+
+#[test]
+fn laplacian_kills_constants_and_is_symmetric() {
+    for (name, m, _) in closed_meshes() {
+        let g = m.geometry().unwrap();
+        let l = g.cotan_laplacian();
+        // Each row sum is computed as −Σ of the off-diagonal entries, so it is zero up to the
+        // rounding of a sum of ~7 terms of size max|L_ij|: a few ulps of the largest entry.
+        let scale = l.val().iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        let r = l.matvec(&vec![1.0; l.n()]);
+        let worst = r.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        assert!(
+            worst <= 16.0 * f64::EPSILON * scale,
+            "{name}: L·1 = {worst}"
+        );
+        // Both entries of an edge come from the same weight: exactly symmetric.
+        assert_eq!(l.max_asymmetry(), 0.0, "{name}");
+        let u = uniform_laplacian(&m.mesh);
+        assert!(u.matvec(&vec![1.0; u.n()]).iter().all(|&x| x == 0.0));
+        assert_eq!(u.max_asymmetry(), 0.0);
+    }
+}
+
+#[test]
+fn mass_sums_to_the_surface_area() {
+    for (name, m, _) in closed_meshes() {
+        let g = m.geometry().unwrap();
+        let area = g.surface_area();
+        for kind in [MassKind::Barycentric, MassKind::MixedVoronoi] {
+            let s: f64 = g.vertex_areas(kind).iter().sum();
+            // Two different summation orders of F positive terms: relative rounding ~F·ε at
+            // worst; 1e-12 is far above that for these sizes and far below any real error.
+            assert!(
+                (s - area).abs() <= 1e-12 * area,
+                "{name} {kind:?}: {s} vs {area}"
+            );
+            assert!(g.vertex_areas(kind).iter().all(|&a| a > 0.0), "{name}");
+        }
+    }
+}
+
+#[test]
+fn gauss_bonnet_on_closed_meshes() {
+    for (name, m, chi) in closed_meshes() {
+        let g = m.geometry().unwrap();
+        assert_eq!(euler_characteristic_of_faces(&g), chi, "{name}");
+        let total = total_angle_defect(&g);
+        // The tolerance: 1e-9 (the sum of 3F angles, each correct to an ulp).
+        assert!(
+            (total - TAU * chi as f64).abs() <= 1e-9,
+            "{name}: Σ defect = {total}, 2πχ = {}",
+            TAU * chi as f64
+        );
+    }
+}
+
+#[test]
+fn gauss_bonnet_with_boundary() {
+    // π − Σθ at boundary vertices: the discrete Gauss–Bonnet theorem with the boundary's
+    // turning angles, Σ = 2πχ.
+    for (s, chi) in [(grid(5, 3), 1), (grid(1, 1), 1)] {
+        let m = TriangleMesh::from_soup(&s).unwrap();
+        let g = m.geometry().unwrap();
+        assert_eq!(euler_characteristic_of_faces(&g), chi);
+        assert!((total_angle_defect(&g) - TAU * chi as f64).abs() < 1e-12);
+    }
+    let m = data_mesh("patch_holes.ply");
+    let g = m.geometry().unwrap();
+    let chi = euler_characteristic_of_faces(&g) as f64;
+    assert!((total_angle_defect(&g) - TAU * chi).abs() < 1e-9);
+}
+
+#[test]
+fn psd_on_delaunay_meshes() {
+    // Icosphere (all angles acute) and the right-angled grid are Delaunay: every cotangent
+    // weight is ≥ 0, so xᵀLx = Σ w_ij (x_i − x_j)² ≥ 0. A random x must give ≥ 0 up to the
+    // rounding of the sum (relative 1e-12 of Σ|L_ij||x_i||x_j|).
+    for s in [icosphere(3, 1.0), grid(8, 5)] {
+        let m = TriangleMesh::from_soup(&s).unwrap();
+        let g = m.geometry().unwrap();
+        let l = g.cotan_laplacian();
+        assert!(g.edge_cotan_weights().iter().all(|&w| w >= -1e-15));
+        let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
+        for _ in 0..20 {
+            let x: Vec<f64> = (0..l.n()).map(|_| rng.next_f64()).collect();
+            let q = l.quadratic_form(&x);
+            assert!(q >= -1e-12 * l.abs_sum(), "xᵀLx = {q}");
+            assert!(q > 0.0, "a non-constant x has positive energy");
+        }
+    }
+}
+
+#[test]
+fn cotangent_values_on_the_grid() {
+    // Unit squares split along the diagonal: right isosceles triangles. Axis edges see two
+    // 45° angles (w = ½(1 + 1) = 1, boundary: ½), diagonals see two right angles (w = 0).
+    let m = TriangleMesh::from_soup(&grid(3, 3)).unwrap();
+    let g = m.geometry().unwrap();
+    let l = g.cotan_laplacian();
+    let id = |i: usize, j: usize| j * 4 + i;
+    // Interior vertex (1, 1): neighbours (0,1), (2,1), (1,0), (1,2) at −1, diagonals 0.
+    let v = id(1, 1);
+    assert_eq!(l.get(v, v), 4.0);
+    for u in [id(0, 1), id(2, 1), id(1, 0), id(1, 2)] {
+        assert!((l.get(v, u) + 1.0).abs() < 1e-15);
+    }
+    assert!(l.get(v, id(2, 2)).abs() < 1e-15);
+    assert!(l.get(v, id(0, 0)).abs() < 1e-15);
+    // Boundary edge (0,0)–(1,0): one 45° angle, w = ½.
+    assert!((l.get(id(0, 0), id(1, 0)) + 0.5).abs() < 1e-15);
+    // Corner angles: 90° at the right-angle corner, 45° at the others.
+    for a in g.corner_angles() {
+        let mut s = *a;
+        s.sort_by(f64::total_cmp);
+        assert!((s[0] - PI / 4.0).abs() < 1e-15 && (s[2] - PI / 2.0).abs() < 1e-15);
+    }
+    // Mixed Voronoi area of an interior vertex of a unit grid is 1 (right triangles: the
+    // obtuse rule is not triggered, the Voronoi cell is the unit square around it).
+    let a = g.vertex_areas(MassKind::MixedVoronoi);
+    assert!((a[v] - 1.0).abs() < 1e-15);
+    // Barycentric: six triangles of area ½ around (1,1), a third each.
+    assert!((g.vertex_areas(MassKind::Barycentric)[v] - 1.0).abs() < 1e-15);
+}
+
+#[test]
+fn cotangent_values_on_the_octahedron_and_cube() {
+    // Equilateral faces: every edge sees two 60° angles, w = cot 60° = 1/√3.
+    let m = TriangleMesh::from_soup(&octahedron()).unwrap();
+    let g = m.geometry().unwrap();
+    for &w in g.edge_cotan_weights() {
+        assert!((w - 1.0 / 3f64.sqrt()).abs() < 1e-15);
+    }
+    assert_eq!(g.cotan_laplacian().count_nonzeros(), 6 + 2 * 12);
+    // Every vertex normal of the octahedron is its position (symmetry), for all weightings.
+    for wt in [
+        NormalWeighting::Uniform,
+        NormalWeighting::Area,
+        NormalWeighting::Angle,
+    ] {
+        let n = g.vertex_normals(wt);
+        assert!(n.undefined.is_empty());
+        for (a, b) in n.normals.iter().zip(g.positions()) {
+            assert!((0..3).all(|k| (a[k] - b[k]).abs() < 1e-15), "{wt:?}");
+        }
+    }
+    // Fan-triangulated unit cube: 12 right isosceles triangles; the face diagonals see two
+    // right angles (w = 0), cube edges see two 45° angles (w = 1).
+    let m = TriangleMesh::from_soup(&cube_quads()).unwrap();
+    assert_eq!(m.mesh.n_faces(), 12);
+    assert_eq!(m.triangle_polygon, vec![0, 0, 1, 1, 2, 2, 3, 3, 4, 4, 5, 5]);
+    let g = m.geometry().unwrap();
+    let mut ones = 0;
+    for (e, &w) in g.edge_cotan_weights().iter().enumerate() {
+        let [a, b] = m.mesh.edge_vertices(egregium_core::EdgeId(e as u32));
+        let d = g.positions()[a.idx()]
+            .iter()
+            .zip(&g.positions()[b.idx()])
+            .filter(|(x, y)| x != y)
+            .count();
+        if d == 1 {
+            assert!((w - 1.0).abs() < 1e-15);
+            ones += 1;
+        } else {
+            assert!(w.abs() < 1e-15);
+        }
+    }
+    assert_eq!(ones, 12);
+    // Each cube corner has three right angles: defect 2π − 3π/2 = π/2.
+    let d = curvature::angle_defects(&g);
+    assert!(d.iter().all(|x| (x - PI / 2.0).abs() < 1e-14));
+}
+
+#[test]
+fn uniform_laplacian_is_the_graph_laplacian() {
+    let m = TriangleMesh::from_soup(&torus(6, 5)).unwrap();
+    let u = uniform_laplacian(&m.mesh);
+    for v in m.mesh.vertices() {
+        assert_eq!(u.get(v.idx(), v.idx()), m.mesh.valence(v) as f64);
+        for w in m.mesh.vertex_vertices(v) {
+            assert_eq!(u.get(v.idx(), w.idx()), -1.0);
+        }
+    }
+    assert_eq!(u.nnz(), m.mesh.n_vertices() + 2 * m.mesh.n_edges());
+}
+
+#[test]
+fn lazy_caches_return_the_same_values() {
+    let m = data_mesh("spot.obj");
+    let g = m.geometry().unwrap();
+    let a = g.cotan_laplacian() as *const _;
+    let b = g.cotan_laplacian() as *const _;
+    assert_eq!(a, b, "the second call returns the cached matrix");
+    assert_eq!(
+        egregium_geom::cotan_laplacian(&g),
+        *g.cotan_laplacian(),
+        "the free function and the cache agree"
+    );
+    assert_eq!(
+        egregium_geom::vertex_normals(&g, NormalWeighting::Angle),
+        *g.vertex_normals(NormalWeighting::Angle)
+    );
+    let el = g.edge_lengths();
+    assert_eq!(el.len(), m.mesh.n_edges());
+    assert!(el.iter().all(|&l| l > 0.0));
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+    /// Random perturbations of a torus (any angles, obtuse ones included): the identities
+    /// that do not depend on the mesh quality hold exactly (up to rounding).
+    #[test]
+    fn identities_hold_on_perturbed_tori(seed in 1u64.., amp in 0.0f64..0.4) {
+        let mut s = torus(9, 7);
+        let mut rng = Rng(seed);
+        for p in s.positions.iter_mut() {
+            for c in p.iter_mut() {
+                *c += amp * rng.next_f64();
+            }
+        }
+        let m = TriangleMesh::from_soup(&s).unwrap();
+        let g = m.geometry().unwrap();
+        let l = g.cotan_laplacian();
+        let scale = l.val().iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        for r in l.matvec(&vec![1.0; l.n()]) {
+            proptest::prop_assert!(r.abs() <= 16.0 * f64::EPSILON * scale);
+        }
+        proptest::prop_assert_eq!(l.max_asymmetry(), 0.0);
+        let area = g.surface_area();
+        for kind in [MassKind::Barycentric, MassKind::MixedVoronoi] {
+            let s: f64 = g.vertex_areas(kind).iter().sum();
+            proptest::prop_assert!((s - area).abs() <= 1e-12 * area);
+            proptest::prop_assert!(g.vertex_areas(kind).iter().all(|&a| a >= 0.0));
+        }
+        proptest::prop_assert!(total_angle_defect(&g).abs() <= 1e-10);
+    }
+}
+
+#[test]
+fn dihedral_angles_of_the_octahedron_and_grid() {
+    // Octahedron: the normals of adjacent faces make the angle arccos(1/3); every edge is
+    // convex, so positive.
+    let m = TriangleMesh::from_soup(&octahedron()).unwrap();
+    let g = m.geometry().unwrap();
+    for d in g.dihedral_angles() {
+        let d = d.expect("closed mesh");
+        assert!((d - (1.0f64 / 3.0).acos()).abs() < 1e-15, "{d}");
+    }
+    // Flipped winding: the same angles, negative (the surface now bends towards its normals).
+    let mut s = octahedron();
+    for w in s.offsets.windows(2) {
+        s.indices[w[0] as usize..w[1] as usize].reverse();
+    }
+    let mf = TriangleMesh::from_soup(&s).unwrap();
+    for d in mf.geometry().unwrap().dihedral_angles() {
+        assert!((d.unwrap() + (1.0f64 / 3.0).acos()).abs() < 1e-15);
+    }
+    // A flat grid: 0 inside, None on the boundary.
+    let m = TriangleMesh::from_soup(&grid(3, 2)).unwrap();
+    let g = m.geometry().unwrap();
+    for (e, d) in g.dihedral_angles().into_iter().enumerate() {
+        let boundary = m.mesh.is_boundary_edge(egregium_core::EdgeId(e as u32));
+        assert_eq!(d.is_none(), boundary);
+        if let Some(d) = d {
+            assert_eq!(d, 0.0);
+        }
+    }
+}

@@ -1,0 +1,58 @@
+//! Integration tests of egregium-geom: operator identities, analytic values, agreement with
+//! the peers (libigl through `../shared/peers`), bad geometry.
+
+mod analytic;
+mod bad;
+mod identities;
+mod peers;
+
+use std::path::Path;
+
+use egregium_core::PolygonSoup;
+use egregium_geom::TriangleMesh;
+
+/// Reads a mesh file into a soup.
+pub fn read(path: &Path) -> PolygonSoup {
+    egregium_io::read(path)
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+        .soup
+}
+
+/// The triangle mesh of a file of `tests/data`.
+pub fn data_mesh(name: &str) -> TriangleMesh {
+    TriangleMesh::from_soup(&read(&egregium_testkit::data(name))).expect("mesh builds")
+}
+
+/// The triangle mesh of a file of `../shared/meshes`, if that folder exists.
+pub fn shared_mesh(name: &str) -> Option<TriangleMesh> {
+    let p = egregium_testkit::shared_meshes()?.join(name);
+    p.is_file()
+        .then(|| TriangleMesh::from_soup(&read(&p)).expect("mesh builds"))
+}
+
+/// A small deterministic generator (xorshift64*) for random vectors.
+pub struct Rng(pub u64);
+
+impl Rng {
+    /// A uniform float in [-1, 1).
+    pub fn next_f64(&mut self) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        let x = self.0.wrapping_mul(0x2545_F491_4F6C_DD1D);
+        (x >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+    }
+}
+
+/// Bounding-box diagonal of the positions.
+pub fn bbox_diagonal(p: &[[f64; 3]]) -> f64 {
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for q in p {
+        for k in 0..3 {
+            lo[k] = lo[k].min(q[k]);
+            hi[k] = hi[k].max(q[k]);
+        }
+    }
+    ((hi[0] - lo[0]).powi(2) + (hi[1] - lo[1]).powi(2) + (hi[2] - lo[2]).powi(2)).sqrt()
+}
