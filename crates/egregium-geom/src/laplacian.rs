@@ -10,7 +10,7 @@
 //! [`TriangleMesh::from_soup`](crate::TriangleMesh::from_soup) (the diagonals become edges
 //! with their own weights, as in libigl on the same triangles).
 
-use egregium_core::{SurfaceMesh, VertexId};
+use egregium_core::{HalfedgeId, SurfaceMesh};
 
 use crate::geometry::Geometry;
 use crate::sparse::SparseMatrix;
@@ -35,7 +35,6 @@ pub enum MassKind {
 pub fn vertex_areas(geom: &Geometry<'_>, kind: MassKind) -> Vec<f64> {
     let mut a = vec![0.0; geom.n_vertices()];
     let area = geom.face_areas();
-    let p = geom.positions();
     let cot = geom.corner_cotangents();
     let degenerate = &geom.face_data().degenerate;
     for (f, t) in geom.triangles().iter().enumerate() {
@@ -52,17 +51,15 @@ pub fn vertex_areas(geom: &Geometry<'_>, kind: MassKind) -> Vec<f64> {
                 s
             }
             (MassKind::MixedVoronoi, None) => {
-                // A_a = (|ab|² cot c + |ac|² cot b) / 8, and cyclically.
-                let q = |i: usize, j: usize| {
-                    let (x, y) = (p[t[i] as usize], p[t[j] as usize]);
-                    let d = [y[0] - x[0], y[1] - x[1], y[2] - x[2]];
-                    d[0] * d[0] + d[1] * d[1] + d[2] * d[2]
-                };
-                let (l01, l12, l20) = (q(0, 1), q(1, 2), q(2, 0));
+                // Meyer et al.: A_a = (|ab|² cot c + |ac|² cot b) / 8, and cyclically. With
+                // the side lengths from the cotangents, |ab|² = 2A (cot a + cot b), this is
+                // A/4 · (cot a (cot b + cot c) + 2 cot b cot c): no position is read again,
+                // and for a non-obtuse face every term is ≥ 0 (no cancellation).
+                let q = 0.25 * af;
                 [
-                    (l01 * c[2] + l20 * c[1]) / 8.0,
-                    (l12 * c[0] + l01 * c[2]) / 8.0,
-                    (l20 * c[1] + l12 * c[0]) / 8.0,
+                    q * (c[0] * (c[1] + c[2]) + 2.0 * c[1] * c[2]),
+                    q * (c[1] * (c[2] + c[0]) + 2.0 * c[2] * c[0]),
+                    q * (c[2] * (c[0] + c[1]) + 2.0 * c[0] * c[1]),
                 ]
             }
         };
@@ -78,45 +75,102 @@ pub fn mass_matrix(geom: &Geometry<'_>, kind: MassKind) -> SparseMatrix {
     SparseMatrix::from_diagonal(geom.vertex_areas(kind))
 }
 
-/// Assembles a Laplacian row by row from the vertex one-rings: row `v` holds `weight(h)` for
-/// each outgoing halfedge `h` in the column of its head (multi-edges summed), and the
-/// diagonal `−Σ` of the row. The pattern comes straight from the half-edge structure: no
-/// triplets, no global sort (only each row's few entries are sorted).
-fn assemble(mesh: &SurfaceMesh, weight: impl Fn(u32) -> f64) -> SparseMatrix {
+/// Assembles the Laplacian with off-diagonal entries `−weight(e)` for every edge `e = ij`
+/// (in both rows; the edges of a multi-edge summed) and the diagonal `−Σ` of each row.
+///
+/// The pattern comes straight from the half-edge structure: row `i` holds `i` and the
+/// endpoints of the edges at `i`, so the row lengths are 1 + valence. One sequential pass
+/// over the edges counts them, a second scatters each edge into its two rows (independent
+/// writes, no pointer chasing around the one-rings, no triplets, no global sort); then each
+/// row's few entries are sorted by column and its diagonal set, in one sequential pass.
+fn assemble(mesh: &SurfaceMesh, weight: impl Fn(usize) -> f64) -> SparseMatrix {
     let n = mesh.n_vertices();
-    let cap = n + 2 * mesh.n_edges();
-    let mut row_ptr = Vec::with_capacity(n + 1);
-    let mut col: Vec<u32> = Vec::with_capacity(cap);
-    let mut val: Vec<f64> = Vec::with_capacity(cap);
-    row_ptr.push(0);
-    let mut buf: Vec<(u32, f64)> = Vec::with_capacity(32);
-    for v in 0..n as u32 {
-        buf.clear();
-        let mut diag = 0.0;
-        for h in mesh.outgoing_halfedges(VertexId(v)) {
-            let w = weight(h.0);
-            diag -= w;
-            buf.push((mesh.head(h).0, w));
-        }
-        buf.push((v, diag));
-        // Insertion sort: rows have a handful of entries.
-        for i in 1..buf.len() {
+    let ne = mesh.n_edges();
+    let ends = |e: usize| {
+        let h = HalfedgeId(2 * e as u32);
+        (mesh.tail(h).idx(), mesh.head(h).idx())
+    };
+    // Row lengths: the diagonal plus one entry per edge end.
+    let mut row_ptr = vec![1usize; n + 1];
+    row_ptr[0] = 0;
+    for e in 0..ne {
+        let (a, b) = ends(e);
+        row_ptr[a + 1] += 1;
+        row_ptr[b + 1] += 1;
+    }
+    for i in 0..n {
+        row_ptr[i + 1] += row_ptr[i];
+    }
+    let nnz = row_ptr[n];
+    let mut col = vec![0u32; nnz];
+    let mut val = vec![0.0f64; nnz];
+    // Fill position of each row; the diagonal goes first.
+    let mut fill: Vec<usize> = row_ptr[..n].to_vec();
+    for (v, f) in fill.iter_mut().enumerate() {
+        col[*f] = v as u32;
+        *f += 1;
+    }
+    for e in 0..ne {
+        let (a, b) = ends(e);
+        let w = -weight(e);
+        let (sa, sb) = (fill[a], fill[b]);
+        col[sa] = b as u32;
+        val[sa] = w;
+        col[sb] = a as u32;
+        val[sb] = w;
+        fill[a] = sa + 1;
+        fill[b] = sb + 1;
+    }
+    drop(fill);
+    // Per row: insertion sort by column (a handful of entries), then the diagonal.
+    let mut duplicates = false;
+    for v in 0..n {
+        let (s, t) = (row_ptr[v], row_ptr[v + 1]);
+        let (c, x) = (&mut col[s..t], &mut val[s..t]);
+        for i in 1..c.len() {
+            let (ci, xi) = (c[i], x[i]);
             let mut j = i;
-            while j > 0 && buf[j - 1].0 > buf[j].0 {
-                buf.swap(j - 1, j);
+            while j > 0 && c[j - 1] > ci {
+                c[j] = c[j - 1];
+                x[j] = x[j - 1];
                 j -= 1;
             }
+            c[j] = ci;
+            x[j] = xi;
         }
-        let start = col.len();
-        for &(c, w) in &buf {
-            if col.len() > start && col[col.len() - 1] == c {
-                *val.last_mut().expect("entry pushed above") += w;
+        let mut diag = 0.0;
+        let mut at = 0;
+        for k in 0..c.len() {
+            if c[k] as usize == v {
+                at = k;
             } else {
-                col.push(c);
-                val.push(w);
+                diag -= x[k];
             }
+            duplicates |= k > 0 && c[k] == c[k - 1];
         }
-        row_ptr.push(col.len());
+        x[at] = diag;
+    }
+    if duplicates {
+        // Multi-edges (left by the cut policy): merge equal columns, compacting in place.
+        let mut w = 0;
+        let mut start = 0;
+        for v in 0..n {
+            let (s, t) = (row_ptr[v], row_ptr[v + 1]);
+            row_ptr[v] = start;
+            for k in s..t {
+                if w > start && col[w - 1] == col[k] {
+                    val[w - 1] += val[k];
+                } else {
+                    col[w] = col[k];
+                    val[w] = val[k];
+                    w += 1;
+                }
+            }
+            start = w;
+        }
+        row_ptr[n] = w;
+        col.truncate(w);
+        val.truncate(w);
     }
     SparseMatrix::from_parts_unchecked(n, row_ptr, col, val)
 }
@@ -130,16 +184,16 @@ fn assemble(mesh: &SurfaceMesh, weight: impl Fn(u32) -> f64) -> SparseMatrix {
 ///
 /// Degenerate faces (see [`Geometry`]) contribute nothing.
 ///
-/// Cost: the face pass of the cotangents, one scatter into the edges, and one pass over the
-/// one-rings that writes the CSR arrays in order.
+/// Cost: the face pass of the cotangents, one scatter into the edges, and the three
+/// sequential passes of the assembly (see the module source).
 pub fn cotan_laplacian(geom: &Geometry<'_>) -> SparseMatrix {
     let w = geom.edge_cotan_weights();
-    assemble(geom.mesh(), |h| -w[(h >> 1) as usize])
+    assemble(geom.mesh(), |e| w[e])
 }
 
 /// The uniform (umbrella, graph) Laplacian, positive semi-definite: `L_ij = −1` per edge `ij`
 /// (a multi-edge counts once per edge), `L_ii` = the number of edges at `i`. Needs only the
 /// connectivity (works on polygon meshes too: the polygons' edges, no diagonals).
 pub fn uniform_laplacian(mesh: &SurfaceMesh) -> SparseMatrix {
-    assemble(mesh, |_| -1.0)
+    assemble(mesh, |_| 1.0)
 }
