@@ -42,6 +42,19 @@ pub enum Command {
     /// With no FILE, analyses the embedded default mesh spot.obj (Keenan Crane's cow,
     /// public domain) and says so on stderr.
     Analyze(AnalyzeArgs),
+    /// Normalize a mesh for translation, scale and rotation and write it.
+    ///
+    /// Moves the chosen centre to the origin, scales to unit size and turns the principal
+    /// axes onto x, y, z (largest variance first, signs by the third moments, a proper
+    /// rotation). Every attribute is kept; normals are rotated with the shape. Near-equal
+    /// eigenvalues and undecided signs are reported as ambiguities.
+    Normalize(crate::shape_cmds::NormalizeArgs),
+    /// Align a mesh onto another in vertex correspondence (Procrustes).
+    ///
+    /// Fits the rotation and translation (and with --scale a uniform scale) that move
+    /// SOURCE onto TARGET in the least-squares sense, vertex i onto vertex i, and reports
+    /// the residual and Kendall's shape distance.
+    Align(crate::shape_cmds::AlignArgs),
     /// Render a mesh to a PNG picture: shaded views, wireframe, defects, scalar fields.
     ///
     /// Headless and deterministic (a CPU rasterizer, no GPU). The views are framed

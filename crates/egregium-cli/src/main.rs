@@ -9,6 +9,7 @@ mod args;
 mod commands;
 mod render_cmd;
 mod report;
+mod shape_cmds;
 
 use std::io::{self, BufWriter, Write};
 use std::process::ExitCode;
@@ -42,6 +43,8 @@ fn run(cli: Cli, out: &mut dyn Write) -> anyhow::Result<()> {
         Some(Command::Info(a)) => commands::info(&a, out),
         Some(Command::Convert(a)) => commands::convert(&a, out),
         Some(Command::Analyze(a)) => commands::analyze(&a, out),
+        Some(Command::Normalize(a)) => shape_cmds::normalize_cmd(&a, out),
+        Some(Command::Align(a)) => shape_cmds::align_cmd(&a, out),
         Some(Command::Render(a)) => render_cmd::render(&a, out),
         None => commands::analyze(&AnalyzeArgs::default(), out),
     }

@@ -6,6 +6,7 @@ mod basics;
 mod convert;
 mod errors;
 mod info;
+mod shape;
 mod render;
 
 use std::path::{Path, PathBuf};

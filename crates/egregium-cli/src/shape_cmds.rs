@@ -1,0 +1,334 @@
+//! The shape-analysis commands (issue 4): `normalize` and `align`, thin over
+//! egregium-shape.
+//!
+//! JSON keys (stable):
+//! - `normalize --json`: `input`, `output`, `center`, `scale_by`, `rotate`, `pca`, then the
+//!   members of `egregium_shape::Normalization`: `transform` (the 4×4 matrix applied,
+//!   row-major, on column vectors `(x, y, z, 1)`), `centroid`, `scale`, `rotation` (rows:
+//!   the principal axes), `eigenvalues` (descending, input units², `null` without PCA),
+//!   `skewness`, `sign_rules`, `sphere` (`null` unless `--scale minsphere`), `ambiguities`
+//!   (a list of `{"kind": "close_eigenvalues", "axes": [i, j], "relative_gap": g}` and
+//!   `{"kind": "sign_undetermined", "axis": i, "skewness": k, "resolved_by": rule}`).
+//! - `align --json`: `source`, `target`, `output` (or `null`), `n_points`, `scaling`,
+//!   `reflection`, `transform` (4×4, source → target), `rotation`, `scale`, `translation`,
+//!   `reflected`, `residual` (sum of squared distances), `rms` (the Procrustes distance of
+//!   the fit, target units), `kendall_distance`, `full_procrustes_distance`,
+//!   `partial_procrustes_distance` (of the shapes, size-free).
+
+use std::io::{self, Write};
+use std::path::{Path, PathBuf};
+
+use anyhow::{Result, anyhow};
+use clap::{Args, ValueEnum};
+use egregium::core::PolygonSoup;
+use egregium::io::{Format, WarningKind, WriteOptions};
+use egregium_shape::{
+    Center, Moments, Normalization, NormalizeOptions, ProcrustesOptions, Reflection, Rotate, Scale,
+    Scaling, full_procrustes, normalize, procrustes,
+};
+use serde::Serialize;
+
+/// Most reader warnings printed one by one.
+const MAX_WARNINGS: usize = 20;
+
+/// Arguments of `egregium normalize`.
+#[derive(Debug, Args)]
+pub struct NormalizeArgs {
+    /// The mesh file (.obj, .ply, .stl, .off).
+    pub file: PathBuf,
+    /// Where to write the normalized mesh (format by extension; every attribute kept,
+    /// normals rotated with the shape).
+    #[arg(short, long, value_name = "OUT")]
+    pub output: PathBuf,
+    /// The point moved to the origin: the surface (area) centroid, the vertex mean, the
+    /// Voronoi-weighted vertex mean, or the centroid of the enclosed solid (closed meshes).
+    #[arg(long, value_enum, default_value_t = CenterArg::Area)]
+    pub center: CenterArg,
+    /// The size made 1: surface area, bounding-sphere radius about the centre, minimal
+    /// enclosing sphere radius, or none.
+    #[arg(long, value_enum, default_value_t = ScaleArg::Area)]
+    pub scale: ScaleArg,
+    /// The rotation: principal axes onto x, y, z (largest variance first), or none.
+    #[arg(long, value_enum, default_value_t = RotateArg::Pca)]
+    pub rotate: RotateArg,
+    /// What the PCA measures: the continuous surface (area-weighted) or the vertices.
+    #[arg(long, value_enum, default_value_t = PcaArg::Surface)]
+    pub pca: PcaArg,
+    /// Print the transform, eigenvalues and ambiguities as pretty JSON and nothing else on
+    /// stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Arguments of `egregium align`.
+#[derive(Debug, Args)]
+pub struct AlignArgs {
+    /// The mesh to move.
+    pub source: PathBuf,
+    /// The mesh to move it onto: same number of vertices, vertex i matching vertex i.
+    pub target: PathBuf,
+    /// Write the aligned source mesh here (every attribute kept, normals rotated).
+    #[arg(short, long, value_name = "OUT")]
+    pub output: Option<PathBuf>,
+    /// Fit a uniform scale too (default: rotation and translation only).
+    #[arg(long)]
+    pub scale: bool,
+    /// Allow a reflection where it fits better (the written mesh then has its polygons
+    /// reversed so that it still faces outward).
+    #[arg(long)]
+    pub allow_reflection: bool,
+    /// Print the fit as pretty JSON and nothing else on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `--center`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CenterArg {
+    /// Area-weighted surface centroid.
+    Area,
+    /// Mean of the referenced vertices.
+    Vertex,
+    /// Mean of the vertices weighted by their mixed Voronoi areas.
+    Voronoi,
+    /// Centroid of the enclosed solid.
+    Volume,
+}
+
+/// `--scale`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ScaleArg {
+    /// Unit surface area.
+    Area,
+    /// Unit bounding-sphere radius about the centre.
+    Sphere,
+    /// Unit minimal-enclosing-sphere radius.
+    Minsphere,
+    /// No scaling.
+    None,
+}
+
+/// `--rotate`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RotateArg {
+    /// Principal component analysis.
+    Pca,
+    /// No rotation.
+    None,
+}
+
+/// `--pca`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PcaArg {
+    /// The continuous surface, area-weighted.
+    Surface,
+    /// The vertices, equally weighted.
+    Vertex,
+}
+
+/// Reads a mesh and prints the reader's warnings (less the STL weld note) on stderr.
+fn read(path: &Path) -> Result<PolygonSoup> {
+    let loaded = egregium::io::read(path)?;
+    let name = path.display();
+    let warnings: Vec<_> = loaded
+        .warnings
+        .iter()
+        .filter(|w| w.kind != WarningKind::Welded)
+        .collect();
+    let mut err = io::stderr().lock();
+    for w in warnings.iter().take(MAX_WARNINGS) {
+        let _ = writeln!(err, "egregium: warning: {name}: {w}");
+    }
+    if warnings.len() > MAX_WARNINGS {
+        let _ = writeln!(
+            err,
+            "egregium: warning: {name}: {} more warnings not shown",
+            warnings.len() - MAX_WARNINGS
+        );
+    }
+    Ok(loaded.soup)
+}
+
+/// Writes a mesh, first saying on stderr what the format cannot hold.
+fn write(path: &Path, soup: &PolygonSoup) -> Result<()> {
+    if let Ok(format) = Format::from_path(path) {
+        let mut err = io::stderr().lock();
+        for what in egregium::io::dropped_by(format, soup) {
+            let _ = writeln!(err, "egregium: warning: {}: {what}", path.display());
+        }
+    }
+    egregium::io::write(path, soup, &WriteOptions::default())?;
+    Ok(())
+}
+
+/// What `normalize --json` prints.
+#[derive(Serialize)]
+struct NormalizeReport<'a> {
+    input: String,
+    output: String,
+    center: CenterArg,
+    scale_by: ScaleArg,
+    rotate: RotateArg,
+    pca: PcaArg,
+    #[serde(flatten)]
+    normalization: &'a Normalization,
+}
+
+/// `egregium normalize`.
+pub fn normalize_cmd(args: &NormalizeArgs, out: &mut dyn Write) -> Result<()> {
+    let mut soup = read(&args.file)?;
+    let opts = NormalizeOptions {
+        center: match args.center {
+            CenterArg::Area => Center::Area,
+            CenterArg::Vertex => Center::Vertex,
+            CenterArg::Voronoi => Center::Voronoi,
+            CenterArg::Volume => Center::Volume,
+        },
+        scale: match args.scale {
+            ScaleArg::Area => Scale::Area,
+            ScaleArg::Sphere => Scale::Sphere,
+            ScaleArg::Minsphere => Scale::MinSphere,
+            ScaleArg::None => Scale::None,
+        },
+        rotate: match args.rotate {
+            RotateArg::Pca => Rotate::Pca,
+            RotateArg::None => Rotate::None,
+        },
+        moments: match args.pca {
+            PcaArg::Surface => Moments::Surface,
+            PcaArg::Vertex => Moments::Vertex,
+        },
+        ..Default::default()
+    };
+    let n = normalize(&soup, &opts).map_err(|e| anyhow!("{}: {e}", args.file.display()))?;
+    n.apply_to_soup(&mut soup);
+    write(&args.output, &soup)?;
+    if args.json {
+        let report = NormalizeReport {
+            input: args.file.display().to_string(),
+            output: args.output.display().to_string(),
+            center: args.center,
+            scale_by: args.scale,
+            rotate: args.rotate,
+            pca: args.pca,
+            normalization: &n,
+        };
+        writeln!(out, "{}", serde_json::to_string_pretty(&report)?)?;
+        return Ok(());
+    }
+    let v3 = |v: [f64; 3]| format!("{:.9e} {:.9e} {:.9e}", v[0], v[1], v[2]);
+    writeln!(
+        out,
+        "{} -> {}: {} vertices, {} faces",
+        args.file.display(),
+        args.output.display(),
+        soup.n_vertices(),
+        soup.n_faces()
+    )?;
+    writeln!(out, "centre ({:?}): {}", args.center, v3(n.centroid))?;
+    writeln!(out, "scale ({:?}): {:.9e}", args.scale, n.scale)?;
+    if let Some(l) = n.eigenvalues {
+        writeln!(out, "eigenvalues: {}", v3(l))?;
+        for (i, (e, rule)) in n.rotation.iter().zip(n.sign_rules).enumerate() {
+            writeln!(out, "axis {i}: {} (sign: {rule:?})", v3(*e))?;
+        }
+    }
+    if n.ambiguities.is_empty() {
+        writeln!(out, "ambiguities: none")?;
+    }
+    for a in &n.ambiguities {
+        writeln!(out, "ambiguity: {a:?}")?;
+    }
+    Ok(())
+}
+
+/// What `align --json` prints.
+#[derive(Serialize)]
+struct AlignReport {
+    source: String,
+    target: String,
+    output: Option<String>,
+    n_points: usize,
+    scaling: bool,
+    reflection: bool,
+    transform: [[f64; 4]; 4],
+    rotation: [[f64; 3]; 3],
+    scale: f64,
+    translation: [f64; 3],
+    reflected: bool,
+    residual: f64,
+    rms: f64,
+    kendall_distance: f64,
+    full_procrustes_distance: f64,
+    partial_procrustes_distance: f64,
+}
+
+/// `egregium align`.
+pub fn align_cmd(args: &AlignArgs, out: &mut dyn Write) -> Result<()> {
+    let mut source = read(&args.source)?;
+    let target = read(&args.target)?;
+    let what = || format!("{} onto {}", args.source.display(), args.target.display());
+    let reflection = if args.allow_reflection {
+        Reflection::Allow
+    } else {
+        Reflection::Forbid
+    };
+    let opts = ProcrustesOptions {
+        scaling: if args.scale {
+            Scaling::Uniform
+        } else {
+            Scaling::Fixed
+        },
+        reflection,
+    };
+    let fit = procrustes(&source.positions, &target.positions, &opts)
+        .map_err(|e| anyhow!("{}: {e}", what()))?;
+    let shape = full_procrustes(&source.positions, &target.positions, reflection)
+        .map_err(|e| anyhow!("{}: {e}", what()))?;
+    let sim = fit.similarity;
+    if let Some(path) = &args.output {
+        sim.apply_to_soup(&mut source);
+        write(path, &source)?;
+    }
+    let report = AlignReport {
+        source: args.source.display().to_string(),
+        target: args.target.display().to_string(),
+        output: args.output.as_ref().map(|p| p.display().to_string()),
+        n_points: fit.aligned.len(),
+        scaling: args.scale,
+        reflection: args.allow_reflection,
+        transform: sim.matrix(),
+        rotation: sim.rotation,
+        scale: sim.scale,
+        translation: sim.translation,
+        reflected: sim.is_reflection(),
+        residual: fit.residual,
+        rms: fit.rms,
+        kendall_distance: shape.kendall_distance,
+        full_procrustes_distance: shape.full_distance,
+        partial_procrustes_distance: shape.partial_distance,
+    };
+    if args.json {
+        writeln!(out, "{}", serde_json::to_string_pretty(&report)?)?;
+        return Ok(());
+    }
+    let v3 = |v: [f64; 3]| format!("{:.9e} {:.9e} {:.9e}", v[0], v[1], v[2]);
+    writeln!(out, "{}: {} points", what(), report.n_points)?;
+    for (i, row) in sim.rotation.iter().enumerate() {
+        writeln!(out, "rotation row {i}: {}", v3(*row))?;
+    }
+    writeln!(out, "scale: {:.9e}", sim.scale)?;
+    writeln!(out, "translation: {}", v3(sim.translation))?;
+    writeln!(out, "reflected: {}", report.reflected)?;
+    writeln!(out, "rms distance: {:.9e}", fit.rms)?;
+    writeln!(out, "kendall distance: {:.9e}", shape.kendall_distance)?;
+    writeln!(out, "full procrustes distance: {:.9e}", shape.full_distance)?;
+    if let Some(path) = &args.output {
+        writeln!(out, "written: {}", path.display())?;
+    }
+    Ok(())
+}
