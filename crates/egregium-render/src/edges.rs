@@ -34,7 +34,20 @@ fn drawable(pos: &[[f64; 3]], t: [u32; 3]) -> bool {
         return false;
     }
     let [a, b, c] = t.map(|v| pos[v as usize]);
-    if !a.iter().chain(&b).chain(&c).all(|x| x.is_finite()) {
+    // Sums of finite numbers can overflow to infinity but never turn NaN; a NaN or an
+    // infinity anywhere makes the sum non-finite (or NaN), so one test covers all nine.
+    let s = (a[0] + a[1] + a[2]) + (b[0] + b[1] + b[2]) + (c[0] + c[1] + c[2]);
+    if !s.is_finite()
+        && !(a[0].is_finite()
+            && a[1].is_finite()
+            && a[2].is_finite()
+            && b[0].is_finite()
+            && b[1].is_finite()
+            && b[2].is_finite()
+            && c[0].is_finite()
+            && c[1].is_finite()
+            && c[2].is_finite())
+    {
         return false;
     }
     let u = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
@@ -44,7 +57,8 @@ fn drawable(pos: &[[f64; 3]], t: [u32; 3]) -> bool {
         u[2] * w[0] - u[0] * w[2],
         u[0] * w[1] - u[1] * w[0],
     ];
-    n.iter().all(|x| x.is_finite()) && n.iter().any(|&x| x != 0.0)
+    (n[0].is_finite() && n[1].is_finite() && n[2].is_finite())
+        && (n[0] != 0.0 || n[1] != 0.0 || n[2] != 0.0)
 }
 
 /// Fan-triangulates every polygon from its first corner and keeps the drawable triangles,

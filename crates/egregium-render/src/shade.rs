@@ -238,6 +238,32 @@ pub(crate) fn resolve(
     let mut cache: Option<Setup> = None;
     for py in 0..img.height() {
         for px in 0..panel.width {
+            // A pixel whose samples all show one triangle without overlay lines is shaded
+            // once, at its centre: the shading varies smoothly inside a triangle, so the
+            // average of its samples differs by rounding only (and this is ss² times
+            // faster).
+            let first = buf.id[py as usize * ss * sw + px as usize * ss];
+            if first != EMPTY
+                && (0..ss).all(|sy| {
+                    let row = (py as usize * ss + sy) * sw + px as usize * ss;
+                    buf.id[row..row + ss].iter().all(|&id| id == first)
+                })
+            {
+                if cache.as_ref().is_none_or(|s| s.id != first) {
+                    cache = Some(Setup::new(scene, verts, first));
+                }
+                let st = cache.as_ref().expect("set above");
+                if st.flags == 0 {
+                    let centre = |p: u32| f64::from(p) * ss as f64 + 0.5 * ss as f64 - 0.5;
+                    let c = shade_sample(scene, verts, st, centre(px), centre(py));
+                    img.set_pixel(
+                        panel.x0 + px,
+                        py,
+                        c.map(|v| (v.clamp(0.0, 255.0) + 0.5) as u8),
+                    );
+                    continue;
+                }
+            }
             let mut sum = [0.0f32; 3];
             let mut any = false;
             for sy in 0..ss {
