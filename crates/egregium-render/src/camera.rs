@@ -314,7 +314,7 @@ const MAX_COORD: f64 = (1u64 << 20) as f64; // keeps every edge function below 2
 pub(crate) struct Projected {
     /// Sample-grid positions.
     pub screen: Vec<ScreenVertex>,
-    /// View-space positions (for face normals), empty when unlit.
+    /// View-space positions (for face normals), empty unless flat shading.
     pub view_pos: Vec<[f32; 3]>,
     /// View-space vertex normals, empty unless smooth shading.
     pub view_normals: Vec<[f32; 3]>,
@@ -334,8 +334,9 @@ pub(crate) fn project(
     let k = camera.scale * f64::from(ss);
     let (cx, cy) = (0.5 * f64::from(ws), 0.5 * f64::from(hs));
     let one = f64::from(1u32 << SUB_BITS);
+    // View-space positions are only needed for flat shading's face normals.
     let mut view_pos = Vec::new();
-    if shading != Shading::Unlit {
+    if shading == Shading::Flat {
         view_pos.reserve(soup.n_vertices());
     }
     let screen = soup
@@ -343,7 +344,7 @@ pub(crate) fn project(
         .iter()
         .map(|&p| {
             let v = camera.view(p);
-            if shading != Shading::Unlit {
+            if shading == Shading::Flat {
                 view_pos.push(v.map(|x| x as f32));
             }
             let (q, depth, inv_w) = camera.project(v);

@@ -109,9 +109,16 @@ impl Setup {
         let area = orient2(p[0], p[1], p[2]);
         let front = area < 0.0;
         let len = |a: [f64; 2], b: [f64; 2]| ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt();
-        let inv_len = [len(p[1], p[2]), len(p[2], p[0]), len(p[0], p[1])]
-            .map(|l| if l > 0.0 { 1.0 / l } else { 0.0 });
-        let face_n = if verts.view_pos.is_empty() {
+        let flags = scene.mesh.flags.get(id as usize).copied().unwrap_or(0);
+        // Edge lengths only for the overlay lines, the face normal only for flat shading
+        // (smooth shading falls back to facing the viewer where the vertex normals cancel).
+        let inv_len = if flags == 0 {
+            [0.0; 3]
+        } else {
+            [len(p[1], p[2]), len(p[2], p[0]), len(p[0], p[1])]
+                .map(|l| if l > 0.0 { 1.0 / l } else { 0.0 })
+        };
+        let face_n = if verts.view_pos.is_empty() || scene.opts.shading != Shading::Flat {
             [0.0, 0.0, 1.0]
         } else {
             let [a, b, c] = corners.map(|v| verts.view_pos[v as usize]);
@@ -133,7 +140,7 @@ impl Setup {
             inv_len,
             face_n,
             corners,
-            flags: scene.mesh.flags.get(id as usize).copied().unwrap_or(0),
+            flags,
         }
     }
 }
