@@ -30,7 +30,8 @@ pub(crate) struct TriMesh {
 /// not zero.
 fn drawable(pos: &[[f64; 3]], t: [u32; 3]) -> bool {
     let n = pos.len();
-    if t.iter().any(|&v| v as usize >= n) || t[0] == t[1] || t[1] == t[2] || t[0] == t[2] {
+    let out_of_range = t[0] as usize >= n || t[1] as usize >= n || t[2] as usize >= n;
+    if out_of_range || t[0] == t[1] || t[1] == t[2] || t[0] == t[2] {
         return false;
     }
     let [a, b, c] = t.map(|v| pos[v as usize]);

@@ -250,12 +250,16 @@ pub(crate) fn resolve(
             // average of its samples differs by rounding only (and this is ss² times
             // faster).
             let first = buf.id[py as usize * ss * sw + px as usize * ss];
-            if first != EMPTY
-                && (0..ss).all(|sy| {
-                    let row = (py as usize * ss + sy) * sw + px as usize * ss;
-                    buf.id[row..row + ss].iter().all(|&id| id == first)
-                })
-            {
+            let mut uniform = first != EMPTY;
+            let mut sy = 0;
+            while uniform && sy < ss {
+                let row = (py as usize * ss + sy) * sw + px as usize * ss;
+                for &id in &buf.id[row..row + ss] {
+                    uniform &= id == first;
+                }
+                sy += 1;
+            }
+            if uniform {
                 if cache.as_ref().is_none_or(|s| s.id != first) {
                     cache = Some(Setup::new(scene, verts, first));
                 }
