@@ -42,6 +42,21 @@ pub enum Command {
     /// With no FILE, analyses the embedded default mesh spot.obj (Keenan Crane's cow,
     /// public domain) and says so on stderr.
     Analyze(AnalyzeArgs),
+    /// Per-vertex curvatures as CSV: `vertex,gaussian,mean,angle_defect,area`.
+    ///
+    /// One row per vertex of the file, in loading order (polygons are fan-triangulated
+    /// from their first corner). `gaussian` is the angle defect over the mixed Voronoi
+    /// area; `mean` is ½⟨M⁻¹Lx, n⟩ with the cotangent Laplacian and the area-weighted
+    /// normal (+1/r on a sphere with outward normals); `angle_defect` is 2π − Σθ inside,
+    /// π − Σθ on the boundary; `area` the mixed Voronoi area. Unreferenced vertices, and
+    /// values that are undefined (zero area, no normal; counted on stderr), are `nan`.
+    /// Principal curvatures and directions are not computed yet.
+    Curvature(crate::geometry_cmds::CurvatureArgs),
+    /// Compute vertex normals and write the mesh with them (e.g. as PLY `nx ny nz`).
+    ///
+    /// Vertices without a normal (unreferenced, or only zero-area faces) get 0 0 0, counted
+    /// on stderr.
+    Normals(crate::geometry_cmds::NormalsArgs),
     /// Normalize a mesh for translation, scale and rotation and write it.
     ///
     /// Moves the chosen centre to the origin, scales to unit size and turns the principal

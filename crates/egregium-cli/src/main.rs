@@ -7,6 +7,7 @@
 
 mod args;
 mod commands;
+mod geometry_cmds;
 mod render_cmd;
 mod report;
 mod shape_cmds;
@@ -43,6 +44,8 @@ fn run(cli: Cli, out: &mut dyn Write) -> anyhow::Result<()> {
         Some(Command::Info(a)) => commands::info(&a, out),
         Some(Command::Convert(a)) => commands::convert(&a, out),
         Some(Command::Analyze(a)) => commands::analyze(&a, out),
+        Some(Command::Curvature(a)) => geometry_cmds::curvature(&a, out),
+        Some(Command::Normals(a)) => geometry_cmds::normals(&a, out),
         Some(Command::Normalize(a)) => shape_cmds::normalize_cmd(&a, out),
         Some(Command::Align(a)) => shape_cmds::align_cmd(&a, out),
         Some(Command::Render(a)) => render_cmd::render(&a, out),

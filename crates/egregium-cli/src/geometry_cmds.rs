@@ -1,0 +1,303 @@
+//! `egregium curvature` and `egregium normals`: thin layers over egregium-geom.
+
+use std::fmt::Write as _;
+use std::io::{self, Write};
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use clap::{Args, ValueEnum};
+use egregium::io::{Format, Loaded, ReadOptions, WriteOptions};
+use egregium_geom::curvature::{euler_characteristic_of_faces, total_angle_defect};
+use egregium_geom::{NormalWeighting, TriangleMesh, Undefined, curvatures};
+use serde::Serialize;
+
+use crate::args::FormatArg;
+
+/// Arguments of `egregium curvature`.
+#[derive(Debug, Args)]
+pub struct CurvatureArgs {
+    /// The mesh file (.obj, .ply, .stl, .off).
+    pub file: PathBuf,
+    /// Write the per-vertex CSV here (replaced if it exists) instead of to stdout.
+    #[arg(short = 'o', long = "output", value_name = "OUT.csv")]
+    pub output: Option<PathBuf>,
+    /// Print a JSON summary on stdout (min, max, percentiles, the Gauss–Bonnet check)
+    /// instead of the CSV; with -o the CSV still goes to OUT.
+    #[arg(long)]
+    pub json: bool,
+    /// Read FILE as this format instead of the one its extension names.
+    #[arg(long, value_name = "FMT")]
+    pub format: Option<FormatArg>,
+}
+
+/// Arguments of `egregium normals`.
+#[derive(Debug, Args)]
+pub struct NormalsArgs {
+    /// The mesh file (.obj, .ply, .stl, .off).
+    pub file: PathBuf,
+    /// The mesh file to write, with the vertex normals (format by extension; PLY holds them
+    /// as `nx ny nz`). Replaced if it exists.
+    #[arg(short = 'o', long = "output", value_name = "OUT")]
+    pub output: PathBuf,
+    /// How face normals are weighted.
+    #[arg(long, value_enum, default_value_t = WeightingArg::Area)]
+    pub weighting: WeightingArg,
+    /// Read FILE as this format instead of the one its extension names.
+    #[arg(long, value_name = "FMT")]
+    pub format: Option<FormatArg>,
+}
+
+/// A normal weighting named on the command line.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum WeightingArg {
+    /// Every incident face the same.
+    Uniform,
+    /// By face area (libigl's AREA).
+    Area,
+    /// By the face's angle at the vertex (libigl's ANGLE, trimesh).
+    Angle,
+}
+
+impl From<WeightingArg> for NormalWeighting {
+    fn from(w: WeightingArg) -> Self {
+        match w {
+            WeightingArg::Uniform => NormalWeighting::Uniform,
+            WeightingArg::Area => NormalWeighting::Area,
+            WeightingArg::Angle => NormalWeighting::Angle,
+        }
+    }
+}
+
+/// Reads a mesh (non-finite coordinates are an error) and prints the reader's warnings.
+fn load(path: &Path, format: Option<FormatArg>) -> Result<Loaded> {
+    let opts = ReadOptions {
+        format: format.map(Format::from),
+        ..ReadOptions::default()
+    };
+    let loaded = egregium::io::read_with(path, &opts)?;
+    let mut err = io::stderr().lock();
+    for w in loaded.warnings.iter().take(20) {
+        let _ = writeln!(err, "egregium: warning: {}: {w}", path.display());
+    }
+    if loaded.warnings.len() > 20 {
+        let _ = writeln!(
+            err,
+            "egregium: warning: {}: {} more warnings",
+            path.display(),
+            loaded.warnings.len() - 20
+        );
+    }
+    Ok(loaded)
+}
+
+/// A float as CSV text: shortest round-trip form, `nan` for NaN.
+fn num(x: f64) -> String {
+    if x.is_nan() {
+        "nan".to_owned()
+    } else {
+        format!("{x:?}")
+    }
+}
+
+/// Min, max and percentiles of the finite values (`null`s when there are none).
+#[derive(Debug, Serialize)]
+struct Stats {
+    n_finite: usize,
+    min: Option<f64>,
+    max: Option<f64>,
+    p01: Option<f64>,
+    p50: Option<f64>,
+    p99: Option<f64>,
+}
+
+impl Stats {
+    fn of(x: &[f64]) -> Self {
+        let mut v: Vec<f64> = x.iter().copied().filter(|x| x.is_finite()).collect();
+        v.sort_by(f64::total_cmp);
+        // Linear interpolation between closest ranks (numpy's default).
+        let pct = |p: f64| {
+            (!v.is_empty()).then(|| {
+                let r = p / 100.0 * (v.len() - 1) as f64;
+                let (i, t) = (r.floor() as usize, r - r.floor());
+                let j = (i + 1).min(v.len() - 1);
+                v[i] + t * (v[j] - v[i])
+            })
+        };
+        Self {
+            n_finite: v.len(),
+            min: v.first().copied(),
+            max: v.last().copied(),
+            p01: pct(1.0),
+            p50: pct(50.0),
+            p99: pct(99.0),
+        }
+    }
+}
+
+/// The discrete Gauss–Bonnet check.
+#[derive(Debug, Serialize)]
+struct GaussBonnet {
+    total_angle_defect: f64,
+    euler_characteristic: i64,
+    two_pi_chi: f64,
+    error: f64,
+}
+
+/// What `curvature --json` prints.
+#[derive(Debug, Serialize)]
+struct CurvatureSummary {
+    input: String,
+    n_vertices: usize,
+    n_unreferenced_vertices: usize,
+    n_zero_area_vertices: usize,
+    n_vertices_without_normal: usize,
+    n_split_vertices: usize,
+    gaussian: Stats,
+    mean: Stats,
+    angle_defect: Stats,
+    area: Stats,
+    gauss_bonnet: GaussBonnet,
+}
+
+/// `egregium curvature`.
+pub fn curvature(args: &CurvatureArgs, out: &mut dyn Write) -> Result<()> {
+    let name = args.file.display().to_string();
+    let loaded = load(&args.file, args.format)?;
+    let tm = TriangleMesh::from_soup(&loaded.soup).with_context(|| name.clone())?;
+    let geom = tm.geometry().with_context(|| name.clone())?;
+    let c = curvatures(&geom);
+    // Rows per input vertex in loading order; unreferenced ones are all `nan`.
+    let n = tm.n_input_vertices();
+    let isolated: Vec<bool> = (0..n)
+        .map(|v| tm.mesh.is_isolated(egregium::core::VertexId(v as u32)))
+        .collect();
+    let col = |x: &[f64]| -> Vec<f64> {
+        tm.to_input_order(x)
+            .into_iter()
+            .zip(&isolated)
+            .map(|(x, &i)| if i { f64::NAN } else { x })
+            .collect()
+    };
+    let (gauss, mean, defect, area) = (
+        col(&c.gaussian),
+        col(&c.mean),
+        col(&c.angle_defect),
+        col(&c.area),
+    );
+    let count = |w: Undefined| c.undefined.iter().filter(|(_, x)| *x == w).count();
+    let (n_zero, n_nonormal) = (count(Undefined::ZeroArea), count(Undefined::NoNormal));
+    let n_split = tm.report.n_split_vertices;
+    {
+        let mut err = io::stderr().lock();
+        if n_zero + n_nonormal > 0 {
+            let _ = writeln!(
+                err,
+                "egregium: note: {name}: {n_zero} vertices with zero area (no pointwise \
+                 curvature), {n_nonormal} without a normal (no mean curvature): written as nan"
+            );
+        }
+        if n_split > 0 {
+            let _ = writeln!(
+                err,
+                "egregium: note: {name}: {n_split} non-manifold vertex fans split off; each \
+                 such vertex's row holds the values of its first fan"
+            );
+        }
+    }
+    let csv = || {
+        let mut s = String::with_capacity(64 * (n + 1));
+        s.push_str("vertex,gaussian,mean,angle_defect,area\n");
+        for v in 0..n {
+            let _ = writeln!(
+                s,
+                "{v},{},{},{},{}",
+                num(gauss[v]),
+                num(mean[v]),
+                num(defect[v]),
+                num(area[v])
+            );
+        }
+        s
+    };
+    if let Some(o) = &args.output {
+        std::fs::write(o, csv()).with_context(|| o.display().to_string())?;
+    }
+    if args.json {
+        let total = total_angle_defect(&geom);
+        let chi = euler_characteristic_of_faces(&geom);
+        let two_pi_chi = std::f64::consts::TAU * chi as f64;
+        let summary = CurvatureSummary {
+            input: name,
+            n_vertices: n,
+            n_unreferenced_vertices: isolated.iter().filter(|&&i| i).count(),
+            n_zero_area_vertices: n_zero,
+            n_vertices_without_normal: n_nonormal,
+            n_split_vertices: n_split,
+            gaussian: Stats::of(&gauss),
+            mean: Stats::of(&mean),
+            angle_defect: Stats::of(&defect),
+            area: Stats::of(&area),
+            gauss_bonnet: GaussBonnet {
+                total_angle_defect: total,
+                euler_characteristic: chi,
+                two_pi_chi,
+                error: total - two_pi_chi,
+            },
+        };
+        serde_json::to_writer_pretty(&mut *out, &summary)?;
+        writeln!(out)?;
+    } else if let Some(o) = &args.output {
+        writeln!(
+            out,
+            "{name} -> {}: {n} vertices (gaussian, mean, angle_defect, area)",
+            o.display()
+        )?;
+    } else {
+        out.write_all(csv().as_bytes())?;
+    }
+    Ok(())
+}
+
+/// `egregium normals`.
+pub fn normals(args: &NormalsArgs, out: &mut dyn Write) -> Result<()> {
+    let name = args.file.display().to_string();
+    let loaded = load(&args.file, args.format)?;
+    let tm = TriangleMesh::from_soup(&loaded.soup).with_context(|| name.clone())?;
+    let geom = tm.geometry().with_context(|| name.clone())?;
+    let vn = geom.vertex_normals(args.weighting.into());
+    let mut normals = tm.to_input_order(&vn.normals);
+    let mut missing = 0usize;
+    for n in normals.iter_mut() {
+        if !n.iter().all(|x| x.is_finite()) {
+            *n = [0.0; 3];
+            missing += 1;
+        }
+    }
+    if missing > 0 {
+        let _ = writeln!(
+            io::stderr().lock(),
+            "egregium: note: {name}: {missing} vertices have no normal (unreferenced, or only \
+             zero-area faces): written as 0 0 0"
+        );
+    }
+    let mut soup = loaded.soup;
+    soup.attributes.vertex_normals = Some(normals);
+    // The computed normals replace any the file had per corner.
+    soup.attributes.corner_normals = None;
+    let opts = WriteOptions::default();
+    if let Ok(format) = Format::from_path(&args.output) {
+        let mut err = io::stderr().lock();
+        for what in egregium::io::dropped_by(format, &soup) {
+            let _ = writeln!(err, "egregium: warning: {}: {what}", args.output.display());
+        }
+    }
+    egregium::io::write(&args.output, &soup, &opts)?;
+    writeln!(
+        out,
+        "{name} -> {}: {} vertex normals ({:?} weighting)",
+        args.output.display(),
+        soup.n_vertices(),
+        args.weighting
+    )?;
+    Ok(())
+}
