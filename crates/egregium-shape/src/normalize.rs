@@ -246,8 +246,12 @@ impl Normalization {
 /// [`Normalization::ambiguities`]; on a shape without them the result is invariant under
 /// similarity transforms and renumbering of the input to rounding (~1e-13 of the size).
 ///
-/// Runs in a few linear passes over the faces: for 1 M triangles about 30 ms with the
-/// default options in a release build of one core.
+/// Runs in three linear passes over the faces with the default options (area and
+/// centroid; covariance about the centroid; third moments along the axes): ~400 M
+/// instructions for 1 M triangles (callgrind), 29–110 ms (fastest of 20) on the shared
+/// 2-core development machine depending on its load. [`Center::Volume`] adds an edge sort
+/// for the closedness check, [`Scale::MinSphere`] Welzl's algorithm on a copy of the
+/// vertices.
 ///
 /// # Errors
 /// [`Error::InvalidSoup`] for malformed offsets or indices; [`Error::NonFinite`] when a
