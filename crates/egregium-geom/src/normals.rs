@@ -2,7 +2,7 @@
 
 use egregium_core::VertexId;
 
-use crate::geometry::{Geometry, norm};
+use crate::geometry::{DEGENERATE_REL, Geometry, cross, dot, norm, sub};
 
 /// How face normals are weighted in a vertex normal (libigl's `PER_VERTEX_NORMALS_WEIGHTING_TYPE`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -39,6 +39,31 @@ pub struct VertexNormals {
 pub fn vertex_normals(geom: &Geometry<'_>, weighting: NormalWeighting) -> VertexNormals {
     let n = geom.n_vertices();
     let mut acc = vec![[0.0f64; 3]; n];
+    if weighting == NormalWeighting::Area {
+        // Area × unit normal = ½ (e1 × e2): one pass over the faces straight from the
+        // positions, no square root or division per face, and the face cache is neither
+        // read nor filled (so the result does not depend on what was computed before).
+        // The degeneracy test of [`Geometry`], squared (4th powers of the coordinates:
+        // beyond ~1e75 they overflow and every face counts as degenerate, reported).
+        let p = geom.positions();
+        for t in geom.triangles() {
+            let (a, b, c) = (p[t[0] as usize], p[t[1] as usize], p[t[2] as usize]);
+            let (ab, ac) = (sub(b, a), sub(c, a));
+            let nv = cross(ab, ac);
+            let d2 = dot(nv, nv);
+            let r = DEGENERATE_REL * DEGENERATE_REL * dot(ab, ab) * dot(ac, ac);
+            if d2 <= r || d2 == 0.0 {
+                continue;
+            }
+            for &v in t {
+                let x = &mut acc[v as usize];
+                x[0] += nv[0];
+                x[1] += nv[1];
+                x[2] += nv[2];
+            }
+        }
+        return normalize(acc);
+    }
     let fnorm = geom.face_normals();
     let area = geom.face_areas();
     let angles = match weighting {
@@ -59,6 +84,11 @@ pub fn vertex_normals(geom: &Geometry<'_>, weighting: NormalWeighting) -> Vertex
             a[2] += w * nf[2];
         }
     }
+    normalize(acc)
+}
+
+/// Normalizes the weighted sums; NaN and listed where a sum is zero.
+fn normalize(mut acc: Vec<[f64; 3]>) -> VertexNormals {
     let mut undefined = Vec::new();
     for (v, a) in acc.iter_mut().enumerate() {
         let l = norm(*a);
