@@ -114,7 +114,8 @@ impl<'m> Geometry<'m> {
                     corners: mesh.face_degree(f),
                 });
             }
-            tri.push([mesh.tail(h0).0, mesh.tail(h1).0, mesh.tail(h2).0]);
+            // tail(h_k) = head(h_{k-1}) inside a triangle: no load from the twins.
+            tri.push([mesh.head(h2).0, mesh.head(h0).0, mesh.head(h1).0]);
             tri_he.push([h0.0, h1.0, h2.0]);
         }
         for v in mesh.vertices() {
