@@ -7,8 +7,8 @@ mod convert;
 mod errors;
 mod geometry;
 mod info;
-mod shape;
 mod render;
+mod shape;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
