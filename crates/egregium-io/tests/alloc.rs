@@ -70,16 +70,18 @@ fn allowance(len: usize) -> usize {
     48 * len + (1 << 20)
 }
 
-fn check_dir(dir: &Path, format: Format) -> usize {
+/// Reads every file of `dir` whose format `format_of` names and checks its allocation peak;
+/// returns how many files were checked.
+fn check_dir(dir: &Path, format_of: impl Fn(&Path) -> Option<Format>) -> usize {
     let mut n = 0;
     let Ok(entries) = std::fs::read_dir(dir) else {
         return 0;
     };
     for e in entries.flatten() {
         let path = e.path();
-        if !path.is_file() {
+        let Some(format) = format_of(&path).filter(|_| path.is_file()) else {
             continue;
-        }
+        };
         let bytes = std::fs::read(&path).expect("readable test file");
         let peak = peak_of_read(&bytes, format);
         assert!(
@@ -98,7 +100,7 @@ fn bad_inputs_allocate_a_small_multiple_of_the_file_size() {
     let root = egregium_testkit::data("bad");
     let mut n = 0;
     for f in Format::ALL {
-        n += check_dir(&root.join(f.extension()), f);
+        n += check_dir(&root.join(f.extension()), |_| Some(f));
     }
     assert!(n > 0, "no bad-input files found under {}", root.display());
 }
@@ -106,28 +108,11 @@ fn bad_inputs_allocate_a_small_multiple_of_the_file_size() {
 #[test]
 fn good_meshes_allocate_a_small_multiple_of_the_file_size() {
     let dir = egregium_testkit::data("");
-    let mut n = 0;
-    for e in std::fs::read_dir(&dir)
-        .expect("tests/data exists")
-        .flatten()
-    {
-        let path = e.path();
-        let Some(f) = path
-            .extension()
+    let by_extension = |p: &Path| {
+        p.extension()
             .and_then(|e| e.to_str())
             .and_then(Format::from_extension)
-        else {
-            continue;
-        };
-        let bytes = std::fs::read(&path).expect("readable test mesh");
-        let peak = peak_of_read(&bytes, f);
-        assert!(
-            peak <= allowance(bytes.len()),
-            "{}: reading allocated {peak} bytes for a {}-byte file",
-            path.display(),
-            bytes.len()
-        );
-        n += 1;
-    }
+    };
+    let n = check_dir(&dir, by_extension);
     assert!(n > 0, "no meshes in {}", dir.display());
 }
