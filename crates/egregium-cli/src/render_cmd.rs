@@ -20,10 +20,11 @@ pub struct RenderArgs {
     /// The PNG file to write (replaced if it exists).
     #[arg(short, long, value_name = "OUT.png")]
     pub output: PathBuf,
-    /// Colour the surface by a per-vertex field: `CSV:COLUMN` reads the column named COLUMN
-    /// of a CSV file with a header row and one row per vertex in loading order (empty or
-    /// `nan` cells are drawn grey). Signed fields get the diverging map centred at zero.
-    #[arg(long, value_name = "CSV:COLUMN")]
+    /// Colour the surface by a per-vertex field: `gaussian` or `mean` curvature (computed
+    /// as `egregium curvature` does), or `CSV:COLUMN`, the column named COLUMN of a CSV
+    /// file with a header row and one row per vertex in loading order (empty or `nan` cells
+    /// are drawn grey). Signed fields get the diverging map centred at zero.
+    #[arg(long, value_name = "gaussian|mean|CSV:COLUMN")]
     pub scalar: Option<String>,
     /// Which view: front, side, top, iso or a turntable strip of --views views.
     #[arg(long, value_enum, default_value_t = ViewArg::Iso)]
@@ -100,8 +101,19 @@ pub enum UpArg {
     Z,
 }
 
-/// Fields that need the curvature and geodesic code (issue 4), not yet available.
-const NAMED_FIELDS: [&str; 5] = ["gaussian", "mean", "k1", "k2", "geodesic"];
+/// Fields that need code not written yet (principal curvatures, geodesics).
+const PENDING_FIELDS: [&str; 3] = ["k1", "k2", "geodesic"];
+
+/// Where the values of `--scalar` come from.
+#[derive(Debug, PartialEq)]
+enum Scalar {
+    /// A curvature computed from the mesh.
+    Gaussian,
+    /// See [`Scalar::Gaussian`].
+    Mean,
+    /// A column of a CSV file.
+    Csv(PathBuf, String),
+}
 
 fn parse_size(s: &str) -> Result<(u32, u32), String> {
     let (w, h) = s
@@ -164,21 +176,40 @@ fn read_scalar_csv(path: &Path, column: &str, n_vertices: usize) -> Result<Vec<f
     Ok(values)
 }
 
-/// Splits `CSV:COLUMN` at its last colon.
-fn scalar_source(spec: &str) -> Result<(PathBuf, String)> {
-    if NAMED_FIELDS.contains(&spec.to_ascii_lowercase().as_str()) {
-        bail!(
-            "--scalar {spec}: the built-in fields ({}) are not available yet; pass a CSV \
-             of per-vertex values as CSV:COLUMN",
-            NAMED_FIELDS.join(", ")
-        );
+/// A built-in field name, or `CSV:COLUMN` split at its last colon.
+fn scalar_source(spec: &str) -> Result<Scalar> {
+    match spec.to_ascii_lowercase().as_str() {
+        "gaussian" => return Ok(Scalar::Gaussian),
+        "mean" => return Ok(Scalar::Mean),
+        s if PENDING_FIELDS.contains(&s) => bail!(
+            "--scalar {spec}: the fields {} are not available yet; use gaussian, mean, or a \
+             CSV of per-vertex values as CSV:COLUMN",
+            PENDING_FIELDS.join(", ")
+        ),
+        _ => {}
     }
     match spec.rsplit_once(':') {
         Some((file, column)) if !file.is_empty() && !column.is_empty() => {
-            Ok((PathBuf::from(file), column.to_owned()))
+            Ok(Scalar::Csv(PathBuf::from(file), column.to_owned()))
         }
-        _ => bail!("--scalar {spec:?}: expected CSV:COLUMN, e.g. curvature.csv:mean"),
+        _ => bail!(
+            "--scalar {spec:?}: expected gaussian, mean or CSV:COLUMN, e.g. curvature.csv:mean"
+        ),
     }
+}
+
+/// The per-vertex values of `--scalar`, one per input vertex.
+fn scalar_values(
+    source: &Scalar,
+    soup: &egregium::core::PolygonSoup,
+    name: &str,
+) -> Result<Vec<f64>> {
+    let curvature = || egregium_geom::soup_curvatures(soup).with_context(|| name.to_owned());
+    Ok(match source {
+        Scalar::Gaussian => curvature()?.curvatures.gaussian,
+        Scalar::Mean => curvature()?.curvatures.mean,
+        Scalar::Csv(csv, column) => read_scalar_csv(csv, column, soup.n_vertices())?,
+    })
 }
 
 /// `egregium render`.
@@ -215,11 +246,7 @@ pub fn render(args: &RenderArgs, out: &mut dyn Write) -> Result<()> {
     }
     let soup = &loaded.soup;
     let scalar = match &scalar_spec {
-        Some((csv, column)) => Some(ScalarField::new(read_scalar_csv(
-            csv,
-            column,
-            soup.n_vertices(),
-        )?)),
+        Some(source) => Some(ScalarField::new(scalar_values(source, soup, &name)?)),
         None => None,
     };
     let view = match args.view {
@@ -327,10 +354,14 @@ mod tests {
         assert!(parse_size("0x10").is_err());
         assert!(parse_size("800").is_err());
         assert!(parse_size("axb").is_err());
-        let (p, c) = scalar_source("C:\\data\\k.csv:mean").unwrap();
-        assert_eq!((p, c.as_str()), (PathBuf::from("C:\\data\\k.csv"), "mean"));
+        assert_eq!(
+            scalar_source("C:\\data\\k.csv:mean").unwrap(),
+            Scalar::Csv(PathBuf::from("C:\\data\\k.csv"), "mean".into())
+        );
+        assert_eq!(scalar_source("Gaussian").unwrap(), Scalar::Gaussian);
+        assert_eq!(scalar_source("mean").unwrap(), Scalar::Mean);
         assert!(
-            scalar_source("gaussian")
+            scalar_source("k1")
                 .unwrap_err()
                 .to_string()
                 .contains("not available yet")

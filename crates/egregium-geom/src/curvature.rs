@@ -151,3 +151,93 @@ pub fn curvatures(geom: &Geometry<'_>) -> Curvatures {
         undefined,
     }
 }
+
+/// The curvatures of a polygon soup, one value per *input* vertex in loading order (the
+/// convention of per-vertex results and of `../shared/peers`), with the Gauss–Bonnet terms.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SoupCurvatures {
+    /// Per input vertex; unreferenced vertices are NaN (listed as [`Undefined::Isolated`]).
+    /// A non-manifold vertex split into several fans holds the values of its first fan.
+    pub curvatures: Curvatures,
+    /// Σ of the angle defects over the mesh (split fans included).
+    pub total_angle_defect: f64,
+    /// Euler characteristic of the faces' mesh (isolated vertices not counted).
+    pub euler_characteristic: i64,
+    /// How many vertex fans the half-edge build split off non-manifold vertices.
+    pub n_split_vertices: usize,
+}
+
+/// [`curvatures`] of a soup: fan-triangulates polygons, builds the mesh
+/// ([`TriangleMesh::from_soup`](crate::TriangleMesh::from_soup)) and returns every value in
+/// input vertex order.
+///
+/// # Errors
+/// What [`TriangleMesh::from_soup`](crate::TriangleMesh::from_soup) and
+/// [`Geometry::new`] report (structurally invalid soups, non-finite positions on vertices
+/// with faces).
+pub fn soup_curvatures(soup: &egregium_core::PolygonSoup) -> Result<SoupCurvatures, crate::Error> {
+    let tm = crate::TriangleMesh::from_soup(soup)?;
+    let geom = tm.geometry()?;
+    let all = curvatures(&geom);
+    let n = tm.n_input_vertices();
+    let curvatures = Curvatures {
+        angle_defect: tm.to_input_order(&all.angle_defect),
+        gaussian: tm.to_input_order(&all.gaussian),
+        mean: tm.to_input_order(&all.mean),
+        area: tm.to_input_order(&all.area),
+        undefined: all
+            .undefined
+            .into_iter()
+            .filter(|(v, _)| v.idx() < n)
+            .collect(),
+    };
+    Ok(SoupCurvatures {
+        curvatures,
+        total_angle_defect: total_angle_defect(&geom),
+        euler_characteristic: euler_characteristic_of_faces(&geom),
+        n_split_vertices: tm.report.n_split_vertices,
+    })
+}
+
+#[cfg(test)]
+mod soup_tests {
+    use super::*;
+
+    /// Unreferenced vertices come back NaN and listed, in input order; the referenced ones
+    /// satisfy Gauss–Bonnet on a closed octahedron.
+    #[test]
+    fn soup_curvatures_follow_input_order() {
+        let mut s = egregium_core::PolygonSoup::from_triangles(
+            vec![
+                [1.0, 0.0, 0.0],
+                [-1.0, 0.0, 0.0],
+                [0.0, 1.0, 0.0],
+                [0.0, -1.0, 0.0],
+                [0.0, 0.0, 1.0],
+                [0.0, 0.0, -1.0],
+            ],
+            &[
+                [0, 2, 4],
+                [2, 1, 4],
+                [1, 3, 4],
+                [3, 0, 4],
+                [2, 0, 5],
+                [1, 2, 5],
+                [3, 1, 5],
+                [0, 3, 5],
+            ],
+        );
+        s.positions.push([9.0, 9.0, 9.0]);
+        let c = soup_curvatures(&s).unwrap();
+        assert_eq!(c.curvatures.mean.len(), 7);
+        assert!(c.curvatures.mean[6].is_nan() && c.curvatures.gaussian[6].is_nan());
+        assert_eq!(c.curvatures.undefined, [(VertexId(6), Undefined::Isolated)]);
+        assert_eq!(c.euler_characteristic, 2);
+        assert!((c.total_angle_defect - 4.0 * PI).abs() < 1e-12);
+        // Every octahedron vertex has defect 2π − 4·(π/3) = 2π/3 and positive H.
+        for v in 0..6 {
+            assert!((c.curvatures.angle_defect[v] - TAU / 3.0).abs() < 1e-12);
+            assert!(c.curvatures.mean[v] > 0.0);
+        }
+    }
+}

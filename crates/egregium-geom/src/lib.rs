@@ -35,7 +35,7 @@ pub mod laplacian;
 pub mod normals;
 pub mod sparse;
 
-pub use curvature::{Curvatures, Undefined, curvatures};
+pub use curvature::{Curvatures, SoupCurvatures, Undefined, curvatures, soup_curvatures};
 pub use error::Error;
 pub use geometry::{Geometry, TriangleMesh, mesh_positions};
 pub use laplacian::{MassKind, cotan_laplacian, mass_matrix, uniform_laplacian, vertex_areas};

@@ -132,7 +132,7 @@ fn bad_scalar_arguments_are_one_line_errors() {
     t.write("short.csv", "v\n1\n2\n");
     t.write("text.csv", "v\n1\n2\nthree\n4\n5\n6\n7\n8\n");
     for (scalar, says) in [
-        ("gaussian", "not available yet"),
+        ("k1", "not available yet"),
         (
             "short.csv:v",
             "2 rows of values, but the mesh has 8 vertices",
@@ -143,7 +143,7 @@ fn bad_scalar_arguments_are_one_line_errors() {
             "\"three\" in column \"v\" is not a number (line 4)",
         ),
         ("missing.csv:v", "missing.csv"),
-        ("nocolumn", "expected CSV:COLUMN"),
+        ("nocolumn", "expected gaussian, mean or CSV:COLUMN"),
     ] {
         let r = egregium(
             t.dir(),
@@ -201,4 +201,32 @@ fn defects_are_counted_and_an_empty_mesh_is_a_blank_picture() {
     assert!(r.stderr.contains("nothing to draw"), "{r:#?}");
     let img = picture(&t, "e.png");
     assert_eq!(drawn(&img), 0);
+}
+
+/// `--scalar mean` draws what the CSV of `egregium curvature` draws, pixel for pixel.
+#[test]
+fn named_curvature_fields_match_the_curvature_csv() {
+    let t = TempDir::new("render-named");
+    egregium(t.dir(), ["curvature", &spot(), "-o", "k.csv"]).success();
+    for field in ["mean", "gaussian"] {
+        let csv = format!("k.csv:{field}");
+        for (scalar, out) in [(field, "named.png"), (csv.as_str(), "csv.png")] {
+            let args = [
+                "render",
+                &spot(),
+                "-o",
+                out,
+                "--size",
+                "96x96",
+                "--scalar",
+                scalar,
+            ];
+            egregium(t.dir(), args).success();
+        }
+        assert_eq!(
+            std::fs::read(t.path("named.png")).unwrap(),
+            std::fs::read(t.path("csv.png")).unwrap(),
+            "{field}"
+        );
+    }
 }
