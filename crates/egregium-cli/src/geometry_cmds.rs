@@ -7,8 +7,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 use egregium::io::{Format, Loaded, ReadOptions, WriteOptions};
-use egregium_geom::curvature::{euler_characteristic_of_faces, total_angle_defect};
-use egregium_geom::{NormalWeighting, TriangleMesh, Undefined, curvatures};
+use egregium_geom::{NormalWeighting, TriangleMesh, Undefined, soup_curvatures};
 use serde::Serialize;
 
 use crate::args::FormatArg;
@@ -163,30 +162,14 @@ struct CurvatureSummary {
 pub fn curvature(args: &CurvatureArgs, out: &mut dyn Write) -> Result<()> {
     let name = args.file.display().to_string();
     let loaded = load(&args.file, args.format)?;
-    let tm = TriangleMesh::from_soup(&loaded.soup).with_context(|| name.clone())?;
-    let geom = tm.geometry().with_context(|| name.clone())?;
-    let c = curvatures(&geom);
+    let sc = soup_curvatures(&loaded.soup).with_context(|| name.clone())?;
+    let c = &sc.curvatures;
     // Rows per input vertex in loading order; unreferenced ones are all `nan`.
-    let n = tm.n_input_vertices();
-    let isolated: Vec<bool> = (0..n)
-        .map(|v| tm.mesh.is_isolated(egregium::core::VertexId(v as u32)))
-        .collect();
-    let col = |x: &[f64]| -> Vec<f64> {
-        tm.to_input_order(x)
-            .into_iter()
-            .zip(&isolated)
-            .map(|(x, &i)| if i { f64::NAN } else { x })
-            .collect()
-    };
-    let (gauss, mean, defect, area) = (
-        col(&c.gaussian),
-        col(&c.mean),
-        col(&c.angle_defect),
-        col(&c.area),
-    );
+    let n = loaded.soup.n_vertices();
+    let (gauss, mean, defect, area) = (&c.gaussian, &c.mean, &c.angle_defect, &c.area);
     let count = |w: Undefined| c.undefined.iter().filter(|(_, x)| *x == w).count();
     let (n_zero, n_nonormal) = (count(Undefined::ZeroArea), count(Undefined::NoNormal));
-    let n_split = tm.report.n_split_vertices;
+    let n_split = sc.n_split_vertices;
     {
         let mut err = io::stderr().lock();
         if n_zero + n_nonormal > 0 {
@@ -223,20 +206,19 @@ pub fn curvature(args: &CurvatureArgs, out: &mut dyn Write) -> Result<()> {
         std::fs::write(o, csv()).with_context(|| o.display().to_string())?;
     }
     if args.json {
-        let total = total_angle_defect(&geom);
-        let chi = euler_characteristic_of_faces(&geom);
+        let (total, chi) = (sc.total_angle_defect, sc.euler_characteristic);
         let two_pi_chi = std::f64::consts::TAU * chi as f64;
         let summary = CurvatureSummary {
             input: name,
             n_vertices: n,
-            n_unreferenced_vertices: isolated.iter().filter(|&&i| i).count(),
+            n_unreferenced_vertices: count(Undefined::Isolated),
             n_zero_area_vertices: n_zero,
             n_vertices_without_normal: n_nonormal,
             n_split_vertices: n_split,
-            gaussian: Stats::of(&gauss),
-            mean: Stats::of(&mean),
-            angle_defect: Stats::of(&defect),
-            area: Stats::of(&area),
+            gaussian: Stats::of(gauss),
+            mean: Stats::of(mean),
+            angle_defect: Stats::of(defect),
+            area: Stats::of(area),
             gauss_bonnet: GaussBonnet {
                 total_angle_defect: total,
                 euler_characteristic: chi,

@@ -156,7 +156,8 @@ pub fn curvatures(geom: &Geometry<'_>) -> Curvatures {
 /// convention of per-vertex results and of `../shared/peers`), with the Gauss–Bonnet terms.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SoupCurvatures {
-    /// Per input vertex; unreferenced vertices are NaN (listed as [`Undefined::Isolated`]).
+    /// Per input vertex; every value of an unreferenced vertex is NaN, its area included
+    /// (listed as [`Undefined::Isolated`]).
     /// A non-manifold vertex split into several fans holds the values of its first fan.
     pub curvatures: Curvatures,
     /// Σ of the angle defects over the mesh (split fans included).
@@ -180,7 +181,7 @@ pub fn soup_curvatures(soup: &egregium_core::PolygonSoup) -> Result<SoupCurvatur
     let geom = tm.geometry()?;
     let all = curvatures(&geom);
     let n = tm.n_input_vertices();
-    let curvatures = Curvatures {
+    let mut curvatures = Curvatures {
         angle_defect: tm.to_input_order(&all.angle_defect),
         gaussian: tm.to_input_order(&all.gaussian),
         mean: tm.to_input_order(&all.mean),
@@ -191,6 +192,12 @@ pub fn soup_curvatures(soup: &egregium_core::PolygonSoup) -> Result<SoupCurvatur
             .filter(|(v, _)| v.idx() < n)
             .collect(),
     };
+    // An unreferenced vertex has no value at all, its (zero) area included.
+    for &(v, why) in &curvatures.undefined {
+        if why == Undefined::Isolated {
+            curvatures.area[v.idx()] = f64::NAN;
+        }
+    }
     Ok(SoupCurvatures {
         curvatures,
         total_angle_defect: total_angle_defect(&geom),
@@ -231,6 +238,7 @@ mod soup_tests {
         let c = soup_curvatures(&s).unwrap();
         assert_eq!(c.curvatures.mean.len(), 7);
         assert!(c.curvatures.mean[6].is_nan() && c.curvatures.gaussian[6].is_nan());
+        assert!(c.curvatures.area[6].is_nan() && c.curvatures.angle_defect[6].is_nan());
         assert_eq!(c.curvatures.undefined, [(VertexId(6), Undefined::Isolated)]);
         assert_eq!(c.euler_characteristic, 2);
         assert!((c.total_angle_defect - 4.0 * PI).abs() < 1e-12);
