@@ -11,6 +11,7 @@ use egregium::io::{
 use serde::Serialize;
 
 use crate::args::{AnalyzeArgs, ConvertArgs, FormatArg, InfoArgs};
+use crate::geometry_cmds::CurvatureSummary;
 use crate::report::{Section, diagnosis_sections, write_sections};
 
 /// The default mesh of `analyze`: Keenan Crane's "spot" (public domain).
@@ -232,14 +233,29 @@ pub struct Analysis {
     pub input: InputSummary,
     /// The topology and defect diagnosis (the keys of `info --json`).
     pub diagnosis: Diagnosis,
+    /// The curvature summary and Gauss–Bonnet check (the keys of `curvature --json`);
+    /// `null` when the curvatures cannot be computed (the reason goes to stderr).
+    pub curvature: Option<CurvatureSummary>,
 }
 
 impl Analysis {
     /// Analyses a loaded mesh.
     pub fn run(input: &Input) -> Self {
+        let curvature = match egregium_geom::soup_curvatures(&input.loaded.soup) {
+            Ok(sc) => Some(CurvatureSummary::new(input.name.clone(), &sc)),
+            Err(e) => {
+                let _ = writeln!(
+                    io::stderr(),
+                    "egregium: note: {}: no curvature: {e}",
+                    input.name
+                );
+                None
+            }
+        };
         Self {
             input: input.summary(),
             diagnosis: diagnose(&input.loaded.soup),
+            curvature,
         }
     }
 }
@@ -262,6 +278,7 @@ pub fn analyze(args: &AnalyzeArgs, out: &mut dyn Write) -> Result<()> {
     } else {
         let mut sections = vec![input.section()];
         sections.extend(diagnosis_report(&analysis.diagnosis)?);
+        sections.extend(analysis.curvature.as_ref().map(CurvatureSummary::section));
         write_sections(out, &sections)?;
     }
     Ok(())

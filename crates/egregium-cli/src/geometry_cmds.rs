@@ -7,10 +7,11 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 use egregium::io::{Format, Loaded, ReadOptions, WriteOptions};
-use egregium_geom::{NormalWeighting, TriangleMesh, Undefined, soup_curvatures};
+use egregium_geom::{NormalWeighting, SoupCurvatures, TriangleMesh, Undefined, soup_curvatures};
 use serde::Serialize;
 
 use crate::args::FormatArg;
+use crate::report::Section;
 
 /// Arguments of `egregium curvature`.
 #[derive(Debug, Args)]
@@ -100,7 +101,7 @@ fn num(x: f64) -> String {
 
 /// Min, max and percentiles of the finite values (`null`s when there are none).
 #[derive(Debug, Serialize)]
-struct Stats {
+pub struct Stats {
     n_finite: usize,
     min: Option<f64>,
     max: Option<f64>,
@@ -135,16 +136,16 @@ impl Stats {
 
 /// The discrete Gauss–Bonnet check.
 #[derive(Debug, Serialize)]
-struct GaussBonnet {
+pub struct GaussBonnet {
     total_angle_defect: f64,
     euler_characteristic: i64,
     two_pi_chi: f64,
     error: f64,
 }
 
-/// What `curvature --json` prints.
+/// What `curvature --json` prints (and `analyze` reports under `curvature`).
 #[derive(Debug, Serialize)]
-struct CurvatureSummary {
+pub struct CurvatureSummary {
     input: String,
     n_vertices: usize,
     n_unreferenced_vertices: usize,
@@ -156,6 +157,67 @@ struct CurvatureSummary {
     angle_defect: Stats,
     area: Stats,
     gauss_bonnet: GaussBonnet,
+}
+
+impl CurvatureSummary {
+    /// The summary of a soup's curvatures.
+    pub fn new(input: String, sc: &SoupCurvatures) -> Self {
+        let c = &sc.curvatures;
+        let count = |w: Undefined| c.undefined.iter().filter(|(_, x)| *x == w).count();
+        let (total, chi) = (sc.total_angle_defect, sc.euler_characteristic);
+        let two_pi_chi = std::f64::consts::TAU * chi as f64;
+        Self {
+            input,
+            n_vertices: c.mean.len(),
+            n_unreferenced_vertices: count(Undefined::Isolated),
+            n_zero_area_vertices: count(Undefined::ZeroArea),
+            n_vertices_without_normal: count(Undefined::NoNormal),
+            n_split_vertices: sc.n_split_vertices,
+            gaussian: Stats::of(&c.gaussian),
+            mean: Stats::of(&c.mean),
+            angle_defect: Stats::of(&c.angle_defect),
+            area: Stats::of(&c.area),
+            gauss_bonnet: GaussBonnet {
+                total_angle_defect: total,
+                euler_characteristic: chi,
+                two_pi_chi,
+                error: total - two_pi_chi,
+            },
+        }
+    }
+
+    /// The "Curvature" section of a human report.
+    pub fn section(&self) -> Section {
+        let range = |s: &Stats| match (s.min, s.p50, s.max) {
+            (Some(lo), Some(mid), Some(hi)) => {
+                format!("{} / {} / {}", num(lo), num(mid), num(hi))
+            }
+            _ => "none".to_owned(),
+        };
+        let g = &self.gauss_bonnet;
+        Section::new("Curvature")
+            .line("Gaussian min / median / max", range(&self.gaussian))
+            .line("mean min / median / max", range(&self.mean))
+            .line(
+                "Gauss-Bonnet",
+                format!(
+                    "total angle defect {} = 2π·χ {} (χ = {}, error {})",
+                    num(g.total_angle_defect),
+                    num(g.two_pi_chi),
+                    g.euler_characteristic,
+                    num(g.error)
+                ),
+            )
+            .line(
+                "vertices without a value",
+                format!(
+                    "{} unreferenced, {} zero-area, {} without a normal",
+                    self.n_unreferenced_vertices,
+                    self.n_zero_area_vertices,
+                    self.n_vertices_without_normal
+                ),
+            )
+    }
 }
 
 /// `egregium curvature`.
@@ -206,26 +268,7 @@ pub fn curvature(args: &CurvatureArgs, out: &mut dyn Write) -> Result<()> {
         std::fs::write(o, csv()).with_context(|| o.display().to_string())?;
     }
     if args.json {
-        let (total, chi) = (sc.total_angle_defect, sc.euler_characteristic);
-        let two_pi_chi = std::f64::consts::TAU * chi as f64;
-        let summary = CurvatureSummary {
-            input: name,
-            n_vertices: n,
-            n_unreferenced_vertices: count(Undefined::Isolated),
-            n_zero_area_vertices: n_zero,
-            n_vertices_without_normal: n_nonormal,
-            n_split_vertices: n_split,
-            gaussian: Stats::of(gauss),
-            mean: Stats::of(mean),
-            angle_defect: Stats::of(defect),
-            area: Stats::of(area),
-            gauss_bonnet: GaussBonnet {
-                total_angle_defect: total,
-                euler_characteristic: chi,
-                two_pi_chi,
-                error: total - two_pi_chi,
-            },
-        };
+        let summary = CurvatureSummary::new(name, &sc);
         serde_json::to_writer_pretty(&mut *out, &summary)?;
         writeln!(out)?;
     } else if let Some(o) = &args.output {

@@ -21,7 +21,7 @@ fn with_no_file_it_analyses_the_embedded_mesh() {
         lines[0].contains("embedded default mesh spot.obj"),
         "{r:#?}"
     );
-    for heading in ["Counts", "Topology", "Defects", "Geometry"] {
+    for heading in ["Counts", "Topology", "Defects", "Geometry", "Curvature"] {
         assert!(
             r.stdout.lines().any(|l| l == heading),
             "no {heading}: {r:#?}"
@@ -34,6 +34,18 @@ fn with_no_file_it_analyses_the_embedded_mesh() {
     // Spot is a closed genus-0 triangle mesh.
     assert_eq!(j["diagnosis"]["genus"], 0);
     assert_eq!(j["diagnosis"]["is_watertight"], true);
+    // Its curvature summary is that of `curvature --json`, with Gauss–Bonnet (χ = 2) holding
+    // to rounding: 1e-9 of 4π is far above the ~1e-12 the summation leaves.
+    let gb = &j["curvature"]["gauss_bonnet"];
+    assert_eq!(gb["euler_characteristic"], 2);
+    assert!(gb["error"].as_f64().unwrap().abs() < 1e-9, "{gb}");
+    let t2 = TempDir::new("analyze-default-curvature");
+    std::fs::write(t2.path("spot.obj"), include_str!("../../src/spot.obj")).unwrap();
+    let mut c = egregium(t2.dir(), ["curvature", "spot.obj", "--json"])
+        .success()
+        .json();
+    c["input"] = j["curvature"]["input"].clone();
+    assert_eq!(j["curvature"], c);
 }
 
 #[test]
