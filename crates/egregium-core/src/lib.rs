@@ -15,6 +15,7 @@ pub mod error;
 pub mod ids;
 pub mod soup;
 pub mod surface_mesh;
+pub mod vec3;
 
 pub use attributes::{
     Attributes, CornerAttribute, Element, FaceLabels, Layout, Property, PropertyData, ScalarType,

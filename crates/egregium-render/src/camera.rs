@@ -148,13 +148,7 @@ fn normalize(v: [f64; 3]) -> [f64; 3] {
     [v[0] / l, v[1] / l, v[2] / l]
 }
 
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
+use egregium_core::vec3::cross;
 
 /// World-to-view rotation for a direction, in a Y-up frame, then the up-axis change.
 fn rotation(azimuth: f64, elevation: f64, up: UpAxis) -> [[f64; 3]; 3] {

@@ -125,6 +125,38 @@ pub fn torus(n: u32, m: u32) -> PolygonSoup {
     PolygonSoup::from_triangles(p, &f)
 }
 
+/// The keys `egregium info --json` must print (issue 2, point 5).
+pub const DIAGNOSIS_KEYS: [&str; 28] = [
+    "n_vertices",
+    "n_referenced_vertices",
+    "n_unreferenced_vertices",
+    "n_faces",
+    "n_triangles",
+    "polygon_sides_histogram",
+    "n_edges",
+    "n_boundary_edges",
+    "n_nonmanifold_edges",
+    "n_nonmanifold_vertices",
+    "n_components",
+    "n_boundary_loops",
+    "boundary_loop_lengths",
+    "euler_characteristic",
+    "genus",
+    "is_edge_manifold",
+    "is_vertex_manifold",
+    "is_watertight",
+    "is_winding_consistent",
+    "n_faces_zero_area",
+    "n_faces_repeated_index",
+    "n_duplicate_faces",
+    "n_duplicate_vertex_positions",
+    "surface_area",
+    "volume",
+    "centroid_area_weighted",
+    "bbox_min",
+    "bbox_max",
+];
+
 /// Asserts that two floats agree to a relative tolerance (absolute near zero).
 #[macro_export]
 macro_rules! assert_close {

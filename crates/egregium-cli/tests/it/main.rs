@@ -16,36 +16,7 @@ use std::process::{Command, Output};
 use serde_json::Value;
 
 /// The keys `egregium info --json` must print (issue 2, point 5).
-pub const DIAGNOSIS_KEYS: [&str; 28] = [
-    "n_vertices",
-    "n_referenced_vertices",
-    "n_unreferenced_vertices",
-    "n_faces",
-    "n_triangles",
-    "polygon_sides_histogram",
-    "n_edges",
-    "n_boundary_edges",
-    "n_nonmanifold_edges",
-    "n_nonmanifold_vertices",
-    "n_components",
-    "n_boundary_loops",
-    "boundary_loop_lengths",
-    "euler_characteristic",
-    "genus",
-    "is_edge_manifold",
-    "is_vertex_manifold",
-    "is_watertight",
-    "is_winding_consistent",
-    "n_faces_zero_area",
-    "n_faces_repeated_index",
-    "n_duplicate_faces",
-    "n_duplicate_vertex_positions",
-    "surface_area",
-    "volume",
-    "centroid_area_weighted",
-    "bbox_min",
-    "bbox_max",
-];
+pub use egregium_testkit::DIAGNOSIS_KEYS;
 
 /// A unit cube as 6 outward (counter-clockwise from outside) quads: V 8, E 12, F 6, χ 2.
 pub const CUBE_OBJ: &str = "# unit cube\n\

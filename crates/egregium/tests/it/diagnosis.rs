@@ -243,36 +243,7 @@ fn json_keys_are_the_documented_ones() {
     let v = serde_json::to_value(diagnose(&soup)).unwrap();
     let keys: Vec<&str> = v.as_object().unwrap().keys().map(|k| k.as_str()).collect();
     // the keys issue 2 requires of `egregium info --json`
-    for k in [
-        "n_vertices",
-        "n_referenced_vertices",
-        "n_unreferenced_vertices",
-        "n_faces",
-        "n_triangles",
-        "polygon_sides_histogram",
-        "n_edges",
-        "n_boundary_edges",
-        "n_nonmanifold_edges",
-        "n_nonmanifold_vertices",
-        "n_components",
-        "n_boundary_loops",
-        "boundary_loop_lengths",
-        "euler_characteristic",
-        "genus",
-        "is_edge_manifold",
-        "is_vertex_manifold",
-        "is_watertight",
-        "is_winding_consistent",
-        "n_faces_zero_area",
-        "n_faces_repeated_index",
-        "n_duplicate_faces",
-        "n_duplicate_vertex_positions",
-        "surface_area",
-        "volume",
-        "centroid_area_weighted",
-        "bbox_min",
-        "bbox_max",
-    ] {
+    for k in egregium_testkit::DIAGNOSIS_KEYS {
         assert!(keys.contains(&k), "missing key {k}");
     }
     assert_eq!(v["polygon_sides_histogram"], json!({"4": 2928}));
