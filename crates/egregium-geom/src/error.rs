@@ -29,6 +29,16 @@ pub enum Error {
         /// The mesh vertex.
         vertex: u32,
     },
+    /// A sparse Cholesky factorization failed: the matrix is not (numerically) positive
+    /// definite, e.g. a Laplacian without a shift or pinned vertex, or it has non-finite
+    /// entries.
+    #[error("sparse Cholesky factorization of a {n}×{n} matrix failed: {reason}")]
+    Factorization {
+        /// The matrix size.
+        n: usize,
+        /// What the backend reported.
+        reason: String,
+    },
     /// The soup could not be turned into a mesh (structural defect: bad offsets, index out
     /// of range, too large).
     #[error(transparent)]

@@ -30,6 +30,7 @@
 
 pub mod curvature;
 pub mod error;
+pub mod factor;
 pub mod geometry;
 pub mod laplacian;
 pub mod normals;
@@ -37,6 +38,7 @@ pub mod sparse;
 
 pub use curvature::{Curvatures, SoupCurvatures, Undefined, curvatures, soup_curvatures};
 pub use error::Error;
+pub use factor::Cholesky;
 pub use geometry::{Geometry, TriangleMesh, mesh_positions};
 pub use laplacian::{MassKind, cotan_laplacian, mass_matrix, uniform_laplacian, vertex_areas};
 pub use normals::{NormalWeighting, VertexNormals, vertex_normals};

@@ -264,6 +264,44 @@ impl SparseMatrix {
         t
     }
 
+    /// `A + s B` for matrices of the same size, on the union of their patterns (entries
+    /// stored in either are stored in the result, also where the sum is zero), e.g. the heat
+    /// operator `M + t L` or the shifted `L − σ M`.
+    ///
+    /// # Panics
+    /// If the sizes differ (a caller bug).
+    pub fn add_scaled(&self, s: f64, other: &SparseMatrix) -> SparseMatrix {
+        assert_eq!(self.n, other.n, "matrix sizes differ");
+        let mut row_ptr = Vec::with_capacity(self.n + 1);
+        let mut col = Vec::with_capacity(self.nnz().max(other.nnz()));
+        let mut val = Vec::with_capacity(col.capacity());
+        row_ptr.push(0);
+        for i in 0..self.n {
+            let (ca, va) = self.row(i);
+            let (cb, vb) = other.row(i);
+            let (mut a, mut b) = (0, 0);
+            // Two-way merge of ascending column lists.
+            while a < ca.len() || b < cb.len() {
+                let ja = ca.get(a).copied().unwrap_or(u32::MAX);
+                let jb = cb.get(b).copied().unwrap_or(u32::MAX);
+                let j = ja.min(jb);
+                let mut v = 0.0;
+                if ja == j {
+                    v += va[a];
+                    a += 1;
+                }
+                if jb == j {
+                    v += s * vb[b];
+                    b += 1;
+                }
+                col.push(j);
+                val.push(v);
+            }
+            row_ptr.push(col.len());
+        }
+        Self::from_parts_unchecked(self.n, row_ptr, col, val)
+    }
+
     /// The three CSR arrays `(row_ptr, col, val)`, e.g. to hand to a sparse backend.
     pub fn into_csr(self) -> (Vec<usize>, Vec<u32>, Vec<f64>) {
         (self.row_ptr, self.col, self.val)
@@ -304,5 +342,18 @@ mod tests {
         let b = SparseMatrix::from_csr(2, vec![0, 1, 2], vec![1, 0], vec![1.0, 3.0]).unwrap();
         assert_eq!(b.max_asymmetry(), 2.0);
         assert!(!b.is_symmetric(1.0));
+    }
+
+    #[test]
+    fn add_scaled_merges_patterns() {
+        let a =
+            SparseMatrix::from_csr(2, vec![0, 1, 3], vec![1, 0, 1], vec![1.0, 2.0, 3.0]).unwrap();
+        let d = SparseMatrix::from_diagonal(&[10.0, 20.0]);
+        let c = a.add_scaled(0.5, &d);
+        assert_eq!(
+            c.to_triplets(),
+            vec![(0, 0, 5.0), (0, 1, 1.0), (1, 0, 2.0), (1, 1, 13.0)]
+        );
+        assert_eq!(d.add_scaled(-1.0, &d).nnz(), 2);
     }
 }
