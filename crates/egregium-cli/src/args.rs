@@ -37,7 +37,7 @@ pub enum Command {
     /// Vertex order, face order, polygons and the attributes both formats can hold are
     /// kept exactly. Formats are told by the file extensions unless --from / --to name them.
     Convert(ConvertArgs),
-    /// Analyse a mesh (for now: the diagnosis of `info`).
+    /// Analyse a mesh: diagnosis, curvature, normalization; with -o DIR an HTML report.
     ///
     /// With no FILE, analyses the embedded default mesh spot.obj (Keenan Crane's cow,
     /// public domain) and says so on stderr.
@@ -122,7 +122,7 @@ pub struct ConvertArgs {
 }
 
 /// Arguments of `egregium analyze`.
-#[derive(Debug, Args, Default)]
+#[derive(Debug, Args)]
 pub struct AnalyzeArgs {
     /// The mesh file (.obj, .ply, .stl, .off); the embedded default mesh when omitted.
     pub file: Option<PathBuf>,
@@ -136,6 +136,30 @@ pub struct AnalyzeArgs {
     /// `diagnosis` member holds the keys of `info --json`.
     #[arg(long)]
     pub json: bool,
+    /// Write the report into DIR (created if missing; its files replaced): report.json,
+    /// report.html (one self-contained page with an interactive WebGL viewer) and the PNG
+    /// pictures. Stdout then gets one line naming the files (or, with --json, report.json's
+    /// contents).
+    #[arg(short, long, value_name = "DIR")]
+    pub output: Option<PathBuf>,
+    /// Most triangles the report's WebGL viewer embeds; above it the page says so and shows
+    /// the pictures only (the HTML stays small enough to open).
+    #[arg(long, value_name = "N", default_value_t = crate::analyze::MAX_VIEWER_TRIANGLES)]
+    pub viewer_max_triangles: usize,
+}
+
+impl Default for AnalyzeArgs {
+    /// The embedded default mesh, text report on stdout (what `egregium` alone runs).
+    fn default() -> Self {
+        Self {
+            file: None,
+            format: None,
+            keep_non_finite: false,
+            json: false,
+            output: None,
+            viewer_max_triangles: crate::analyze::MAX_VIEWER_TRIANGLES,
+        }
+    }
 }
 
 /// A mesh format named on the command line.

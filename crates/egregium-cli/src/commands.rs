@@ -10,14 +10,14 @@ use egregium::io::{
 };
 use serde::Serialize;
 
-use crate::args::{AnalyzeArgs, ConvertArgs, FormatArg, InfoArgs};
-use crate::geometry_cmds::CurvatureSummary;
+pub use crate::analyze::analyze;
+use crate::args::{ConvertArgs, FormatArg, InfoArgs};
 use crate::report::{Section, diagnosis_sections, write_sections};
 
 /// The default mesh of `analyze`: Keenan Crane's "spot" (public domain).
 const DEFAULT_MESH: &[u8] = include_bytes!("spot.obj");
 /// The name the default mesh goes by in messages and reports.
-const DEFAULT_MESH_NAME: &str = "spot.obj (embedded)";
+pub(crate) const DEFAULT_MESH_NAME: &str = "spot.obj (embedded)";
 
 /// Most reader warnings printed one by one; the rest are counted on one line.
 const MAX_WARNINGS: usize = 20;
@@ -35,7 +35,11 @@ pub struct Input {
 impl Input {
     /// Reads a mesh file, by extension unless `format` names one, keeping or rejecting
     /// non-finite coordinates, and reports the reader's warnings on stderr.
-    fn read(path: &Path, format: Option<FormatArg>, keep_non_finite: bool) -> Result<Self> {
+    pub(crate) fn read(
+        path: &Path,
+        format: Option<FormatArg>,
+        keep_non_finite: bool,
+    ) -> Result<Self> {
         let opts = ReadOptions {
             format: format.map(Format::from),
             non_finite: if keep_non_finite {
@@ -55,7 +59,7 @@ impl Input {
     }
 
     /// The embedded default mesh.
-    fn default_mesh() -> Result<Self> {
+    pub(crate) fn default_mesh() -> Result<Self> {
         let loaded = egregium::io::read_bytes(DEFAULT_MESH, Format::Obj, &ReadOptions::default())
             .map_err(|e| e.with_path(DEFAULT_MESH_NAME))?;
         let input = Self {
@@ -80,7 +84,7 @@ impl Input {
     }
 
     /// What the analysis reports about its input.
-    fn summary(&self) -> InputSummary {
+    pub(crate) fn summary(&self) -> InputSummary {
         InputSummary {
             file: self.name.clone(),
             embedded: self.embedded,
@@ -91,7 +95,7 @@ impl Input {
     }
 
     /// The "Input" section of a human report.
-    fn section(&self) -> Section {
+    pub(crate) fn section(&self) -> Section {
         let section = Section::new("Input")
             .line("file", &self.name)
             .line(
@@ -165,7 +169,7 @@ fn encoding_key(e: Encoding) -> &'static str {
 }
 
 /// Sections of the human report for a diagnosis, from its serialized form.
-fn diagnosis_report(d: &Diagnosis) -> Result<Vec<Section>> {
+pub(crate) fn diagnosis_report(d: &Diagnosis) -> Result<Vec<Section>> {
     Ok(diagnosis_sections(&serde_json::to_value(d)?))
 }
 
@@ -223,63 +227,4 @@ pub fn convert(args: &ConvertArgs, out: &mut dyn Write) -> Result<()> {
 /// `n thing` or `n things`.
 fn count(n: usize, one: &str, many: &str) -> String {
     format!("{n} {}", if n == 1 { one } else { many })
-}
-
-/// What `analyze` found, as `analyze --json` prints it: `input`, then one member per
-/// capability. Later capabilities (curvature, symmetry, rendering) add members.
-#[derive(Debug, Serialize)]
-pub struct Analysis {
-    /// What was analysed.
-    pub input: InputSummary,
-    /// The topology and defect diagnosis (the keys of `info --json`).
-    pub diagnosis: Diagnosis,
-    /// The curvature summary and Gauss–Bonnet check (the keys of `curvature --json`);
-    /// `null` when the curvatures cannot be computed (the reason goes to stderr).
-    pub curvature: Option<CurvatureSummary>,
-}
-
-impl Analysis {
-    /// Analyses a loaded mesh.
-    pub fn run(input: &Input) -> Self {
-        let curvature = match egregium_geom::soup_curvatures(&input.loaded.soup) {
-            Ok(sc) => Some(CurvatureSummary::new(input.name.clone(), &sc)),
-            Err(e) => {
-                let _ = writeln!(
-                    io::stderr(),
-                    "egregium: note: {}: no curvature: {e}",
-                    input.name
-                );
-                None
-            }
-        };
-        Self {
-            input: input.summary(),
-            diagnosis: diagnose(&input.loaded.soup),
-            curvature,
-        }
-    }
-}
-
-/// `egregium analyze`.
-pub fn analyze(args: &AnalyzeArgs, out: &mut dyn Write) -> Result<()> {
-    let input = match &args.file {
-        Some(path) => Input::read(path, args.format, args.keep_non_finite)?,
-        None => {
-            let _ = writeln!(
-                io::stderr(),
-                "egregium: no FILE given: analysing the embedded default mesh spot.obj"
-            );
-            Input::default_mesh()?
-        }
-    };
-    let analysis = Analysis::run(&input);
-    if args.json {
-        writeln!(out, "{}", serde_json::to_string_pretty(&analysis)?)?;
-    } else {
-        let mut sections = vec![input.section()];
-        sections.extend(diagnosis_report(&analysis.diagnosis)?);
-        sections.extend(analysis.curvature.as_ref().map(CurvatureSummary::section));
-        write_sections(out, &sections)?;
-    }
-    Ok(())
 }

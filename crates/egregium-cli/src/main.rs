@@ -5,6 +5,7 @@
 //! `egregium: FILE: what went wrong (line N)`), 2 for usage errors (clap's default). A
 //! closed stdout (`egregium info x.obj | head -1`) ends the program quietly with status 0.
 
+mod analyze;
 mod args;
 mod commands;
 mod geometry_cmds;

@@ -59,6 +59,29 @@ impl ScalarField {
     }
 }
 
+impl ScalarField {
+    /// The colour map (`Auto` resolved) and the value range this field is drawn with, as
+    /// [`render`](crate::render) draws it over `n_vertices` vertices (symmetric about 0 for
+    /// the diverging map); the range is `None` when no value is finite. For viewers that
+    /// must colour the same field the same way (e.g. the WebGL viewer of `analyze`).
+    pub fn resolve(&self, map: ColorMap, n_vertices: usize) -> (ColorMap, Option<(f64, f64)>) {
+        let r = Resolved::new(self, map, n_vertices);
+        (r.map, r.range)
+    }
+}
+
+impl ColorMap {
+    /// The 256 sRGB colours of the map, low to high, as the renderer looks them up (entry
+    /// `round(t · 255)` for a value at position `t` in the range). `Auto` gives viridis;
+    /// resolve it first with [`ScalarField::resolve`].
+    pub fn table(self) -> Vec<[u8; 3]> {
+        lut(self)
+            .iter()
+            .map(|c| c.map(|x| x.round().clamp(0.0, 255.0) as u8))
+            .collect()
+    }
+}
+
 /// The `p`-th percentile (0–100) of the finite values, linearly interpolated between the
 /// closest ranks (NumPy's default); `None` if no value is finite.
 pub fn percentile(values: &[f64], p: f64) -> Option<f64> {

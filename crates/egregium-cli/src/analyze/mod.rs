@@ -1,0 +1,205 @@
+//! `egregium analyze`: the main job. Without `-o` it prints the analysis (text, or JSON with
+//! `--json`); with `-o DIR` it writes the report folder:
+//!
+//! - `report.json`: the members of `analyze --json` (`input`, `diagnosis`, `curvature`,
+//!   `normalization`, `symmetry`, `failures`), then `pictures` and `viewer`;
+//! - `report.html`: one self-contained page (no network: pictures as `data:` URIs, script
+//!   and styles inline, the mesh inlined as base64) with the tables, the pictures and an
+//!   interactive WebGL viewer;
+//! - the PNG pictures (see [`pictures`]).
+//!
+//! A step that fails (e.g. curvature undefined on a soup that cannot be built) is listed in
+//! `failures` and shown in the page; only reading the input and writing the folder are fatal.
+
+mod encode;
+mod html;
+mod json;
+mod pictures;
+mod progress;
+mod viewer;
+
+use std::io::{self, Write};
+use std::path::Path;
+
+use anyhow::{Context, Result};
+use egregium::core::diagnosis::{Diagnosis, diagnose};
+use egregium_geom::SoupCurvatures;
+use egregium_shape::{Normalization, NormalizeOptions, normalize};
+use serde::Serialize;
+
+use crate::args::AnalyzeArgs;
+use crate::commands::{Input, InputSummary, diagnosis_report};
+use crate::geometry_cmds::CurvatureSummary;
+use crate::report::write_sections;
+
+pub use viewer::MAX_VIEWER_TRIANGLES;
+
+/// What `analyze` found, as `analyze --json` prints it: `input`, then one member per
+/// capability; a capability that failed is `null` and named in `failures`.
+#[derive(Debug, Serialize)]
+pub struct Analysis {
+    /// What was analysed.
+    pub input: InputSummary,
+    /// The topology and defect diagnosis (the keys of `info --json`).
+    pub diagnosis: Diagnosis,
+    /// The curvature summary and Gauss–Bonnet check (the keys of `curvature --json`);
+    /// `null` when the curvatures cannot be computed (the reason is in `failures`).
+    pub curvature: Option<CurvatureSummary>,
+    /// egregium-shape's `normalize` with its default options (the members of
+    /// `normalize --json`'s normalization: `transform`, `eigenvalues`, `ambiguities`, …);
+    /// `null` when the shape cannot be normalized (the reason is in `failures`).
+    pub normalization: Option<Normalization>,
+    /// The reflective symmetry planes: always `null` for now, the place kept for the
+    /// symmetry detection of egregium-shape when it lands.
+    pub symmetry: Option<serde_json::Value>,
+    /// The steps that failed, in order: `{ "step": …, "message": … }`.
+    pub failures: Vec<Failure>,
+}
+
+/// A step of the analysis that could not be done.
+#[derive(Clone, Debug, Serialize)]
+pub struct Failure {
+    /// Which step: `curvature`, `normalization`, `picture`.
+    pub step: &'static str,
+    /// Why, one line.
+    pub message: String,
+}
+
+impl Analysis {
+    /// Analyses a loaded mesh; returns the per-vertex curvatures too (for the pictures and
+    /// the viewer) when they could be computed.
+    fn run(input: &Input, progress: &mut progress::Progress) -> (Self, Option<SoupCurvatures>) {
+        let soup = &input.loaded.soup;
+        let mut failures = Vec::new();
+        progress.step("diagnosis");
+        let diagnosis = diagnose(soup);
+        progress.step("curvature");
+        let curvatures = egregium_geom::soup_curvatures(soup)
+            .map_err(|e| failures.push(Failure::new("curvature", &e)))
+            .ok();
+        progress.step("normalization");
+        let normalization = normalize(soup, &NormalizeOptions::default())
+            .map_err(|e| failures.push(Failure::new("normalization", &e)))
+            .ok();
+        for f in &failures {
+            let _ = writeln!(
+                io::stderr(),
+                "egregium: note: {}: no {}: {}",
+                input.name,
+                f.step,
+                f.message
+            );
+        }
+        let analysis = Self {
+            input: input.summary(),
+            diagnosis,
+            curvature: curvatures
+                .as_ref()
+                .map(|sc| CurvatureSummary::new(input.name.clone(), sc)),
+            normalization,
+            symmetry: None,
+            failures,
+        };
+        (analysis, curvatures)
+    }
+}
+
+impl Failure {
+    fn new(step: &'static str, e: &dyn std::fmt::Display) -> Self {
+        Self {
+            step,
+            message: e.to_string(),
+        }
+    }
+}
+
+/// `egregium analyze`.
+pub fn analyze(args: &AnalyzeArgs, out: &mut dyn Write) -> Result<()> {
+    let input = match &args.file {
+        Some(path) => Input::read(path, args.format, args.keep_non_finite)?,
+        None => {
+            let _ = writeln!(
+                io::stderr(),
+                "egregium: no FILE given: analysing the embedded default mesh spot.obj"
+            );
+            Input::default_mesh()?
+        }
+    };
+    let mut progress = progress::Progress::new();
+    let (analysis, curvatures) = Analysis::run(&input, &mut progress);
+    match &args.output {
+        Some(dir) => write_report(
+            dir,
+            args,
+            &input,
+            analysis,
+            curvatures.as_ref(),
+            &mut progress,
+            out,
+        ),
+        None if args.json => {
+            progress.done();
+            writeln!(out, "{}", serde_json::to_string_pretty(&analysis)?)?;
+            Ok(())
+        }
+        None => {
+            progress.done();
+            let mut sections = vec![input.section()];
+            sections.extend(diagnosis_report(&analysis.diagnosis)?);
+            sections.extend(analysis.curvature.as_ref().map(CurvatureSummary::section));
+            write_sections(out, &sections)?;
+            Ok(())
+        }
+    }
+}
+
+/// Writes the report folder and says on stdout what was written.
+fn write_report(
+    dir: &Path,
+    args: &AnalyzeArgs,
+    input: &Input,
+    mut analysis: Analysis,
+    curvatures: Option<&SoupCurvatures>,
+    progress: &mut progress::Progress,
+    out: &mut dyn Write,
+) -> Result<()> {
+    std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create", dir.display()))?;
+    let soup = &input.loaded.soup;
+    let fields = viewer::fields(soup, curvatures);
+    let pictures = pictures::render_all(soup, &analysis.diagnosis, &fields, progress);
+    for p in &pictures {
+        match &p.png {
+            Ok(bytes) => {
+                let path = dir.join(&p.file);
+                std::fs::write(&path, bytes)
+                    .with_context(|| format!("{}: cannot write", path.display()))?;
+            }
+            Err(e) => analysis.failures.push(Failure::new("picture", e)),
+        }
+    }
+    progress.step("viewer data");
+    let mesh = viewer::ViewerMesh::new(soup, &fields, args.viewer_max_triangles);
+    let report = json::Report::new(&analysis, &pictures, &mesh.info);
+    let report_json = serde_json::to_string_pretty(&report)?;
+    let json_path = dir.join("report.json");
+    std::fs::write(&json_path, format!("{report_json}\n"))
+        .with_context(|| format!("{}: cannot write", json_path.display()))?;
+    progress.step("page");
+    let page = html::page(input, &analysis, &pictures, &mesh)?;
+    let html_path = dir.join("report.html");
+    std::fs::write(&html_path, page)
+        .with_context(|| format!("{}: cannot write", html_path.display()))?;
+    progress.done();
+    if args.json {
+        writeln!(out, "{report_json}")?;
+    } else {
+        let written = pictures.iter().filter(|p| p.png.is_ok()).count();
+        writeln!(
+            out,
+            "{} -> {}: report.html, report.json and {written} pictures",
+            input.name,
+            dir.display()
+        )?;
+    }
+    Ok(())
+}
