@@ -558,6 +558,30 @@ mod tests {
     use super::*;
 
     #[test]
+    fn public_tables_and_ranges_are_the_renderers() {
+        let d = ColorMap::Diverging.table();
+        assert_eq!(d.len(), 256);
+        // Moreland's endpoints, exactly.
+        assert_eq!((d[0], d[255]), ([59, 76, 192], [180, 4, 38]));
+        // viridis(0) = (0.267004, 0.004874, 0.329415) → (68, 1, 84).
+        assert_eq!(ColorMap::Viridis.table()[0], [68, 1, 84]);
+        let f = ScalarField {
+            values: vec![-1.0, 3.0, f64::NAN],
+            range: ScalarRange::Full,
+        };
+        assert_eq!(
+            f.resolve(ColorMap::Auto, 3),
+            (ColorMap::Diverging, Some((-3.0, 3.0)))
+        );
+        assert_eq!(
+            f.resolve(ColorMap::Viridis, 3),
+            (ColorMap::Viridis, Some((-1.0, 3.0)))
+        );
+        let none = ScalarField::new(vec![f64::NAN]);
+        assert_eq!(none.resolve(ColorMap::Auto, 1), (ColorMap::Viridis, None));
+    }
+
+    #[test]
     fn viridis_endpoints_are_matplotlibs() {
         let l = lut(ColorMap::Viridis);
         let rgb = |c: [f32; 3]| c.map(|x| x.round() as u8);

@@ -173,8 +173,12 @@ impl ViewerMesh {
         }
         if tris.is_empty() {
             info.note = Some("nothing to show: no triangle with finite corners".to_owned());
+            return Self {
+                info,
+                data: serde_json::Value::Null,
+            };
         }
-        info.embedded = !tris.is_empty();
+        info.embedded = true;
         info.n_vertices = p.len();
         info.n_triangles = tris.len();
         let (origin, scale, q) = quantise_positions(p, &tris);
