@@ -346,3 +346,47 @@ fn an_unwritable_folder_is_one_error_line() {
     assert!(lines.last().unwrap().starts_with("egregium: out"), "{r:#?}");
     assert!(!r.stderr.contains("panicked"));
 }
+
+#[test]
+fn the_defective_shared_meshes_get_a_report_that_says_what_is_wrong() {
+    // Extra evidence when ../shared/meshes is there: the small meshes with defects
+    // (non-manifold vertex, non-manifold edges and inconsistent winding, open quads, an
+    // open scan). The large ones were run by hand (README); they only take longer.
+    let Some(dir) = egregium_testkit::shared_meshes() else {
+        return;
+    };
+    let t = TempDir::new("analyze-report-shared");
+    for (file, expect) in [
+        ("cow.obj", "non-manifold vertices"),
+        ("truck.obj", "inconsistent winding"),
+        ("suzanne.obj", "open surface"),
+        ("face.obj", "open surface"),
+    ] {
+        let out = t.path(file);
+        let r = egregium(
+            t.dir(),
+            [
+                "analyze".as_ref(),
+                dir.join(file).as_os_str(),
+                "-o".as_ref(),
+                out.as_os_str(),
+            ],
+        )
+        .success();
+        assert!(!r.stderr.contains("panicked"), "{r:#?}");
+        let j: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap())
+                .unwrap();
+        let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+        assert!(html.contains(expect), "{file}: no {expect:?} in the page");
+        assert!(!html.contains("No defect found"), "{file}");
+        assert_eq!(j["viewer"]["embedded"], true, "{file}");
+        let d = &j["diagnosis"];
+        let has_edge_defects = d["n_boundary_edges"].as_u64().unwrap() > 0
+            || d["n_nonmanifold_edges"].as_u64().unwrap() > 0;
+        assert_eq!(out.join("defects.png").exists(), has_edge_defects, "{file}");
+        for p in j["pictures"].as_array().unwrap() {
+            assert_picture(&out.join(p["file"].as_str().unwrap()));
+        }
+    }
+}
