@@ -82,13 +82,10 @@ impl Analysis {
             .map_err(|e| failures.push(Failure::new("normalization", &e)))
             .ok();
         for f in &failures {
-            let _ = writeln!(
-                io::stderr(),
+            progress.note(&format!(
                 "egregium: note: {}: no {}: {}",
-                input.name,
-                f.step,
-                f.message
-            );
+                input.name, f.step, f.message
+            ));
         }
         let analysis = Self {
             input: input.summary(),
