@@ -7,12 +7,12 @@ use std::fmt::Write as _;
 use anyhow::Result;
 use serde_json::Value;
 
-use super::Analysis;
 use super::encode::base64;
 use super::pictures::Picture;
 use super::viewer::ViewerMesh;
+use super::{Analysis, normalization_section};
 use crate::commands::Input;
-use crate::report::{Section, diagnosis_sections, format_value};
+use crate::report::{Section, diagnosis_sections};
 
 const CSS: &str = include_str!("report.css");
 const VIEWER_JS: &str = include_str!("viewer.js");
@@ -177,9 +177,9 @@ fn normalization(h: &mut String, analysis: &Analysis) -> Result<()> {
         h.push_str("</tr>");
     }
     h.push_str("</table></td></tr>\n");
-    if let Value::Object(map) = serde_json::to_value(n)? {
-        for (key, v) in map.iter().filter(|(k, _)| *k != "transform") {
-            row(h, &key.replace('_', " "), &format_value(v));
+    for (label, value) in normalization_section(n)?.lines {
+        if label != "transform" {
+            row(h, &label, &value);
         }
     }
     h.push_str("</table>\n");

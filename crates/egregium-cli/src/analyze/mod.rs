@@ -30,7 +30,7 @@ use serde::Serialize;
 use crate::args::AnalyzeArgs;
 use crate::commands::{Input, InputSummary, diagnosis_report};
 use crate::geometry_cmds::CurvatureSummary;
-use crate::report::write_sections;
+use crate::report::{Section, format_value, write_sections};
 
 pub use viewer::MAX_VIEWER_TRIANGLES;
 
@@ -144,10 +144,34 @@ pub fn analyze(args: &AnalyzeArgs, out: &mut dyn Write) -> Result<()> {
             let mut sections = vec![input.section()];
             sections.extend(diagnosis_report(&analysis.diagnosis)?);
             sections.extend(analysis.curvature.as_ref().map(CurvatureSummary::section));
+            if let Some(n) = &analysis.normalization {
+                sections.push(normalization_section(n)?);
+            }
+            if !analysis.failures.is_empty() {
+                let failed = Section::new("Failed steps");
+                sections.push(
+                    analysis
+                        .failures
+                        .iter()
+                        .fold(failed, |s, f| s.line(f.step, &f.message)),
+                );
+            }
             write_sections(out, &sections)?;
             Ok(())
         }
     }
+}
+
+/// The normalization as report lines: every member of its JSON form (key, value), in key
+/// order; the page draws `transform` as a matrix instead.
+fn normalization_section(n: &Normalization) -> Result<Section> {
+    let mut s = Section::new("Normalization");
+    if let serde_json::Value::Object(map) = serde_json::to_value(n)? {
+        for (key, v) in &map {
+            s = s.line(key.replace('_', " "), format_value(v));
+        }
+    }
+    Ok(s)
 }
 
 /// Writes the report folder and says on stdout what was written.

@@ -21,7 +21,14 @@ fn with_no_file_it_analyses_the_embedded_mesh() {
         lines[0].contains("embedded default mesh spot.obj"),
         "{r:#?}"
     );
-    for heading in ["Counts", "Topology", "Defects", "Geometry", "Curvature"] {
+    for heading in [
+        "Counts",
+        "Topology",
+        "Defects",
+        "Geometry",
+        "Curvature",
+        "Normalization",
+    ] {
         assert!(
             r.stdout.lines().any(|l| l == heading),
             "no {heading}: {r:#?}"
