@@ -86,8 +86,17 @@ async function checkReport(browser, html, label, fields) {
     await page.selectOption("#field", key);
     const s = await snapshot(page);
     check(s.changed > 0.2 * shaded.drawn, `${label}: field ${key} changes ${s.changed} pixels`);
-    const legend = await page.locator("#legend canvas").count();
-    check(legend === 1, `${label}: field ${key} has a colour bar`);
+    // The colour bar is the renderer's table, sent by the page: its ends are the diverging
+    // map's (Moreland's blue and red, egregium-render colormap.rs) for signed curvature.
+    const ends = await page.evaluate(() => {
+      const bar = document.querySelector("#legend canvas");
+      const px = bar.getContext("2d").getImageData(0, 6, 256, 1).data;
+      return [Array.from(px.slice(0, 3)), Array.from(px.slice(1020, 1023))];
+    });
+    check(
+      JSON.stringify(ends) === JSON.stringify([[59, 76, 192], [180, 4, 38]]),
+      `${label}: field ${key} has the diverging colour bar ${JSON.stringify(ends)}`,
+    );
   }
   await page.selectOption("#field", "");
   const back = await snapshot(page);
