@@ -10,14 +10,19 @@
 //! - [`procrustes`](procrustes::procrustes) and
 //!   [`full_procrustes`](procrustes::full_procrustes) — alignment of configurations in
 //!   correspondence and Kendall's shape distances.
+//! - [`energies`] and [`mesh_energies`] — bending (discrete shells, Willmore and
+//!   shape-operator differences) and stretching (Cauchy–Green strain, membrane energy,
+//!   area/shape split, metric difference) between a reference and a deformed mesh
+//!   ([`energy`]).
 //! - [`min_enclosing_sphere`] (Welzl) and the small dense linear algebra they need
 //!   ([`linalg`]: symmetric 3×3 eigen-decomposition by Jacobi rotations, signed 3×3 SVD).
 //!
 //! Conventions (those of the workspace): `f64` coordinates, polygons fan-triangulated from
 //! their first corner where triangles are needed, vertex measures over referenced vertices
 //! only. Not yet here (issue 4): planar reflection symmetry (Podolak et al.; it will add a
-//! `Rotate` variant) and the deformation energies.
+//! `Rotate` variant).
 
+pub mod energy;
 pub mod error;
 pub mod linalg;
 pub mod measure;
@@ -25,6 +30,10 @@ pub mod normalize;
 pub mod procrustes;
 pub mod sphere;
 
+pub use energy::{
+    EnergyCounts, EnergyError, EnergyOptions, EnergyTotals, FaceEnergy, MeshEnergies, SoupEnergies,
+    energies, mesh_energies,
+};
 pub use error::Error;
 pub use measure::{centroid, covariance, enclosed_volume, vertex_voronoi_areas};
 pub use normalize::{

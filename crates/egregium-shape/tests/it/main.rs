@@ -4,6 +4,7 @@
 // matrix formulas read best with explicit indices
 #![allow(clippy::needless_range_loop)]
 
+mod energy;
 mod normalize;
 mod procrustes;
 
