@@ -70,6 +70,13 @@ pub enum Command {
     /// SOURCE onto TARGET in the least-squares sense, vertex i onto vertex i, and reports
     /// the residual and Kendall's shape distance.
     Align(crate::shape_cmds::AlignArgs),
+    /// Bending and stretching energies between a reference and a deformed mesh.
+    ///
+    /// Both files must have the same vertices and faces in the same order (only the
+    /// positions differ). Prints the totals: bending (discrete shells, mean-curvature and
+    /// shape-operator differences) and stretching (membrane energy with moduli --mu,
+    /// --lambda, its area and shape parts, the metric difference); -o writes them per face.
+    Energy(crate::energy_cmd::EnergyArgs),
     /// Render a mesh to a PNG picture: shaded views, wireframe, defects, scalar fields.
     ///
     /// Headless and deterministic (a CPU rasterizer, no GPU). The views are framed

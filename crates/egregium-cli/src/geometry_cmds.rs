@@ -91,7 +91,7 @@ fn load(path: &Path, format: Option<FormatArg>) -> Result<Loaded> {
 }
 
 /// A float as CSV text: shortest round-trip form, `nan` for NaN.
-fn num(x: f64) -> String {
+pub(crate) fn num(x: f64) -> String {
     if x.is_nan() {
         "nan".to_owned()
     } else {

@@ -7,6 +7,7 @@
 
 mod args;
 mod commands;
+mod energy_cmd;
 mod geometry_cmds;
 mod render_cmd;
 mod report;
@@ -48,6 +49,7 @@ fn run(cli: Cli, out: &mut dyn Write) -> anyhow::Result<()> {
         Some(Command::Normals(a)) => geometry_cmds::normals(&a, out),
         Some(Command::Normalize(a)) => shape_cmds::normalize_cmd(&a, out),
         Some(Command::Align(a)) => shape_cmds::align_cmd(&a, out),
+        Some(Command::Energy(a)) => energy_cmd::energy(&a, out),
         Some(Command::Render(a)) => render_cmd::render(&a, out),
         None => commands::analyze(&AnalyzeArgs::default(), out),
     }

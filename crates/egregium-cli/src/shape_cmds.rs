@@ -131,7 +131,7 @@ pub enum PcaArg {
 }
 
 /// Reads a mesh and prints the reader's warnings (less the STL weld note) on stderr.
-fn read(path: &Path) -> Result<PolygonSoup> {
+pub(crate) fn read(path: &Path) -> Result<PolygonSoup> {
     let loaded = egregium::io::read(path)?;
     let name = path.display();
     let warnings: Vec<_> = loaded

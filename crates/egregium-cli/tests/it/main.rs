@@ -4,6 +4,7 @@
 mod analyze;
 mod basics;
 mod convert;
+mod energy;
 mod errors;
 mod geometry;
 mod info;

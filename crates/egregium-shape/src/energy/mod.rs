@@ -429,7 +429,8 @@ fn totals_and_counts(
     vertex_mean: &[f64],
 ) -> (EnergyTotals, EnergyCounts) {
     let mesh = reference.mesh();
-    let sum = |x: &mut dyn Iterator<Item = f64>| x.filter(|v| !v.is_nan()).sum::<f64>();
+    // fold from +0 (`Sum` starts at −0, printed "-0.0" for an empty sum).
+    let sum = |x: &mut dyn Iterator<Item = f64>| x.filter(|v| !v.is_nan()).fold(0.0, |a, b| a + b);
     let fsum = |g: fn(&FaceEnergy) -> f64| sum(&mut faces.iter().map(g));
     let totals = EnergyTotals {
         bending_shell: sum(&mut edge_shell.iter().copied()),
