@@ -19,7 +19,11 @@ fn pair(n: u32) -> (PolygonSoup, PolygonSoup) {
     let mut d = r.clone();
     for p in &mut d.positions {
         let [x, y, z] = *p;
-        *p = [1.3 * x + 0.1 * y * y, 0.8 * y + 0.05 * x * z, 0.5 * z + 0.03 * x * x];
+        *p = [
+            1.3 * x + 0.1 * y * y,
+            0.8 * y + 0.05 * x * z,
+            0.5 * z + 0.03 * x * x,
+        ];
     }
     (r, d)
 }

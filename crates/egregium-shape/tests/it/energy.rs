@@ -343,3 +343,64 @@ fn meshes_out_of_correspondence_are_errors() {
         Err(EnergyError::FaceCount { .. })
     ));
 }
+
+#[test]
+fn stretching_of_a_graph_converges_at_second_order() {
+    // The unit square lifted onto the graph z = c u²: the continuum G = diag(1 + 4c²u², 1),
+    // so every stretching energy is ∫₀¹ w(1 + 4c²u²) du with a closed density w of
+    // λ₁ = 1 + 4c²u², λ₂ = 1. On the grid each face's G is that of its cell's midpoint
+    // u (the interpolated slope of u² over a cell is 2·u_mid exactly): a midpoint rule,
+    // second order.
+    let c = 0.8;
+    let o = EnergyOptions::default();
+    let densities = |l: f64| {
+        let ln = l.ln();
+        [
+            membrane(l.sqrt(), 1.0, &o),
+            (0.5 * ln).powi(2),
+            ln * ln / 8.0,
+            (l - 1.0).powi(2),
+        ]
+    };
+    // Composite Simpson with 2000 panels: exact to ~1e-14 for these smooth integrands.
+    let m = 2000;
+    let mut exact = [0.0; 4];
+    for i in 0..=m {
+        let u = i as f64 / m as f64;
+        let wgt = if i == 0 || i == m {
+            1.0
+        } else if i % 2 == 1 {
+            4.0
+        } else {
+            2.0
+        };
+        for (e, d) in exact.iter_mut().zip(densities(1.0 + 4.0 * c * c * u * u)) {
+            *e += wgt * d / (3.0 * m as f64);
+        }
+    }
+    let errors: Vec<[f64; 4]> = [8, 16, 32]
+        .map(|n| {
+            let flat = strip(n, n, 1.0, 1.0);
+            let e = run(
+                &flat,
+                &with_positions(&flat, |p| [p[0], p[1], c * p[0] * p[0]]),
+            );
+            let got = stretching(&e.totals);
+            [0, 1, 2, 3].map(|k| (got[k] - exact[k]).abs())
+        })
+        .into();
+    for w in errors.windows(2) {
+        for k in 0..4 {
+            let s = slope(w[0][k], w[1][k]);
+            assert!((s - 2.0).abs() < 0.05, "energy {k}: slope {s}");
+        }
+    }
+    // Already at h = 1/32 within 0.1 % of the limit.
+    for k in 0..4 {
+        assert!(
+            errors[2][k] < 1e-3 * exact[k],
+            "{k}: {:?} vs {exact:?}",
+            errors[2]
+        );
+    }
+}
