@@ -404,3 +404,32 @@ fn stretching_of_a_graph_converges_at_second_order() {
         );
     }
 }
+
+#[test]
+fn energies_do_not_depend_on_the_numbering() {
+    // The same deformation of spot, with vertices renumbered, faces shuffled and triangle
+    // corners rotated identically in both meshes: every total is the same to rounding.
+    let spot = crate::load("spot.obj");
+    let bend = |p: [f64; 3]| {
+        let [x, y, z] = p;
+        [
+            x + 0.2 * y * y,
+            1.1 * y + 0.1 * x * z,
+            0.9 * z - 0.15 * x * x,
+        ]
+    };
+    let deformed = with_positions(&spot, bend);
+    let a = run(&spot, &deformed).totals;
+    let (r2, _) = crate::renumber(&spot, &mut Rng(77));
+    let (d2, _) = crate::renumber(&deformed, &mut Rng(77));
+    let b = run(&r2, &d2).totals;
+    let pairs = bending(&a)
+        .into_iter()
+        .zip(bending(&b))
+        .chain(stretching(&a).into_iter().zip(stretching(&b)));
+    for (x, y) in pairs {
+        assert!(x > 1e-3, "a deformation that does something: {a:?}");
+        // Sums in another order: rounding of ~6000 terms.
+        egregium_testkit::assert_close!(x, y, 1e-11);
+    }
+}
