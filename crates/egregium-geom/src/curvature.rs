@@ -13,6 +13,7 @@ use egregium_core::VertexId;
 use crate::geometry::Geometry;
 use crate::laplacian::MassKind;
 use crate::normals::NormalWeighting;
+use crate::principal::{self, ClassifyOptions, PointClass, PrincipalCurvatures};
 
 /// Why a vertex has no pointwise curvature.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -166,9 +167,17 @@ pub struct SoupCurvatures {
     pub euler_characteristic: i64,
     /// How many vertex fans the half-edge build split off non-manifold vertices.
     pub n_split_vertices: usize,
+    /// Principal curvatures and directions per input vertex (see
+    /// [`principal_curvatures`](crate::principal_curvatures)); all NaN for an unreferenced
+    /// vertex.
+    pub principal: PrincipalCurvatures,
+    /// The point class per input vertex with the default [`ClassifyOptions`] at the mesh's
+    /// [`length_scale`](crate::principal::length_scale); `None` where `k1`/`k2` are NaN.
+    pub class: Vec<Option<PointClass>>,
 }
 
-/// [`curvatures`] of a soup: fan-triangulates polygons, builds the mesh
+/// [`curvatures`] and [`principal_curvatures`](crate::principal_curvatures) (with the point
+/// classes) of a soup: fan-triangulates polygons, builds the mesh
 /// ([`TriangleMesh::from_soup`](crate::TriangleMesh::from_soup)) and returns every value in
 /// input vertex order.
 ///
@@ -198,11 +207,19 @@ pub fn soup_curvatures(soup: &egregium_core::PolygonSoup) -> Result<SoupCurvatur
             curvatures.area[v.idx()] = f64::NAN;
         }
     }
+    let principal = principal::principal_curvatures(&geom).prefix(n);
+    let class = principal::point_classes(
+        &principal,
+        principal::length_scale(&geom),
+        &ClassifyOptions::default(),
+    );
     Ok(SoupCurvatures {
         curvatures,
         total_angle_defect: total_angle_defect(&geom),
         euler_characteristic: euler_characteristic_of_faces(&geom),
         n_split_vertices: tm.report.n_split_vertices,
+        principal,
+        class,
     })
 }
 

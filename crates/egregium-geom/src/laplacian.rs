@@ -38,36 +38,39 @@ pub fn vertex_areas(geom: &Geometry<'_>, kind: MassKind) -> Vec<f64> {
     let cot = geom.corner_cotangents();
     let degenerate = &geom.face_data().degenerate;
     for (f, t) in geom.triangles().iter().enumerate() {
-        let af = area[f];
-        let c = cot[f];
-        let obtuse = c.iter().position(|&x| x < 0.0);
-        let split = match (kind, obtuse) {
-            (MassKind::Barycentric, _) => [af / 3.0; 3],
-            // A degenerate face has no meaningful cotangents: thirds of its (tiny) area.
-            (MassKind::MixedVoronoi, _) if degenerate[f] => [af / 3.0; 3],
-            (MassKind::MixedVoronoi, Some(k)) => {
-                let mut s = [0.25 * af; 3];
-                s[k] = 0.5 * af;
-                s
-            }
-            (MassKind::MixedVoronoi, None) => {
-                // Meyer et al.: A_a = (|ab|² cot c + |ac|² cot b) / 8, and cyclically. With
-                // the side lengths from the cotangents, |ab|² = 2A (cot a + cot b), this is
-                // A/4 · (cot a (cot b + cot c) + 2 cot b cot c): no position is read again,
-                // and for a non-obtuse face every term is ≥ 0 (no cancellation).
-                let q = 0.25 * af;
-                [
-                    q * (c[0] * (c[1] + c[2]) + 2.0 * c[1] * c[2]),
-                    q * (c[1] * (c[2] + c[0]) + 2.0 * c[2] * c[0]),
-                    q * (c[2] * (c[0] + c[1]) + 2.0 * c[0] * c[1]),
-                ]
-            }
+        let split = match kind {
+            MassKind::Barycentric => [area[f] / 3.0; 3],
+            MassKind::MixedVoronoi => mixed_voronoi_corners(area[f], cot[f], degenerate[f]),
         };
         for k in 0..3 {
             a[t[k] as usize] += split[k];
         }
     }
     a
+}
+
+/// The mixed Voronoi area of each corner of one face of area `af` with corner cotangents
+/// `c` (they sum to `af`); a degenerate face gives thirds (its cotangents are meaningless).
+/// Shared by [`vertex_areas`] and the per-corner weights of the principal curvatures.
+pub(crate) fn mixed_voronoi_corners(af: f64, c: [f64; 3], degenerate: bool) -> [f64; 3] {
+    if degenerate {
+        return [af / 3.0; 3];
+    }
+    if let Some(k) = c.iter().position(|&x| x < 0.0) {
+        let mut s = [0.25 * af; 3];
+        s[k] = 0.5 * af;
+        return s;
+    }
+    // Meyer et al.: A_a = (|ab|² cot c + |ac|² cot b) / 8, and cyclically. With the side
+    // lengths from the cotangents, |ab|² = 2A (cot a + cot b), this is
+    // A/4 · (cot a (cot b + cot c) + 2 cot b cot c): no position is read again, and for a
+    // non-obtuse face every term is ≥ 0 (no cancellation).
+    let q = 0.25 * af;
+    [
+        q * (c[0] * (c[1] + c[2]) + 2.0 * c[1] * c[2]),
+        q * (c[1] * (c[2] + c[0]) + 2.0 * c[2] * c[0]),
+        q * (c[2] * (c[0] + c[1]) + 2.0 * c[0] * c[1]),
+    ]
 }
 
 /// The lumped mass matrix: the diagonal matrix of [`vertex_areas`].

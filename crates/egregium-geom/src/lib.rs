@@ -33,6 +33,7 @@ pub mod error;
 pub mod geometry;
 pub mod laplacian;
 pub mod normals;
+pub mod principal;
 pub mod sparse;
 
 pub use curvature::{Curvatures, SoupCurvatures, Undefined, curvatures, soup_curvatures};
@@ -40,4 +41,7 @@ pub use error::Error;
 pub use geometry::{Geometry, TriangleMesh, mesh_positions};
 pub use laplacian::{MassKind, cotan_laplacian, mass_matrix, uniform_laplacian, vertex_areas};
 pub use normals::{NormalWeighting, VertexNormals, vertex_normals};
+pub use principal::{
+    ClassifyOptions, PointClass, PrincipalCurvatures, classify, point_classes, principal_curvatures,
+};
 pub use sparse::{CsrError, SparseMatrix};

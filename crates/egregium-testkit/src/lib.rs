@@ -105,13 +105,21 @@ pub fn grid(n: u32, m: u32) -> PolygonSoup {
 
 /// A torus of `n × m` quads split into triangles (major radius 2, minor 1): genus 1, χ = 0.
 pub fn torus(n: u32, m: u32) -> PolygonSoup {
+    torus_with_radii(n, m, 2.0, 1.0)
+}
+
+/// A torus of `n × m` quads split into triangles around the z axis, major radius `big`,
+/// minor radius `small`, outward oriented: vertex `j·n + i` sits at angle `u = 2πi/n` around
+/// the axis and `v = 2πj/m` around the tube, at
+/// `((big + small cos v) cos u, (big + small cos v) sin u, small sin v)`.
+pub fn torus_with_radii(n: u32, m: u32, big: f64, small: f64) -> PolygonSoup {
     let mut p = Vec::new();
     for j in 0..m {
         let v = j as f64 / m as f64 * std::f64::consts::TAU;
         for i in 0..n {
             let u = i as f64 / n as f64 * std::f64::consts::TAU;
-            let r = 2.0 + v.cos();
-            p.push([r * u.cos(), r * u.sin(), v.sin()]);
+            let r = big + small * v.cos();
+            p.push([r * u.cos(), r * u.sin(), small * v.sin()]);
         }
     }
     let id = |i: u32, j: u32| (j % m) * n + (i % n);

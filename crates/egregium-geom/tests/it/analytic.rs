@@ -64,7 +64,7 @@ fn sphere_curvatures_converge() {
 
 /// A rotation matrix (unit quaternion, not axis-aligned) applied to every position and a
 /// uniform scale.
-fn transform(soup: &PolygonSoup, s: f64) -> PolygonSoup {
+pub fn transform(soup: &PolygonSoup, s: f64) -> PolygonSoup {
     let (w, x, y, z) = (0.8f64, 0.2f64, -0.5f64, 0.26f64);
     let l = (w * w + x * x + y * y + z * z).sqrt();
     let (w, x, y, z) = (w / l, x / l, y / l, z / l);

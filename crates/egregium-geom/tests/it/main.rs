@@ -5,6 +5,7 @@ mod analytic;
 mod bad;
 mod identities;
 mod peers;
+mod principal;
 
 use std::path::Path;
 
