@@ -6,8 +6,11 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
+use egregium::core::{Property, PropertyData, ScalarType};
 use egregium::io::{Format, Loaded, ReadOptions, WriteOptions};
-use egregium_geom::{NormalWeighting, SoupCurvatures, TriangleMesh, Undefined, soup_curvatures};
+use egregium_geom::{
+    NormalWeighting, PointClass, SoupCurvatures, TriangleMesh, Undefined, soup_curvatures,
+};
 use serde::Serialize;
 
 use crate::args::FormatArg;
@@ -18,11 +21,12 @@ use crate::report::Section;
 pub struct CurvatureArgs {
     /// The mesh file (.obj, .ply, .stl, .off).
     pub file: PathBuf,
-    /// Write the per-vertex CSV here (replaced if it exists) instead of to stdout.
-    #[arg(short = 'o', long = "output", value_name = "OUT.csv")]
+    /// Write the per-vertex values here (replaced if it exists) instead of to stdout: a
+    /// CSV, or with a `.ply` name the mesh with the values as PLY vertex properties.
+    #[arg(short = 'o', long = "output", value_name = "OUT.csv|OUT.ply")]
     pub output: Option<PathBuf>,
-    /// Print a JSON summary on stdout (min, max, percentiles, the Gauss–Bonnet check)
-    /// instead of the CSV; with -o the CSV still goes to OUT.
+    /// Print a JSON summary on stdout (min, max, percentiles, the Gauss–Bonnet check, the
+    /// point-class counts) instead of the CSV; with -o the values still go to OUT.
     #[arg(long)]
     pub json: bool,
     /// Read FILE as this format instead of the one its extension names.
@@ -156,7 +160,38 @@ pub struct CurvatureSummary {
     mean: Stats,
     angle_defect: Stats,
     area: Stats,
+    k1: Stats,
+    k2: Stats,
+    classes: ClassCounts,
     gauss_bonnet: GaussBonnet,
+}
+
+/// How many vertices fall in each point class (`undefined`: k1/k2 are NaN).
+#[derive(Debug, Default, Serialize)]
+pub struct ClassCounts {
+    elliptic: usize,
+    hyperbolic: usize,
+    parabolic: usize,
+    planar: usize,
+    umbilic: usize,
+    undefined: usize,
+}
+
+impl ClassCounts {
+    fn of(classes: &[Option<PointClass>]) -> Self {
+        let mut c = Self::default();
+        for k in classes {
+            *match k {
+                Some(PointClass::Elliptic) => &mut c.elliptic,
+                Some(PointClass::Hyperbolic) => &mut c.hyperbolic,
+                Some(PointClass::Parabolic) => &mut c.parabolic,
+                Some(PointClass::Planar) => &mut c.planar,
+                Some(PointClass::Umbilic) => &mut c.umbilic,
+                None => &mut c.undefined,
+            } += 1;
+        }
+        c
+    }
 }
 
 impl CurvatureSummary {
@@ -177,6 +212,9 @@ impl CurvatureSummary {
             mean: Stats::of(&c.mean),
             angle_defect: Stats::of(&c.angle_defect),
             area: Stats::of(&c.area),
+            k1: Stats::of(&sc.principal.k1),
+            k2: Stats::of(&sc.principal.k2),
+            classes: ClassCounts::of(&sc.class),
             gauss_bonnet: GaussBonnet {
                 total_angle_defect: total,
                 euler_characteristic: chi,
@@ -228,7 +266,6 @@ pub fn curvature(args: &CurvatureArgs, out: &mut dyn Write) -> Result<()> {
     let c = &sc.curvatures;
     // Rows per input vertex in loading order; unreferenced ones are all `nan`.
     let n = loaded.soup.n_vertices();
-    let (gauss, mean, defect, area) = (&c.gaussian, &c.mean, &c.angle_defect, &c.area);
     let count = |w: Undefined| c.undefined.iter().filter(|(_, x)| *x == w).count();
     let (n_zero, n_nonormal) = (count(Undefined::ZeroArea), count(Undefined::NoNormal));
     let n_split = sc.n_split_vertices;
@@ -249,23 +286,12 @@ pub fn curvature(args: &CurvatureArgs, out: &mut dyn Write) -> Result<()> {
             );
         }
     }
-    let csv = || {
-        let mut s = String::with_capacity(64 * (n + 1));
-        s.push_str("vertex,gaussian,mean,angle_defect,area\n");
-        for v in 0..n {
-            let _ = writeln!(
-                s,
-                "{v},{},{},{},{}",
-                num(gauss[v]),
-                num(mean[v]),
-                num(defect[v]),
-                num(area[v])
-            );
-        }
-        s
-    };
     if let Some(o) = &args.output {
-        std::fs::write(o, csv()).with_context(|| o.display().to_string())?;
+        if is_ply(o) {
+            write_curvature_ply(o, loaded.soup.clone(), &sc)?;
+        } else {
+            std::fs::write(o, curvature_csv(&sc)).with_context(|| o.display().to_string())?;
+        }
     }
     if args.json {
         let summary = CurvatureSummary::new(name, &sc);
@@ -274,12 +300,123 @@ pub fn curvature(args: &CurvatureArgs, out: &mut dyn Write) -> Result<()> {
     } else if let Some(o) = &args.output {
         writeln!(
             out,
-            "{name} -> {}: {n} vertices (gaussian, mean, angle_defect, area)",
-            o.display()
+            "{name} -> {}: {n} vertices ({})",
+            o.display(),
+            COLUMNS[1..].join(", ")
         )?;
     } else {
-        out.write_all(csv().as_bytes())?;
+        out.write_all(curvature_csv(&sc).as_bytes())?;
     }
+    Ok(())
+}
+
+/// The per-vertex columns of `egregium curvature`, in order (PLY: the same names, `vertex`
+/// implied by the row).
+const COLUMNS: [&str; 14] = [
+    "vertex",
+    "gaussian",
+    "mean",
+    "k1",
+    "k2",
+    "angle_defect",
+    "area",
+    "d1x",
+    "d1y",
+    "d1z",
+    "d2x",
+    "d2y",
+    "d2z",
+    "class",
+];
+
+/// The numeric columns `gaussian` … `d2z` of every input vertex.
+fn numeric_columns(sc: &SoupCurvatures) -> [Vec<f64>; 12] {
+    let (c, p) = (&sc.curvatures, &sc.principal);
+    let comp = |d: &[[f64; 3]], k: usize| d.iter().map(|x| x[k]).collect::<Vec<f64>>();
+    [
+        c.gaussian.clone(),
+        c.mean.clone(),
+        p.k1.clone(),
+        p.k2.clone(),
+        c.angle_defect.clone(),
+        c.area.clone(),
+        comp(&p.d1, 0),
+        comp(&p.d1, 1),
+        comp(&p.d1, 2),
+        comp(&p.d2, 0),
+        comp(&p.d2, 1),
+        comp(&p.d2, 2),
+    ]
+}
+
+/// The CSV of `egregium curvature`: one row per input vertex, `nan` where undefined.
+fn curvature_csv(sc: &SoupCurvatures) -> String {
+    let cols = numeric_columns(sc);
+    let n = sc.class.len();
+    let mut s = String::with_capacity(200 * (n + 1));
+    s.push_str(&COLUMNS.join(","));
+    s.push('\n');
+    for v in 0..n {
+        let _ = write!(s, "{v}");
+        for col in &cols {
+            let _ = write!(s, ",{}", num(col[v]));
+        }
+        let class = sc.class[v].map_or("nan", PointClass::name);
+        let _ = writeln!(s, ",{class}");
+    }
+    s
+}
+
+/// Whether `path` names a PLY file (by its extension, any case).
+fn is_ply(path: &Path) -> bool {
+    path.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("ply"))
+}
+
+/// The code of a point class in the PLY `class` property (documented in a header comment).
+fn class_code(c: Option<PointClass>) -> f64 {
+    match c {
+        None => 0.0,
+        Some(PointClass::Elliptic) => 1.0,
+        Some(PointClass::Hyperbolic) => 2.0,
+        Some(PointClass::Parabolic) => 3.0,
+        Some(PointClass::Planar) => 4.0,
+        Some(PointClass::Umbilic) => 5.0,
+    }
+}
+
+/// Writes the mesh with the curvature columns as `double` vertex properties (NaN where
+/// undefined) and `class` as a `uchar` code; properties of the input with the same names
+/// are replaced.
+fn write_curvature_ply(
+    path: &Path,
+    mut soup: egregium::core::PolygonSoup,
+    sc: &SoupCurvatures,
+) -> Result<()> {
+    let names = &COLUMNS[1..];
+    soup.attributes
+        .extra_vertex
+        .retain(|p| !names.contains(&p.name.as_str()));
+    for (name, values) in names.iter().zip(numeric_columns(sc)) {
+        soup.attributes.extra_vertex.push(Property {
+            name: (*name).to_owned(),
+            data: PropertyData::Scalar {
+                ty: ScalarType::F64,
+                values,
+            },
+        });
+    }
+    soup.attributes.extra_vertex.push(Property {
+        name: "class".to_owned(),
+        data: PropertyData::Scalar {
+            ty: ScalarType::U8,
+            values: sc.class.iter().map(|&c| class_code(c)).collect(),
+        },
+    });
+    soup.attributes.comments.push(
+        "class: 0 undefined, 1 elliptic, 2 hyperbolic, 3 parabolic, 4 planar, 5 umbilic".to_owned(),
+    );
+    egregium::io::write(path, &soup, &WriteOptions::default())?;
     Ok(())
 }
 

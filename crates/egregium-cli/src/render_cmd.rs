@@ -20,11 +20,11 @@ pub struct RenderArgs {
     /// The PNG file to write (replaced if it exists).
     #[arg(short, long, value_name = "OUT.png")]
     pub output: PathBuf,
-    /// Colour the surface by a per-vertex field: `gaussian` or `mean` curvature (computed
-    /// as `egregium curvature` does), or `CSV:COLUMN`, the column named COLUMN of a CSV
+    /// Colour the surface by a per-vertex field: `gaussian`, `mean`, `k1` or `k2` curvature
+    /// (computed as `egregium curvature` does), or `CSV:COLUMN`, the column named COLUMN of a CSV
     /// file with a header row and one row per vertex in loading order (empty or `nan` cells
     /// are drawn grey). Signed fields get the diverging map centred at zero.
-    #[arg(long, value_name = "gaussian|mean|CSV:COLUMN")]
+    #[arg(long, value_name = "gaussian|mean|k1|k2|CSV:COLUMN")]
     pub scalar: Option<String>,
     /// Which view: front, side, top, iso or a turntable strip of --views views.
     #[arg(long, value_enum, default_value_t = ViewArg::Iso)]
@@ -101,8 +101,8 @@ pub enum UpArg {
     Z,
 }
 
-/// Fields that need code not written yet (principal curvatures, geodesics).
-const PENDING_FIELDS: [&str; 3] = ["k1", "k2", "geodesic"];
+/// Fields that need code not written yet (geodesics).
+const PENDING_FIELDS: [&str; 1] = ["geodesic"];
 
 /// Where the values of `--scalar` come from.
 #[derive(Debug, PartialEq)]
@@ -111,6 +111,10 @@ enum Scalar {
     Gaussian,
     /// See [`Scalar::Gaussian`].
     Mean,
+    /// The larger principal curvature (as `egregium curvature` computes it).
+    K1,
+    /// The smaller principal curvature.
+    K2,
     /// A column of a CSV file.
     Csv(PathBuf, String),
 }
@@ -181,9 +185,11 @@ fn scalar_source(spec: &str) -> Result<Scalar> {
     match spec.to_ascii_lowercase().as_str() {
         "gaussian" => return Ok(Scalar::Gaussian),
         "mean" => return Ok(Scalar::Mean),
+        "k1" => return Ok(Scalar::K1),
+        "k2" => return Ok(Scalar::K2),
         s if PENDING_FIELDS.contains(&s) => bail!(
-            "--scalar {spec}: the fields {} are not available yet; use gaussian, mean, or a \
-             CSV of per-vertex values as CSV:COLUMN",
+            "--scalar {spec}: the fields {} are not available yet; use gaussian, mean, k1, \
+             k2, or a CSV of per-vertex values as CSV:COLUMN",
             PENDING_FIELDS.join(", ")
         ),
         _ => {}
@@ -193,7 +199,7 @@ fn scalar_source(spec: &str) -> Result<Scalar> {
             Ok(Scalar::Csv(PathBuf::from(file), column.to_owned()))
         }
         _ => bail!(
-            "--scalar {spec:?}: expected gaussian, mean or CSV:COLUMN, e.g. curvature.csv:mean"
+            "--scalar {spec:?}: expected gaussian, mean, k1, k2 or CSV:COLUMN, e.g. curvature.csv:mean"
         ),
     }
 }
@@ -208,6 +214,8 @@ fn scalar_values(
     Ok(match source {
         Scalar::Gaussian => curvature()?.curvatures.gaussian,
         Scalar::Mean => curvature()?.curvatures.mean,
+        Scalar::K1 => curvature()?.principal.k1,
+        Scalar::K2 => curvature()?.principal.k2,
         Scalar::Csv(csv, column) => read_scalar_csv(csv, column, soup.n_vertices())?,
     })
 }
@@ -360,8 +368,10 @@ mod tests {
         );
         assert_eq!(scalar_source("Gaussian").unwrap(), Scalar::Gaussian);
         assert_eq!(scalar_source("mean").unwrap(), Scalar::Mean);
+        assert_eq!(scalar_source("K1").unwrap(), Scalar::K1);
+        assert_eq!(scalar_source("k2").unwrap(), Scalar::K2);
         assert!(
-            scalar_source("k1")
+            scalar_source("geodesic")
                 .unwrap_err()
                 .to_string()
                 .contains("not available yet")

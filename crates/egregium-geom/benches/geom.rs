@@ -1,7 +1,8 @@
 //! Benchmarks of egregium-geom at three sizes (icospheres of 20·4^k triangles, k = 4, 6, 7:
 //! 5 k, 82 k and 328 k faces) and on `../shared/meshes/igea_loop1.ply` (1.07 M faces) when
 //! present: the cotangent Laplacian + mixed Voronoi mass (the comparison with libigl's
-//! `cotmatrix` + `massmatrix`), vertex normals, and all curvature scalars. Each iteration
+//! `cotmatrix` + `massmatrix`), vertex normals, all curvature scalars, principal curvatures
+//! and everything `soup_curvatures` computes. Each iteration
 //! starts from a fresh `Geometry` (empty caches) over an already built half-edge mesh;
 //! `build_and_lm` adds the half-edge build from the soup.
 
@@ -9,7 +10,10 @@ use std::sync::OnceLock;
 
 use divan::Bencher;
 use egregium_core::PolygonSoup;
-use egregium_geom::{Geometry, MassKind, NormalWeighting, TriangleMesh, curvatures};
+use egregium_geom::{
+    Geometry, MassKind, NormalWeighting, TriangleMesh, curvatures, principal_curvatures,
+    soup_curvatures,
+};
 
 fn main() {
     divan::main();
@@ -63,6 +67,15 @@ fn curvature_scalars(bencher: Bencher, level: u32) {
     });
 }
 
+#[divan::bench(args = LEVELS)]
+fn principal(bencher: Bencher, level: u32) {
+    let tm = sphere(level);
+    bencher.bench_local(|| {
+        let g = Geometry::new(&tm.mesh, &tm.positions).unwrap();
+        principal_curvatures(&g).k1.len()
+    });
+}
+
 #[divan::bench(sample_count = 10, sample_size = 1)]
 fn igea_loop1_laplacian_and_mass(bencher: Bencher) {
     let Some((_, tm)) = igea() else { return };
@@ -91,4 +104,12 @@ fn igea_loop1_curvatures(bencher: Bencher) {
         let g = Geometry::new(&tm.mesh, &tm.positions).unwrap();
         curvatures(&g).mean.len()
     });
+}
+
+/// Everything `egregium curvature` computes, from the soup (the comparison with libigl's
+/// `principal_curvature`, 12.7 s on this mesh).
+#[divan::bench(sample_count = 5, sample_size = 1)]
+fn igea_loop1_all_curvatures(bencher: Bencher) {
+    let Some((soup, _)) = igea() else { return };
+    bencher.bench_local(|| soup_curvatures(soup).unwrap().principal.k1.len());
 }

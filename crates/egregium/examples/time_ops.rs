@@ -57,6 +57,19 @@ fn main() {
         }
         let (m, lo) = time(runs, || diagnose(&soup));
         ops.push(("diagnose", m, lo));
+        // All curvatures with principal directions and classes, from the soup (half-edge
+        // build included): the comparison with libigl's `principal_curvature`.
+        let (m, lo) = time(runs, || {
+            egregium_geom::soup_curvatures(&soup).map(|c| c.principal.k1.len())
+        });
+        ops.push(("curvatures_all", m, lo));
+        if let Ok(tm) = egregium_geom::TriangleMesh::from_soup(&soup) {
+            let (m, lo) = time(runs, || {
+                tm.geometry()
+                    .map(|g| egregium_geom::principal_curvatures(&g).k1.len())
+            });
+            ops.push(("principal_curvatures", m, lo));
+        }
         let (mesh, _) = SurfaceMesh::from_soup(&soup).expect("built above");
         let ops_json: Vec<String> = ops
             .iter()

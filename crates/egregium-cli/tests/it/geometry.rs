@@ -8,7 +8,10 @@ fn curvature_csv_has_one_row_per_input_vertex() {
     t.write("sq.obj", SQUARE_WITH_STRAY_OBJ);
     let r = egregium(t.dir(), ["curvature", "sq.obj"]).success();
     let lines: Vec<&str> = r.stdout.lines().collect();
-    assert_eq!(lines[0], "vertex,gaussian,mean,angle_defect,area");
+    assert_eq!(
+        lines[0],
+        "vertex,gaussian,mean,k1,k2,angle_defect,area,d1x,d1y,d1z,d2x,d2y,d2z,class"
+    );
     assert_eq!(lines.len(), 1 + 5, "{r:#?}");
     // The flat square: zero curvature inside (no interior vertex here), the boundary
     // corners turn by π/2 (π − Σθ), a quarter of the area each.
@@ -16,13 +19,21 @@ fn curvature_csv_has_one_row_per_input_vertex() {
         let c: Vec<&str> = line.split(',').collect();
         assert_eq!(c[0], v.to_string());
         assert_eq!(c[2].parse::<f64>().unwrap(), 0.0, "{line}");
-        let d: f64 = c[3].parse().unwrap();
+        // Flat: both principal curvatures 0, planar; d1, d2 in the plane z = 0.
+        assert_eq!((c[3], c[4]), ("0.0", "0.0"), "{line}");
+        let d: f64 = c[5].parse().unwrap();
         assert!((d - std::f64::consts::FRAC_PI_2).abs() < 1e-15, "{line}");
-        let a: f64 = c[4].parse().unwrap();
+        let a: f64 = c[6].parse().unwrap();
         assert!((a - 0.25).abs() < 1e-15, "{line}");
+        let dz: Vec<f64> = [9, 12].iter().map(|&k| c[k].parse().unwrap()).collect();
+        assert_eq!(dz, [0.0, 0.0], "{line}");
+        assert_eq!(c[13], "planar");
     }
     // The stray vertex: all nan.
-    assert_eq!(lines[5], "4,nan,nan,nan,nan");
+    assert_eq!(
+        lines[5],
+        "4,nan,nan,nan,nan,nan,nan,nan,nan,nan,nan,nan,nan,nan"
+    );
 }
 
 #[test]
@@ -60,19 +71,108 @@ fn curvature_of_spot_in_loading_order() {
     )
     .success();
     let csv = std::fs::read_to_string(t.path("k.csv")).unwrap();
+    // The numeric columns (all but the class word).
     let rows: Vec<Vec<f64>> = csv
         .lines()
         .skip(1)
-        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .map(|l| l.split(',').take(13).map(|x| x.parse().unwrap()).collect())
         .collect();
     assert_eq!(rows.len(), 2930);
     assert!(rows.iter().enumerate().all(|(i, r)| r[0] == i as f64));
     // Gauss–Bonnet over the rows (closed, χ = 2).
-    let total: f64 = rows.iter().map(|r| r[3]).sum();
+    let total: f64 = rows.iter().map(|r| r[5]).sum();
     assert!((total - 4.0 * std::f64::consts::PI).abs() < 1e-9);
     // Mean curvature of the cow is mostly positive (a convex-ish closed surface).
     let pos = rows.iter().filter(|r| r[2] > 0.0).count();
     assert!(pos > 2930 * 3 / 4, "{pos}");
+    // k1 ≥ k2 everywhere, their mean has the sign of H at most vertices (two estimators of
+    // one quantity), and the directions are unit and orthogonal.
+    let agree = rows
+        .iter()
+        .filter(|r| (r[3] + r[4]).signum() == r[2].signum())
+        .count();
+    assert!(agree > 2930 * 9 / 10, "{agree}");
+    for r in &rows {
+        assert!(r[3] >= r[4]);
+        let (d1, d2) = (&r[7..10], &r[10..13]);
+        let dot = |a: &[f64], b: &[f64]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+        assert!((dot(d1, d1) - 1.0).abs() < 1e-12 && dot(d1, d2).abs() < 1e-12);
+    }
+}
+
+#[test]
+fn curvature_ply_output_carries_the_columns() {
+    let t = TempDir::new("curvature-ply");
+    t.write("sq.obj", SQUARE_WITH_STRAY_OBJ);
+    let r = egregium(t.dir(), ["curvature", "sq.obj", "-o", "k.ply"]).success();
+    assert!(r.stdout.contains("k.ply: 5 vertices"), "{r:#?}");
+    let loaded = egregium::io::read(t.path("k.ply")).unwrap();
+    let a = &loaded.soup.attributes;
+    let names: Vec<&str> = a.extra_vertex.iter().map(|p| p.name.as_str()).collect();
+    assert_eq!(
+        names,
+        [
+            "gaussian",
+            "mean",
+            "k1",
+            "k2",
+            "angle_defect",
+            "area",
+            "d1x",
+            "d1y",
+            "d1z",
+            "d2x",
+            "d2y",
+            "d2z",
+            "class"
+        ]
+    );
+    let col = |name: &str| match &a.extra_vertex.iter().find(|p| p.name == name).unwrap().data {
+        egregium::core::PropertyData::Scalar { values, .. } => values.clone(),
+        d => panic!("{name}: {d:?}"),
+    };
+    // Planar square (code 4) and the stray vertex: NaN values, class code 0.
+    assert_eq!(col("class"), [4.0, 4.0, 4.0, 4.0, 0.0]);
+    let k1 = col("k1");
+    assert!(k1[..4].iter().all(|&k| k == 0.0) && k1[4].is_nan());
+    assert!(a.comments.iter().any(|c| c.contains("3 parabolic")));
+    assert_eq!(loaded.soup.n_faces(), 2);
+}
+
+#[test]
+fn curvature_json_has_principal_statistics_and_classes() {
+    let t = TempDir::new("curvature-classes");
+    let spot = test_data().join("spot.obj");
+    let r = egregium(
+        t.dir(),
+        ["curvature".as_ref(), spot.as_os_str(), "--json".as_ref()],
+    )
+    .success();
+    let j = r.json();
+    let c = &j["classes"];
+    let total: u64 = [
+        "elliptic",
+        "hyperbolic",
+        "parabolic",
+        "planar",
+        "umbilic",
+        "undefined",
+    ]
+    .iter()
+    .map(|k| c[k].as_u64().unwrap())
+    .sum();
+    assert_eq!(total, 2930);
+    // The cow is mostly convex, with saddles around the ears, legs and horns.
+    assert!(
+        c["elliptic"].as_u64().unwrap() > c["hyperbolic"].as_u64().unwrap(),
+        "{c}"
+    );
+    assert!(c["hyperbolic"].as_u64().unwrap() > 0, "{c}");
+    assert_eq!(c["undefined"], 0);
+    let (k1, k2) = (&j["k1"], &j["k2"]);
+    assert_eq!(k1["n_finite"], 2930);
+    assert!(k1["p50"].as_f64().unwrap() > k2["p50"].as_f64().unwrap());
+    assert!(k1["max"].as_f64().unwrap() >= k2["max"].as_f64().unwrap());
 }
 
 #[test]

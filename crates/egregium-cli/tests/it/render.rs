@@ -132,7 +132,7 @@ fn bad_scalar_arguments_are_one_line_errors() {
     t.write("short.csv", "v\n1\n2\n");
     t.write("text.csv", "v\n1\n2\nthree\n4\n5\n6\n7\n8\n");
     for (scalar, says) in [
-        ("k1", "not available yet"),
+        ("geodesic", "not available yet"),
         (
             "short.csv:v",
             "2 rows of values, but the mesh has 8 vertices",
@@ -143,7 +143,7 @@ fn bad_scalar_arguments_are_one_line_errors() {
             "\"three\" in column \"v\" is not a number (line 4)",
         ),
         ("missing.csv:v", "missing.csv"),
-        ("nocolumn", "expected gaussian, mean or CSV:COLUMN"),
+        ("nocolumn", "expected gaussian, mean, k1, k2 or CSV:COLUMN"),
     ] {
         let r = egregium(
             t.dir(),
@@ -208,7 +208,7 @@ fn defects_are_counted_and_an_empty_mesh_is_a_blank_picture() {
 fn named_curvature_fields_match_the_curvature_csv() {
     let t = TempDir::new("render-named");
     egregium(t.dir(), ["curvature", &spot(), "-o", "k.csv"]).success();
-    for field in ["mean", "gaussian"] {
+    for field in ["mean", "gaussian", "k1", "k2"] {
         let csv = format!("k.csv:{field}");
         for (scalar, out) in [(field, "named.png"), (csv.as_str(), "csv.png")] {
             let args = [
