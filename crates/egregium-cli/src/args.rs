@@ -42,7 +42,8 @@ pub enum Command {
     /// With no FILE, analyses the embedded default mesh spot.obj (Keenan Crane's cow,
     /// public domain) and says so on stderr.
     Analyze(AnalyzeArgs),
-    /// Per-vertex curvatures as CSV: `vertex,gaussian,mean,angle_defect,area`.
+    /// Per-vertex curvatures as CSV (or PLY properties with -o OUT.ply):
+    /// `vertex,gaussian,mean,k1,k2,angle_defect,area,d1x,d1y,d1z,d2x,d2y,d2z,class`.
     ///
     /// One row per vertex of the file, in loading order (polygons are fan-triangulated
     /// from their first corner). `gaussian` is the angle defect over the mixed Voronoi
@@ -50,7 +51,8 @@ pub enum Command {
     /// normal (+1/r on a sphere with outward normals); `angle_defect` is 2π − Σθ inside,
     /// π − Σθ on the boundary; `area` the mixed Voronoi area. Unreferenced vertices, and
     /// values that are undefined (zero area, no normal; counted on stderr), are `nan`.
-    /// Principal curvatures and directions are not computed yet.
+    /// `k1 ≥ k2` and the unit directions `d1`, `d2` come from Rusinkiewicz's tensor fit
+    /// (+1/r on a sphere); `class` is elliptic, hyperbolic, parabolic, planar or umbilic.
     Curvature(crate::geometry_cmds::CurvatureArgs),
     /// Compute vertex normals and write the mesh with them (e.g. as PLY `nx ny nz`).
     ///

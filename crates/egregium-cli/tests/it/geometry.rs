@@ -109,24 +109,10 @@ fn curvature_ply_output_carries_the_columns() {
     let loaded = egregium::io::read(t.path("k.ply")).unwrap();
     let a = &loaded.soup.attributes;
     let names: Vec<&str> = a.extra_vertex.iter().map(|p| p.name.as_str()).collect();
-    assert_eq!(
-        names,
-        [
-            "gaussian",
-            "mean",
-            "k1",
-            "k2",
-            "angle_defect",
-            "area",
-            "d1x",
-            "d1y",
-            "d1z",
-            "d2x",
-            "d2y",
-            "d2z",
-            "class"
-        ]
-    );
+    // The CSV's columns, `vertex` implied by the row.
+    let csv = egregium(t.dir(), ["curvature", "sq.obj"]).success().stdout;
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').skip(1).collect();
+    assert_eq!(names, header);
     let col = |name: &str| match &a.extra_vertex.iter().find(|p| p.name == name).unwrap().data {
         egregium::core::PropertyData::Scalar { values, .. } => values.clone(),
         d => panic!("{name}: {d:?}"),

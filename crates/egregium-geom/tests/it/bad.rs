@@ -41,10 +41,9 @@ fn check_reported(name: &str, g: &Geometry<'_>, c: &Curvatures) {
     }
 }
 
-#[test]
-fn zero_area_faces_contribute_nothing() {
-    // A unit square (two triangles) plus a collinear triangle on its edge 0–1 (vertex 4 on
-    // the segment) and a triangle with two equal positions (5 = 6).
+/// A unit square (two triangles) plus a collinear triangle on its edge 0–1 (vertex 4 on
+/// the segment) and a triangle with two equal positions (5 = 6).
+pub fn square_with_slivers() -> PolygonSoup {
     let p = vec![
         [0.0, 0.0, 0.0],
         [1.0, 0.0, 0.0],
@@ -54,7 +53,12 @@ fn zero_area_faces_contribute_nothing() {
         [3.0, 3.0, 0.0],
         [3.0, 3.0, 0.0],
     ];
-    let soup = PolygonSoup::from_triangles(p, &[[0, 1, 2], [0, 2, 3], [1, 0, 4], [2, 5, 6]]);
+    PolygonSoup::from_triangles(p, &[[0, 1, 2], [0, 2, 3], [1, 0, 4], [2, 5, 6]])
+}
+
+#[test]
+fn zero_area_faces_contribute_nothing() {
+    let soup = square_with_slivers();
     let m = TriangleMesh::from_soup(&soup).unwrap();
     let g = m.geometry().unwrap();
     assert_eq!(

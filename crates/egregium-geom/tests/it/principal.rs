@@ -295,17 +295,7 @@ fn boundary_error_stays_within_one_ring_of_the_boundary() {
 
 #[test]
 fn zero_area_faces_give_reasons_not_silent_nans() {
-    // The square + collinear sliver + repeated-point sliver of `bad`.
-    let p = vec![
-        [0.0, 0.0, 0.0],
-        [1.0, 0.0, 0.0],
-        [1.0, 1.0, 0.0],
-        [0.0, 1.0, 0.0],
-        [0.5, 0.0, 0.0],
-        [3.0, 3.0, 0.0],
-        [3.0, 3.0, 0.0],
-    ];
-    let soup = PolygonSoup::from_triangles(p, &[[0, 1, 2], [0, 2, 3], [1, 0, 4], [2, 5, 6]]);
+    let soup = crate::bad::square_with_slivers();
     let (_, pc) = principal_of(&soup);
     check_principal("slivers", &pc);
     assert_eq!(
