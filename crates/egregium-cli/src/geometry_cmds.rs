@@ -178,6 +178,19 @@ pub struct ClassCounts {
 }
 
 impl ClassCounts {
+    /// The counts as one line of a human report.
+    fn line(&self) -> String {
+        format!(
+            "{} elliptic, {} hyperbolic, {} parabolic, {} planar, {} umbilic, {} undefined",
+            self.elliptic,
+            self.hyperbolic,
+            self.parabolic,
+            self.planar,
+            self.umbilic,
+            self.undefined
+        )
+    }
+
     fn of(classes: &[Option<PointClass>]) -> Self {
         let mut c = Self::default();
         for k in classes {
@@ -236,6 +249,9 @@ impl CurvatureSummary {
         Section::new("Curvature")
             .line("Gaussian min / median / max", range(&self.gaussian))
             .line("mean min / median / max", range(&self.mean))
+            .line("k1 min / median / max", range(&self.k1))
+            .line("k2 min / median / max", range(&self.k2))
+            .line("point classes", self.classes.line())
             .line(
                 "Gauss-Bonnet",
                 format!(

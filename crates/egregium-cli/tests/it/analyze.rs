@@ -27,6 +27,13 @@ fn with_no_file_it_analyses_the_embedded_mesh() {
             "no {heading}: {r:#?}"
         );
     }
+    // Every spot vertex has principal curvatures, hence a class.
+    assert!(
+        r.stdout
+            .lines()
+            .any(|l| l.contains("point classes") && l.ends_with(" 0 undefined")),
+        "{r:#?}"
+    );
     let j = egregium(t.dir(), ["analyze", "--json"]).success().json();
     assert_eq!(j["input"]["embedded"], true);
     assert_diagnosis_keys(&j["diagnosis"], "spot");

@@ -365,7 +365,7 @@ fn dirty_meshes_never_panic_and_explain_every_nan() {
 /// libigl's `principal_curvature` (quadric fit on a 5-ring-ish neighbourhood) on a sample of
 /// vertices: `tests/data/reference/geom/principal_<mesh>.json`, made from
 /// `oracle.py --dump` (keys `principal_curvature_max/min`).
-fn libigl_agreement(name: &str) -> (f64, f64) {
+fn libigl_agreement(name: &str) -> (f64, f64, f64) {
     let stem = name.split('.').next().unwrap();
     let path = egregium_testkit::repo_root()
         .join("tests/data/reference/geom")
@@ -391,8 +391,34 @@ fn libigl_agreement(name: &str) -> (f64, f64) {
         }
     }
     rel.sort_by(f64::total_cmp);
-    (rel[rel.len() / 2], sxy / (sxx * syy).sqrt())
+    // Directions: |cos| between our d1 and libigl's direction of k_max, where libigl's two
+    // curvatures are well apart (elsewhere the direction is ill-defined for both).
+    let mut cos: Vec<f64> = rows
+        .iter()
+        .enumerate()
+        .filter(|&(i, _)| {
+            let (a, b) = (get("k_max", i), get("k_min", i));
+            a - b > 0.5 * a.abs().max(b.abs())
+        })
+        .map(|(i, v)| {
+            let d = &r["d_max"][i];
+            let d = [0, 1, 2].map(|k| d[k].as_f64().unwrap());
+            dot(pc.d1[v.as_u64().unwrap() as usize], d).abs()
+        })
+        .collect();
+    cos.sort_by(f64::total_cmp);
+    (
+        rel[rel.len() / 2],
+        sxy / (sxx * syy).sqrt(),
+        cos[cos.len() / 2],
+    )
 }
+
+/// Lower bound of the median |cos| between our d1 and libigl's at clearly anisotropic
+/// vertices (`k_max − k_min > ½ max |k|`): observed 0.992 on spot, 0.996 on fertility
+/// (the directions agree far better than the magnitudes, which the 5-ring fit smooths);
+/// 0.95 is about 18°, and a swapped d1/d2 gives ≈ 0.
+const COS_D1: f64 = 0.95;
 
 #[test]
 fn agrees_with_libigl_quadric_fit() {
@@ -406,8 +432,11 @@ fn agrees_with_libigl_quadric_fit() {
         .iter()
         .map(|n| libigl_agreement(n))
         .collect();
-    println!("libigl agreement (median rel diff, correlation): {r:?}");
-    for (med, corr) in r {
-        assert!(med < 0.3 && corr > 0.65, "{med} {corr}");
+    println!("libigl agreement (median rel diff, correlation, median |cos d1|): {r:?}");
+    for (med, corr, cos) in r {
+        assert!(
+            med < 0.3 && corr > 0.65 && cos > COS_D1,
+            "{med} {corr} {cos}"
+        );
     }
 }
