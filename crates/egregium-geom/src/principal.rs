@@ -281,7 +281,9 @@ fn eigen(s: &Acc, nk: [f64; 3]) -> Option<(f64, f64, [f64; 3], [f64; 3])> {
     }
     let (a, b, c) = (s.ku / s.w, s.kuv / s.w, s.kv / s.w);
     let mid = 0.5 * (a + c);
-    let rad = (0.5 * (a - c)).hypot(b);
+    // Plain square roots, not `hypot` (a libm call per vertex, 5 % of the whole estimate):
+    // the squares overflow only for curvatures beyond 1e150.
+    let rad = (0.25 * (a - c) * (a - c) + b * b).sqrt();
     let (k1, k2) = (mid + rad, mid - rad);
     if !(k1.is_finite() && k2.is_finite()) {
         return None;
@@ -289,12 +291,12 @@ fn eigen(s: &Acc, nk: [f64; 3]) -> Option<(f64, f64, [f64; 3], [f64; 3])> {
     // The columns of M − k2·I lie in k1's eigenspace: take the longer one (no trigonometry);
     // both vanish at an umbilic, where the frame's own u is as principal as any.
     let (c0, c1) = ((a - k2, b), (b, c - k2));
-    let (x, y) = if c0.0.hypot(c0.1) >= c1.0.hypot(c1.1) {
+    let (x, y) = if c0.0 * c0.0 + c0.1 * c0.1 >= c1.0 * c1.0 + c1.1 * c1.1 {
         c0
     } else {
         c1
     };
-    let l = x.hypot(y);
+    let l = (x * x + y * y).sqrt();
     let (cs, sn) = if l > 0.0 { (x / l, y / l) } else { (1.0, 0.0) };
     let (up, vp) = tangent_frame(nk);
     let d1 = [
