@@ -23,11 +23,19 @@
 //!   any resolution). With outward normals a sphere of radius r has `k1 = k2 = +1/r`
 //!   (DESIGN.md), so `(k1 + k2) / 2` has the sign of the mean curvature `H`.
 //! - `d1`, `d2` are unit tangent vectors with `(d1, d2, n)` a right-handed orthonormal
-//!   frame; `d1` is the direction of `k1`. A direction is defined up to sign; at an umbilic
+//!   frame, `n` the Max normal (it differs from the area-weighted normal of `H` by O(h) in
+//!   angle); `d1` is the direction of `k1`. A direction is defined up to sign; at an umbilic
 //!   (`k1 = k2`) any tangent frame is principal and the one returned is arbitrary (but
 //!   deterministic).
 //! - Where a value cannot be defined every component is NaN and the vertex is listed in
 //!   [`PrincipalCurvatures::undefined`] with its [`Undefined`] reason.
+//!
+//! # Accuracy (tests/it/principal.rs)
+//!
+//! Exact to rounding on spheres (regular or jittered vertices); second order on tori
+//! (error of k and of the direction angle ∝ h², measured slopes 1.99–2.00). Boundary
+//! vertices and their one-ring have an O(1) error that does not fall with h (one-sided
+//! normals: about 50 % and 27 % on a sphere cap), with the right sign and magnitude.
 
 use egregium_core::VertexId;
 use egregium_core::vec3::{cross, dot, norm, sub};
