@@ -117,7 +117,8 @@ pub struct Stats {
 impl Stats {
     fn of(x: &[f64]) -> Self {
         let mut v: Vec<f64> = x.iter().copied().filter(|x| x.is_finite()).collect();
-        v.sort_by(f64::total_cmp);
+        // Unstable is exact here: values equal under total_cmp are bit-identical.
+        v.sort_unstable_by(f64::total_cmp);
         // Linear interpolation between closest ranks (numpy's default).
         let pct = |p: f64| {
             (!v.is_empty()).then(|| {
