@@ -34,6 +34,7 @@ pub mod factor;
 pub mod geometry;
 pub mod laplacian;
 pub mod normals;
+pub mod principal;
 pub mod sparse;
 
 pub use curvature::{Curvatures, SoupCurvatures, Undefined, curvatures, soup_curvatures};
@@ -42,4 +43,7 @@ pub use factor::Cholesky;
 pub use geometry::{Geometry, TriangleMesh, mesh_positions};
 pub use laplacian::{MassKind, cotan_laplacian, mass_matrix, uniform_laplacian, vertex_areas};
 pub use normals::{NormalWeighting, VertexNormals, vertex_normals};
+pub use principal::{
+    ClassifyOptions, PointClass, PrincipalCurvatures, classify, point_classes, principal_curvatures,
+};
 pub use sparse::{CsrError, SparseMatrix};
