@@ -64,6 +64,13 @@ pub enum Command {
     /// rotation). Every attribute is kept; normals are rotated with the shape. Near-equal
     /// eigenvalues and undecided signs are reported as ambiguities.
     Normalize(crate::shape_cmds::NormalizeArgs),
+    /// Find the principal planes of reflection symmetry and the centre of symmetry.
+    ///
+    /// Podolak et al. 2006: the plane that best reflects the surface onto itself, the best
+    /// one perpendicular to it and the third perpendicular to both, each as a unit normal,
+    /// an offset (the plane normal·x = offset) and a score in [0, 1] (the fraction of the
+    /// surface its reflection maps onto the surface); and where the three meet.
+    Symmetry(crate::shape_cmds::SymmetryArgs),
     /// Align a mesh onto another in vertex correspondence (Procrustes).
     ///
     /// Fits the rotation and translation (and with --scale a uniform scale) that move

@@ -47,6 +47,7 @@ fn run(cli: Cli, out: &mut dyn Write) -> anyhow::Result<()> {
         Some(Command::Curvature(a)) => geometry_cmds::curvature(&a, out),
         Some(Command::Normals(a)) => geometry_cmds::normals(&a, out),
         Some(Command::Normalize(a)) => shape_cmds::normalize_cmd(&a, out),
+        Some(Command::Symmetry(a)) => shape_cmds::symmetry_cmd(&a, out),
         Some(Command::Align(a)) => shape_cmds::align_cmd(&a, out),
         Some(Command::Render(a)) => render_cmd::render(&a, out),
         None => commands::analyze(&AnalyzeArgs::default(), out),

@@ -1,4 +1,4 @@
-//! The shape-analysis commands (issue 4): `normalize` and `align`, thin over
+//! The shape-analysis commands (issue 4): `normalize`, `symmetry` and `align`, thin over
 //! egregium-shape.
 //!
 //! JSON keys (stable):
@@ -8,7 +8,14 @@
 //!   the principal axes), `eigenvalues` (descending, input units², `null` without PCA),
 //!   `skewness`, `sign_rules`, `sphere` (`null` unless `--scale minsphere`), `ambiguities`
 //!   (a list of `{"kind": "close_eigenvalues", "axes": [i, j], "relative_gap": g}` and
-//!   `{"kind": "sign_undetermined", "axis": i, "skewness": k, "resolved_by": rule}`).
+//!   `{"kind": "sign_undetermined", "axis": i, "skewness": k, "resolved_by": rule}`),
+//!   `symmetry` (`null` unless `--rotate symmetry`, else as `symmetry --json`'s `planes`,
+//!   `center`, `sigma`).
+//! - `symmetry --json`: `input`, `planes` (three, by decreasing score: each
+//!   `{"plane": {"normal": [x, y, z], "offset": d}, "score": s}`, the plane `normal·x = d`,
+//!   normal unit with its largest-magnitude component positive, score in [0, 1]),
+//!   `center` (where the planes meet), `sigma` (the distance scale of the scores, input
+//!   units).
 //! - `align --json`: `source`, `target`, `output` (or `null`), `n_points`, `scaling`,
 //!   `reflection`, `transform` (4×4, source → target), `rotation`, `scale`, `translation`,
 //!   `reflected`, `residual` (sum of squared distances), `rms` (the Procrustes distance of
@@ -24,7 +31,7 @@ use egregium::core::PolygonSoup;
 use egregium::io::{Format, WarningKind, WriteOptions};
 use egregium_shape::{
     Center, Moments, Normalization, NormalizeOptions, ProcrustesOptions, Reflection, Rotate, Scale,
-    Scaling, full_procrustes, normalize, procrustes,
+    Scaling, Symmetry, SymmetryOptions, full_procrustes, normalize, procrustes, symmetry,
 };
 use serde::Serialize;
 
@@ -48,7 +55,8 @@ pub struct NormalizeArgs {
     /// enclosing sphere radius, or none.
     #[arg(long, value_enum, default_value_t = ScaleArg::Area)]
     pub scale: ScaleArg,
-    /// The rotation: principal axes onto x, y, z (largest variance first), or none.
+    /// The rotation: principal axes onto x, y, z (largest variance first), the normals of
+    /// the principal symmetry planes (most symmetric first), or none.
     #[arg(long, value_enum, default_value_t = RotateArg::Pca)]
     pub rotate: RotateArg,
     /// What the PCA measures: the continuous surface (area-weighted) or the vertices.
@@ -56,6 +64,16 @@ pub struct NormalizeArgs {
     pub pca: PcaArg,
     /// Print the transform, eigenvalues and ambiguities as pretty JSON and nothing else on
     /// stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Arguments of `egregium symmetry`.
+#[derive(Debug, Args)]
+pub struct SymmetryArgs {
+    /// The mesh file (.obj, .ply, .stl, .off).
+    pub file: PathBuf,
+    /// Print the planes and the centre as pretty JSON and nothing else on stdout.
     #[arg(long)]
     pub json: bool,
 }
@@ -116,6 +134,8 @@ pub enum ScaleArg {
 pub enum RotateArg {
     /// Principal component analysis.
     Pca,
+    /// The principal symmetry planes' normals.
+    Symmetry,
     /// No rotation.
     None,
 }
@@ -196,6 +216,7 @@ pub fn normalize_cmd(args: &NormalizeArgs, out: &mut dyn Write) -> Result<()> {
         },
         rotate: match args.rotate {
             RotateArg::Pca => Rotate::Pca,
+            RotateArg::Symmetry => Rotate::Symmetry,
             RotateArg::None => Rotate::None,
         },
         moments: match args.pca {
@@ -237,12 +258,66 @@ pub fn normalize_cmd(args: &NormalizeArgs, out: &mut dyn Write) -> Result<()> {
             writeln!(out, "axis {i}: {} (sign: {rule:?})", v3(*e))?;
         }
     }
+    if let Some(sym) = &n.symmetry {
+        for (i, (p, rule)) in sym.planes.iter().zip(n.sign_rules).enumerate() {
+            let e = n.rotation[i];
+            writeln!(
+                out,
+                "axis {i}: {} (symmetry score {:.4}, sign: {rule:?})",
+                v3(e),
+                p.score
+            )?;
+        }
+    }
     if n.ambiguities.is_empty() {
         writeln!(out, "ambiguities: none")?;
     }
     for a in &n.ambiguities {
         writeln!(out, "ambiguity: {a:?}")?;
     }
+    Ok(())
+}
+
+/// What `symmetry --json` prints.
+#[derive(Serialize)]
+struct SymmetryReport<'a> {
+    input: String,
+    #[serde(flatten)]
+    symmetry: &'a Symmetry,
+}
+
+/// `egregium symmetry`.
+pub fn symmetry_cmd(args: &SymmetryArgs, out: &mut dyn Write) -> Result<()> {
+    let soup = read(&args.file)?;
+    let s = symmetry(&soup, &SymmetryOptions::default())
+        .map_err(|e| anyhow!("{}: {e}", args.file.display()))?;
+    if args.json {
+        let report = SymmetryReport {
+            input: args.file.display().to_string(),
+            symmetry: &s,
+        };
+        writeln!(out, "{}", serde_json::to_string_pretty(&report)?)?;
+        return Ok(());
+    }
+    let v3 = |v: [f64; 3]| format!("{:.9e} {:.9e} {:.9e}", v[0], v[1], v[2]);
+    writeln!(
+        out,
+        "{}: {} vertices, {} faces",
+        args.file.display(),
+        soup.n_vertices(),
+        soup.n_faces()
+    )?;
+    for (i, p) in s.planes.iter().enumerate() {
+        writeln!(
+            out,
+            "plane {i}: normal {}, offset {:.9e}, score {:.4}",
+            v3(p.plane.normal),
+            p.plane.offset,
+            p.score
+        )?;
+    }
+    writeln!(out, "centre of symmetry: {}", v3(s.center))?;
+    writeln!(out, "sigma (score distance scale): {:.3e}", s.sigma)?;
     Ok(())
 }
 

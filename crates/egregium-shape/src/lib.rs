@@ -7,6 +7,10 @@
 //!   unit minimal enclosing sphere) and rotation ([`Rotate`]: PCA of the surface or the
 //!   vertices with a deterministic third-moment sign rule and a proper rotation), with the
 //!   ambiguities the shape leaves reported, not hidden.
+//! - [`symmetry`](symmetry::symmetry) — planar reflection symmetry after Podolak et al.
+//!   2006: a symmetry score of a plane on deterministic surface samples
+//!   ([`sample_surface`]), the plane of maximal symmetry, the three principal symmetry
+//!   planes and the centre of symmetry ([`Rotate::Symmetry`] normalises by them).
 //! - [`procrustes`](procrustes::procrustes) and
 //!   [`full_procrustes`](procrustes::full_procrustes) — alignment of configurations in
 //!   correspondence and Kendall's shape distances.
@@ -15,15 +19,18 @@
 //!
 //! Conventions (those of the workspace): `f64` coordinates, polygons fan-triangulated from
 //! their first corner where triangles are needed, vertex measures over referenced vertices
-//! only. Not yet here (issue 4): planar reflection symmetry (Podolak et al.; it will add a
-//! `Rotate` variant) and the deformation energies.
+//! only. Not yet here (issue 4): the deformation energies.
 
 pub mod error;
+mod kdtree;
 pub mod linalg;
 pub mod measure;
 pub mod normalize;
 pub mod procrustes;
+mod rng;
+pub mod sample;
 pub mod sphere;
+pub mod symmetry;
 
 pub use error::Error;
 pub use measure::{centroid, covariance, enclosed_volume, vertex_voronoi_areas};
@@ -34,4 +41,8 @@ pub use procrustes::{
     FullProcrustes, Procrustes, ProcrustesOptions, Reflection, Scaling, Similarity,
     full_procrustes, procrustes,
 };
+pub use sample::{SurfaceSamples, sample_surface};
 pub use sphere::{Sphere, min_enclosing_sphere};
+pub use symmetry::{
+    Constraint, Plane, ScoredPlane, Symmetry, SymmetryMeasure, SymmetryOptions, symmetry,
+};

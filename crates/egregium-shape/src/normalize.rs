@@ -12,8 +12,8 @@
 //! # Ok::<(), egregium_shape::Error>(())
 //! ```
 //!
-//! Symmetry-based rotation (Podolak et al.'s principal symmetry axes) is not here yet; it
-//! will be a further [`Rotate`] variant.
+//! [`Rotate::Symmetry`] turns the normals of the principal symmetry planes (Podolak et
+//! al., see [`symmetry`](crate::symmetry)) onto x, y, z instead of the principal axes.
 
 use std::cell::OnceCell;
 
@@ -23,6 +23,7 @@ use crate::error::Error;
 use crate::linalg::{IDENTITY, Mat3, cross, dot, mat_vec, norm, scale, sub, symmetric_eigen};
 use crate::measure;
 use crate::sphere::{Sphere, min_enclosing_sphere};
+use crate::symmetry::{Symmetry, SymmetryOptions, symmetry};
 
 /// Which point is moved to the origin.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -69,6 +70,13 @@ pub enum Rotate {
     /// decreasing variance, with the sign rule of [`Normalization::sign_rules`].
     #[default]
     Pca,
+    /// The principal symmetry planes ([`symmetry`](crate::symmetry::symmetry), with
+    /// [`NormalizeOptions::symmetry`]): their normals go onto x, y, z in order of decreasing
+    /// symmetry score. A mirror symmetry leaves the sign of its own normal undetermined by
+    /// the shape, so the signs of the *less* symmetric `e₁`, `e₂` are decided by the rules
+    /// of [`Normalization::sign_rules`] (third moment of the [`Moments`] measure, extent,
+    /// component) and `e₀ = e₁ × e₂` makes the rotation proper.
+    Symmetry,
     /// No rotation: `R = I`.
     None,
 }
@@ -107,6 +115,8 @@ pub struct NormalizeOptions {
     /// reported as [`Ambiguity::SignUndetermined`] and the sign falls back to the next rule.
     /// Default `1e-3`.
     pub skew_threshold: f64,
+    /// The symmetry search of [`Rotate::Symmetry`].
+    pub symmetry: SymmetryOptions,
 }
 
 impl Default for NormalizeOptions {
@@ -118,6 +128,7 @@ impl Default for NormalizeOptions {
             moments: Moments::default(),
             eigen_gap: 1e-3,
             skew_threshold: 1e-3,
+            symmetry: SymmetryOptions::default(),
         }
     }
 }
@@ -158,7 +169,7 @@ pub enum Ambiguity {
     },
     /// The third-moment sign rule could not decide the axis's sign.
     SignUndetermined {
-        /// The axis (0 or 1).
+        /// The axis (0 or 1 for [`Rotate::Pca`], 1 or 2 for [`Rotate::Symmetry`]).
         axis: usize,
         /// Its skewness `m₃ / λ^{3/2}`.
         skewness: f64,
@@ -180,19 +191,23 @@ pub struct Normalization {
     /// The scale factor `s` (> 0).
     pub scale: f64,
     /// The rotation `R`; its rows are the principal axes `e₀, e₁, e₂` in input
-    /// coordinates (the identity for [`Rotate::None`]). A proper rotation, det +1.
+    /// coordinates (the symmetry-plane normals for [`Rotate::Symmetry`], the identity for
+    /// [`Rotate::None`]). A proper rotation, det +1.
     pub rotation: Mat3,
     /// Eigenvalues of the covariance, descending, in the input's units (length²), for
     /// [`Rotate::Pca`]; `None` otherwise.
     pub eigenvalues: Option<[f64; 3]>,
-    /// Skewness `m₃ / λ^{3/2}` along `e₀` and `e₁` after the sign rule (≥ 0 where the
-    /// third moment decided), for [`Rotate::Pca`].
+    /// Skewness `m₃ / λ^{3/2}` after the sign rule (≥ 0 where the third moment decided)
+    /// along the two axes whose sign it decides: `e₀`, `e₁` for [`Rotate::Pca`], `e₁`, `e₂`
+    /// for [`Rotate::Symmetry`] (`λ` the variance along the axis).
     pub skewness: Option<[f64; 2]>,
     /// How the sign of each axis was decided.
     pub sign_rules: [SignRule; 3],
     /// The minimal enclosing sphere of the referenced vertices (input coordinates), for
     /// [`Scale::MinSphere`].
     pub sphere: Option<Sphere>,
+    /// The principal symmetry planes (input coordinates), for [`Rotate::Symmetry`].
+    pub symmetry: Option<Symmetry>,
     /// What the shape did not determine; empty when the normalization is unique.
     pub ambiguities: Vec<Ambiguity>,
 }
@@ -245,6 +260,9 @@ impl Normalization {
 /// eigenvalues and undecided third moments are listed in
 /// [`Normalization::ambiguities`]; on a shape without them the result is invariant under
 /// similarity transforms and renumbering of the input to rounding (~1e-13 of the size).
+/// For [`Rotate::Symmetry`] the rows are the symmetry-plane normals by decreasing score,
+/// `e₁` and `e₂` signed by the same rules and `e₀ = e₁ × e₂`; that search samples the
+/// surface, so it is deterministic and invariant to its accuracy (~0.01°), not to rounding.
 ///
 /// Runs in three linear passes over the faces with the default options (area and
 /// centroid; covariance about the centroid; third moments along the axes): ~400 M
@@ -269,7 +287,7 @@ pub fn normalize(soup: &PolygonSoup, opts: &NormalizeOptions) -> Result<Normaliz
     let mask: OnceCell<Vec<bool>> = OnceCell::new();
     let mask = || mask.get_or_init(|| measure::referenced(soup)).as_slice();
     let vertex = if opts.center == Center::Vertex
-        || (opts.rotate == Rotate::Pca && opts.moments == Moments::Vertex)
+        || (opts.rotate != Rotate::None && opts.moments == Moments::Vertex)
     {
         Some(measure::vertex_mean(soup, mask())?)
     } else {
@@ -321,10 +339,20 @@ pub fn normalize(soup: &PolygonSoup, opts: &NormalizeOptions) -> Result<Normaliz
         skewness: None,
         sign_rules: [SignRule::None; 3],
         sphere,
+        symmetry: None,
         ambiguities: Vec::new(),
     };
-    if opts.rotate == Rotate::Pca {
-        pca(soup, opts, surface, vertex, &mask, &mut out)?;
+    let frame = Frame {
+        soup,
+        opts,
+        surface,
+        vertex,
+        mask: &mask,
+    };
+    match opts.rotate {
+        Rotate::Pca => frame.pca(&mut out)?,
+        Rotate::Symmetry => frame.symmetry(&mut out)?,
+        Rotate::None => {}
     }
     let (r, s, c) = (out.rotation, out.scale, out.centroid);
     let t = scale(mat_vec(&r, c), -s);
@@ -335,80 +363,128 @@ pub fn normalize(soup: &PolygonSoup, opts: &NormalizeOptions) -> Result<Normaliz
     Ok(out)
 }
 
-/// The PCA frame with its sign rules, into `out`.
-fn pca<'a>(
-    soup: &PolygonSoup,
-    opts: &NormalizeOptions,
+/// What the rotation rules measure: the soup, its surface mean and (where needed) the
+/// vertex mean and the referenced-vertex mask.
+struct Frame<'a, 'm> {
+    soup: &'a PolygonSoup,
+    opts: &'a NormalizeOptions,
     surface: measure::SurfaceMean,
     vertex: Option<([f64; 3], usize)>,
-    mask: &dyn Fn() -> &'a [bool],
-    out: &mut Normalization,
-) -> Result<(), Error> {
-    let (mean, cov) = match (opts.moments, vertex) {
-        (Moments::Vertex, Some((m, n))) => (m, measure::vertex_covariance(soup, mask(), m, n)),
-        _ => (
-            surface.centroid,
-            measure::surface_covariance(soup, surface.centroid, surface.area),
-        ),
-    };
-    if !cov.iter().flatten().all(|x| x.is_finite()) {
-        return Err(Error::Overflow);
-    }
-    let eig = symmetric_eigen(&cov);
-    let l = eig.values;
-    let l0 = l[0].max(0.0);
-    for i in 0..2 {
-        let gap = if l0 > 0.0 {
-            (l[i] - l[i + 1]) / l0
-        } else {
-            0.0
+    mask: &'a dyn Fn() -> &'m [bool],
+}
+
+impl Frame<'_, '_> {
+    /// The mean and covariance of the [`Moments`] measure.
+    fn moments(&self) -> Result<([f64; 3], Mat3), Error> {
+        let (mean, cov) = match (self.opts.moments, self.vertex) {
+            (Moments::Vertex, Some((m, n))) => (
+                m,
+                measure::vertex_covariance(self.soup, (self.mask)(), m, n),
+            ),
+            _ => (
+                self.surface.centroid,
+                measure::surface_covariance(self.soup, self.surface.centroid, self.surface.area),
+            ),
         };
-        if gap < opts.eigen_gap {
-            out.ambiguities.push(Ambiguity::CloseEigenvalues {
-                axes: (i, i + 1),
-                relative_gap: gap,
-            });
+        if !cov.iter().flatten().all(|x| x.is_finite()) {
+            return Err(Error::Overflow);
         }
+        Ok((mean, cov))
     }
-    let mut e = eig.vectors;
-    let m3 = match (opts.moments, vertex) {
-        (Moments::Vertex, Some((_, n))) => {
-            measure::vertex_third_moments(soup, mask(), mean, [e[0], e[1]], n)
+
+    /// The PCA frame with its sign rules, into `out`.
+    fn pca(&self, out: &mut Normalization) -> Result<(), Error> {
+        let (mean, cov) = self.moments()?;
+        let eig = symmetric_eigen(&cov);
+        let l = eig.values;
+        let l0 = l[0].max(0.0);
+        for i in 0..2 {
+            let gap = if l0 > 0.0 {
+                (l[i] - l[i + 1]) / l0
+            } else {
+                0.0
+            };
+            if gap < self.opts.eigen_gap {
+                out.ambiguities.push(Ambiguity::CloseEigenvalues {
+                    axes: (i, i + 1),
+                    relative_gap: gap,
+                });
+            }
         }
-        _ => measure::surface_third_moments(soup, mean, [e[0], e[1]], surface.area),
-    };
-    if !m3.iter().all(|x| x.is_finite()) {
-        return Err(Error::Overflow);
+        let mut e = eig.vectors;
+        self.orient(mean, &mut e, [0, 1], [l[0], l[1]], out)?;
+        e[2] = cross(e[0], e[1]);
+        // e₀ ⟂ e₁ to rounding: renormalise the product
+        e[2] = scale(e[2], 1.0 / norm(e[2]));
+        out.sign_rules[2] = SignRule::Determinant;
+        out.rotation = e;
+        out.eigenvalues = Some(l);
+        Ok(())
     }
-    let mut skew = [0.0; 2];
-    for k in 0..2 {
-        let sd3 = l[k].max(0.0).powf(1.5);
-        let s = if sd3 > 0.0 { m3[k] / sd3 } else { 0.0 };
-        let (flip, rule) = if s.abs() >= opts.skew_threshold {
-            (s < 0.0, SignRule::ThirdMoment)
-        } else {
-            let rule = extent_sign(soup, mask(), mean, e[k], l[k], opts.skew_threshold);
-            out.ambiguities.push(Ambiguity::SignUndetermined {
-                axis: k,
-                skewness: s,
-                resolved_by: rule.1,
-            });
-            rule
+
+    /// The symmetry-plane frame: normals by decreasing score, `e₁`, `e₂` signed by the
+    /// rules, `e₀ = e₁ × e₂`.
+    fn symmetry(&self, out: &mut Normalization) -> Result<(), Error> {
+        let sym = symmetry(self.soup, &self.opts.symmetry)?;
+        let (mean, cov) = self.moments()?;
+        let mut e = sym.planes.map(|p| p.plane.normal);
+        let var = |v: [f64; 3]| dot(v, mat_vec(&cov, v));
+        let v = [var(e[1]), var(e[2])];
+        self.orient(mean, &mut e, [1, 2], v, out)?;
+        e[0] = cross(e[1], e[2]);
+        e[0] = scale(e[0], 1.0 / norm(e[0]));
+        out.sign_rules[0] = SignRule::Determinant;
+        out.rotation = e;
+        out.symmetry = Some(sym);
+        Ok(())
+    }
+
+    /// Decides the signs of `e[axes[0]]`, `e[axes[1]]` (variances `var`) by the first rule
+    /// that decides: third moment about `mean`, extent, component; records the rules, the
+    /// skewness and the undecided cases in `out`.
+    fn orient(
+        &self,
+        mean: [f64; 3],
+        e: &mut Mat3,
+        axes: [usize; 2],
+        var: [f64; 2],
+        out: &mut Normalization,
+    ) -> Result<(), Error> {
+        let dirs = [e[axes[0]], e[axes[1]]];
+        let m3 = match (self.opts.moments, self.vertex) {
+            (Moments::Vertex, Some((_, n))) => {
+                measure::vertex_third_moments(self.soup, (self.mask)(), mean, dirs, n)
+            }
+            _ => measure::surface_third_moments(self.soup, mean, dirs, self.surface.area),
         };
-        if flip {
-            e[k] = scale(e[k], -1.0);
+        if !m3.iter().all(|x| x.is_finite()) {
+            return Err(Error::Overflow);
         }
-        skew[k] = if flip { -s } else { s };
-        out.sign_rules[k] = rule;
+        let mut skew = [0.0; 2];
+        for (k, &axis) in axes.iter().enumerate() {
+            let sd3 = var[k].max(0.0).powf(1.5);
+            let s = if sd3 > 0.0 { m3[k] / sd3 } else { 0.0 };
+            let threshold = self.opts.skew_threshold;
+            let (flip, rule) = if s.abs() >= threshold {
+                (s < 0.0, SignRule::ThirdMoment)
+            } else {
+                let rule = extent_sign(self.soup, (self.mask)(), mean, e[axis], var[k], threshold);
+                out.ambiguities.push(Ambiguity::SignUndetermined {
+                    axis,
+                    skewness: s,
+                    resolved_by: rule.1,
+                });
+                rule
+            };
+            if flip {
+                e[axis] = scale(e[axis], -1.0);
+            }
+            skew[k] = if flip { -s } else { s };
+            out.sign_rules[axis] = rule;
+        }
+        out.skewness = Some(skew);
+        Ok(())
     }
-    e[2] = cross(e[0], e[1]);
-    // e₀ ⟂ e₁ to rounding: renormalise the product
-    e[2] = scale(e[2], 1.0 / norm(e[2]));
-    out.sign_rules[2] = SignRule::Determinant;
-    out.rotation = e;
-    out.eigenvalues = Some(l);
-    out.skewness = Some(skew);
-    Ok(())
 }
 
 /// The extent rule (and the component fallback): whether to flip `e`, and the rule used.

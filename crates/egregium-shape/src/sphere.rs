@@ -1,6 +1,7 @@
 //! The minimal enclosing sphere of a point set (Welzl 1991), deterministic.
 
 use crate::linalg::{add, cross, dot, norm, scale, sub};
+use crate::rng::SplitMix64;
 
 /// A sphere: centre and radius.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -130,14 +131,9 @@ pub fn min_enclosing_sphere(points: &[[f64; 3]]) -> Option<Sphere> {
         return None;
     }
     // Fisher–Yates with splitmix64 from a fixed seed
-    let mut state: u64 = 0x2545_F491_4F6C_DD1D;
+    let mut rng = SplitMix64::new(0x2545_F491_4F6C_DD1D);
     for i in (1..p.len()).rev() {
-        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        let j = (z % (i as u64 + 1)) as usize;
+        let j = (rng.next_u64() % (i as u64 + 1)) as usize;
         p.swap(i, j);
     }
     let mut s = Sphere::point(p[0]);

@@ -1,4 +1,4 @@
-//! `egregium normalize` and `egregium align`.
+//! `egregium normalize`, `egregium symmetry` and `egregium align`.
 
 use serde_json::Value;
 
@@ -233,4 +233,84 @@ fn align_needs_correspondence() {
         lines[0].contains("not in correspondence: 5 points against 4"),
         "{r:#?}"
     );
+}
+
+/// A tetrahedron symmetric under `x → −x` only (the apex leans towards +y).
+const MIRROR_TETRA_OBJ: &str = "v -1 0 0\nv 1 0 0\nv 0 2 0\nv 0 0.5 3\n\
+f 1 3 2\nf 1 2 4\nf 2 3 4\nf 3 1 4\n";
+
+#[test]
+fn symmetry_finds_the_mirror_plane() {
+    let t = TempDir::new("symmetry-tetra");
+    t.write("tetra.obj", MIRROR_TETRA_OBJ);
+    let j = egregium(t.dir(), ["symmetry", "tetra.obj", "--json"])
+        .success()
+        .json();
+    assert_eq!(j["input"], "tetra.obj");
+    let planes = j["planes"].as_array().unwrap();
+    assert_eq!(planes.len(), 3);
+    let n0 = [0, 1, 2].map(|i| f(&planes[0]["plane"]["normal"][i]));
+    // the x = 0 plane, to well under a degree (1e-3 rad) and 1e-3 of the size
+    assert!(dist(n0, [1.0, 0.0, 0.0]) < 1e-3, "{n0:?}");
+    assert!(f(&planes[0]["plane"]["offset"]).abs() < 1e-3);
+    assert!(f(&planes[0]["score"]) > 0.95);
+    // the other two are not symmetries of the tetrahedron
+    assert!(f(&planes[1]["score"]) < 0.8, "{j}");
+    assert!(f(&planes[0]["score"]) >= f(&planes[1]["score"]));
+    assert!(f(&planes[1]["score"]) >= f(&planes[2]["score"]));
+    let c = [0, 1, 2].map(|i| f(&j["center"][i]));
+    assert!(c[0].abs() < 1e-3, "{c:?}");
+    assert!(f(&j["sigma"]) > 0.0);
+
+    let r = egregium(t.dir(), ["symmetry", "tetra.obj"]).success();
+    let lines: Vec<&str> = r.stdout.lines().collect();
+    assert_eq!(lines[0], "tetra.obj: 4 vertices, 4 faces");
+    assert!(lines[1].starts_with("plane 0: normal "), "{}", r.stdout);
+    assert!(lines[1].contains(", score 0.99"), "{}", r.stdout);
+    assert!(lines[4].starts_with("centre of symmetry: "), "{}", r.stdout);
+}
+
+#[test]
+fn normalize_by_symmetry_puts_the_mirror_normal_on_x() {
+    let t = TempDir::new("normalize-symmetry");
+    t.write("tetra.obj", MIRROR_TETRA_OBJ);
+    let j = egregium(
+        t.dir(),
+        [
+            "normalize",
+            "tetra.obj",
+            "-o",
+            "out.obj",
+            "--rotate",
+            "symmetry",
+            "--json",
+        ],
+    )
+    .success()
+    .json();
+    assert_eq!(j["rotate"], "symmetry");
+    let e0 = [0, 1, 2].map(|i| f(&j["rotation"][0][i]));
+    // the mirror normal, whichever sign the determinant gave it
+    assert!(e0[0].abs() > 1.0 - 1e-6, "{e0:?}");
+    assert_eq!(j["sign_rules"][0], "determinant");
+    assert!(j["eigenvalues"].is_null());
+    assert_eq!(j["symmetry"]["planes"].as_array().unwrap().len(), 3);
+    let out = std::fs::read_to_string(t.path("out.obj")).unwrap();
+    // the mirror pair (±1, 0, 0) lands on x ↦ −x of each other
+    let v = obj_vectors(&out, "v");
+    assert!((v[0][0] + v[1][0]).abs() < 1e-3 && (v[0][1] - v[1][1]).abs() < 1e-3);
+}
+
+#[test]
+fn symmetry_errors_are_one_line() {
+    let t = TempDir::new("symmetry-errors");
+    t.write("flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n");
+    let r = egregium(t.dir(), ["symmetry", "flat.obj"]).failure();
+    let lines = r.stderr_lines();
+    assert_eq!(lines.len(), 1, "{r:#?}");
+    assert!(
+        lines[0].starts_with("egregium: flat.obj: the shape is empty"),
+        "{r:#?}"
+    );
+    egregium(t.dir(), ["symmetry", "missing.obj"]).failure();
 }

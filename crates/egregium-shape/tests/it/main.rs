@@ -6,6 +6,7 @@
 
 mod normalize;
 mod procrustes;
+mod symmetry;
 
 use egregium_core::PolygonSoup;
 
