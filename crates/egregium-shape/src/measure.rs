@@ -11,11 +11,14 @@
 //!   uses. Unreferenced (stray) vertices are ignored, as in the peers' `pca_vertex_*`.
 //! - **Surface** measures are exact integrals over the fan triangles of a uniform area
 //!   density: for a triangle with corners `a, b, c` and area `A`, `∫ x dA = A (a+b+c)/3`,
-//!   `∫ x xᵀ dA = A/12 (Σ v vᵀ + (Σ v)(Σ v)ᵀ)` and, for `s_i = v_i · e`,
-//!   `∫ (x·e)³ dA = A/10 Σ_{i≤j≤k} s_i s_j s_k`.
+//!   `∫ x xᵀ dA = A/12 (Σ v vᵀ + (Σ v)(Σ v)ᵀ)` and
+//!   `∫ x_i x_j x_k dA = A/60 (s_i s_j s_k + s_i Q_jk + s_j Q_ik + s_k Q_ij + 2 Σ_v v_i v_j v_k)`
+//!   (`s = Σ v`, `Q = Σ v vᵀ`), all accumulated in one pass.
 //! - Sums are blocked compensated sums (see `linalg::Blocked`): ~1e-14 relative.
-//! - Second and third moments are taken about the measure's own mean, computed first, so
-//!   that a mesh far from the origin loses no digits to cancellation.
+//! - Vertex second and third moments are taken about the vertex mean, computed first;
+//!   surface moments about a point of the surface (the first corner of the first face)
+//!   and shifted to the centroid, so that a mesh far from the origin loses no digits to
+//!   cancellation.
 
 use egregium_core::PolygonSoup;
 
@@ -59,8 +62,8 @@ pub fn covariance(soup: &PolygonSoup, moments: Moments) -> Result<([f64; 3], Mat
     check_soup(soup)?;
     match moments {
         Moments::Surface => {
-            let s = surface_mean(soup)?;
-            Ok((s.centroid, surface_covariance(soup, s.centroid, s.area)))
+            let s = surface_moments(soup)?;
+            Ok((s.mean.centroid, s.covariance))
         }
         Moments::Vertex => {
             let mask = referenced(soup);
@@ -216,6 +219,159 @@ pub(crate) fn surface_mean(soup: &PolygonSoup) -> Result<SurfaceMean, Error> {
     })
 }
 
+/// Area, centroid, covariance and the third-moment tensor of the surface, from one pass
+/// over the fan triangles (see [`surface_moments`]).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct SurfaceMoments {
+    pub mean: SurfaceMean,
+    /// `∫ (x−c)(x−c)ᵀ dA / A` about the centroid `c`.
+    pub covariance: Mat3,
+    /// The reference point `o` the raw moments are taken about.
+    origin: [f64; 3],
+    /// `∫ (x−o)(x−o)ᵀ dA / A`, upper triangle `xx, xy, xz, yy, yz, zz`.
+    second: [f64; 6],
+    /// `∫ (x−o)_i (x−o)_j (x−o)_k dA / A` for `i ≤ j ≤ k`, in the order of [`TRIPLES`].
+    third: [f64; 10],
+}
+
+/// The index triples `i ≤ j ≤ k` of a symmetric 3-tensor, with their multiplicities in a
+/// full contraction (`3!/(repeats)`).
+const TRIPLES: [([usize; 3], f64); 10] = [
+    ([0, 0, 0], 1.0),
+    ([0, 0, 1], 3.0),
+    ([0, 0, 2], 3.0),
+    ([0, 1, 1], 3.0),
+    ([0, 1, 2], 6.0),
+    ([0, 2, 2], 3.0),
+    ([1, 1, 1], 1.0),
+    ([1, 1, 2], 3.0),
+    ([1, 2, 2], 3.0),
+    ([2, 2, 2], 1.0),
+];
+
+impl SurfaceMoments {
+    /// `∫ ((x−c)·e)³ dA / A` about the centroid, for each direction: shifted from the raw
+    /// moments about `o` by `δ = (c−o)·e`: `E[u³] − 3δ E[u²] + 2δ³` with `u = (x−o)·e`
+    /// (`E[u] = δ`).
+    pub fn third_moments(&self, e: [[f64; 3]; 2]) -> [f64; 2] {
+        let d = sub(self.mean.centroid, self.origin);
+        e.map(|e| {
+            let t: f64 = TRIPLES
+                .iter()
+                .zip(&self.third)
+                .map(|((ijk, m), v)| m * v * e[ijk[0]] * e[ijk[1]] * e[ijk[2]])
+                .sum();
+            let s = &self.second;
+            let q = s[0] * e[0] * e[0]
+                + s[3] * e[1] * e[1]
+                + s[5] * e[2] * e[2]
+                + 2.0 * (s[1] * e[0] * e[1] + s[2] * e[0] * e[2] + s[4] * e[1] * e[2]);
+            let delta = dot(d, e);
+            t - 3.0 * delta * q + 2.0 * delta * delta * delta
+        })
+    }
+}
+
+/// Area, centroid, covariance and third moments of the surface in one pass over the fan
+/// triangles (the default normalization's whole measurement), with the moments taken
+/// about the first corner `o` of the first face, a point of the surface, so that a mesh far
+/// from the origin loses no digits. Per triangle with corners `p, q, r` relative to `o`,
+/// `s = p + q + r`, `Q = Σ v vᵀ`: `∫ x xᵀ = A/12 (Q + s sᵀ)` and
+/// `∫ x_i x_j x_k = A/60 (s_i s_j s_k + s_i Q_jk + s_j Q_ik + s_k Q_ij + 2 Σ_v v_i v_j v_k)`.
+/// Errors as [`surface_mean`].
+pub(crate) fn surface_moments(soup: &PolygonSoup) -> Result<SurfaceMoments, Error> {
+    let Some(o) = first_corner(soup) else {
+        return Err(Error::Empty {
+            what: "no face with positive area",
+        });
+    };
+    let mut acc = Blocked::<20>::new();
+    for_each_triangle(soup, |a, b, c| {
+        let (p, q, r) = (sub(a, o), sub(b, o), sub(c, o));
+        let area = 0.5 * norm(cross(sub(q, p), sub(r, p)));
+        // Q = Σ v vᵀ and C = Σ v⊗v⊗v over the corners, written out: the compiler keeps
+        // them in registers (a loop over index tables here costs 3× the instructions)
+        let mut m = [0.0; 16];
+        for v in [p, q, r] {
+            let [x, y, z] = v;
+            let (xx, yy, zz) = (x * x, y * y, z * z);
+            m[0] += xx;
+            m[1] += x * y;
+            m[2] += x * z;
+            m[3] += yy;
+            m[4] += y * z;
+            m[5] += zz;
+            m[6] += xx * x;
+            m[7] += xx * y;
+            m[8] += xx * z;
+            m[9] += x * yy;
+            m[10] += x * y * z;
+            m[11] += x * zz;
+            m[12] += yy * y;
+            m[13] += yy * z;
+            m[14] += y * zz;
+            m[15] += zz * z;
+        }
+        let [q00, q01, q02, q11, q12, q22] = [m[0], m[1], m[2], m[3], m[4], m[5]];
+        let [s0, s1, s2] = [p[0] + q[0] + r[0], p[1] + q[1] + r[1], p[2] + q[2] + r[2]];
+        let (w1, w2, w3) = (area / 3.0, area / 12.0, area / 60.0);
+        acc.add(&[
+            area,
+            w1 * s0,
+            w1 * s1,
+            w1 * s2,
+            w2 * (q00 + s0 * s0),
+            w2 * (q01 + s0 * s1),
+            w2 * (q02 + s0 * s2),
+            w2 * (q11 + s1 * s1),
+            w2 * (q12 + s1 * s2),
+            w2 * (q22 + s2 * s2),
+            w3 * (s0 * s0 * s0 + 3.0 * s0 * q00 + 2.0 * m[6]),
+            w3 * (s0 * s0 * s1 + 2.0 * s0 * q01 + s1 * q00 + 2.0 * m[7]),
+            w3 * (s0 * s0 * s2 + 2.0 * s0 * q02 + s2 * q00 + 2.0 * m[8]),
+            w3 * (s0 * s1 * s1 + s0 * q11 + 2.0 * s1 * q01 + 2.0 * m[9]),
+            w3 * (s0 * s1 * s2 + s0 * q12 + s1 * q02 + s2 * q01 + 2.0 * m[10]),
+            w3 * (s0 * s2 * s2 + s0 * q22 + 2.0 * s2 * q02 + 2.0 * m[11]),
+            w3 * (s1 * s1 * s1 + 3.0 * s1 * q11 + 2.0 * m[12]),
+            w3 * (s1 * s1 * s2 + 2.0 * s1 * q12 + s2 * q11 + 2.0 * m[13]),
+            w3 * (s1 * s2 * s2 + s1 * q22 + 2.0 * s2 * q12 + 2.0 * m[14]),
+            w3 * (s2 * s2 * s2 + 3.0 * s2 * q22 + 2.0 * m[15]),
+        ]);
+    });
+    let v = acc.value();
+    if !v.iter().all(|x| x.is_finite()) {
+        return Err(not_finite(soup));
+    }
+    let area = v[0];
+    if area <= 0.0 {
+        return Err(Error::Empty {
+            what: "no face with positive area",
+        });
+    }
+    let k = 1.0 / area;
+    let d = [v[1] * k, v[2] * k, v[3] * k];
+    let second: [f64; 6] = std::array::from_fn(|i| v[4 + i] * k);
+    let third: [f64; 10] = std::array::from_fn(|i| v[10 + i] * k);
+    let c = [
+        second[0] - d[0] * d[0],
+        second[1] - d[0] * d[1],
+        second[2] - d[0] * d[2],
+        second[3] - d[1] * d[1],
+        second[4] - d[1] * d[2],
+        second[5] - d[2] * d[2],
+    ];
+    Ok(SurfaceMoments {
+        mean: SurfaceMean {
+            area,
+            centroid: [o[0] + d[0], o[1] + d[1], o[2] + d[2]],
+        },
+        covariance: sym_from(c, 1.0),
+        origin: o,
+        second,
+        third,
+    })
+}
+
 /// Mean of the referenced vertices and their number.
 pub(crate) fn vertex_mean(soup: &PolygonSoup, mask: &[bool]) -> Result<([f64; 3], usize), Error> {
     let mut acc = Blocked::<3>::new();
@@ -243,9 +399,12 @@ pub(crate) fn vertex_mean(soup: &PolygonSoup, mask: &[bool]) -> Result<([f64; 3]
 /// Voronoi cell, `(|ab|² cot C + |ac|² cot B)/8` at `a`; in an obtuse one the obtuse corner
 /// gets `A/2` and the others `A/4`. Triangles of zero area contribute nothing.
 ///
-/// egregium-geom will own the mass matrices; this private copy keeps the crates independent
-/// while that crate is being written (the values are those of libigl, which the tests
-/// check against the peers' totals and extremes).
+/// Why not egregium-geom's `vertex_areas(MassKind::MixedVoronoi)`: that one needs a
+/// `Geometry` over a half-edge `SurfaceMesh`, whose build appends split copies of
+/// non-manifold vertices (their areas would have to be folded back onto the soup's
+/// vertices, which this crate's results index) and costs a half-edge build; depending on egregium-geom would pull faer into every build of this crate for ~40
+/// lines. The values are those of libigl, which the tests check against the peers'
+/// totals and extremes.
 pub(crate) fn voronoi_areas(soup: &PolygonSoup) -> Vec<f64> {
     let mut w = vec![0.0; soup.positions.len()];
     let (pos, idx) = (&soup.positions, &soup.indices);
@@ -416,26 +575,6 @@ pub(crate) fn solid_mean(soup: &PolygonSoup, area: f64) -> Result<([f64; 3], f64
     Ok(([o[0] + x / vol, o[1] + y / vol, o[2] + z / vol], vol))
 }
 
-/// `∫ (x−c)(x−c)ᵀ dA / A`: the covariance of the uniform area measure about `c`.
-pub(crate) fn surface_covariance(soup: &PolygonSoup, c: [f64; 3], area: f64) -> Mat3 {
-    let mut acc = Blocked::<6>::new();
-    for_each_triangle(soup, |a, b, d| {
-        let w = 0.5 * norm(cross(sub(b, a), sub(d, a))) / 12.0;
-        let (p, q, r) = (sub(a, c), sub(b, c), sub(d, c));
-        let s = [p[0] + q[0] + r[0], p[1] + q[1] + r[1], p[2] + q[2] + r[2]];
-        let m = |i: usize, j: usize| p[i] * p[j] + q[i] * q[j] + r[i] * r[j] + s[i] * s[j];
-        acc.add(&[
-            w * m(0, 0),
-            w * m(0, 1),
-            w * m(0, 2),
-            w * m(1, 1),
-            w * m(1, 2),
-            w * m(2, 2),
-        ]);
-    });
-    sym_from(acc.value(), 1.0 / area)
-}
-
 /// `Σ (x−c)(x−c)ᵀ / n` over the referenced vertices.
 pub(crate) fn vertex_covariance(soup: &PolygonSoup, mask: &[bool], c: [f64; 3], n: usize) -> Mat3 {
     let mut acc = Blocked::<6>::new();
@@ -456,28 +595,6 @@ pub(crate) fn vertex_covariance(soup: &PolygonSoup, mask: &[bool], c: [f64; 3], 
 fn sym_from(v: [f64; 6], k: f64) -> Mat3 {
     let v = v.map(|x| x * k);
     [[v[0], v[1], v[2]], [v[1], v[3], v[4]], [v[2], v[4], v[5]]]
-}
-
-/// Third moments `∫ ((x−c)·e_k)³ dA / A` of the surface along two directions.
-pub(crate) fn surface_third_moments(
-    soup: &PolygonSoup,
-    c: [f64; 3],
-    e: [[f64; 3]; 2],
-    area: f64,
-) -> [f64; 2] {
-    let mut acc = Blocked::<2>::new();
-    for_each_triangle(soup, |a, b, d| {
-        let w = 0.5 * norm(cross(sub(b, a), sub(d, a))) / 10.0;
-        let (p, q, r) = (sub(a, c), sub(b, c), sub(d, c));
-        let h3 = |e: [f64; 3]| {
-            let (s, t, u) = (dot(p, e), dot(q, e), dot(r, e));
-            // the complete homogeneous symmetric polynomial of degree 3,
-            // Σ_{i≤j≤k} s_i s_j s_k = (s + t + u)(s² + t² + u²) + s t u
-            (s + t + u) * (s * s + t * t + u * u) + s * t * u
-        };
-        acc.add(&[w * h3(e[0]), w * h3(e[1])]);
-    });
-    acc.value().map(|x| x / area)
 }
 
 /// Third moments `Σ ((x−c)·e_k)³ / n` of the referenced vertices along two directions.

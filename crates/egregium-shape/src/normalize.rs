@@ -264,12 +264,14 @@ impl Normalization {
 /// `e₁` and `e₂` signed by the same rules and `e₀ = e₁ × e₂`; that search samples the
 /// surface, so it is deterministic and invariant to its accuracy (~0.01°), not to rounding.
 ///
-/// Runs in three linear passes over the faces with the default options (area and
-/// centroid; covariance about the centroid; third moments along the axes): ~400 M
-/// instructions for 1 M triangles (callgrind), 29–110 ms (fastest of 20) on the shared
-/// 2-core development machine depending on its load. [`Center::Volume`] adds an edge sort
-/// for the closedness check, [`Scale::MinSphere`] Welzl's algorithm on a copy of the
-/// vertices.
+/// Runs in one linear pass over the faces with the default options (area, centroid,
+/// second and third moments about a point of the surface, shifted to the centroid; the
+/// third moments along the axes are then contractions of the 3-tensor): ~450 M
+/// instructions for 1 M triangles (callgrind; the three passes it replaced took ~400 M
+/// but read the mesh three times), 105–128 ms against their 158–201 ms (fastest of 30,
+/// interleaved) on the shared 2-core development machine at load 10; see BENCHMARKS.md.
+/// [`Center::Volume`] adds an edge sort for the closedness check, [`Scale::MinSphere`]
+/// Welzl's algorithm on a copy of the vertices.
 ///
 /// # Errors
 /// [`Error::InvalidSoup`] for malformed offsets or indices; [`Error::NonFinite`] when a
@@ -282,7 +284,17 @@ pub fn normalize(soup: &PolygonSoup, opts: &NormalizeOptions) -> Result<Normaliz
     measure::check_soup(soup)?;
     // the surface mean is needed by the default centre, area scale and surface PCA, and
     // rejects soups without area early; once it is finite, so is every referenced vertex
-    let surface = measure::surface_mean(soup)?;
+    // the rotation's surface moments come from the same single pass as the area and
+    // centroid
+    let moments = if opts.rotate != Rotate::None && opts.moments == Moments::Surface {
+        Some(measure::surface_moments(soup)?)
+    } else {
+        None
+    };
+    let surface = match moments {
+        Some(m) => m.mean,
+        None => measure::surface_mean(soup)?,
+    };
     // the referenced vertices, computed only where a vertex measure needs them
     let mask: OnceCell<Vec<bool>> = OnceCell::new();
     let mask = || mask.get_or_init(|| measure::referenced(soup)).as_slice();
@@ -345,7 +357,7 @@ pub fn normalize(soup: &PolygonSoup, opts: &NormalizeOptions) -> Result<Normaliz
     let frame = Frame {
         soup,
         opts,
-        surface,
+        surface: moments,
         vertex,
         mask: &mask,
     };
@@ -363,12 +375,13 @@ pub fn normalize(soup: &PolygonSoup, opts: &NormalizeOptions) -> Result<Normaliz
     Ok(out)
 }
 
-/// What the rotation rules measure: the soup, its surface mean and (where needed) the
-/// vertex mean and the referenced-vertex mask.
+/// What the rotation rules measure: the soup, its surface moments or the vertex mean and
+/// the referenced-vertex mask.
 struct Frame<'a, 'm> {
     soup: &'a PolygonSoup,
     opts: &'a NormalizeOptions,
-    surface: measure::SurfaceMean,
+    /// Present for [`Moments::Surface`].
+    surface: Option<measure::SurfaceMoments>,
     vertex: Option<([f64; 3], usize)>,
     mask: &'a dyn Fn() -> &'m [bool],
 }
@@ -376,15 +389,13 @@ struct Frame<'a, 'm> {
 impl Frame<'_, '_> {
     /// The mean and covariance of the [`Moments`] measure.
     fn moments(&self) -> Result<([f64; 3], Mat3), Error> {
-        let (mean, cov) = match (self.opts.moments, self.vertex) {
-            (Moments::Vertex, Some((m, n))) => (
+        let (mean, cov) = match (self.surface, self.vertex) {
+            (Some(s), _) => (s.mean.centroid, s.covariance),
+            (None, Some((m, n))) => (
                 m,
                 measure::vertex_covariance(self.soup, (self.mask)(), m, n),
             ),
-            _ => (
-                self.surface.centroid,
-                measure::surface_covariance(self.soup, self.surface.centroid, self.surface.area),
-            ),
+            (None, None) => unreachable!("normalize computes the measure the rotation needs"),
         };
         if !cov.iter().flatten().all(|x| x.is_finite()) {
             return Err(Error::Overflow);
@@ -451,11 +462,12 @@ impl Frame<'_, '_> {
         out: &mut Normalization,
     ) -> Result<(), Error> {
         let dirs = [e[axes[0]], e[axes[1]]];
-        let m3 = match (self.opts.moments, self.vertex) {
-            (Moments::Vertex, Some((_, n))) => {
+        let m3 = match (self.surface, self.vertex) {
+            (Some(s), _) => s.third_moments(dirs),
+            (_, Some((_, n))) => {
                 measure::vertex_third_moments(self.soup, (self.mask)(), mean, dirs, n)
             }
-            _ => measure::surface_third_moments(self.soup, mean, dirs, self.surface.area),
+            (None, None) => unreachable!("normalize computes the measure the rotation needs"),
         };
         if !m3.iter().all(|x| x.is_finite()) {
             return Err(Error::Overflow);
