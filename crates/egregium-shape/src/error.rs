@@ -49,6 +49,14 @@ pub enum Error {
         /// The threshold it fell under (`1e-12·A^{3/2}`, `A` the surface area).
         threshold: f64,
     },
+    /// An option is out of its range.
+    #[error("invalid option {option}: it must be {requirement}")]
+    InvalidOption {
+        /// The option's name (a field of the options struct).
+        option: &'static str,
+        /// What it must be.
+        requirement: &'static str,
+    },
     /// Two configurations that must be in correspondence have different numbers of points.
     #[error("the shapes are not in correspondence: {source_len} points against {target_len}")]
     CountMismatch {

@@ -395,7 +395,11 @@ impl Frame<'_, '_> {
                 m,
                 measure::vertex_covariance(self.soup, (self.mask)(), m, n),
             ),
-            (None, None) => unreachable!("normalize computes the measure the rotation needs"),
+            // normalize computes the measure the rotation needs; this is only a fallback
+            (None, None) => {
+                let s = measure::surface_moments(self.soup)?;
+                (s.mean.centroid, s.covariance)
+            }
         };
         if !cov.iter().flatten().all(|x| x.is_finite()) {
             return Err(Error::Overflow);
@@ -467,7 +471,8 @@ impl Frame<'_, '_> {
             (_, Some((_, n))) => {
                 measure::vertex_third_moments(self.soup, (self.mask)(), mean, dirs, n)
             }
-            (None, None) => unreachable!("normalize computes the measure the rotation needs"),
+            // as in `moments`: a fallback only
+            (None, None) => measure::surface_moments(self.soup)?.third_moments(dirs),
         };
         if !m3.iter().all(|x| x.is_finite()) {
             return Err(Error::Overflow);

@@ -229,9 +229,16 @@ impl SymmetryMeasure {
     ///
     /// # Errors
     /// As [`sample_surface`]: invalid soup, non-finite coordinates, no area; also
-    /// [`Error::Empty`] when `samples` or `queries` is 0, and [`Error::ZeroSize`] when the
+    /// [`Error::Empty`] when `samples`, `queries` or `vote_samples` is 0,
+    /// [`Error::InvalidOption`] when `sigma` is not positive and finite, and [`Error::ZeroSize`] when the
     /// samples all lie at one point.
     pub fn new(soup: &PolygonSoup, opts: &SymmetryOptions) -> Result<Self, Error> {
+        if !(opts.sigma > 0.0 && opts.sigma.is_finite()) {
+            return Err(Error::InvalidOption {
+                option: "sigma",
+                requirement: "positive and finite",
+            });
+        }
         if opts.queries == 0 || opts.vote_samples == 0 {
             return Err(Error::Empty {
                 what: "no query or vote sample asked for",

@@ -265,6 +265,17 @@ fn errors_are_typed() {
         Err(Error::NonFinite { vertex: 2 })
     ));
     let o = SymmetryOptions {
+        sigma: f64::NAN,
+        ..Default::default()
+    };
+    assert!(matches!(
+        symmetry(&egregium_testkit::torus(8, 4), &o),
+        Err(Error::InvalidOption {
+            option: "sigma",
+            ..
+        })
+    ));
+    let o = SymmetryOptions {
         queries: 0,
         ..Default::default()
     };
