@@ -6,20 +6,17 @@ use std::time::Instant;
 
 use egregium_shape::{SymmetryOptions, symmetry};
 
+#[path = "../benches/common/mirror_torus.rs"]
+mod mirror_torus;
+
+use mirror_torus::mirror_torus;
+
 fn main() {
     let n: usize = std::env::args()
         .nth(1)
         .and_then(|a| a.parse().ok())
         .unwrap_or(5);
-    let mut s = egregium_testkit::torus(316, 158);
-    for p in &mut s.positions {
-        let [x, y, z] = *p;
-        *p = [
-            1.3 * x + 0.12 * x * x + 0.2 * z,
-            0.8 * y * (1.0 + 0.1 * x),
-            0.6 * z + 0.05 * x * x + 0.1 * x * z + 0.05 * y * y,
-        ];
-    }
+    let s = mirror_torus(316);
     let mut best = f64::INFINITY;
     let mut last = None;
     for _ in 0..n {

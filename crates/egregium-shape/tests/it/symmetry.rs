@@ -9,23 +9,15 @@ use egregium_shape::{
 
 use crate::{Rng, bbox_diagonal, rotate};
 
+#[path = "../../benches/common/mirror_torus.rs"]
+mod mirror_torus;
+
 /// The accuracy target.
 const ONE_DEGREE: f64 = std::f64::consts::PI / 180.0;
 
-/// A testkit torus deformed so that its only reflection symmetry is `y → −y`: the new
-/// x and z are even in y, the new y is odd (the tessellation, at angles `2πi/n`, is
-/// symmetric in y too, so the polygonal surface is exactly symmetric).
+/// The mirror torus of the bench (symmetric in y only), 4 096 triangles.
 fn mirror_torus() -> PolygonSoup {
-    let mut s = egregium_testkit::torus(64, 32);
-    for p in &mut s.positions {
-        let [x, y, z] = *p;
-        *p = [
-            1.3 * x + 0.12 * x * x + 0.2 * z,
-            0.8 * y * (1.0 + 0.1 * x),
-            0.6 * z + 0.05 * x * x + 0.1 * x * z + 0.05 * y * y,
-        ];
-    }
-    s
+    mirror_torus::mirror_torus(64)
 }
 
 /// An ellipsoid with semi-axes 3, 2, 1: the icosphere is symmetric in every coordinate
