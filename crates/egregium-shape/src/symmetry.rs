@@ -48,7 +48,8 @@
 //! 2. **Refinement**: the candidates with the best coarse score (at `2σ`, on the vote
 //!    samples) are refined by iteratively reweighted Gauss–Newton on the point-to-plane
 //!    residuals `(R(x_i) − y)·m` with weights `exp(−δᵢ²/2σ'²)` (a reflect–match–refit ICP),
-//!    at `σ' = 4σ, 2σ` on the vote samples, each until the step is below 1e-6; the one
+//!    at `σ' = 4σ, 2σ` on the vote samples, each until the step is below 1e-6 or stops
+//!    shrinking; the one
 //!    that then scores best (vote samples, `σ`) is refined at `σ` on the queries.
 //! 3. **Second plane**: 90 planes whose normals are perpendicular to the first (2° apart,
 //!    through the sample mean) are scored; the best local maxima are refined with the
@@ -348,16 +349,20 @@ impl SymmetryMeasure {
     }
 
     /// Gauss–Newton steps at one `σ` until the step is below 1e-6 (radians, and offset
-    /// in units of ρ: far below what the samples determine) or `max_iterations`.
+    /// in units of ρ: far below what the samples determine), or stops shrinking after the
+    /// third (the iteration no longer contracts: on a plane of poor symmetry the matches
+    /// keep switching and further steps only wander), or `max_iterations`.
     fn iterate(&self, mut p: Plane, idx: &[usize], sigma: f64, constraint: Constraint) -> Plane {
-        for _ in 0..self.opts.max_iterations {
+        let mut last = f64::INFINITY;
+        for k in 0..self.opts.max_iterations {
             let Some((next, change)) = self.step(&p, idx, sigma, constraint) else {
                 break;
             };
             p = next;
-            if change < 1e-6 {
+            if change < 1e-6 || (k >= 2 && change >= last) {
                 break;
             }
+            last = change;
         }
         p
     }
