@@ -622,7 +622,8 @@ impl SymmetryMeasure {
 /// Finds the principal symmetry planes and the centre of symmetry of a surface: samples it
 /// ([`SymmetryMeasure::new`]) and searches ([`SymmetryMeasure::detect`]); see the module
 /// notes for the measure and the search. Faces are fan-triangulated from their first corner;
-/// unreferenced vertices take no part. ~0.5 s for 100 k faces with the default options.
+/// unreferenced vertices take no part. ~0.5 s for 100 k faces with the default options
+/// (2.9 G instructions; the cost is set by the sample counts, hardly by the mesh size).
 ///
 /// # Errors
 /// As [`SymmetryMeasure::new`].
