@@ -7,6 +7,7 @@
 mod energy;
 mod normalize;
 mod procrustes;
+mod symmetry;
 
 use egregium_core::PolygonSoup;
 
