@@ -10,7 +10,7 @@ use serde_json::Value;
 use super::encode::base64;
 use super::pictures::Picture;
 use super::viewer::ViewerMesh;
-use super::{Analysis, normalization_section};
+use super::{Analysis, normalization_section, symmetry_section};
 use crate::commands::Input;
 use crate::report::{Section, diagnosis_sections};
 
@@ -53,14 +53,13 @@ pub fn page(
         ),
     }
     normalization(&mut h, analysis)?;
-    table(
-        &mut h,
-        &Section::new("Symmetry").line(
-            "symmetry planes",
-            "not computed yet (the symmetry detection is not part of egregium yet; \
-             report.json has \"symmetry\": null)",
+    match &analysis.symmetry {
+        Some(sym) => table(&mut h, &symmetry_section(sym)),
+        None => table(
+            &mut h,
+            &Section::new("Symmetry").line("symmetry planes", "not computed (see above)"),
         ),
-    );
+    }
     h.push_str("</div>\n</section>\n");
     figures(&mut h, pictures);
     // `<` only occurs inside JSON strings, where \u003c means the same: no `</script>`.

@@ -24,7 +24,9 @@ use std::path::Path;
 use anyhow::{Context, Result};
 use egregium::core::diagnosis::{Diagnosis, diagnose};
 use egregium_geom::SoupCurvatures;
-use egregium_shape::{Normalization, NormalizeOptions, normalize};
+use egregium_shape::{
+    Normalization, NormalizeOptions, Symmetry, SymmetryOptions, normalize, symmetry,
+};
 use serde::Serialize;
 
 use crate::args::AnalyzeArgs;
@@ -49,9 +51,10 @@ pub struct Analysis {
     /// `normalize --json`'s normalization: `transform`, `eigenvalues`, `ambiguities`, …);
     /// `null` when the shape cannot be normalized (the reason is in `failures`).
     pub normalization: Option<Normalization>,
-    /// The reflective symmetry planes: always `null` for now, the place kept for the
-    /// symmetry detection of egregium-shape when it lands.
-    pub symmetry: Option<serde_json::Value>,
+    /// egregium-shape's `symmetry` with its default options (the members of
+    /// `symmetry --json`: `planes` by decreasing score, `center`, `sigma`); `null` when it
+    /// cannot be computed (the reason is in `failures`).
+    pub symmetry: Option<Symmetry>,
     /// The steps that failed, in order: `{ "step": …, "message": … }`.
     pub failures: Vec<Failure>,
 }
@@ -59,7 +62,7 @@ pub struct Analysis {
 /// A step of the analysis that could not be done.
 #[derive(Clone, Debug, Serialize)]
 pub struct Failure {
-    /// Which step: `curvature`, `normalization`, `picture`.
+    /// Which step: `curvature`, `normalization`, `symmetry`, `picture`.
     pub step: &'static str,
     /// Why, one line.
     pub message: String,
@@ -81,6 +84,10 @@ impl Analysis {
         let normalization = normalize(soup, &NormalizeOptions::default())
             .map_err(|e| failures.push(Failure::new("normalization", &e)))
             .ok();
+        progress.step("symmetry");
+        let symmetry = symmetry(soup, &SymmetryOptions::default())
+            .map_err(|e| failures.push(Failure::new("symmetry", &e)))
+            .ok();
         for f in &failures {
             progress.note(&format!(
                 "egregium: note: {}: no {}: {}",
@@ -94,7 +101,7 @@ impl Analysis {
                 .as_ref()
                 .map(|sc| CurvatureSummary::new(input.name.clone(), sc)),
             normalization,
-            symmetry: None,
+            symmetry,
             failures,
         };
         (analysis, curvatures)
@@ -147,6 +154,7 @@ pub fn analyze(args: &AnalyzeArgs, out: &mut dyn Write) -> Result<()> {
             if let Some(n) = &analysis.normalization {
                 sections.push(normalization_section(n)?);
             }
+            sections.extend(analysis.symmetry.as_ref().map(symmetry_section));
             if !analysis.failures.is_empty() {
                 let failed = Section::new("Failed steps");
                 sections.push(
@@ -172,6 +180,29 @@ fn normalization_section(n: &Normalization) -> Result<Section> {
         }
     }
     Ok(s)
+}
+
+/// The symmetry planes as report lines: one per plane (normal, offset, score), the centre
+/// and the score's distance scale.
+fn symmetry_section(s: &Symmetry) -> Section {
+    let v3 = |v: [f64; 3]| format!("{:.6} {:.6} {:.6}", v[0], v[1], v[2]);
+    let planes = s.planes.iter().enumerate().fold(
+        Section::new("Symmetry"),
+        |sec, (i, p)| {
+            sec.line(
+                format!("plane {i}"),
+                format!(
+                    "normal {}, offset {:.6e}, score {:.4}",
+                    v3(p.plane.normal),
+                    p.plane.offset,
+                    p.score
+                ),
+            )
+        },
+    );
+    planes
+        .line("centre of symmetry", v3(s.center))
+        .line("sigma (score distance scale)", format!("{:.3e}", s.sigma))
 }
 
 /// Writes the report folder and says on stdout what was written.

@@ -44,8 +44,9 @@ pub struct Field {
     pub range: Option<(f64, f64)>,
 }
 
-/// The fields of a mesh: the curvatures when they could be computed (signed ones with the
-/// diverging map), nothing otherwise.
+/// The fields of a mesh: the curvatures (Gaussian, mean, principal k1 and k2, angle defect,
+/// Voronoi area) when they could be computed (signed ones with the diverging map), nothing
+/// otherwise.
 pub fn fields(soup: &PolygonSoup, curvatures: Option<&SoupCurvatures>) -> Vec<Field> {
     let Some(sc) = curvatures else {
         return Vec::new();
@@ -70,6 +71,18 @@ pub fn fields(soup: &PolygonSoup, curvatures: Option<&SoupCurvatures>) -> Vec<Fi
             ColorMap::Diverging,
         ),
         field("mean", "mean curvature", &c.mean, ColorMap::Diverging),
+        field(
+            "k1",
+            "principal curvature k1",
+            &sc.principal.k1,
+            ColorMap::Diverging,
+        ),
+        field(
+            "k2",
+            "principal curvature k2",
+            &sc.principal.k2,
+            ColorMap::Diverging,
+        ),
         field(
             "angle_defect",
             "angle defect",

@@ -188,7 +188,12 @@ fn the_report_folder_holds_json_pictures_and_a_self_contained_page() {
         assert_eq!(j[k], plain[k], "{k} differs from analyze --json");
     }
     assert_diagnosis_keys(&j["diagnosis"], "report.json");
-    assert_eq!(j["symmetry"], serde_json::Value::Null);
+    // Symmetry: spot is mirror symmetric in x, so the best plane is x = 0 with a high score.
+    let best = &j["symmetry"]["planes"][0];
+    let n = best["plane"]["normal"].as_array().unwrap();
+    assert!(n[0].as_f64().unwrap() > 0.9998, "normal {n:?} is not within 1° of +x");
+    assert!(best["score"].as_f64().unwrap() > 0.99, "{best}");
+    assert_eq!(j["symmetry"]["planes"].as_array().unwrap().len(), 3);
     assert_eq!(j["failures"], serde_json::json!([]));
     // Normalization: a 4×4 similarity with last row (0 0 0 1), three descending eigenvalues.
     let m = j["normalization"]["transform"].as_array().unwrap();
@@ -240,7 +245,7 @@ fn the_report_folder_holds_json_pictures_and_a_self_contained_page() {
     assert_eq!(v["embedded"], true);
     assert_eq!(v["n_vertices"], spot_vertices());
     assert_eq!(v["n_triangles"], j["diagnosis"]["n_triangles"]);
-    for key in ["gaussian", "mean"] {
+    for key in ["gaussian", "mean", "k1", "k2"] {
         assert!(html.contains(&format!("<option value=\"{key}\">")), "{key}");
     }
     let data = html
