@@ -77,6 +77,14 @@ pub enum Command {
     /// colour bar. Faces that cannot be drawn (NaN corners, repeated or out-of-range
     /// indices, zero area) are skipped and counted.
     Render(crate::render_cmd::RenderArgs),
+    /// Geodesic distances from source vertices as CSV: `vertex,distance`.
+    ///
+    /// One row per vertex of the file, in loading order. `--method heat` (default) is the
+    /// heat method of Crane et al. on the cotangent Laplacian (time step t = m·h², the
+    /// average of the Neumann and Dirichlet heat on meshes with boundary); `--method graph`
+    /// the exact shortest paths along the edges. Vertices no source reaches (other
+    /// components) are `inf`, unreferenced vertices `nan`.
+    Geodesic(crate::geodesic_cmd::GeodesicArgs),
 }
 
 /// Arguments of `egregium info`.

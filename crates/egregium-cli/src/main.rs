@@ -7,6 +7,7 @@
 
 mod args;
 mod commands;
+mod geodesic_cmd;
 mod geometry_cmds;
 mod render_cmd;
 mod report;
@@ -49,6 +50,7 @@ fn run(cli: Cli, out: &mut dyn Write) -> anyhow::Result<()> {
         Some(Command::Normalize(a)) => shape_cmds::normalize_cmd(&a, out),
         Some(Command::Align(a)) => shape_cmds::align_cmd(&a, out),
         Some(Command::Render(a)) => render_cmd::render(&a, out),
+        Some(Command::Geodesic(a)) => geodesic_cmd::geodesic(&a, out),
         None => commands::analyze(&AnalyzeArgs::default(), out),
     }
 }

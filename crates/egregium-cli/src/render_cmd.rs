@@ -24,8 +24,12 @@ pub struct RenderArgs {
     /// as `egregium curvature` does), or `CSV:COLUMN`, the column named COLUMN of a CSV
     /// file with a header row and one row per vertex in loading order (empty or `nan` cells
     /// are drawn grey). Signed fields get the diverging map centred at zero.
-    #[arg(long, value_name = "gaussian|mean|CSV:COLUMN")]
+    #[arg(long, value_name = "gaussian|mean|geodesic|CSV:COLUMN")]
     pub scalar: Option<String>,
+    /// The source vertices of `--scalar geodesic` (heat-method distance, as `egregium
+    /// geodesic` computes it; unreachable vertices are grey), comma-separated ids.
+    #[arg(long, value_name = "V[,V...]", value_delimiter = ',')]
+    pub source: Vec<u32>,
     /// Which view: front, side, top, iso or a turntable strip of --views views.
     #[arg(long, value_enum, default_value_t = ViewArg::Iso)]
     pub view: ViewArg,
@@ -101,8 +105,8 @@ pub enum UpArg {
     Z,
 }
 
-/// Fields that need code not written yet (principal curvatures, geodesics).
-const PENDING_FIELDS: [&str; 3] = ["k1", "k2", "geodesic"];
+/// Fields that need code not written yet (principal curvatures).
+const PENDING_FIELDS: [&str; 2] = ["k1", "k2"];
 
 /// Where the values of `--scalar` come from.
 #[derive(Debug, PartialEq)]
@@ -111,6 +115,8 @@ enum Scalar {
     Gaussian,
     /// See [`Scalar::Gaussian`].
     Mean,
+    /// The heat-method distance from `--source`.
+    Geodesic,
     /// A column of a CSV file.
     Csv(PathBuf, String),
 }
@@ -181,6 +187,7 @@ fn scalar_source(spec: &str) -> Result<Scalar> {
     match spec.to_ascii_lowercase().as_str() {
         "gaussian" => return Ok(Scalar::Gaussian),
         "mean" => return Ok(Scalar::Mean),
+        "geodesic" => return Ok(Scalar::Geodesic),
         s if PENDING_FIELDS.contains(&s) => bail!(
             "--scalar {spec}: the fields {} are not available yet; use gaussian, mean, or a \
              CSV of per-vertex values as CSV:COLUMN",
@@ -193,7 +200,7 @@ fn scalar_source(spec: &str) -> Result<Scalar> {
             Ok(Scalar::Csv(PathBuf::from(file), column.to_owned()))
         }
         _ => bail!(
-            "--scalar {spec:?}: expected gaussian, mean or CSV:COLUMN, e.g. curvature.csv:mean"
+            "--scalar {spec:?}: expected gaussian, mean, geodesic or CSV:COLUMN, e.g. curvature.csv:mean"
         ),
     }
 }
@@ -203,11 +210,19 @@ fn scalar_values(
     source: &Scalar,
     soup: &egregium::core::PolygonSoup,
     name: &str,
+    sources: &[u32],
 ) -> Result<Vec<f64>> {
     let curvature = || egregium_geom::soup_curvatures(soup).with_context(|| name.to_owned());
     Ok(match source {
         Scalar::Gaussian => curvature()?.curvatures.gaussian,
         Scalar::Mean => curvature()?.curvatures.mean,
+        Scalar::Geodesic => {
+            if sources.is_empty() {
+                bail!("--scalar geodesic needs --source V[,V...]");
+            }
+            let method = egregium_geom::GeodesicMethod::default();
+            egregium_geom::soup_geodesic(soup, sources, &method).with_context(|| name.to_owned())?
+        }
         Scalar::Csv(csv, column) => read_scalar_csv(csv, column, soup.n_vertices())?,
     })
 }
@@ -246,7 +261,12 @@ pub fn render(args: &RenderArgs, out: &mut dyn Write) -> Result<()> {
     }
     let soup = &loaded.soup;
     let scalar = match &scalar_spec {
-        Some(source) => Some(ScalarField::new(scalar_values(source, soup, &name)?)),
+        Some(source) => Some(ScalarField::new(scalar_values(
+            source,
+            soup,
+            &name,
+            &args.source,
+        )?)),
         None => None,
     };
     let view = match args.view {

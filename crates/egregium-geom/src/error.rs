@@ -39,6 +39,25 @@ pub enum Error {
         /// What the backend reported.
         reason: String,
     },
+    /// A geodesic query named no source vertex.
+    #[error("no source vertex given")]
+    NoSource,
+    /// A geodesic source is not a vertex of the mesh.
+    #[error("source vertex {vertex} is out of range: the mesh has {n_vertices} vertices")]
+    SourceOutOfRange {
+        /// The offending source id.
+        vertex: u32,
+        /// The number of vertices (valid ids are `0..n_vertices`).
+        n_vertices: usize,
+    },
+    /// The options or operators given to the heat-method solver are invalid (a time factor
+    /// that is not a positive finite number, operators whose sizes do not fit, negative or
+    /// non-finite lengths or masses, a triangle index out of range).
+    #[error("heat method: {reason}")]
+    HeatInput {
+        /// What is wrong, naming the element.
+        reason: String,
+    },
     /// The soup could not be turned into a mesh (structural defect: bad offsets, index out
     /// of range, too large).
     #[error(transparent)]

@@ -1,6 +1,6 @@
 //! Discrete differential geometry on egregium meshes (issue 3, first slice): the lazily
 //! filled [`Geometry`] cache, vertex normals, Laplace–Beltrami operators and curvature
-//! scalars.
+//! scalars; geodesic distances (the heat method and edge-graph Dijkstra).
 //!
 //! Conventions (pinned in DESIGN.md): `L` is the positive semi-definite cotangent matrix,
 //! `L_ij = −½(cot α_ij + cot β_ij)`, `L_ii = −Σ_j L_ij`; `M` the lumped mass (mixed
@@ -31,6 +31,7 @@
 pub mod curvature;
 pub mod error;
 pub mod factor;
+pub mod geodesic;
 pub mod geometry;
 pub mod laplacian;
 pub mod normals;
@@ -39,6 +40,10 @@ pub mod sparse;
 pub use curvature::{Curvatures, SoupCurvatures, Undefined, curvatures, soup_curvatures};
 pub use error::Error;
 pub use factor::Cholesky;
+pub use geodesic::{
+    GeodesicMethod, HeatBoundary, HeatGeodesics, HeatOperators, HeatOptions, graph_distances,
+    heat_distances, soup_geodesic,
+};
 pub use geometry::{Geometry, TriangleMesh, mesh_positions};
 pub use laplacian::{MassKind, cotan_laplacian, mass_matrix, uniform_laplacian, vertex_areas};
 pub use normals::{NormalWeighting, VertexNormals, vertex_normals};

@@ -3,6 +3,7 @@
 
 mod analytic;
 mod bad;
+mod geodesic;
 mod identities;
 mod peers;
 

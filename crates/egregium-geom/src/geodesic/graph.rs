@@ -1,0 +1,99 @@
+//! Exact shortest-path distances along the mesh edges (Dijkstra).
+
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
+use egregium_core::VertexId;
+
+use super::check_sources;
+use crate::{Error, Geometry};
+
+/// A non-negative, non-NaN distance ordered as a heap key (`f64::total_cmp` agrees with `<`
+/// on these).
+#[derive(Clone, Copy, PartialEq)]
+struct Key(f64);
+
+impl Eq for Key {}
+
+impl PartialOrd for Key {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl Ord for Key {
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        self.0.total_cmp(&other.0)
+    }
+}
+
+/// The length of the shortest path along mesh edges from the nearest source to every mesh
+/// vertex: Dijkstra with a binary heap, `O((V + E) log V)`, exact up to rounding of the
+/// sums. Sources are at 0; vertices no edge path reaches (other components, isolated
+/// vertices) are `+∞`. On a mesh this is an upper bound of the geodesic distance (paths are
+/// restricted to edges); it is the minimum over sources by construction.
+///
+/// Edge lengths are [`Geometry::edge_lengths`] (Euclidean, so every one is finite and ≥ 0).
+///
+/// # Errors
+/// [`Error::NoSource`] for an empty `sources`, [`Error::SourceOutOfRange`] naming the first
+/// source that is not a mesh vertex.
+pub fn graph_distances(geom: &Geometry<'_>, sources: &[VertexId]) -> Result<Vec<f64>, Error> {
+    let mesh = geom.mesh();
+    let n = geom.n_vertices();
+    check_sources(sources, n)?;
+    let len = geom.edge_lengths();
+    let mut dist = vec![f64::INFINITY; n];
+    let mut heap = BinaryHeap::with_capacity(sources.len());
+    for s in sources {
+        if dist[s.idx()] != 0.0 {
+            dist[s.idx()] = 0.0;
+            heap.push(Reverse((Key(0.0), s.0)));
+        }
+    }
+    while let Some(Reverse((Key(d), v))) = heap.pop() {
+        let v = VertexId(v);
+        if d > dist[v.idx()] {
+            continue; // A stale entry: v was settled through a shorter path.
+        }
+        for h in mesh.outgoing_halfedges(v) {
+            let w = mesh.head(h);
+            let nd = d + len[mesh.edge(h).idx()];
+            if nd < dist[w.idx()] {
+                dist[w.idx()] = nd;
+                heap.push(Reverse((Key(nd), w.0)));
+            }
+        }
+    }
+    Ok(dist)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::TriangleMesh;
+
+    #[test]
+    fn grid_distances_are_manhattan_or_diagonal_paths() {
+        // On the unit grid with diagonals (i,j)–(i+1,j+1), the shortest edge path to (i,j)
+        // from the origin uses min(i,j) diagonals and |i−j| axis steps.
+        let tm = TriangleMesh::from_soup(&egregium_testkit::grid(6, 4)).unwrap();
+        let g = tm.geometry().unwrap();
+        let d = graph_distances(&g, &[VertexId(0)]).unwrap();
+        for j in 0..=4u32 {
+            for i in 0..=6u32 {
+                let (lo, hi) = (i.min(j) as f64, i.max(j) as f64);
+                let want = lo * 2f64.sqrt() + (hi - lo);
+                assert!((d[(j * 7 + i) as usize] - want).abs() < 1e-12);
+            }
+        }
+        assert!(matches!(
+            graph_distances(&g, &[VertexId(35)]),
+            Err(Error::SourceOutOfRange {
+                vertex: 35,
+                n_vertices: 35
+            })
+        ));
+        assert!(matches!(graph_distances(&g, &[]), Err(Error::NoSource)));
+    }
+}

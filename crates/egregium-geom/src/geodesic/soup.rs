@@ -1,0 +1,94 @@
+//! Geodesic distances of a polygon soup, per input vertex (the CLI's entry point).
+
+use egregium_core::{PolygonSoup, VertexId};
+
+use super::check_sources;
+use super::graph::graph_distances;
+use super::heat::{HeatGeodesics, HeatOptions};
+use crate::{Error, TriangleMesh};
+
+/// How [`soup_geodesic`] measures distance.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum GeodesicMethod {
+    /// The heat method ([`HeatGeodesics`]) with these options.
+    Heat(HeatOptions),
+    /// Shortest paths along the mesh edges ([`graph_distances`]).
+    Graph,
+}
+
+impl Default for GeodesicMethod {
+    fn default() -> Self {
+        Self::Heat(HeatOptions::default())
+    }
+}
+
+/// The distance from the nearest of `sources` (input vertex ids) to every input vertex of
+/// `soup`, in loading order: the soup is fan-triangulated and built into a half-edge mesh
+/// ([`TriangleMesh::from_soup`]), so distances do not pass through a non-manifold vertex
+/// from one of its fans to another (each fan is a vertex of its own; a source that is such a
+/// vertex starts from all its fans, and its value is its first fan's).
+///
+/// Values: 0 at the sources, `+∞` where no source reaches (other components), **NaN for
+/// unreferenced input vertices** (in no face; also when one of them is a source, which then
+/// reaches nothing).
+///
+/// # Errors
+/// [`Error::NoSource`] and [`Error::SourceOutOfRange`] (checked against the soup's vertex
+/// count), the structural soup defects of [`TriangleMesh::from_soup`], non-finite positions
+/// ([`Error::NonFinitePosition`]), and those of [`HeatGeodesics::new`].
+pub fn soup_geodesic(
+    soup: &PolygonSoup,
+    sources: &[u32],
+    method: &GeodesicMethod,
+) -> Result<Vec<f64>, Error> {
+    let input: Vec<VertexId> = sources.iter().map(|&s| VertexId(s)).collect();
+    check_sources(&input, soup.n_vertices())?;
+    let tm = TriangleMesh::from_soup(soup)?;
+    let geom = tm.geometry()?;
+    let mesh = &tm.mesh;
+    // Every fan of a split source vertex is a source.
+    let mut is_source = vec![false; soup.n_vertices()];
+    for s in sources {
+        is_source[*s as usize] = true;
+    }
+    let mesh_sources: Vec<VertexId> = mesh
+        .vertices()
+        .filter(|&v| is_source[mesh.vertex_origin(v).idx()])
+        .collect();
+    let d = match method {
+        GeodesicMethod::Heat(opts) => HeatGeodesics::new(&geom, opts)?.distance(&mesh_sources)?,
+        GeodesicMethod::Graph => graph_distances(&geom, &mesh_sources)?,
+    };
+    let mut out = tm.to_input_order(&d);
+    for (v, x) in out.iter_mut().enumerate() {
+        if mesh.is_isolated(VertexId(v as u32)) {
+            *x = f64::NAN;
+        }
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn unreferenced_vertices_are_nan_and_sources_are_checked() {
+        let mut s = egregium_testkit::grid(3, 3);
+        s.positions.push([7.0, 7.0, 7.0]);
+        for method in [GeodesicMethod::Graph, GeodesicMethod::default()] {
+            let d = soup_geodesic(&s, &[0], &method).unwrap();
+            assert_eq!(d.len(), 17);
+            assert!(d[16].is_nan());
+            assert!(d[..16].iter().all(|x| x.is_finite() && *x >= 0.0));
+            assert_eq!(d[0], 0.0);
+        }
+        assert!(matches!(
+            soup_geodesic(&s, &[3, 17], &GeodesicMethod::Graph),
+            Err(Error::SourceOutOfRange {
+                vertex: 17,
+                n_vertices: 17
+            })
+        ));
+    }
+}
