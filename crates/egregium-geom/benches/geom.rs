@@ -1,15 +1,19 @@
 //! Benchmarks of egregium-geom at three sizes (icospheres of 20·4^k triangles, k = 4, 6, 7:
 //! 5 k, 82 k and 328 k faces) and on `../shared/meshes/igea_loop1.ply` (1.07 M faces) when
 //! present: the cotangent Laplacian + mixed Voronoi mass (the comparison with libigl's
-//! `cotmatrix` + `massmatrix`), vertex normals, and all curvature scalars. Each iteration
+//! `cotmatrix` + `massmatrix`), vertex normals, all curvature scalars, and the heat-method
+//! geodesic precomputation and query (and Dijkstra on igea_loop1). Each iteration
 //! starts from a fresh `Geometry` (empty caches) over an already built half-edge mesh;
 //! `build_and_lm` adds the half-edge build from the soup.
 
 use std::sync::OnceLock;
 
 use divan::Bencher;
-use egregium_core::PolygonSoup;
-use egregium_geom::{Geometry, MassKind, NormalWeighting, TriangleMesh, curvatures};
+use egregium_core::{PolygonSoup, VertexId};
+use egregium_geom::{
+    Geometry, HeatGeodesics, HeatOptions, MassKind, NormalWeighting, TriangleMesh, curvatures,
+    graph_distances,
+};
 
 fn main() {
     divan::main();
@@ -91,4 +95,44 @@ fn igea_loop1_curvatures(bencher: Bencher) {
         let g = Geometry::new(&tm.mesh, &tm.positions).unwrap();
         curvatures(&g).mean.len()
     });
+}
+
+/// Heat-method precomputation (L, M and both factorizations) from a fresh `Geometry`:
+/// the comparison with potpourri3d's `MeshHeatMethodDistanceSolver(V, F)`.
+fn heat_precompute(tm: &TriangleMesh) -> HeatGeodesics {
+    let g = Geometry::new(&tm.mesh, &tm.positions).unwrap();
+    HeatGeodesics::new(&g, &HeatOptions::default()).unwrap()
+}
+
+#[divan::bench(args = LEVELS, sample_count = 10, sample_size = 1)]
+fn geodesic_heat_precompute(bencher: Bencher, level: u32) {
+    let tm = sphere(level);
+    bencher.bench_local(|| heat_precompute(&tm).n_vertices());
+}
+
+#[divan::bench(args = LEVELS, sample_count = 10, sample_size = 1)]
+fn geodesic_heat_query(bencher: Bencher, level: u32) {
+    let tm = sphere(level);
+    let solver = heat_precompute(&tm);
+    bencher.bench_local(|| solver.distance(&[VertexId(0)]).unwrap().len());
+}
+
+#[divan::bench(sample_count = 3, sample_size = 1)]
+fn igea_loop1_geodesic_heat_precompute(bencher: Bencher) {
+    let Some((_, tm)) = igea() else { return };
+    bencher.bench_local(|| heat_precompute(tm).n_vertices());
+}
+
+#[divan::bench(sample_count = 5, sample_size = 1)]
+fn igea_loop1_geodesic_heat_query(bencher: Bencher) {
+    let Some((_, tm)) = igea() else { return };
+    let solver = heat_precompute(tm);
+    bencher.bench_local(|| solver.distance(&[VertexId(0)]).unwrap().len());
+}
+
+#[divan::bench(sample_count = 5, sample_size = 1)]
+fn igea_loop1_geodesic_graph(bencher: Bencher) {
+    let Some((_, tm)) = igea() else { return };
+    let g = Geometry::new(&tm.mesh, &tm.positions).unwrap();
+    bencher.bench_local(|| graph_distances(&g, &[VertexId(0)]).unwrap().len());
 }

@@ -22,6 +22,28 @@ fn time<T>(runs: usize, mut f: impl FnMut() -> T) -> (f64, f64) {
     (t[t.len() / 2], t[0])
 }
 
+/// The heat-method precomputation (Geometry, L, M, the factorizations) and one query from
+/// vertex 0: the comparison with potpourri3d's `MeshHeatMethodDistanceSolver`.
+fn time_geodesic(
+    tm: &egregium_geom::TriangleMesh,
+    runs: usize,
+    ops: &mut Vec<(&'static str, f64, f64)>,
+) {
+    use egregium_geom::{HeatGeodesics, HeatOptions};
+    let opts = HeatOptions::default();
+    let precompute = || {
+        let g = tm.geometry().ok()?;
+        HeatGeodesics::new(&g, &opts).ok()
+    };
+    let (m, lo) = time(runs, precompute);
+    ops.push(("geodesic_heat_precompute", m, lo));
+    if let Some(solver) = precompute() {
+        let src = [egregium::core::VertexId(0)];
+        let (m, lo) = time(runs, || solver.distance(&src).map(|d| d.len()));
+        ops.push(("geodesic_heat_query", m, lo));
+    }
+}
+
 fn main() {
     let mut args: Vec<String> = std::env::args().skip(1).collect();
     let mut runs = 5;
@@ -58,6 +80,9 @@ fn main() {
         let (m, lo) = time(runs, || diagnose(&soup));
         ops.push(("diagnose", m, lo));
         let (mesh, _) = SurfaceMesh::from_soup(&soup).expect("built above");
+        if let Ok(tm) = egregium_geom::TriangleMesh::from_soup(&soup) {
+            time_geodesic(&tm, runs, &mut ops);
+        }
         let ops_json: Vec<String> = ops
             .iter()
             .map(|(n, m, lo)| format!("\"{n}\": {{\"median_s\": {m:.6}, \"min_s\": {lo:.6}}}"))

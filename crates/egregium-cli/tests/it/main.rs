@@ -5,6 +5,7 @@ mod analyze;
 mod basics;
 mod convert;
 mod errors;
+mod geodesic;
 mod geometry;
 mod info;
 mod render;

@@ -389,7 +389,8 @@ fn validate(ops: &HeatOperators<'_>, opts: &HeatOptions) -> Result<(), Error> {
         return bad(format!("vertex {v} has a negative or non-finite mass"));
     }
     let h = ops.mean_edge_length;
-    if !ops.triangles.is_empty() && !(h > 0.0 && h.is_finite()) {
+    let h_ok = h > 0.0 && h.is_finite();
+    if !(ops.triangles.is_empty() || h_ok) {
         return bad(format!(
             "mean edge length {h} is not a positive finite number"
         ));
@@ -404,7 +405,9 @@ fn validate(ops: &HeatOperators<'_>, opts: &HeatOptions) -> Result<(), Error> {
 fn hat_gradients(l: &[f64; 3]) -> [[f64; 2]; 3] {
     let (a, b, c) = (l[0], l[1], l[2]); // |p0p1|, |p1p2|, |p2p0|
     let twice_area = 2.0 * heron_area(a, b, c);
-    if !(twice_area > DEGENERATE_REL * a * c) || a == 0.0 {
+    // Written so that a NaN area (lengths that are not a triangle) also counts as degenerate.
+    let proper = twice_area > DEGENERATE_REL * a * c;
+    if !proper || a == 0.0 {
         return [[0.0; 2]; 3];
     }
     // p0 = (0, 0), p1 = (a, 0), p2 = (x, y) with y > 0.
