@@ -110,8 +110,9 @@ fn cell(x: f64) -> String {
 pub fn geodesic(args: &GeodesicArgs, out: &mut dyn Write) -> Result<()> {
     let name = args.file.display().to_string();
     let loaded = load(&args.file, args.format)?;
-    let d =
-        soup_geodesic(&loaded.soup, &args.source, &args.method()).with_context(|| name.clone())?;
+    let d = soup_geodesic(&loaded.soup, &args.source, &args.method())
+        // The library error names the bad source or element; the file goes in front.
+        .map_err(|e| anyhow::anyhow!("{name}: {e}"))?;
     let csv = || {
         let mut s = String::with_capacity(24 * (d.len() + 1));
         s.push_str("vertex,distance\n");

@@ -200,7 +200,8 @@ fn scalar_source(spec: &str) -> Result<Scalar> {
             Ok(Scalar::Csv(PathBuf::from(file), column.to_owned()))
         }
         _ => bail!(
-            "--scalar {spec:?}: expected gaussian, mean, geodesic or CSV:COLUMN, e.g. curvature.csv:mean"
+            "--scalar {spec:?}: expected gaussian, mean or CSV:COLUMN (or geodesic with \
+             --source), e.g. curvature.csv:mean"
         ),
     }
 }
@@ -221,7 +222,8 @@ fn scalar_values(
                 bail!("--scalar geodesic needs --source V[,V...]");
             }
             let method = egregium_geom::GeodesicMethod::default();
-            egregium_geom::soup_geodesic(soup, sources, &method).with_context(|| name.to_owned())?
+            egregium_geom::soup_geodesic(soup, sources, &method)
+                .map_err(|e| anyhow::anyhow!("{name}: {e}"))?
         }
         Scalar::Csv(csv, column) => read_scalar_csv(csv, column, soup.n_vertices())?,
     })
