@@ -327,3 +327,33 @@ fn as_accurate_as_potpourri3d_against_exact_distances() {
         "{ours:?} vs {pp3d:?}"
     );
 }
+
+/// The bad meshes of `../shared/meshes` (when present): needle and zero-area faces
+/// (adis16480), non-manifold edges and vertices with many components (truck, suzanne,
+/// cow): no NaN, +∞ exactly where the edge graph does not reach, and the heat distance
+/// below the edge-path length (up to discretization error).
+#[test]
+fn bad_meshes_give_finite_or_infinite_values() {
+    for name in ["adis16480_ascii.stl", "truck.obj", "suzanne.obj", "cow.obj"] {
+        let Some(tm) = crate::shared_mesh(name) else {
+            continue;
+        };
+        let g = tm.geometry().unwrap();
+        let d = heat_distances(&g, &[VertexId(0)], &HeatOptions::default()).unwrap();
+        let e = graph_distances(&g, &[VertexId(0)]).unwrap();
+        let h = mean_edge(&tm);
+        for v in 0..d.len() {
+            assert!(!d[v].is_nan(), "{name}: vertex {v}");
+            assert_eq!(d[v].is_finite(), e[v].is_finite(), "{name}: vertex {v}");
+            if e[v].is_finite() {
+                // Observed heat / graph ≤ 1.0 on these meshes, plus a few h at the source.
+                assert!(
+                    d[v] <= 1.05 * e[v] + 2.0 * h,
+                    "{name}: {v}: {} vs {}",
+                    d[v],
+                    e[v]
+                );
+            }
+        }
+    }
+}
