@@ -79,7 +79,7 @@ pub struct HeatOperators<'a> {
 
 /// A heat-method geodesic distance solver: factors `M + tL` (twice on a mesh with boundary
 /// under [`HeatBoundary::Average`]: Neumann and Dirichlet) and the Laplacian once, then
-/// answers any number of [`distance`](Self::distance) queries with three or four triangular
+/// answers any number of [`distance`](Self::distance) queries with two or three triangular
 /// solve pairs and two passes over the faces each.
 ///
 /// # Conventions
