@@ -73,7 +73,7 @@ impl From<WeightingArg> for NormalWeighting {
 }
 
 /// Reads a mesh (non-finite coordinates are an error) and prints the reader's warnings.
-fn load(path: &Path, format: Option<FormatArg>) -> Result<Loaded> {
+pub(crate) fn load(path: &Path, format: Option<FormatArg>) -> Result<Loaded> {
     let opts = ReadOptions {
         format: format.map(Format::from),
         ..ReadOptions::default()

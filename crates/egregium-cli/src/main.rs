@@ -9,6 +9,7 @@ mod analyze;
 mod args;
 mod commands;
 mod energy_cmd;
+mod geodesic_cmd;
 mod geometry_cmds;
 mod render_cmd;
 mod report;
@@ -34,8 +35,9 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) if is_broken_pipe(&e) => ExitCode::SUCCESS,
         Err(e) => {
-            // The library errors' Display already names the file and the line or byte.
-            let _ = writeln!(io::stderr(), "egregium: {}", one_line(&e.to_string()));
+            // The library errors name the file and the line or byte; `{:#}` adds the
+            // context chain (`FILE: cannot write: Permission denied`).
+            let _ = writeln!(io::stderr(), "egregium: {}", one_line(&format!("{e:#}")));
             ExitCode::from(EXIT_ERROR)
         }
     }
@@ -53,6 +55,7 @@ fn run(cli: Cli, out: &mut dyn Write) -> anyhow::Result<()> {
         Some(Command::Align(a)) => shape_cmds::align_cmd(&a, out),
         Some(Command::Energy(a)) => energy_cmd::energy(&a, out),
         Some(Command::Render(a)) => render_cmd::render(&a, out),
+        Some(Command::Geodesic(a)) => geodesic_cmd::geodesic(&a, out),
         None => commands::analyze(&AnalyzeArgs::default(), out),
     }
 }

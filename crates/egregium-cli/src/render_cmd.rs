@@ -21,11 +21,15 @@ pub struct RenderArgs {
     #[arg(short, long, value_name = "OUT.png")]
     pub output: PathBuf,
     /// Colour the surface by a per-vertex field: `gaussian`, `mean`, `k1` or `k2` curvature
-    /// (computed as `egregium curvature` does), or `CSV:COLUMN`, the column named COLUMN of a CSV
+    /// (computed as `egregium curvature` does), `geodesic` (with `--source`), or `CSV:COLUMN`, the column named COLUMN of a CSV
     /// file with a header row and one row per vertex in loading order (empty or `nan` cells
     /// are drawn grey). Signed fields get the diverging map centred at zero.
-    #[arg(long, value_name = "gaussian|mean|k1|k2|CSV:COLUMN")]
+    #[arg(long, value_name = "gaussian|mean|k1|k2|geodesic|CSV:COLUMN")]
     pub scalar: Option<String>,
+    /// The source vertices of `--scalar geodesic` (heat-method distance, as `egregium
+    /// geodesic` computes it; unreachable vertices are grey), comma-separated ids.
+    #[arg(long, value_name = "V[,V...]", value_delimiter = ',')]
+    pub source: Vec<u32>,
     /// Which view: front, side, top, iso or a turntable strip of --views views.
     #[arg(long, value_enum, default_value_t = ViewArg::Iso)]
     pub view: ViewArg,
@@ -101,8 +105,6 @@ pub enum UpArg {
     Z,
 }
 
-/// Fields that need code not written yet (geodesics).
-const PENDING_FIELDS: [&str; 1] = ["geodesic"];
 
 /// Where the values of `--scalar` come from.
 #[derive(Debug, PartialEq)]
@@ -115,6 +117,8 @@ enum Scalar {
     K1,
     /// The smaller principal curvature.
     K2,
+    /// The heat-method distance from `--source`.
+    Geodesic,
     /// A column of a CSV file.
     Csv(PathBuf, String),
 }
@@ -187,11 +191,7 @@ fn scalar_source(spec: &str) -> Result<Scalar> {
         "mean" => return Ok(Scalar::Mean),
         "k1" => return Ok(Scalar::K1),
         "k2" => return Ok(Scalar::K2),
-        s if PENDING_FIELDS.contains(&s) => bail!(
-            "--scalar {spec}: the fields {} are not available yet; use gaussian, mean, k1, \
-             k2, or a CSV of per-vertex values as CSV:COLUMN",
-            PENDING_FIELDS.join(", ")
-        ),
+        "geodesic" => return Ok(Scalar::Geodesic),
         _ => {}
     }
     match spec.rsplit_once(':') {
@@ -199,7 +199,8 @@ fn scalar_source(spec: &str) -> Result<Scalar> {
             Ok(Scalar::Csv(PathBuf::from(file), column.to_owned()))
         }
         _ => bail!(
-            "--scalar {spec:?}: expected gaussian, mean, k1, k2 or CSV:COLUMN, e.g. curvature.csv:mean"
+            "--scalar {spec:?}: expected gaussian, mean, k1, k2, geodesic (with --source) or \
+             CSV:COLUMN, e.g. curvature.csv:mean"
         ),
     }
 }
@@ -209,6 +210,7 @@ fn scalar_values(
     source: &Scalar,
     soup: &egregium::core::PolygonSoup,
     name: &str,
+    sources: &[u32],
 ) -> Result<Vec<f64>> {
     let curvature = || egregium_geom::soup_curvatures(soup).with_context(|| name.to_owned());
     Ok(match source {
@@ -216,6 +218,14 @@ fn scalar_values(
         Scalar::Mean => curvature()?.curvatures.mean,
         Scalar::K1 => curvature()?.principal.k1,
         Scalar::K2 => curvature()?.principal.k2,
+        Scalar::Geodesic => {
+            if sources.is_empty() {
+                bail!("--scalar geodesic needs --source V[,V...]");
+            }
+            let method = egregium_geom::GeodesicMethod::default();
+            egregium_geom::soup_geodesic(soup, sources, &method)
+                .map_err(|e| anyhow::anyhow!("{name}: {e}"))?
+        }
         Scalar::Csv(csv, column) => read_scalar_csv(csv, column, soup.n_vertices())?,
     })
 }
@@ -254,7 +264,12 @@ pub fn render(args: &RenderArgs, out: &mut dyn Write) -> Result<()> {
     }
     let soup = &loaded.soup;
     let scalar = match &scalar_spec {
-        Some(source) => Some(ScalarField::new(scalar_values(source, soup, &name)?)),
+        Some(source) => Some(ScalarField::new(scalar_values(
+            source,
+            soup,
+            &name,
+            &args.source,
+        )?)),
         None => None,
     };
     let view = match args.view {

@@ -6,6 +6,7 @@ mod basics;
 mod convert;
 mod energy;
 mod errors;
+mod geodesic;
 mod geometry;
 mod info;
 mod render;
