@@ -105,7 +105,6 @@ pub enum UpArg {
     Z,
 }
 
-
 /// Where the values of `--scalar` come from.
 #[derive(Debug, PartialEq)]
 enum Scalar {
@@ -385,12 +384,7 @@ mod tests {
         assert_eq!(scalar_source("mean").unwrap(), Scalar::Mean);
         assert_eq!(scalar_source("K1").unwrap(), Scalar::K1);
         assert_eq!(scalar_source("k2").unwrap(), Scalar::K2);
-        assert!(
-            scalar_source("geodesic")
-                .unwrap_err()
-                .to_string()
-                .contains("not available yet")
-        );
+        assert_eq!(scalar_source("geodesic").unwrap(), Scalar::Geodesic);
         assert!(scalar_source("values.csv").is_err());
         assert!(scalar_source("values.csv:").is_err());
     }

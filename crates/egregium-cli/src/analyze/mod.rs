@@ -186,9 +186,11 @@ fn normalization_section(n: &Normalization) -> Result<Section> {
 /// and the score's distance scale.
 fn symmetry_section(s: &Symmetry) -> Section {
     let v3 = |v: [f64; 3]| format!("{:.6} {:.6} {:.6}", v[0], v[1], v[2]);
-    let planes = s.planes.iter().enumerate().fold(
-        Section::new("Symmetry"),
-        |sec, (i, p)| {
+    let planes = s
+        .planes
+        .iter()
+        .enumerate()
+        .fold(Section::new("Symmetry"), |sec, (i, p)| {
             sec.line(
                 format!("plane {i}"),
                 format!(
@@ -198,8 +200,7 @@ fn symmetry_section(s: &Symmetry) -> Section {
                     p.score
                 ),
             )
-        },
-    );
+        });
     planes
         .line("centre of symmetry", v3(s.center))
         .line("sigma (score distance scale)", format!("{:.3e}", s.sigma))

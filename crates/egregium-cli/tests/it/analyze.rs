@@ -191,7 +191,10 @@ fn the_report_folder_holds_json_pictures_and_a_self_contained_page() {
     // Symmetry: spot is mirror symmetric in x, so the best plane is x = 0 with a high score.
     let best = &j["symmetry"]["planes"][0];
     let n = best["plane"]["normal"].as_array().unwrap();
-    assert!(n[0].as_f64().unwrap() > 0.9998, "normal {n:?} is not within 1° of +x");
+    assert!(
+        n[0].as_f64().unwrap() > 0.9998,
+        "normal {n:?} is not within 1° of +x"
+    );
     assert!(best["score"].as_f64().unwrap() > 0.99, "{best}");
     assert_eq!(j["symmetry"]["planes"].as_array().unwrap().len(), 3);
     assert_eq!(j["failures"], serde_json::json!([]));
@@ -325,13 +328,14 @@ fn a_failing_step_is_reported_in_the_page_not_fatal() {
     let (j, html) = report(&t, &["nan.obj", "--keep-non-finite"]);
     assert_eq!(j["curvature"], serde_json::Value::Null);
     assert_eq!(j["normalization"], serde_json::Value::Null);
+    assert_eq!(j["symmetry"], serde_json::Value::Null);
     let steps: Vec<&str> = j["failures"]
         .as_array()
         .unwrap()
         .iter()
         .map(|f| f["step"].as_str().unwrap())
         .collect();
-    assert_eq!(steps, ["curvature", "normalization"]);
+    assert_eq!(steps, ["curvature", "normalization", "symmetry"]);
     assert!(html.contains("curvature failed:</strong> vertex 3 has a non-finite coordinate"));
     // The triangle on the NaN vertex is left out of the viewer, the other one shown.
     assert_eq!(j["viewer"]["n_triangles"], 1);

@@ -132,7 +132,7 @@ fn bad_scalar_arguments_are_one_line_errors() {
     t.write("short.csv", "v\n1\n2\n");
     t.write("text.csv", "v\n1\n2\nthree\n4\n5\n6\n7\n8\n");
     for (scalar, says) in [
-        ("geodesic", "not available yet"),
+        ("geodesic", "--scalar geodesic needs --source"),
         (
             "short.csv:v",
             "2 rows of values, but the mesh has 8 vertices",
@@ -143,7 +143,10 @@ fn bad_scalar_arguments_are_one_line_errors() {
             "\"three\" in column \"v\" is not a number (line 4)",
         ),
         ("missing.csv:v", "missing.csv"),
-        ("nocolumn", "expected gaussian, mean, k1, k2 or CSV:COLUMN"),
+        (
+            "nocolumn",
+            "expected gaussian, mean, k1, k2, geodesic (with --source) or CSV:COLUMN",
+        ),
     ] {
         let r = egregium(
             t.dir(),
