@@ -111,7 +111,11 @@ impl DirectedEdgeMesh {
         let mut prep = prepare(soup, true)?;
         // Fast path (no defects): the twins are the partner corners, and each vertex's
         // outgoing halfedge is its fan's first corner (closed) or its clockwise-most corner.
-        if let Some(m) = match_manifold_triangles(&prep, true) {
+        if let Some(m) = match_manifold_triangles(&mut prep, true) {
+            let mut v_out = m.fan;
+            for x in v_out.iter_mut().filter(|x| **x != NONE) {
+                *x &= !OPEN;
+            }
             let mesh = DirectedEdgeMesh {
                 tris: prep
                     .indices
@@ -120,11 +124,7 @@ impl DirectedEdgeMesh {
                     .collect(),
                 n_edges: (m.partner.len() as u32 + m.n_boundary) / 2,
                 twin: m.partner,
-                v_out: m
-                    .fan
-                    .iter()
-                    .map(|&x| if x == NONE { NONE } else { x & !OPEN })
-                    .collect(),
+                v_out,
                 n_input_vertices: prep.n_vertices,
                 split_origin: Vec::new(),
                 face_origin: std::mem::take(&mut prep.face_origin),

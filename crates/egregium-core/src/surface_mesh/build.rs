@@ -520,12 +520,13 @@ pub(crate) struct ManifoldTriangles {
     /// Per input vertex: [`NONE`] if isolated; for a closed fan its first corner (in face
     /// order); for an open fan [`OPEN`] | its clockwise-most corner (the one whose edge has no
     /// partner) with `open_at_start`, else [`OPEN`] | the corner before its
-    /// counter-clockwise-most corner (whose edge, into the vertex, has no partner).
+    /// counter-clockwise-most corner (whose edge, into the vertex, has no partner). Held in
+    /// the allocation that was [`Prepared::deg`].
     pub fan: Vec<u32>,
     /// Number of corners without a partner.
     pub n_boundary: u32,
-    /// The corner buckets' allocation (one `u32` per corner), handed on so that the caller
-    /// can reuse its already touched pages instead of faulting in fresh ones.
+    /// The corner buckets' allocation (one `u32` per corner, contents dead), handed on so that
+    /// the caller can reuse its already touched pages instead of faulting in fresh ones.
     pub scratch: Vec<u32>,
 }
 
@@ -540,6 +541,9 @@ fn tri_prev(c: u32) -> u32 {
 /// most [`FAST_MAX_DEG`]). Returns `None` as soon as any of this fails; the caller then runs
 /// the general path ([`match_edges`], [`split_fans`]), which this result equals otherwise.
 ///
+/// The fan takes over the allocation of `prep.deg` (its pages are already touched); on
+/// failure `prep.deg` is counted again, so the general path finds it as [`prepare`] left it.
+///
 /// One counting sort buckets the corners by their vertex (in face order within a bucket), and
 /// each bucket alone then gives both the twins and the fan: corner `j` at `v` leaves along
 /// `v → w_j` (`w_j` its next corner's vertex) and corner `i` at `v` arrives along `u_i → v`
@@ -549,23 +553,34 @@ fn tri_prev(c: u32) -> u32 {
 /// disjoint paths and cycles; one path or one cycle covering the bucket is a single fan.
 /// All random access is thus limited to one bucket and the faces around its vertex.
 pub(crate) fn match_manifold_triangles(
-    prep: &Prepared<'_>,
+    prep: &mut Prepared<'_>,
     open_at_start: bool,
 ) -> Option<ManifoldTriangles> {
     debug_assert!(prep.all_triangles);
-    let idx = &prep.indices[..];
-    let n_c = idx.len();
-    // pos[v]: inclusive prefix sum of the degrees (the end of v's bucket); the scatter below
-    // runs over the corners backwards and decrements, leaving pos[v] at the bucket's start
-    // and the corners of each bucket in face order. pos[n_v] is the total.
-    let mut pos: Vec<u32> = Vec::with_capacity(prep.deg.len() + 1);
-    let mut acc = 0u32;
-    for &d in &prep.deg {
-        acc += d;
-        pos.push(acc);
+    let deg = std::mem::take(&mut prep.deg);
+    let m = match_in_buckets(&prep.indices, deg, open_at_start);
+    if m.is_none() {
+        let mut deg = vec![0u32; prep.n_vertices as usize];
+        for &v in prep.indices.iter() {
+            deg[v as usize] += 1;
+        }
+        prep.deg = deg;
     }
-    pos.push(acc);
-    let mut bucket = vec![0u32; n_c];
+    m
+}
+
+/// Buckets the corners of triangles `idx` by their vertex with a counting sort, in face order
+/// within each bucket. `pos` holds the vertex degrees on entry and each bucket's start on
+/// return (bucket `v` ends where bucket `v + 1` starts, the last one at `idx.len()`).
+fn bucket_corners(idx: &[u32], pos: &mut [u32]) -> Vec<u32> {
+    // Inclusive prefix sums (each bucket's end); the scatter runs over the corners backwards
+    // and decrements, which leaves each bucket's start and its corners in face order.
+    let mut acc = 0u32;
+    for p in pos.iter_mut() {
+        acc += *p;
+        *p = acc;
+    }
+    let mut bucket = vec![0u32; idx.len()];
     for (f, t) in idx.chunks_exact(3).enumerate().rev() {
         let c = 3 * f as u32;
         for k in (0..3).rev() {
@@ -574,31 +589,95 @@ pub(crate) fn match_manifold_triangles(
             bucket[*p as usize] = c + k as u32;
         }
     }
+    bucket
+}
+
+/// [`match_manifold_triangles`] on the triangles `idx`, with the vertex degrees in `pos`
+/// (whose allocation becomes the fan).
+fn match_in_buckets(
+    idx: &[u32],
+    mut pos: Vec<u32>,
+    open_at_start: bool,
+) -> Option<ManifoldTriangles> {
+    let n_c = idx.len();
+    let bucket = bucket_corners(idx, &mut pos);
     // Every corner's partner is written once, from the bucket of its vertex.
     let mut partner = vec![0u32; n_c];
-    let mut fan = Vec::with_capacity(prep.deg.len());
+    let mut scratch = FanScratch::new();
     let mut n_boundary = 0u32;
-    // Per entry of a bucket: w, u and the previous corner (whose edge is u -> v).
-    let mut ws = [0u32; FAST_MAX_DEG];
-    let mut us = [0u32; FAST_MAX_DEG];
-    // Hash table u -> entry index, emptied (key NONE) after each bucket.
-    const SLOTS: usize = 256;
-    let mut table = [(NONE, 0u8); SLOTS];
-    let slot = |u: u32| (u.wrapping_mul(0x9E37_79B1) >> 24) as usize;
-    let mut cps = [0u32; FAST_MAX_DEG];
-    // Clockwise neighbour (index in the bucket) of each entry, if any.
-    let mut pred = [0u8; FAST_MAX_DEG];
-    for w in pos.windows(2) {
-        let b = &bucket[w[0] as usize..w[1] as usize];
-        let d = b.len();
-        if d == 0 {
-            fan.push(NONE);
-            continue;
+    for v in 0..pos.len() {
+        let s = pos[v] as usize;
+        let e = pos.get(v + 1).map_or(n_c, |&e| e as usize);
+        // Bucket v is read before its start is overwritten by the fan of v.
+        pos[v] = if s == e {
+            NONE
+        } else {
+            let b = &bucket[s..e];
+            let (fan, n_start) = scratch.fan(b, idx, &mut partner, open_at_start)?;
+            n_boundary += n_start;
+            fan
+        };
+    }
+    Some(ManifoldTriangles {
+        partner,
+        fan: pos,
+        n_boundary,
+        scratch: bucket,
+    })
+}
+
+/// Slots of the hash table of a bucket's `u`s.
+const SLOTS: usize = 256;
+
+/// Per-bucket scratch of the fast path, reused for every vertex.
+struct FanScratch {
+    /// Per entry: `w`, `u` and the previous corner (whose edge is `u → v`).
+    ws: [u32; FAST_MAX_DEG],
+    us: [u32; FAST_MAX_DEG],
+    cps: [u32; FAST_MAX_DEG],
+    /// Clockwise neighbour (index in the bucket) of each entry, if any.
+    pred: [u8; FAST_MAX_DEG],
+    /// Hash table `u → entry index`, emptied (key [`NONE`]) after each bucket.
+    table: [(u32, u8); SLOTS],
+}
+
+impl FanScratch {
+    fn new() -> Self {
+        FanScratch {
+            ws: [0; FAST_MAX_DEG],
+            us: [0; FAST_MAX_DEG],
+            cps: [0; FAST_MAX_DEG],
+            pred: [0; FAST_MAX_DEG],
+            table: [(NONE, 0); SLOTS],
         }
+    }
+
+    /// The twins of the corners of bucket `b` (written to `partner`) and the vertex's fan
+    /// entry, with the number of its corners without a partner; `None` on any defect.
+    #[inline]
+    fn fan(
+        &mut self,
+        b: &[u32],
+        idx: &[u32],
+        partner: &mut [u32],
+        open_at_start: bool,
+    ) -> Option<(u32, u32)> {
+        let d = b.len();
         if d > FAST_MAX_DEG {
             return None;
         }
-        for (((&c, w), u), cp) in b.iter().zip(&mut ws).zip(&mut us).zip(&mut cps) {
+        let (ws, us, cps, pred) = (
+            &mut self.ws[..d],
+            &mut self.us[..d],
+            &mut self.cps[..d],
+            &mut self.pred[..d],
+        );
+        for (((&c, w), u), cp) in b
+            .iter()
+            .zip(ws.iter_mut())
+            .zip(us.iter_mut())
+            .zip(cps.iter_mut())
+        {
             let base = c / 3 * 3;
             let n = if c - base == 2 { base } else { c + 1 };
             let p = if c == base { base + 2 } else { c - 1 };
@@ -606,6 +685,8 @@ pub(crate) fn match_manifold_triangles(
             *u = idx[p as usize];
             *cp = p;
         }
+        let table = &mut self.table;
+        let slot = |u: u32| (u.wrapping_mul(0x9E37_79B1) >> 24) as usize;
         // `is_pred`: entries that are some entry's clockwise neighbour; each may be only one.
         let mut is_pred = 0u64;
         let mut n_start = 0;
@@ -613,15 +694,15 @@ pub(crate) fn match_manifold_triangles(
         // The entry i with u_i == w_j, found in a small hash table of the u's (a scan of the
         // bucket if two u's share a slot, which also catches repeated u's).
         let mut collided = false;
-        for (i, &u) in us[..d].iter().enumerate() {
+        for (i, &u) in us.iter().enumerate() {
             let s = slot(u);
             collided |= table[s].0 != NONE;
             table[s] = (u, i as u8);
         }
-        for (j, (&wj, pj)) in ws[..d].iter().zip(&mut pred).enumerate() {
+        for (j, (&wj, pj)) in ws.iter().zip(pred.iter_mut()).enumerate() {
             let mask = if collided {
                 let mut mask = 0u64;
-                for (k, &u) in us[..d].iter().enumerate() {
+                for (k, &u) in us.iter().enumerate() {
                     mask |= u64::from(u == wj) << k;
                 }
                 mask
@@ -639,11 +720,12 @@ pub(crate) fn match_manifold_triangles(
                 *pj = i as u8;
                 partner[b[j] as usize] = cps[i];
             } else {
-                // An edge traversed twice in one direction: not manifold.
+                // An edge traversed twice in one direction: not manifold (the scratch
+                // is dropped with the fast path, so the table needs no cleaning).
                 return None;
             }
         }
-        for &u in &us[..d] {
+        for &u in us.iter() {
             table[slot(u)].0 = NONE;
         }
         // The links form paths and cycles; walk clockwise through the one holding entry 0
@@ -675,16 +757,6 @@ pub(crate) fn match_manifold_triangles(
             }
             _ => return None,
         };
-        if count != d {
-            return None;
-        }
-        fan.push(out);
-        n_boundary += n_start;
+        (count == d).then_some((out, n_start))
     }
-    Some(ManifoldTriangles {
-        partner,
-        fan,
-        n_boundary,
-        scratch: bucket,
-    })
 }

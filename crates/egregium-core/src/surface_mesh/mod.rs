@@ -30,6 +30,7 @@
 //! soup's `positions[mesh.vertex_origin(v)]`.
 
 mod build;
+mod manifold;
 mod report;
 #[cfg(test)]
 mod tests;
@@ -163,9 +164,9 @@ impl SurfaceMesh {
     /// [`Error::IndexOutOfRange`] (naming the face), and [`Error::TooLarge`] when the corners
     /// or vertices exceed the 32-bit id range (2³¹ corners).
     pub fn from_soup(soup: &PolygonSoup) -> Result<(SurfaceMesh, BuildReport), Error> {
-        let prep = prepare(soup, false)?;
+        let mut prep = prepare(soup, false)?;
         if prep.all_triangles
-            && let Some(m) = match_manifold_triangles(&prep, false)
+            && let Some(m) = match_manifold_triangles(&mut prep, false)
         {
             return Ok(Self::from_manifold_triangles(prep, m));
         }
@@ -178,107 +179,6 @@ impl SurfaceMesh {
         soup: &PolygonSoup,
     ) -> Result<(SurfaceMesh, BuildReport), Error> {
         Ok(Self::from_prepared(prepare(soup, false)?))
-    }
-
-    /// The build of a triangle soup without defects, from the twins and fans of
-    /// [`match_manifold_triangles`]: the same mesh as [`from_prepared`](Self::from_prepared)
-    /// gives. Two passes over the corners: the first numbers the halfedges, the second
-    /// appends every halfedge's next, prev, head and face in halfedge order (no memset, and
-    /// sequential writes).
-    fn from_manifold_triangles(
-        mut prep: Prepared<'_>,
-        m: ManifoldTriangles,
-    ) -> (SurfaceMesh, BuildReport) {
-        let idx = &prep.indices[..];
-        let partner = &m.partner[..];
-        let n_c = idx.len();
-        let n_f = n_c / 3;
-        // Edges are numbered in order of first appearance: a corner starts a new edge unless
-        // its partner comes earlier (then it is that edge's odd halfedge).
-        // Fresh pages cost a fault each (about a third of the build on 1 M faces): the
-        // bucket allocation, no longer needed, holds the corner → halfedge map.
-        let mut ch: Vec<u32> = m.scratch;
-        ch.clear();
-        let mut e = 0u32;
-        for (c, &p) in partner.iter().enumerate() {
-            let h = if p == NONE || p as usize > c {
-                e += 1;
-                2 * (e - 1)
-            } else {
-                ch[p as usize] | 1
-            };
-            ch.push(h);
-        }
-        let n_he = 2 * e as usize;
-        let f_he: Vec<u32> = ch.iter().step_by(3).copied().collect();
-        // A closed fan's outgoing halfedge is its first corner's, an open one's the boundary
-        // halfedge twin of the halfedge into the vertex that has no face on its right.
-        let out: Vec<u32> = m
-            .fan
-            .iter()
-            .map(|&x| {
-                if x == NONE {
-                    NONE
-                } else {
-                    ch[(x & !OPEN) as usize] | (x >> 31)
-                }
-            })
-            .collect();
-        let mut next = Vec::with_capacity(n_he);
-        let mut prev = Vec::with_capacity(n_he);
-        let mut head = Vec::with_capacity(n_he);
-        let mut face = Vec::with_capacity(n_he);
-        let mut boundary = Vec::new();
-        for (f, ((t, pt), ht)) in idx
-            .chunks_exact(3)
-            .zip(partner.chunks_exact(3))
-            .zip(ch.chunks_exact(3))
-            .enumerate()
-        {
-            for k in 0..3 {
-                let p = pt[k];
-                if p != NONE && (p as usize) < 3 * f + k {
-                    // The odd halfedge of an earlier edge: already appended.
-                    continue;
-                }
-                let (kn, kp) = ((k + 1) % 3, (k + 2) % 3);
-                // The twin, from the partner's face or a boundary halfedge (running from the
-                // head back to the tail; next: the outgoing boundary halfedge of the tail,
-                // prev: set below from the boundary next links). Each array gets the edge's
-                // two halfedges at once.
-                let (tn, tp, tf) = if p == NONE {
-                    boundary.push(next.len() as u32 + 1);
-                    (out[t[k] as usize], NONE, NONE)
-                } else {
-                    let g = p / 3;
-                    let q = &ch[3 * g as usize..3 * g as usize + 3];
-                    let kq = (p - 3 * g) as usize;
-                    (q[(kq + 1) % 3], q[(kq + 2) % 3], g)
-                };
-                next.extend_from_slice(&[ht[kn], tn]);
-                prev.extend_from_slice(&[ht[kp], tp]);
-                head.extend_from_slice(&[t[kn], t[k]]);
-                face.extend_from_slice(&[f as u32, tf]);
-            }
-        }
-        debug_assert_eq!(next.len(), n_he);
-        for &b in &boundary {
-            let n = next[b as usize];
-            prev[n as usize] = b;
-        }
-        let mesh = SurfaceMesh {
-            he_next: next,
-            he_prev: prev,
-            he_head: head,
-            he_face: face,
-            v_out: out,
-            f_he,
-            n_input_vertices: prep.n_vertices,
-            split_origin: Vec::new(),
-            face_origin: std::mem::take(&mut prep.face_origin),
-        };
-        debug_assert_eq!(mesh.n_faces(), n_f);
-        (mesh, prep.report)
     }
 
     /// The general build: sort-based twin matching with the cut policy, then the fan pass.

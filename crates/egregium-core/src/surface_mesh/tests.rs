@@ -983,31 +983,56 @@ fn read_simple_ply(path: &std::path::Path) -> Option<PolygonSoup> {
     Some(PolygonSoup::from_triangles(pos, &tris))
 }
 
+/// Minor page faults of this process so far (`/proc/self/stat` field 10), if readable.
+fn minor_faults() -> Option<u64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    let rest = &stat[stat.rfind(')')? + 2..];
+    rest.split_whitespace().nth(7)?.parse().ok()
+}
+
+/// Median of `v` (sorted in place).
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
 fn time_builds(name: &str, s: &PolygonSoup) {
-    let reps = 10;
-    let mut best = f64::MAX;
-    let mut best_de = f64::MAX;
+    let reps = 11;
+    let (mut t_sm, mut t_de, mut faults) = (Vec::new(), Vec::new(), Vec::new());
     let mut out = None;
     for _ in 0..reps {
+        let f0 = minor_faults();
         let t = std::time::Instant::now();
         let built = SurfaceMesh::from_soup(s).unwrap();
-        best = best.min(t.elapsed().as_secs_f64());
+        t_sm.push(t.elapsed().as_secs_f64());
+        if let (Some(a), Some(b)) = (f0, minor_faults()) {
+            faults.push((b - a) as f64);
+        }
         out = Some(built);
         let t = std::time::Instant::now();
         let d = DirectedEdgeMesh::from_soup(s).unwrap();
-        best_de = best_de.min(t.elapsed().as_secs_f64());
+        t_de.push(t.elapsed().as_secs_f64());
         drop(d);
     }
+    let best = t_sm.iter().copied().fold(f64::MAX, f64::min);
+    let best_de = t_de.iter().copied().fold(f64::MAX, f64::min);
     let (m, r) = out.unwrap();
     let (d, _) = DirectedEdgeMesh::from_soup(s).unwrap();
     let nf = s.n_faces() as f64;
     println!(
-        "{name}: {} faces, {} vertices; SurfaceMesh {:.1} ms, {:.1} B/face; DirectedEdgeMesh {:.1} ms, {:.1} B/face; manifold {}, χ {}",
+        "{name}: {} faces, {} vertices; SurfaceMesh best {:.1} ms, median {:.1} ms, {:.0} page faults (median), {:.1} B/face; DirectedEdgeMesh best {:.1} ms, median {:.1} ms, {:.1} B/face; manifold {}, χ {}",
         s.n_faces(),
         s.n_vertices(),
         best * 1e3,
+        median(&mut t_sm) * 1e3,
+        if faults.is_empty() {
+            f64::NAN
+        } else {
+            median(&mut faults)
+        },
         m.connectivity_bytes() as f64 / nf,
         best_de * 1e3,
+        median(&mut t_de) * 1e3,
         d.connectivity_bytes() as f64 / nf,
         r.is_manifold(),
         m.euler_characteristic()
@@ -1050,7 +1075,8 @@ fn speed_build() {
 }
 
 /// One build of igea_loop1 for instruction counts: `EGREGIUM_BUILD=sm|de|sm-shuffled|de-shuffled`
-/// picks it; run under `valgrind --tool=callgrind --toggle-collect='*from_soup*'`.
+/// picks it; run under `valgrind --tool=callgrind --toggle-collect='*from_soup*'`. Natively
+/// (`--nocapture`) it prints the build's time and minor page faults in a fresh process.
 #[test]
 #[ignore]
 fn callgrind_build() {
@@ -1066,11 +1092,20 @@ fn callgrind_build() {
     } else {
         igea
     };
+    let (f0, t) = (minor_faults(), std::time::Instant::now());
     if which.starts_with("de") {
         let (d, _) = DirectedEdgeMesh::from_soup(&s).unwrap();
         assert_eq!(d.n_faces(), s.n_faces());
     } else {
         let (m, _) = SurfaceMesh::from_soup(&s).unwrap();
         assert_eq!(m.n_faces(), s.n_faces());
+    }
+    // The first build of a process: every array is fresh memory.
+    let ms = t.elapsed().as_secs_f64() * 1e3;
+    if let (Some(a), Some(b)) = (f0, minor_faults()) {
+        println!(
+            "{which}: first build {ms:.1} ms, {} minor page faults",
+            b - a
+        );
     }
 }
