@@ -603,7 +603,8 @@ fn match_in_buckets(
     let bucket = bucket_corners(idx, &mut pos);
     // Every corner's partner is written once, from the bucket of its vertex.
     let mut partner = vec![0u32; n_c];
-    let mut scratch = FanScratch::new();
+    let tris = idx.as_chunks::<3>().0;
+    let mut scratch = FanScratch::new(pos.len());
     let mut n_boundary = 0u32;
     for v in 0..pos.len() {
         let s = pos[v] as usize;
@@ -613,7 +614,7 @@ fn match_in_buckets(
             NONE
         } else {
             let b = &bucket[s..e];
-            let (fan, n_start) = scratch.fan(b, idx, &mut partner, open_at_start)?;
+            let (fan, n_start) = scratch.fan(b, tris, &mut partner, open_at_start)?;
             n_boundary += n_start;
             fan
         };
@@ -626,39 +627,49 @@ fn match_in_buckets(
     })
 }
 
-/// Slots of the hash table of a bucket's `u`s.
-const SLOTS: usize = 256;
+/// Position of the next and of the previous corner of corner `k` in its triangle (index 3 is
+/// never used).
+const NEXT: [usize; 4] = [1, 2, 0, 0];
+const PREV: [usize; 4] = [2, 0, 1, 0];
+
+/// Mask of an index into the per-bucket arrays (at most [`FAST_MAX_DEG`] entries).
+const ENTRY: usize = FAST_MAX_DEG - 1;
 
 /// Per-bucket scratch of the fast path, reused for every vertex.
 struct FanScratch {
-    /// Per entry: `w`, `u` and the previous corner (whose edge is `u → v`).
+    /// Per entry of the bucket: its corner, `w` (its next corner's vertex), `u` (its previous
+    /// corner's vertex) and its previous corner (whose edge is `u → v`).
+    cs: [u32; FAST_MAX_DEG],
     ws: [u32; FAST_MAX_DEG],
     us: [u32; FAST_MAX_DEG],
     cps: [u32; FAST_MAX_DEG],
     /// Clockwise neighbour (index in the bucket) of each entry, if any.
     pred: [u8; FAST_MAX_DEG],
-    /// Hash table `u → entry index`, emptied (key [`NONE`]) after each bucket.
-    table: [(u32, u8); SLOTS],
+    /// Per input vertex `u`: 1 + the index of the bucket entry arriving from `u`, 0 if none;
+    /// all zero between buckets.
+    from: Vec<u8>,
 }
 
 impl FanScratch {
-    fn new() -> Self {
+    fn new(n_vertices: usize) -> Self {
         FanScratch {
+            cs: [0; FAST_MAX_DEG],
             ws: [0; FAST_MAX_DEG],
             us: [0; FAST_MAX_DEG],
             cps: [0; FAST_MAX_DEG],
             pred: [0; FAST_MAX_DEG],
-            table: [(NONE, 0); SLOTS],
+            from: vec![0; n_vertices],
         }
     }
 
     /// The twins of the corners of bucket `b` (written to `partner`) and the vertex's fan
-    /// entry, with the number of its corners without a partner; `None` on any defect.
+    /// entry, with the number of its corners without a partner; `None` on any defect (the
+    /// scratch is then left dirty: the fast path is abandoned).
     #[inline]
     fn fan(
         &mut self,
         b: &[u32],
-        idx: &[u32],
+        tris: &[[u32; 3]],
         partner: &mut [u32],
         open_at_start: bool,
     ) -> Option<(u32, u32)> {
@@ -666,93 +677,78 @@ impl FanScratch {
         if d > FAST_MAX_DEG {
             return None;
         }
-        let (ws, us, cps, pred) = (
-            &mut self.ws[..d],
-            &mut self.us[..d],
-            &mut self.cps[..d],
-            &mut self.pred[..d],
-        );
-        for (((&c, w), u), cp) in b
-            .iter()
-            .zip(ws.iter_mut())
-            .zip(us.iter_mut())
-            .zip(cps.iter_mut())
-        {
-            let base = c / 3 * 3;
-            let n = if c - base == 2 { base } else { c + 1 };
-            let p = if c == base { base + 2 } else { c - 1 };
-            *w = idx[n as usize];
-            *u = idx[p as usize];
-            *cp = p;
+        for (i, &c) in b.iter().enumerate() {
+            let f = c / 3;
+            let k = (c - 3 * f) as usize;
+            let t = &tris[f as usize];
+            let u = t[PREV[k]];
+            let slot = &mut self.from[u as usize];
+            if *slot != 0 {
+                // Two corners arrive from `u`: the edge `u → v` is not manifold.
+                return None;
+            }
+            *slot = i as u8 + 1;
+            let i = i & ENTRY;
+            self.cs[i] = c;
+            self.ws[i] = t[NEXT[k]];
+            self.us[i] = u;
+            self.cps[i] = 3 * f + PREV[k] as u32;
         }
-        let table = &mut self.table;
-        let slot = |u: u32| (u.wrapping_mul(0x9E37_79B1) >> 24) as usize;
-        // `is_pred`: entries that are some entry's clockwise neighbour; each may be only one.
+        // The clockwise neighbour of entry j is the entry i arriving from w_j (u_i == w_j);
+        // `is_pred`: entries that are some entry's clockwise neighbour, each only once.
         let mut is_pred = 0u64;
         let mut n_start = 0;
         let mut start = 0;
-        // The entry i with u_i == w_j, found in a small hash table of the u's (a scan of the
-        // bucket if two u's share a slot, which also catches repeated u's).
-        let mut collided = false;
-        for (i, &u) in us.iter().enumerate() {
-            let s = slot(u);
-            collided |= table[s].0 != NONE;
-            table[s] = (u, i as u8);
-        }
-        for (j, (&wj, pj)) in ws.iter().zip(pred.iter_mut()).enumerate() {
-            let mask = if collided {
-                let mut mask = 0u64;
-                for (k, &u) in us.iter().enumerate() {
-                    mask |= u64::from(u == wj) << k;
+        for j in 0..d {
+            let j = j & ENTRY;
+            let c = self.cs[j] as usize;
+            match self.from[self.ws[j] as usize] {
+                0 => {
+                    partner[c] = NONE;
+                    n_start += 1;
+                    start = j;
                 }
-                mask
-            } else {
-                let (u, i) = table[slot(wj)];
-                u64::from(u == wj) << i
-            };
-            if mask == 0 {
-                partner[b[j] as usize] = NONE;
-                n_start += 1;
-                start = j;
-            } else if mask & (mask - 1) == 0 && is_pred & mask == 0 {
-                is_pred |= mask;
-                let i = mask.trailing_zeros() as usize;
-                *pj = i as u8;
-                partner[b[j] as usize] = cps[i];
-            } else {
-                // An edge traversed twice in one direction: not manifold (the scratch
-                // is dropped with the fast path, so the table needs no cleaning).
-                return None;
+                s => {
+                    let i = (s as usize - 1) & ENTRY;
+                    if is_pred >> i & 1 != 0 {
+                        // An edge traversed twice in one direction: not manifold.
+                        return None;
+                    }
+                    is_pred |= 1 << i;
+                    self.pred[j] = i as u8;
+                    partner[c] = self.cps[i];
+                }
             }
         }
-        for &u in us.iter() {
-            table[slot(u)].0 = NONE;
+        for &u in &self.us[..d] {
+            self.from[u as usize] = 0;
         }
         // The links form paths and cycles; walk clockwise through the one holding entry 0
         // (closed: all entries have a clockwise neighbour) or through the single path, from
         // its counter-clockwise-most entry (the one that is nobody's clockwise neighbour) to
         // `start`. It must cover the bucket.
+        let pred = |x: usize| self.pred[x & ENTRY] as usize;
         let mut count = 1;
         let out = match n_start {
             0 => {
-                let mut x = pred[0] as usize;
+                let mut x = pred(0);
                 while x != 0 && count <= d {
-                    x = pred[x] as usize;
+                    x = pred(x);
                     count += 1;
                 }
-                b[0]
+                self.cs[0]
             }
             1 => {
                 let end = (!is_pred).trailing_zeros() as usize;
                 let mut x = end;
                 while x != start && count <= d {
-                    x = pred[x] as usize;
+                    x = pred(x);
                     count += 1;
                 }
                 OPEN | if open_at_start {
-                    b[start]
+                    self.cs[start]
                 } else {
-                    tri_prev(b[end])
+                    tri_prev(self.cs[end & ENTRY])
                 }
             }
             _ => return None,

@@ -34,6 +34,13 @@ impl SurfaceMesh {
         // The partners are read: their allocation takes the faces.
         let mut face = m.partner;
         face.resize(n_he, 0);
+        // One bounds check per halfedge for the four arrays.
+        let (next_s, prev_s, head_s, face_s) = (
+            &mut next[..n_he],
+            &mut prev[..n_he],
+            &mut head[..n_he],
+            &mut face[..n_he],
+        );
         for (f, (t, hs)) in idx.chunks_exact(3).zip(ch.chunks_exact(3)).enumerate() {
             let (h0, h1, h2) = (hs[0] as usize, hs[1], hs[2]);
             for (h, hn, hp, v) in [
@@ -41,10 +48,10 @@ impl SurfaceMesh {
                 (h1 as usize, h2, hs[0], t[2]),
                 (h2 as usize, hs[0], h1, t[0]),
             ] {
-                next[h] = hn;
-                prev[h] = hp;
-                head[h] = v;
-                face[h] = f as u32;
+                next_s[h] = hn;
+                prev_s[h] = hp;
+                head_s[h] = v;
+                face_s[h] = f as u32;
             }
         }
         // The twin of a corner without partner runs from its head back to its tail; its next
@@ -78,20 +85,21 @@ impl SurfaceMesh {
 /// it then is) into `scratch`. Returns the corner → halfedge map and the corners without a
 /// partner (`n_boundary` of them).
 fn number_halfedges(partner: &[u32], mut ch: Vec<u32>, n_boundary: u32) -> (Vec<u32>, Vec<u32>) {
-    debug_assert_eq!(ch.len(), partner.len());
+    let n = partner.len();
     let mut boundary = Vec::with_capacity(n_boundary as usize);
     let mut e = 0u32;
-    for c in 0..partner.len() {
+    let map = &mut ch[..n];
+    for c in 0..n {
         let p = partner[c];
         // NONE, the boundary's partner, is larger than every corner.
-        ch[c] = if p as usize > c {
+        map[c] = if p as usize > c {
             if p == NONE {
                 boundary.push(c as u32);
             }
             e += 1;
             2 * (e - 1)
         } else {
-            ch[p as usize] | 1
+            map[p as usize] | 1
         };
     }
     (ch, boundary)
