@@ -942,10 +942,72 @@ proptest! {
     }
 }
 
+/// Minimal OBJ reader: `v x y z` and `f` lines (the first number of each corner, 1-based or
+/// negative); everything else is ignored.
+fn read_simple_obj(path: &std::path::Path) -> Option<PolygonSoup> {
+    let text = std::fs::read_to_string(path).ok()?;
+    let mut pos = Vec::new();
+    let mut faces: Vec<Vec<u32>> = Vec::new();
+    for line in text.lines() {
+        let mut it = line.split_whitespace();
+        match it.next() {
+            Some("v") => {
+                let c: Vec<f64> = it.take(3).map(|x| x.parse().unwrap()).collect();
+                pos.push([c[0], c[1], c[2]]);
+            }
+            Some("f") => faces.push(
+                it.map(|t| {
+                    let i: i64 = t.split('/').next().unwrap().parse().unwrap();
+                    (if i < 0 { pos.len() as i64 + i } else { i - 1 }) as u32
+                })
+                .collect(),
+            ),
+            _ => {}
+        }
+    }
+    let polys: Vec<&[u32]> = faces.iter().map(|f| &f[..]).collect();
+    Some(PolygonSoup::from_polygons(pos, &polys))
+}
+
+/// The fast path against the general path (and the full mesh checks) on real meshes: closed
+/// ones, one with a boundary, and ones whose defects send the fast path back midway.
+#[test]
+fn shared_meshes_fast_path_equals_general() {
+    let Some(dir) = egregium_testkit::shared_meshes() else {
+        return;
+    };
+    for name in [
+        "horse_binary.ply",
+        "igea.ply",
+        "face.obj",
+        "spot.obj",
+        "cow.obj",
+        "truck.obj",
+    ] {
+        let path = dir.join(name);
+        let soup = if name.ends_with(".ply") {
+            read_simple_ply(&path)
+        } else {
+            read_simple_obj(&path)
+        };
+        let soup = soup.unwrap_or_else(|| panic!("{name}: unreadable"));
+        let (m, r) = build(&soup);
+        assert_eq!(m.n_faces(), soup.n_faces(), "{name}");
+        // cow has a non-manifold vertex, truck non-manifold edges: the general path's cases.
+        let manifold = !matches!(name, "cow.obj" | "truck.obj");
+        assert_eq!(r.is_manifold(), manifold, "{name}");
+        if soup.is_triangle_mesh() {
+            let mut prep = super::prepare(&soup, false).unwrap();
+            let fast = super::match_manifold_triangles(&mut prep, false).is_some();
+            assert_eq!(fast, manifold, "{name}: fast path taken");
+        }
+    }
+}
+
 // ----- speed (release, run with `--ignored --nocapture`) -----
 
-/// Minimal reader of a binary little-endian PLY with `float x y z` vertices and
-/// `uchar int vertex_indices` faces (the layout of igea_loop1.ply).
+/// Minimal reader of a binary little-endian PLY with `float x y z` vertices (further float
+/// properties skipped) and `uchar int vertex_indices` triangles (igea, horse).
 fn read_simple_ply(path: &std::path::Path) -> Option<PolygonSoup> {
     let bytes = std::fs::read(path).ok()?;
     let end = bytes.windows(11).position(|w| w == b"end_header\n")? + 11;
@@ -960,6 +1022,12 @@ fn read_simple_ply(path: &std::path::Path) -> Option<PolygonSoup> {
             .ok()
     };
     let (nv, nf) = (count("vertex")?, count("face")?);
+    let vertex_props = header
+        .split("element face")
+        .next()?
+        .lines()
+        .filter(|l| l.starts_with("property float"))
+        .count();
     let mut pos = Vec::with_capacity(nv);
     let mut at = end;
     let f32_at = |i: usize| f32::from_le_bytes(bytes[i..i + 4].try_into().unwrap());
@@ -969,7 +1037,7 @@ fn read_simple_ply(path: &std::path::Path) -> Option<PolygonSoup> {
             f64::from(f32_at(at + 4)),
             f64::from(f32_at(at + 8)),
         ]);
-        at += 12;
+        at += 4 * vertex_props;
     }
     let mut tris = Vec::with_capacity(nf);
     for _ in 0..nf {
