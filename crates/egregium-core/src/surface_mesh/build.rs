@@ -34,7 +34,8 @@ pub(crate) struct Prepared<'a> {
     pub face_origin: Vec<u32>,
     /// Number of input vertices.
     pub n_vertices: u32,
-    /// Number of kept corners around each input vertex (its outgoing face halfedges).
+    /// Number of kept corners around each input vertex (its outgoing face halfedges). The
+    /// fast path takes this allocation over and counts it again if it falls back.
     pub deg: Vec<u32>,
     /// Report under construction.
     pub report: BuildReport,

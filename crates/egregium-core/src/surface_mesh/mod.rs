@@ -155,8 +155,10 @@ impl SurfaceMesh {
     /// whose vertex and face ids are the soup's, each face starting at the soup polygon's
     /// first corner ([`face_halfedge`](Self::face_halfedge) leaves corner 0).
     ///
-    /// Cost: O(corners) time with sequential passes and a counting sort (no hashing); the
-    /// temporaries are about 16 bytes per corner.
+    /// Cost: O(corners) time with sequential passes and a counting sort (no hashing). A
+    /// triangle soup without defects takes a fast path whose temporaries mostly become the
+    /// result's arrays (about 3 bytes per corner and 1 per vertex beyond the result); the
+    /// general path's temporaries are about 16 bytes per corner.
     ///
     /// # Errors
     ///

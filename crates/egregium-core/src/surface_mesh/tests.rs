@@ -1058,6 +1058,13 @@ fn minor_faults() -> Option<u64> {
     rest.split_whitespace().nth(7)?.parse().ok()
 }
 
+/// Nanoseconds this thread has run on a CPU (`/proc/thread-self/schedstat`), if readable:
+/// unlike wall time, it leaves out the waits for a CPU on a loaded machine.
+fn cpu_ns() -> Option<u64> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    s.split_whitespace().next()?.parse().ok()
+}
+
 /// Median of `v` (sorted in place).
 fn median(v: &mut [f64]) -> f64 {
     v.sort_by(f64::total_cmp);
@@ -1067,12 +1074,16 @@ fn median(v: &mut [f64]) -> f64 {
 fn time_builds(name: &str, s: &PolygonSoup) {
     let reps = 11;
     let (mut t_sm, mut t_de, mut faults) = (Vec::new(), Vec::new(), Vec::new());
+    let mut cpu_sm = Vec::new();
     let mut out = None;
     for _ in 0..reps {
-        let f0 = minor_faults();
+        let (f0, c0) = (minor_faults(), cpu_ns());
         let t = std::time::Instant::now();
         let built = SurfaceMesh::from_soup(s).unwrap();
         t_sm.push(t.elapsed().as_secs_f64());
+        if let (Some(a), Some(b)) = (c0, cpu_ns()) {
+            cpu_sm.push((b - a) as f64 * 1e-9);
+        }
         if let (Some(a), Some(b)) = (f0, minor_faults()) {
             faults.push((b - a) as f64);
         }
@@ -1088,11 +1099,16 @@ fn time_builds(name: &str, s: &PolygonSoup) {
     let (d, _) = DirectedEdgeMesh::from_soup(s).unwrap();
     let nf = s.n_faces() as f64;
     println!(
-        "{name}: {} faces, {} vertices; SurfaceMesh best {:.1} ms, median {:.1} ms, {:.0} page faults (median), {:.1} B/face; DirectedEdgeMesh best {:.1} ms, median {:.1} ms, {:.1} B/face; manifold {}, χ {}",
+        "{name}: {} faces, {} vertices; SurfaceMesh best {:.1} ms, median {:.1} ms, on CPU median {:.1} ms, {:.0} page faults (median), {:.1} B/face; DirectedEdgeMesh best {:.1} ms, median {:.1} ms, {:.1} B/face; manifold {}, χ {}",
         s.n_faces(),
         s.n_vertices(),
         best * 1e3,
         median(&mut t_sm) * 1e3,
+        if cpu_sm.is_empty() {
+            f64::NAN
+        } else {
+            median(&mut cpu_sm) * 1e3
+        },
         if faults.is_empty() {
             f64::NAN
         } else {
@@ -1160,7 +1176,7 @@ fn callgrind_build() {
     } else {
         igea
     };
-    let (f0, t) = (minor_faults(), std::time::Instant::now());
+    let (f0, c0, t) = (minor_faults(), cpu_ns(), std::time::Instant::now());
     if which.starts_with("de") {
         let (d, _) = DirectedEdgeMesh::from_soup(&s).unwrap();
         assert_eq!(d.n_faces(), s.n_faces());
@@ -1170,9 +1186,12 @@ fn callgrind_build() {
     }
     // The first build of a process: every array is fresh memory.
     let ms = t.elapsed().as_secs_f64() * 1e3;
+    let cpu = cpu_ns()
+        .zip(c0)
+        .map_or(f64::NAN, |(b, a)| (b - a) as f64 * 1e-6);
     if let (Some(a), Some(b)) = (f0, minor_faults()) {
         println!(
-            "{which}: first build {ms:.1} ms, {} minor page faults",
+            "{which}: first build {ms:.1} ms wall, {cpu:.1} ms on CPU, {} minor page faults",
             b - a
         );
     }
