@@ -28,6 +28,7 @@ impl SurfaceMesh {
         for x in out.iter_mut().filter(|x| **x != NONE) {
             *x = ch[(*x & !OPEN) as usize] | (*x >> 31);
         }
+        // Written per corner at its halfedge (scattered), so zeroed: fresh pages need no memset.
         let mut next = vec![0u32; n_he];
         let mut prev = vec![0u32; n_he];
         let mut head = vec![0u32; n_he];
@@ -42,12 +43,9 @@ impl SurfaceMesh {
             &mut face[..n_he],
         );
         for (f, (t, hs)) in idx.chunks_exact(3).zip(ch.chunks_exact(3)).enumerate() {
-            let (h0, h1, h2) = (hs[0] as usize, hs[1], hs[2]);
-            for (h, hn, hp, v) in [
-                (h0, h1, h2, t[1]),
-                (h1 as usize, h2, hs[0], t[2]),
-                (h2 as usize, hs[0], h1, t[0]),
-            ] {
+            let (h0, h1, h2) = (hs[0], hs[1], hs[2]);
+            for (h, hn, hp, v) in [(h0, h1, h2, t[1]), (h1, h2, h0, t[2]), (h2, h0, h1, t[0])] {
+                let h = h as usize;
                 next_s[h] = hn;
                 prev_s[h] = hp;
                 head_s[h] = v;
