@@ -34,7 +34,8 @@ pub(crate) struct Prepared<'a> {
     pub face_origin: Vec<u32>,
     /// Number of input vertices.
     pub n_vertices: u32,
-    /// Number of kept corners around each input vertex (its outgoing face halfedges).
+    /// Number of kept corners around each input vertex (its outgoing face halfedges). The
+    /// fast path takes this allocation over and counts it again if it falls back.
     pub deg: Vec<u32>,
     /// Report under construction.
     pub report: BuildReport,
@@ -520,12 +521,13 @@ pub(crate) struct ManifoldTriangles {
     /// Per input vertex: [`NONE`] if isolated; for a closed fan its first corner (in face
     /// order); for an open fan [`OPEN`] | its clockwise-most corner (the one whose edge has no
     /// partner) with `open_at_start`, else [`OPEN`] | the corner before its
-    /// counter-clockwise-most corner (whose edge, into the vertex, has no partner).
+    /// counter-clockwise-most corner (whose edge, into the vertex, has no partner). Held in
+    /// the allocation that was [`Prepared::deg`].
     pub fan: Vec<u32>,
     /// Number of corners without a partner.
     pub n_boundary: u32,
-    /// The corner buckets' allocation (one `u32` per corner), handed on so that the caller
-    /// can reuse its already touched pages instead of faulting in fresh ones.
+    /// The corner buckets' allocation (one `u32` per corner, contents dead), handed on so that
+    /// the caller can reuse its already touched pages instead of faulting in fresh ones.
     pub scratch: Vec<u32>,
 }
 
@@ -540,6 +542,9 @@ fn tri_prev(c: u32) -> u32 {
 /// most [`FAST_MAX_DEG`]). Returns `None` as soon as any of this fails; the caller then runs
 /// the general path ([`match_edges`], [`split_fans`]), which this result equals otherwise.
 ///
+/// The fan takes over the allocation of `prep.deg` (its pages are already touched); on
+/// failure `prep.deg` is counted again, so the general path finds it as [`prepare`] left it.
+///
 /// One counting sort buckets the corners by their vertex (in face order within a bucket), and
 /// each bucket alone then gives both the twins and the fan: corner `j` at `v` leaves along
 /// `v → w_j` (`w_j` its next corner's vertex) and corner `i` at `v` arrives along `u_i → v`
@@ -549,23 +554,34 @@ fn tri_prev(c: u32) -> u32 {
 /// disjoint paths and cycles; one path or one cycle covering the bucket is a single fan.
 /// All random access is thus limited to one bucket and the faces around its vertex.
 pub(crate) fn match_manifold_triangles(
-    prep: &Prepared<'_>,
+    prep: &mut Prepared<'_>,
     open_at_start: bool,
 ) -> Option<ManifoldTriangles> {
     debug_assert!(prep.all_triangles);
-    let idx = &prep.indices[..];
-    let n_c = idx.len();
-    // pos[v]: inclusive prefix sum of the degrees (the end of v's bucket); the scatter below
-    // runs over the corners backwards and decrements, leaving pos[v] at the bucket's start
-    // and the corners of each bucket in face order. pos[n_v] is the total.
-    let mut pos: Vec<u32> = Vec::with_capacity(prep.deg.len() + 1);
-    let mut acc = 0u32;
-    for &d in &prep.deg {
-        acc += d;
-        pos.push(acc);
+    let deg = std::mem::take(&mut prep.deg);
+    let m = match_in_buckets(&prep.indices, deg, open_at_start);
+    if m.is_none() {
+        let mut deg = vec![0u32; prep.n_vertices as usize];
+        for &v in prep.indices.iter() {
+            deg[v as usize] += 1;
+        }
+        prep.deg = deg;
     }
-    pos.push(acc);
-    let mut bucket = vec![0u32; n_c];
+    m
+}
+
+/// Buckets the corners of triangles `idx` by their vertex with a counting sort, in face order
+/// within each bucket. `pos` holds the vertex degrees on entry and each bucket's start on
+/// return (bucket `v` ends where bucket `v + 1` starts, the last one at `idx.len()`).
+fn bucket_corners(idx: &[u32], pos: &mut [u32]) -> Vec<u32> {
+    // Inclusive prefix sums (each bucket's end); the scatter runs over the corners backwards
+    // and decrements, which leaves each bucket's start and its corners in face order.
+    let mut acc = 0u32;
+    for p in pos.iter_mut() {
+        acc += *p;
+        *p = acc;
+    }
+    let mut bucket = vec![0u32; idx.len()];
     for (f, t) in idx.chunks_exact(3).enumerate().rev() {
         let c = 3 * f as u32;
         for k in (0..3).rev() {
@@ -574,117 +590,170 @@ pub(crate) fn match_manifold_triangles(
             bucket[*p as usize] = c + k as u32;
         }
     }
+    bucket
+}
+
+/// [`match_manifold_triangles`] on the triangles `idx`, with the vertex degrees in `pos`
+/// (whose allocation becomes the fan).
+fn match_in_buckets(
+    idx: &[u32],
+    mut pos: Vec<u32>,
+    open_at_start: bool,
+) -> Option<ManifoldTriangles> {
+    let n_c = idx.len();
+    let bucket = bucket_corners(idx, &mut pos);
     // Every corner's partner is written once, from the bucket of its vertex.
     let mut partner = vec![0u32; n_c];
-    let mut fan = Vec::with_capacity(prep.deg.len());
+    let tris = idx.as_chunks::<3>().0;
+    let mut scratch = FanScratch::new(pos.len());
     let mut n_boundary = 0u32;
-    // Per entry of a bucket: w, u and the previous corner (whose edge is u -> v).
-    let mut ws = [0u32; FAST_MAX_DEG];
-    let mut us = [0u32; FAST_MAX_DEG];
-    // Hash table u -> entry index, emptied (key NONE) after each bucket.
-    const SLOTS: usize = 256;
-    let mut table = [(NONE, 0u8); SLOTS];
-    let slot = |u: u32| (u.wrapping_mul(0x9E37_79B1) >> 24) as usize;
-    let mut cps = [0u32; FAST_MAX_DEG];
-    // Clockwise neighbour (index in the bucket) of each entry, if any.
-    let mut pred = [0u8; FAST_MAX_DEG];
-    for w in pos.windows(2) {
-        let b = &bucket[w[0] as usize..w[1] as usize];
-        let d = b.len();
-        if d == 0 {
-            fan.push(NONE);
-            continue;
+    for v in 0..pos.len() {
+        let s = pos[v] as usize;
+        let e = pos.get(v + 1).map_or(n_c, |&e| e as usize);
+        // Bucket v is read before its start is overwritten by the fan of v.
+        pos[v] = if s == e {
+            NONE
+        } else {
+            let b = &bucket[s..e];
+            let (fan, n_start) = scratch.fan(b, tris, &mut partner, open_at_start)?;
+            n_boundary += n_start;
+            fan
+        };
+    }
+    Some(ManifoldTriangles {
+        partner,
+        fan: pos,
+        n_boundary,
+        scratch: bucket,
+    })
+}
+
+/// Position of the next and of the previous corner of corner `k` in its triangle (index 3 is
+/// never used).
+const NEXT: [usize; 4] = [1, 2, 0, 0];
+const PREV: [usize; 4] = [2, 0, 1, 0];
+
+/// Mask of an index into the per-bucket arrays (at most [`FAST_MAX_DEG`] entries).
+const ENTRY: usize = FAST_MAX_DEG - 1;
+
+/// Per-bucket scratch of the fast path, reused for every vertex.
+struct FanScratch {
+    /// Per entry of the bucket: its corner, `w` (its next corner's vertex), `u` (its previous
+    /// corner's vertex) and its previous corner (whose edge is `u → v`).
+    cs: [u32; FAST_MAX_DEG],
+    ws: [u32; FAST_MAX_DEG],
+    us: [u32; FAST_MAX_DEG],
+    cps: [u32; FAST_MAX_DEG],
+    /// Clockwise neighbour (index in the bucket) of each entry, if any.
+    pred: [u8; FAST_MAX_DEG],
+    /// Per input vertex `u`: 1 + the index of the bucket entry arriving from `u`, 0 if none;
+    /// all zero between buckets.
+    from: Vec<u8>,
+}
+
+impl FanScratch {
+    fn new(n_vertices: usize) -> Self {
+        FanScratch {
+            cs: [0; FAST_MAX_DEG],
+            ws: [0; FAST_MAX_DEG],
+            us: [0; FAST_MAX_DEG],
+            cps: [0; FAST_MAX_DEG],
+            pred: [0; FAST_MAX_DEG],
+            from: vec![0; n_vertices],
         }
+    }
+
+    /// The twins of the corners of bucket `b` (written to `partner`) and the vertex's fan
+    /// entry, with the number of its corners without a partner; `None` on any defect (the
+    /// scratch is then left dirty: the fast path is abandoned).
+    #[inline]
+    fn fan(
+        &mut self,
+        b: &[u32],
+        tris: &[[u32; 3]],
+        partner: &mut [u32],
+        open_at_start: bool,
+    ) -> Option<(u32, u32)> {
+        let d = b.len();
         if d > FAST_MAX_DEG {
             return None;
         }
-        for (((&c, w), u), cp) in b.iter().zip(&mut ws).zip(&mut us).zip(&mut cps) {
-            let base = c / 3 * 3;
-            let n = if c - base == 2 { base } else { c + 1 };
-            let p = if c == base { base + 2 } else { c - 1 };
-            *w = idx[n as usize];
-            *u = idx[p as usize];
-            *cp = p;
+        for (i, &c) in b.iter().enumerate() {
+            let f = c / 3;
+            let k = (c - 3 * f) as usize;
+            let t = &tris[f as usize];
+            let u = t[PREV[k]];
+            let slot = &mut self.from[u as usize];
+            if *slot != 0 {
+                // Two corners arrive from `u`: the edge `u → v` is not manifold.
+                return None;
+            }
+            *slot = i as u8 + 1;
+            let i = i & ENTRY;
+            self.cs[i] = c;
+            self.ws[i] = t[NEXT[k]];
+            self.us[i] = u;
+            self.cps[i] = 3 * f + PREV[k] as u32;
         }
-        // `is_pred`: entries that are some entry's clockwise neighbour; each may be only one.
+        // The clockwise neighbour of entry j is the entry i arriving from w_j (u_i == w_j);
+        // `is_pred`: entries that are some entry's clockwise neighbour, each only once.
         let mut is_pred = 0u64;
         let mut n_start = 0;
         let mut start = 0;
-        // The entry i with u_i == w_j, found in a small hash table of the u's (a scan of the
-        // bucket if two u's share a slot, which also catches repeated u's).
-        let mut collided = false;
-        for (i, &u) in us[..d].iter().enumerate() {
-            let s = slot(u);
-            collided |= table[s].0 != NONE;
-            table[s] = (u, i as u8);
-        }
-        for (j, (&wj, pj)) in ws[..d].iter().zip(&mut pred).enumerate() {
-            let mask = if collided {
-                let mut mask = 0u64;
-                for (k, &u) in us[..d].iter().enumerate() {
-                    mask |= u64::from(u == wj) << k;
+        for j in 0..d {
+            let j = j & ENTRY;
+            let c = self.cs[j] as usize;
+            match self.from[self.ws[j] as usize] {
+                0 => {
+                    partner[c] = NONE;
+                    n_start += 1;
+                    start = j;
                 }
-                mask
-            } else {
-                let (u, i) = table[slot(wj)];
-                u64::from(u == wj) << i
-            };
-            if mask == 0 {
-                partner[b[j] as usize] = NONE;
-                n_start += 1;
-                start = j;
-            } else if mask & (mask - 1) == 0 && is_pred & mask == 0 {
-                is_pred |= mask;
-                let i = mask.trailing_zeros() as usize;
-                *pj = i as u8;
-                partner[b[j] as usize] = cps[i];
-            } else {
-                // An edge traversed twice in one direction: not manifold.
-                return None;
+                s => {
+                    let i = (s as usize - 1) & ENTRY;
+                    if is_pred >> i & 1 != 0 {
+                        // An edge traversed twice in one direction: not manifold.
+                        return None;
+                    }
+                    is_pred |= 1 << i;
+                    self.pred[j] = i as u8;
+                    partner[c] = self.cps[i];
+                }
             }
         }
-        for &u in &us[..d] {
-            table[slot(u)].0 = NONE;
+        for &u in &self.us[..d] {
+            self.from[u as usize] = 0;
         }
         // The links form paths and cycles; walk clockwise through the one holding entry 0
         // (closed: all entries have a clockwise neighbour) or through the single path, from
         // its counter-clockwise-most entry (the one that is nobody's clockwise neighbour) to
         // `start`. It must cover the bucket.
+        let pred = |x: usize| self.pred[x & ENTRY] as usize;
         let mut count = 1;
         let out = match n_start {
             0 => {
-                let mut x = pred[0] as usize;
+                let mut x = pred(0);
                 while x != 0 && count <= d {
-                    x = pred[x] as usize;
+                    x = pred(x);
                     count += 1;
                 }
-                b[0]
+                self.cs[0]
             }
             1 => {
                 let end = (!is_pred).trailing_zeros() as usize;
                 let mut x = end;
                 while x != start && count <= d {
-                    x = pred[x] as usize;
+                    x = pred(x);
                     count += 1;
                 }
                 OPEN | if open_at_start {
-                    b[start]
+                    self.cs[start]
                 } else {
-                    tri_prev(b[end])
+                    tri_prev(self.cs[end & ENTRY])
                 }
             }
             _ => return None,
         };
-        if count != d {
-            return None;
-        }
-        fan.push(out);
-        n_boundary += n_start;
+        (count == d).then_some((out, n_start))
     }
-    Some(ManifoldTriangles {
-        partner,
-        fan,
-        n_boundary,
-        scratch: bucket,
-    })
 }

@@ -942,10 +942,72 @@ proptest! {
     }
 }
 
+/// Minimal OBJ reader: `v x y z` and `f` lines (the first number of each corner, 1-based or
+/// negative); everything else is ignored.
+fn read_simple_obj(path: &std::path::Path) -> Option<PolygonSoup> {
+    let text = std::fs::read_to_string(path).ok()?;
+    let mut pos = Vec::new();
+    let mut faces: Vec<Vec<u32>> = Vec::new();
+    for line in text.lines() {
+        let mut it = line.split_whitespace();
+        match it.next() {
+            Some("v") => {
+                let c: Vec<f64> = it.take(3).map(|x| x.parse().unwrap()).collect();
+                pos.push([c[0], c[1], c[2]]);
+            }
+            Some("f") => faces.push(
+                it.map(|t| {
+                    let i: i64 = t.split('/').next().unwrap().parse().unwrap();
+                    (if i < 0 { pos.len() as i64 + i } else { i - 1 }) as u32
+                })
+                .collect(),
+            ),
+            _ => {}
+        }
+    }
+    let polys: Vec<&[u32]> = faces.iter().map(|f| &f[..]).collect();
+    Some(PolygonSoup::from_polygons(pos, &polys))
+}
+
+/// The fast path against the general path (and the full mesh checks) on real meshes: closed
+/// ones, one with a boundary, and ones whose defects send the fast path back midway.
+#[test]
+fn shared_meshes_fast_path_equals_general() {
+    let Some(dir) = egregium_testkit::shared_meshes() else {
+        return;
+    };
+    for name in [
+        "horse_binary.ply",
+        "igea.ply",
+        "face.obj",
+        "spot.obj",
+        "cow.obj",
+        "truck.obj",
+    ] {
+        let path = dir.join(name);
+        let soup = if name.ends_with(".ply") {
+            read_simple_ply(&path)
+        } else {
+            read_simple_obj(&path)
+        };
+        let soup = soup.unwrap_or_else(|| panic!("{name}: unreadable"));
+        let (m, r) = build(&soup);
+        assert_eq!(m.n_faces(), soup.n_faces(), "{name}");
+        // cow has a non-manifold vertex, truck non-manifold edges: the general path's cases.
+        let manifold = !matches!(name, "cow.obj" | "truck.obj");
+        assert_eq!(r.is_manifold(), manifold, "{name}");
+        if soup.is_triangle_mesh() {
+            let mut prep = super::prepare(&soup, false).unwrap();
+            let fast = super::match_manifold_triangles(&mut prep, false).is_some();
+            assert_eq!(fast, manifold, "{name}: fast path taken");
+        }
+    }
+}
+
 // ----- speed (release, run with `--ignored --nocapture`) -----
 
-/// Minimal reader of a binary little-endian PLY with `float x y z` vertices and
-/// `uchar int vertex_indices` faces (the layout of igea_loop1.ply).
+/// Minimal reader of a binary little-endian PLY with `float x y z` vertices (further float
+/// properties skipped) and `uchar int vertex_indices` triangles (igea, horse).
 fn read_simple_ply(path: &std::path::Path) -> Option<PolygonSoup> {
     let bytes = std::fs::read(path).ok()?;
     let end = bytes.windows(11).position(|w| w == b"end_header\n")? + 11;
@@ -960,6 +1022,12 @@ fn read_simple_ply(path: &std::path::Path) -> Option<PolygonSoup> {
             .ok()
     };
     let (nv, nf) = (count("vertex")?, count("face")?);
+    let vertex_props = header
+        .split("element face")
+        .next()?
+        .lines()
+        .filter(|l| l.starts_with("property float"))
+        .count();
     let mut pos = Vec::with_capacity(nv);
     let mut at = end;
     let f32_at = |i: usize| f32::from_le_bytes(bytes[i..i + 4].try_into().unwrap());
@@ -969,7 +1037,7 @@ fn read_simple_ply(path: &std::path::Path) -> Option<PolygonSoup> {
             f64::from(f32_at(at + 4)),
             f64::from(f32_at(at + 8)),
         ]);
-        at += 12;
+        at += 4 * vertex_props;
     }
     let mut tris = Vec::with_capacity(nf);
     for _ in 0..nf {
@@ -983,31 +1051,72 @@ fn read_simple_ply(path: &std::path::Path) -> Option<PolygonSoup> {
     Some(PolygonSoup::from_triangles(pos, &tris))
 }
 
+/// Minor page faults of this process so far (`/proc/self/stat` field 10), if readable.
+fn minor_faults() -> Option<u64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    let rest = &stat[stat.rfind(')')? + 2..];
+    rest.split_whitespace().nth(7)?.parse().ok()
+}
+
+/// Nanoseconds this thread has run on a CPU (`/proc/thread-self/schedstat`), if readable:
+/// unlike wall time, it leaves out the waits for a CPU on a loaded machine.
+fn cpu_ns() -> Option<u64> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    s.split_whitespace().next()?.parse().ok()
+}
+
+/// Median of `v` (sorted in place).
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
 fn time_builds(name: &str, s: &PolygonSoup) {
-    let reps = 10;
-    let mut best = f64::MAX;
-    let mut best_de = f64::MAX;
+    let reps = 11;
+    let (mut t_sm, mut t_de, mut faults) = (Vec::new(), Vec::new(), Vec::new());
+    let mut cpu_sm = Vec::new();
     let mut out = None;
     for _ in 0..reps {
+        let (f0, c0) = (minor_faults(), cpu_ns());
         let t = std::time::Instant::now();
         let built = SurfaceMesh::from_soup(s).unwrap();
-        best = best.min(t.elapsed().as_secs_f64());
+        t_sm.push(t.elapsed().as_secs_f64());
+        if let (Some(a), Some(b)) = (c0, cpu_ns()) {
+            cpu_sm.push((b - a) as f64 * 1e-9);
+        }
+        if let (Some(a), Some(b)) = (f0, minor_faults()) {
+            faults.push((b - a) as f64);
+        }
         out = Some(built);
         let t = std::time::Instant::now();
         let d = DirectedEdgeMesh::from_soup(s).unwrap();
-        best_de = best_de.min(t.elapsed().as_secs_f64());
+        t_de.push(t.elapsed().as_secs_f64());
         drop(d);
     }
+    let best = t_sm.iter().copied().fold(f64::MAX, f64::min);
+    let best_de = t_de.iter().copied().fold(f64::MAX, f64::min);
     let (m, r) = out.unwrap();
     let (d, _) = DirectedEdgeMesh::from_soup(s).unwrap();
     let nf = s.n_faces() as f64;
     println!(
-        "{name}: {} faces, {} vertices; SurfaceMesh {:.1} ms, {:.1} B/face; DirectedEdgeMesh {:.1} ms, {:.1} B/face; manifold {}, χ {}",
+        "{name}: {} faces, {} vertices; SurfaceMesh best {:.1} ms, median {:.1} ms, on CPU median {:.1} ms, {:.0} page faults (median), {:.1} B/face; DirectedEdgeMesh best {:.1} ms, median {:.1} ms, {:.1} B/face; manifold {}, χ {}",
         s.n_faces(),
         s.n_vertices(),
         best * 1e3,
+        median(&mut t_sm) * 1e3,
+        if cpu_sm.is_empty() {
+            f64::NAN
+        } else {
+            median(&mut cpu_sm) * 1e3
+        },
+        if faults.is_empty() {
+            f64::NAN
+        } else {
+            median(&mut faults)
+        },
         m.connectivity_bytes() as f64 / nf,
         best_de * 1e3,
+        median(&mut t_de) * 1e3,
         d.connectivity_bytes() as f64 / nf,
         r.is_manifold(),
         m.euler_characteristic()
@@ -1050,7 +1159,8 @@ fn speed_build() {
 }
 
 /// One build of igea_loop1 for instruction counts: `EGREGIUM_BUILD=sm|de|sm-shuffled|de-shuffled`
-/// picks it; run under `valgrind --tool=callgrind --toggle-collect='*from_soup*'`.
+/// picks it; run under `valgrind --tool=callgrind --toggle-collect='*from_soup*'`. Natively
+/// (`--nocapture`) it prints the build's time and minor page faults in a fresh process.
 #[test]
 #[ignore]
 fn callgrind_build() {
@@ -1066,11 +1176,23 @@ fn callgrind_build() {
     } else {
         igea
     };
+    let (f0, c0, t) = (minor_faults(), cpu_ns(), std::time::Instant::now());
     if which.starts_with("de") {
         let (d, _) = DirectedEdgeMesh::from_soup(&s).unwrap();
         assert_eq!(d.n_faces(), s.n_faces());
     } else {
         let (m, _) = SurfaceMesh::from_soup(&s).unwrap();
         assert_eq!(m.n_faces(), s.n_faces());
+    }
+    // The first build of a process: every array is fresh memory.
+    let ms = t.elapsed().as_secs_f64() * 1e3;
+    let cpu = cpu_ns()
+        .zip(c0)
+        .map_or(f64::NAN, |(b, a)| (b - a) as f64 * 1e-6);
+    if let (Some(a), Some(b)) = (f0, minor_faults()) {
+        println!(
+            "{which}: first build {ms:.1} ms wall, {cpu:.1} ms on CPU, {} minor page faults",
+            b - a
+        );
     }
 }
