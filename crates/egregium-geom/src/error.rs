@@ -39,6 +39,51 @@ pub enum Error {
         /// What the backend reported.
         reason: String,
     },
+    /// Two matrices of one problem differ in size (e.g. `L` and `M` of [`spectrum`]).
+    ///
+    /// [`spectrum`]: crate::spectrum()
+    #[error("matrix of size {found} where {expected} was expected")]
+    MatrixSize {
+        /// The size of the first matrix.
+        expected: usize,
+        /// The size of the other.
+        found: usize,
+    },
+    /// A mass-matrix row is unusable for an eigenproblem: negative or non-finite diagonal,
+    /// or zero mass on a row whose Laplacian row is not zero.
+    #[error(
+        "row {row} of the mass matrix is negative, non-finite, or zero on a non-zero Laplacian row"
+    )]
+    InvalidMass {
+        /// The row (vertex).
+        row: usize,
+    },
+    /// More eigenpairs were requested than there are rows in connected components.
+    #[error("{requested} eigenpairs requested but the problem has only {available} rows with mass")]
+    TooManyEigenpairs {
+        /// The `k` asked for.
+        requested: usize,
+        /// The number of rows that belong to a component.
+        available: usize,
+    },
+    /// The eigensolver did not converge within its restart budget.
+    #[error("the eigensolver did not converge to {wanted} eigenpairs in {restarts} restarts")]
+    NotConverged {
+        /// The number of eigenpairs wanted on the component that failed.
+        wanted: usize,
+        /// The restarts done.
+        restarts: usize,
+    },
+    /// A triangle of the soup given to the robust Laplacian names a vertex out of range.
+    #[error("triangle {face} names vertex {vertex}, but there are only {n_vertices} vertices")]
+    VertexIndex {
+        /// The triangle.
+        face: usize,
+        /// The vertex it names.
+        vertex: u32,
+        /// The number of vertices.
+        n_vertices: usize,
+    },
     /// The soup could not be turned into a mesh (structural defect: bad offsets, index out
     /// of range, too large).
     #[error(transparent)]

@@ -34,7 +34,9 @@ pub mod factor;
 pub mod geometry;
 pub mod laplacian;
 pub mod normals;
+pub mod robust;
 pub mod sparse;
+pub mod spectrum;
 
 pub use curvature::{Curvatures, SoupCurvatures, Undefined, curvatures, soup_curvatures};
 pub use error::Error;
@@ -42,4 +44,8 @@ pub use factor::Cholesky;
 pub use geometry::{Geometry, TriangleMesh, mesh_positions};
 pub use laplacian::{MassKind, cotan_laplacian, mass_matrix, uniform_laplacian, vertex_areas};
 pub use normals::{NormalWeighting, VertexNormals, vertex_normals};
+pub use robust::{
+    RobustLaplacian, RobustOptions, RobustReport, robust_laplacian, robust_laplacian_soup,
+};
 pub use sparse::{CsrError, SparseMatrix};
+pub use spectrum::{Spectrum, SpectrumOptions, spectrum};

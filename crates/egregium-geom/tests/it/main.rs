@@ -5,6 +5,8 @@ mod analytic;
 mod bad;
 mod identities;
 mod peers;
+mod robust;
+mod spectral;
 
 use std::path::Path;
 

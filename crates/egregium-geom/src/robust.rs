@@ -1,0 +1,256 @@
+//! The robust Laplacian of Sharp and Crane 2020, "A Laplacian for Nonmanifold Triangle
+//! Meshes": the cotangent Laplacian and lumped mass of the intrinsic Delaunay triangulation
+//! of the mollified tufted cover of any triangle soup, for the meshes where the plain
+//! cotangent Laplacian fails (non-manifold edges and vertices, needles, zero-area faces,
+//! obtuse angles that make off-diagonal weights positive).
+//!
+//! Steps: (1) side lengths from the positions, (2) mollification (every length increased by
+//! the smallest ε giving each triangle the margin δ = `mollify_factor` · mean edge length),
+//! (3) the tufted cover (each triangle doubled, glued around every edge in angular order),
+//! (4) intrinsic Delaunay edge flips, (5) `L` and the barycentric lumped mass on the flipped
+//! cover, both halved because the cover holds every triangle twice. These are the steps and
+//! the defaults of robust-laplacian's `mesh_laplacian` (geometry-central's
+//! `buildTuftedLaplacian`), whose matrices these equal up to rounding.
+//!
+//! Conventions: `L` is positive semi-definite with DESIGN.md's sign (`L_ij ≤ 0` off the
+//! diagonal, `L·1 = 0`), rows indexed by the input vertices; `M` is diagonal, a third of each
+//! intrinsic triangle's area per corner, so `Σ M` is the area of the mollified triangles
+//! (Heron on the mollified lengths; flips preserve it), which exceeds the embedded area by
+//! O(ε · perimeter). Vertices in no triangle get zero rows in both.
+
+mod intrinsic;
+mod mollify;
+mod tufted;
+
+use egregium_core::PolygonSoup;
+
+use crate::Error;
+use crate::geometry::{norm, sub};
+use crate::sparse::SparseMatrix;
+use intrinsic::next;
+
+/// Settings of [`robust_laplacian`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RobustOptions {
+    /// Mollification margin relative to the mean edge length (robust-laplacian's
+    /// `mollify_factor`). Default 1e-5; 0 mollifies only triangles that violate the triangle
+    /// inequality outright.
+    pub mollify_factor: f64,
+}
+
+impl Default for RobustOptions {
+    fn default() -> Self {
+        Self {
+            mollify_factor: 1e-5,
+        }
+    }
+}
+
+/// What [`robust_laplacian`] did.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RobustReport {
+    /// Triangles skipped because two of their corners are the same vertex.
+    pub skipped_triangles: usize,
+    /// Distinct edges of the input triangles.
+    pub n_edges: usize,
+    /// Edges with more than two triangles (glued in angular order by the tufted cover).
+    pub nonmanifold_edges: usize,
+    /// Edges with one triangle.
+    pub boundary_edges: usize,
+    /// The constant ε added to every edge length by the mollification (0 when no triangle
+    /// needed it).
+    pub mollify_shift: f64,
+    /// Intrinsic edge flips done to reach the Delaunay triangulation.
+    pub flips: usize,
+    /// Whether the flips finished (every edge's cotangent weight ≥ −1e-10); false only if the
+    /// flip budget (a hundred per side) ran out, which rounding cycles could cause.
+    pub delaunay: bool,
+    /// Total area of the mollified intrinsic triangulation, `= Σ M`.
+    pub area: f64,
+}
+
+/// The robust Laplacian, its mass matrix and the report.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RobustLaplacian {
+    /// `L`, positive semi-definite, every off-diagonal entry ≤ 0.
+    pub laplacian: SparseMatrix,
+    /// `M`, diagonal (barycentric lumped mass of the intrinsic triangulation).
+    pub mass: SparseMatrix,
+    /// What was done.
+    pub report: RobustReport,
+}
+
+/// The robust Laplacian of the triangles `triangles` over `positions` (see the module docs
+/// for the method and conventions). The matrices have one row per position; a
+/// [`TriangleMesh`](crate::TriangleMesh) is passed as `(&tm.positions, geom.triangles())`,
+/// a polygon soup through [`robust_laplacian_soup`].
+///
+/// Cost: one sort of the 3F sides, linear passes, and the flips (typically a fraction of
+/// the edges).
+///
+/// # Errors
+/// [`Error::VertexIndex`] naming the first triangle with an out-of-range vertex,
+/// [`Error::NonFinitePosition`] naming the first vertex of a triangle with a NaN or
+/// infinite coordinate.
+pub fn robust_laplacian(
+    positions: &[[f64; 3]],
+    triangles: &[[u32; 3]],
+    opts: &RobustOptions,
+) -> Result<RobustLaplacian, Error> {
+    let n = positions.len();
+    let mut kept = Vec::with_capacity(triangles.len());
+    for (f, t) in triangles.iter().enumerate() {
+        if let Some(&v) = t.iter().find(|&&v| v as usize >= n) {
+            return Err(Error::VertexIndex {
+                face: f,
+                vertex: v,
+                n_vertices: n,
+            });
+        }
+        if let Some(&v) = t
+            .iter()
+            .find(|&&v| !positions[v as usize].iter().all(|c| c.is_finite()))
+        {
+            return Err(Error::NonFinitePosition { vertex: v });
+        }
+        if t[0] != t[1] && t[1] != t[2] && t[2] != t[0] {
+            kept.push(*t);
+        }
+    }
+    let mut sides: Vec<[f64; 3]> = kept
+        .iter()
+        .map(|t| {
+            let p = |k: usize| positions[t[k] as usize];
+            [
+                norm(sub(p(1), p(0))),
+                norm(sub(p(2), p(1))),
+                norm(sub(p(0), p(2))),
+            ]
+        })
+        .collect();
+    let mut cover = tufted::tufted_cover(positions, &kept, &sides);
+    let mean = mean_edge_length(&kept, &sides, cover.n_edges);
+    let eps = mollify::mollify_shift(&sides, mean, opts.mollify_factor);
+    if eps > 0.0 {
+        cover.tri.len.iter_mut().for_each(|l| *l += eps);
+        sides.iter_mut().flatten().for_each(|l| *l += eps);
+    }
+    let (flips, delaunay) = cover.tri.flip_to_delaunay(1e-10, 100 * cover.tri.len.len());
+    let (laplacian, mass, area) = assemble(n, &cover.tri);
+    Ok(RobustLaplacian {
+        laplacian,
+        mass,
+        report: RobustReport {
+            skipped_triangles: triangles.len() - kept.len(),
+            n_edges: cover.n_edges,
+            nonmanifold_edges: cover.nonmanifold_edges,
+            boundary_edges: cover.boundary_edges,
+            mollify_shift: eps,
+            flips,
+            delaunay,
+            area,
+        },
+    })
+}
+
+/// [`robust_laplacian`] of a polygon soup, fan-triangulated from each polygon's first
+/// corner (the project's loading convention); one row per soup vertex.
+///
+/// # Errors
+/// As [`robust_laplacian`], and [`Error::Mesh`] for a structurally invalid soup.
+pub fn robust_laplacian_soup(
+    soup: &PolygonSoup,
+    opts: &RobustOptions,
+) -> Result<RobustLaplacian, Error> {
+    soup.validate()?;
+    let (tris, _) = soup.fan_triangles();
+    robust_laplacian(&soup.positions, &tris, opts)
+}
+
+/// Mean length of the distinct edges (geometry-central's mean over the mesh's edges, so a
+/// non-manifold edge counts once).
+fn mean_edge_length(triangles: &[[u32; 3]], sides: &[[f64; 3]], n_edges: usize) -> f64 {
+    let mut keyed: Vec<((u32, u32), f64)> = triangles
+        .iter()
+        .zip(sides)
+        .flat_map(|(t, s)| {
+            (0..3).map(move |k| {
+                let (a, b) = (t[k], t[(k + 1) % 3]);
+                ((a.min(b), a.max(b)), s[k])
+            })
+        })
+        .collect();
+    keyed.sort_unstable_by_key(|x| x.0);
+    keyed.dedup_by(|x, y| x.0 == y.0);
+    debug_assert_eq!(keyed.len(), n_edges);
+    if keyed.is_empty() {
+        return 0.0;
+    }
+    keyed.iter().map(|e| e.1).sum::<f64>() / keyed.len() as f64
+}
+
+/// `L` and `M` of the cover on `n` vertices, halved (the cover holds every triangle twice),
+/// and the total area `Σ M`. Edges from a vertex to itself cancel in `L` and are skipped.
+fn assemble(n: usize, tri: &intrinsic::Intrinsic) -> (SparseMatrix, SparseMatrix, f64) {
+    // Off-diagonal weights keyed by (lo, hi), summed over parallel edges in one order so
+    // that both triangles get bit-identical values (exact symmetry).
+    let mut edges: Vec<(u32, u32, f64)> = Vec::with_capacity(tri.tail.len() / 2);
+    for s in 0..tri.tail.len() {
+        let g = tri.twin[s] as usize;
+        let (i, j) = (tri.tail[s], tri.tail[next(s)]);
+        if s < g && i != j {
+            edges.push((i.min(j), i.max(j), 0.5 * tri.weight(s)));
+        }
+    }
+    edges.sort_by_key(|e| (e.0, e.1));
+    edges.dedup_by(|later, kept| {
+        let same = (later.0, later.1) == (kept.0, kept.1);
+        if same {
+            kept.2 += later.2;
+        }
+        same
+    });
+    let mut entries: Vec<(u32, u32, f64)> = (0..n as u32).map(|i| (i, i, 0.0)).collect();
+    entries.extend(edges.iter().flat_map(|&(i, j, w)| [(i, j, -w), (j, i, -w)]));
+    let mut mass = vec![0.0; n];
+    let mut area = 0.0;
+    for t in 0..tri.tail.len() / 3 {
+        let a = 0.5 * tri.area(t);
+        area += a;
+        for k in 0..3 {
+            mass[tri.tail[3 * t + k] as usize] += a / 3.0;
+        }
+    }
+    (
+        csr_with_diagonal(n, entries),
+        SparseMatrix::from_diagonal(&mass),
+        area,
+    )
+}
+
+/// A CSR matrix from distinct `(row, col, value)` entries, one `(i, i, _)` per row, with
+/// each diagonal set to minus the sum of its row's other entries (so `L·1 = 0`).
+fn csr_with_diagonal(n: usize, mut entries: Vec<(u32, u32, f64)>) -> SparseMatrix {
+    entries.sort_unstable_by_key(|e| (e.0, e.1));
+    let mut row_ptr = vec![0usize; n + 1];
+    let mut col = Vec::with_capacity(entries.len());
+    let mut val = Vec::with_capacity(entries.len());
+    for &(i, j, v) in &entries {
+        col.push(j);
+        val.push(v);
+        row_ptr[i as usize + 1] += 1;
+    }
+    for i in 0..n {
+        row_ptr[i + 1] += row_ptr[i];
+        let r = row_ptr[i]..row_ptr[i + 1];
+        let off: f64 = r
+            .clone()
+            .filter(|&k| col[k] as usize != i)
+            .map(|k| val[k])
+            .sum();
+        if let Some(k) = r.clone().find(|&k| col[k] as usize == i) {
+            val[k] = -off;
+        }
+    }
+    SparseMatrix::from_parts_unchecked(n, row_ptr, col, val)
+}

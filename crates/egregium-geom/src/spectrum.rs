@@ -1,0 +1,243 @@
+//! The smallest eigenpairs of the generalized problem `L φ = λ M φ` (Laplace spectrum,
+//! "manifold harmonics"), by shift-invert block Lanczos with thick restarts.
+//!
+//! Conventions: `L` is positive semi-definite (DESIGN.md sign, as [`cotan_laplacian`] and
+//! [`robust_laplacian`] return it) and `M` a symmetric positive semi-definite mass matrix
+//! (lumped ones are diagonal); eigenvalues are ascending and ≥ 0 up to rounding, eigenvectors
+//! are M-orthonormal (`ΦᵀMΦ = I`), each with its largest-magnitude entry positive so the
+//! result is deterministic. The problem splits into the connected components of the matrices'
+//! pattern; each is solved on its own, so every zero eigenvalue (one per component) is found.
+//! Rows whose `L` and `M` rows are both zero (unreferenced vertices) belong to no component
+//! and are 0 in every eigenvector.
+//!
+//! The operator is `(L − σM)⁻¹M`, factored once per component by [`Cholesky`]; σ is slightly
+//! negative (`−shift · tr L / tr M`, scipy's `sigma = −1e-8` made scale-free) so that the
+//! factorization is definite though `L` is singular. When the rows of `L` sum to zero (a
+//! Laplacian), the constant vector is each component's exact null vector: it is taken as the
+//! first eigenvector and the Krylov basis is kept M-orthogonal to it, because its
+//! `θ = −1/σ` would otherwise limit every other Ritz pair's accuracy to `ε/|σ|`. The
+//! eigenvalues are the Rayleigh quotients `φᵀLφ / φᵀMφ` of the eigenvectors.
+//!
+//! [`cotan_laplacian`]: crate::cotan_laplacian
+//! [`robust_laplacian`]: crate::robust::robust_laplacian
+//! [`Cholesky`]: crate::Cholesky
+
+mod jacobi;
+mod lanczos;
+
+use crate::Error;
+use crate::sparse::SparseMatrix;
+
+/// Settings of [`spectrum`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SpectrumOptions {
+    /// Convergence when every wanted Ritz pair's residual `‖Op x − θx‖_M ≤ tolerance · θ`
+    /// (Op the shift-inverted operator). Default 1e-10, which leaves the eigenvalues, a
+    /// quadratic function of that residual, accurate to ~1e-14 relative.
+    pub tolerance: f64,
+    /// At most this many thick restarts per component before [`Error::NotConverged`].
+    /// Default 300.
+    pub max_restarts: usize,
+    /// Lanczos block size: eigenvalues of multiplicity up to this are found even in exact
+    /// arithmetic (meshes with symmetries have exact multiplicities). Default 6.
+    pub block_size: usize,
+    /// Relative shift: σ = −shift · tr(L)/tr(M). Default 1e-8.
+    pub shift: f64,
+}
+
+impl Default for SpectrumOptions {
+    fn default() -> Self {
+        Self {
+            tolerance: 1e-10,
+            max_restarts: 300,
+            block_size: 6,
+            shift: 1e-8,
+        }
+    }
+}
+
+/// The result of [`spectrum`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Spectrum {
+    /// The eigenvalues, ascending.
+    pub values: Vec<f64>,
+    /// `vectors[j]` is the eigenvector of `values[j]`, one entry per matrix row,
+    /// M-orthonormal.
+    pub vectors: Vec<Vec<f64>>,
+    /// Number of connected components that hold at least one row.
+    pub n_components: usize,
+    /// Thick restarts done, summed over the components.
+    pub restarts: usize,
+}
+
+/// The `k` smallest eigenpairs of `L φ = λ M φ` (see the module docs for the conventions).
+///
+/// Cost: per component one sparse Cholesky factorization and a few `k` (at least
+/// `k + 24 + block_size` per restart cycle) triangular solves.
+///
+/// # Errors
+/// - [`Error::MatrixSize`] if `m` and `l` differ in size;
+/// - [`Error::InvalidMass`] naming a row whose mass is negative or non-finite, or zero
+///   while its `L` row is not;
+/// - [`Error::TooManyEigenpairs`] if `k` exceeds the number of rows in components;
+/// - [`Error::Factorization`] if `L − σM` is not positive definite (`L` not PSD);
+/// - [`Error::NotConverged`] after `max_restarts`.
+pub fn spectrum(
+    l: &SparseMatrix,
+    m: &SparseMatrix,
+    k: usize,
+    opts: &SpectrumOptions,
+) -> Result<Spectrum, Error> {
+    let n = l.n();
+    if m.n() != n {
+        return Err(Error::MatrixSize {
+            expected: n,
+            found: m.n(),
+        });
+    }
+    let labels = components(l, m)?;
+    let n_active = labels.iter().filter(|c| c.is_some()).count();
+    if k > n_active {
+        return Err(Error::TooManyEigenpairs {
+            requested: k,
+            available: n_active,
+        });
+    }
+    let n_components = labels.iter().flatten().max().map_or(0, |c| c + 1);
+    let (tl, tm) = (
+        l.diagonal().iter().sum::<f64>(),
+        m.diagonal().iter().sum::<f64>(),
+    );
+    let sigma = if tm > 0.0 && tl > 0.0 {
+        -opts.shift * tl / tm
+    } else {
+        -opts.shift
+    };
+    let mut members: Vec<Vec<u32>> = vec![Vec::new(); n_components];
+    for (i, c) in labels.iter().enumerate() {
+        if let Some(c) = c {
+            members[*c].push(i as u32);
+        }
+    }
+    let mut pairs: Vec<(f64, Vec<f64>)> = Vec::new();
+    let mut restarts = 0;
+    for (c, rows) in members.iter().enumerate() {
+        let (lc, mc) = (submatrix(l, rows), submatrix(m, rows));
+        let plan = lanczos::Plan {
+            k: k.min(rows.len()),
+            block: opts.block_size,
+            tolerance: opts.tolerance,
+            max_restarts: opts.max_restarts,
+            seed: 0x5EED ^ (c as u64).wrapping_mul(0x9E37_79B9),
+        };
+        let locked = constant_null_vector(&lc, &mc);
+        let ritz = lanczos::largest(&lc, &mc, sigma, &locked, &plan)?;
+        restarts += ritz.restarts;
+        let found = locked.into_iter().map(|(x, _)| x).chain(ritz.vectors);
+        for x in found.take(plan.k) {
+            let lambda = lc.quadratic_form(&x) / mc.quadratic_form(&x);
+            let mut full = vec![0.0; n];
+            for (&r, xi) in rows.iter().zip(&x) {
+                full[r as usize] = *xi;
+            }
+            pairs.push((lambda, full));
+        }
+    }
+    pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
+    pairs.truncate(k);
+    let (values, vectors) = pairs
+        .into_iter()
+        .map(|(v, mut x)| {
+            normalize_sign(&mut x);
+            (v, x)
+        })
+        .unzip();
+    Ok(Spectrum {
+        values,
+        vectors,
+        n_components,
+        restarts,
+    })
+}
+
+/// The M-normalized constant vector (with `M 1`) when it is a null vector of `l` (a
+/// Laplacian: every row sums to zero, to 1e-10 of the largest diagonal entry), else nothing.
+fn constant_null_vector(l: &SparseMatrix, m: &SparseMatrix) -> Vec<(Vec<f64>, Vec<f64>)> {
+    let n = l.n();
+    let scale = l.diagonal().iter().fold(0.0f64, |a, d| a.max(d.abs()));
+    let ones = vec![1.0; n];
+    if l.matvec(&ones).iter().any(|r| r.abs() > 1e-10 * scale) {
+        return Vec::new();
+    }
+    let m1 = m.matvec(&ones);
+    let inv = 1.0 / m1.iter().sum::<f64>().sqrt();
+    vec![(vec![inv; n], m1.iter().map(|x| x * inv).collect())]
+}
+
+/// Flips `x` so that its largest-magnitude entry is positive.
+fn normalize_sign(x: &mut [f64]) {
+    let big = x
+        .iter()
+        .copied()
+        .fold(0.0f64, |a, v| if v.abs() > a.abs() { v } else { a });
+    if big < 0.0 {
+        x.iter_mut().for_each(|v| *v = -*v);
+    }
+}
+
+/// The component of every row in the union of the patterns of `l` and `m` (nonzero entries
+/// only), `None` for rows that are zero in both; components numbered by their first row.
+fn components(l: &SparseMatrix, m: &SparseMatrix) -> Result<Vec<Option<usize>>, Error> {
+    let n = l.n();
+    let nonzero = |a: &SparseMatrix, i: usize| a.row(i).1.iter().any(|&v| v != 0.0);
+    let mut labels = vec![None; n];
+    for i in 0..n {
+        let mass = m.get(i, i);
+        if !mass.is_finite() || mass < 0.0 || (mass == 0.0 && nonzero(l, i)) {
+            return Err(Error::InvalidMass { row: i });
+        }
+    }
+    let mut count = 0;
+    let mut stack = Vec::new();
+    for s in 0..n {
+        if labels[s].is_some() || !(nonzero(l, s) || nonzero(m, s)) {
+            continue;
+        }
+        labels[s] = Some(count);
+        stack.push(s);
+        while let Some(i) = stack.pop() {
+            for a in [l, m] {
+                let (c, v) = a.row(i);
+                for (&j, &x) in c.iter().zip(v) {
+                    let j = j as usize;
+                    if x != 0.0 && labels[j].is_none() {
+                        labels[j] = Some(count);
+                        stack.push(j);
+                    }
+                }
+            }
+        }
+        count += 1;
+    }
+    Ok(labels)
+}
+
+/// The principal submatrix on the ascending rows `rows` (their columns keep the order).
+fn submatrix(a: &SparseMatrix, rows: &[u32]) -> SparseMatrix {
+    let mut local = vec![u32::MAX; a.n()];
+    for (k, &r) in rows.iter().enumerate() {
+        local[r as usize] = k as u32;
+    }
+    let (mut rp, mut col, mut val) = (vec![0usize], Vec::new(), Vec::new());
+    for &r in rows {
+        let (c, v) = a.row(r as usize);
+        for (&j, &x) in c.iter().zip(v) {
+            if local[j as usize] != u32::MAX {
+                col.push(local[j as usize]);
+                val.push(x);
+            }
+        }
+        rp.push(col.len());
+    }
+    SparseMatrix::from_parts_unchecked(rows.len(), rp, col, val)
+}
