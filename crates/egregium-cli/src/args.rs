@@ -77,6 +77,13 @@ pub enum Command {
     /// colour bar. Faces that cannot be drawn (NaN corners, repeated or out-of-range
     /// indices, zero area) are skipped and counted.
     Render(crate::render_cmd::RenderArgs),
+    /// The smallest eigenvalues of the Laplace–Beltrami operator, L φ = λ M φ.
+    ///
+    /// Shift-invert block Lanczos on the cotangent Laplacian (mixed Voronoi or barycentric
+    /// mass) or on Sharp and Crane's robust Laplacian (for non-manifold and badly shaped
+    /// meshes). L is positive semi-definite, so λ ≥ 0; each connected component has its own
+    /// zero eigenvalue. With -o the M-orthonormal eigenvectors are written as CSV.
+    Spectrum(crate::spectrum_cmd::SpectrumArgs),
 }
 
 /// Arguments of `egregium info`.

@@ -69,7 +69,7 @@ impl From<WeightingArg> for NormalWeighting {
 }
 
 /// Reads a mesh (non-finite coordinates are an error) and prints the reader's warnings.
-fn load(path: &Path, format: Option<FormatArg>) -> Result<Loaded> {
+pub(crate) fn load(path: &Path, format: Option<FormatArg>) -> Result<Loaded> {
     let opts = ReadOptions {
         format: format.map(Format::from),
         ..ReadOptions::default()
@@ -91,7 +91,7 @@ fn load(path: &Path, format: Option<FormatArg>) -> Result<Loaded> {
 }
 
 /// A float as CSV text: shortest round-trip form, `nan` for NaN.
-fn num(x: f64) -> String {
+pub(crate) fn num(x: f64) -> String {
     if x.is_nan() {
         "nan".to_owned()
     } else {

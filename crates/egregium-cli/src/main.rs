@@ -11,6 +11,7 @@ mod geometry_cmds;
 mod render_cmd;
 mod report;
 mod shape_cmds;
+mod spectrum_cmd;
 
 use std::io::{self, BufWriter, Write};
 use std::process::ExitCode;
@@ -49,6 +50,7 @@ fn run(cli: Cli, out: &mut dyn Write) -> anyhow::Result<()> {
         Some(Command::Normalize(a)) => shape_cmds::normalize_cmd(&a, out),
         Some(Command::Align(a)) => shape_cmds::align_cmd(&a, out),
         Some(Command::Render(a)) => render_cmd::render(&a, out),
+        Some(Command::Spectrum(a)) => spectrum_cmd::spectrum_cmd(&a, out),
         None => commands::analyze(&AnalyzeArgs::default(), out),
     }
 }

@@ -9,6 +9,7 @@ mod geometry;
 mod info;
 mod render;
 mod shape;
+mod spectrum;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};

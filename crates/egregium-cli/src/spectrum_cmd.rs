@@ -1,0 +1,222 @@
+//! `egregium spectrum`: the smallest Laplace eigenpairs, a thin layer over egregium-geom.
+
+use std::fmt::Write as _;
+use std::io::Write;
+use std::path::PathBuf;
+
+use anyhow::{Context, Result, anyhow};
+use clap::{Args, ValueEnum};
+use egregium_geom::robust::robust_laplacian_soup;
+use egregium_geom::{
+    MassKind, RobustOptions, RobustReport, SparseMatrix, SpectrumOptions, TriangleMesh,
+    mass_matrix, spectrum,
+};
+use serde::Serialize;
+
+use crate::args::FormatArg;
+use crate::geometry_cmds::{load, num};
+
+/// Arguments of `egregium spectrum`.
+#[derive(Debug, Args)]
+pub struct SpectrumArgs {
+    /// The mesh file (.obj, .ply, .stl, .off).
+    pub file: PathBuf,
+    /// How many of the smallest eigenvalues.
+    #[arg(long, default_value_t = 10)]
+    pub k: usize,
+    /// Which Laplacian.
+    #[arg(long, value_enum, default_value_t = LaplacianArg::Cotan)]
+    pub laplacian: LaplacianArg,
+    /// Which mass matrix for the cotangent Laplacian (the robust one always uses its own
+    /// barycentric mass).
+    #[arg(long, value_enum, default_value_t = MassArg::MixedVoronoi)]
+    pub mass: MassArg,
+    /// Write the eigenvectors as CSV here (`vertex,phi0,phi1,...`, one row per input vertex
+    /// in loading order, `nan` for unreferenced vertices). Replaced if it exists.
+    #[arg(short = 'o', long = "output", value_name = "OUT.csv")]
+    pub output: Option<PathBuf>,
+    /// Print JSON on stdout (keys: input, laplacian, mass, n_vertices,
+    /// n_unreferenced_vertices, n_components, k, eigenvalues, restarts, robust).
+    #[arg(long)]
+    pub json: bool,
+    /// Read FILE as this format instead of the one its extension names.
+    #[arg(long, value_name = "FMT")]
+    pub format: Option<FormatArg>,
+}
+
+/// A Laplacian named on the command line.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum LaplacianArg {
+    /// The cotangent Laplacian of the mesh (libigl's cotmatrix, negated).
+    Cotan,
+    /// Sharp and Crane's robust Laplacian (intrinsic Delaunay on the tufted cover), for
+    /// non-manifold and badly shaped meshes.
+    Robust,
+}
+
+/// A mass matrix named on the command line.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum MassArg {
+    /// Mixed Voronoi areas (libigl's VORONOI).
+    MixedVoronoi,
+    /// A third of each face's area per corner.
+    Barycentric,
+}
+
+/// What `spectrum --json` prints.
+#[derive(Debug, Serialize)]
+struct SpectrumJson {
+    input: String,
+    laplacian: &'static str,
+    mass: &'static str,
+    n_vertices: usize,
+    n_unreferenced_vertices: usize,
+    n_components: usize,
+    k: usize,
+    eigenvalues: Vec<f64>,
+    restarts: usize,
+    robust: Option<RobustJson>,
+}
+
+/// The robust Laplacian's report.
+#[derive(Debug, Serialize)]
+struct RobustJson {
+    flips: usize,
+    nonmanifold_edges: usize,
+    boundary_edges: usize,
+    skipped_triangles: usize,
+    mollify_shift: f64,
+    area: f64,
+}
+
+impl From<&RobustReport> for RobustJson {
+    fn from(r: &RobustReport) -> Self {
+        Self {
+            flips: r.flips,
+            nonmanifold_edges: r.nonmanifold_edges,
+            boundary_edges: r.boundary_edges,
+            skipped_triangles: r.skipped_triangles,
+            mollify_shift: r.mollify_shift,
+            area: r.area,
+        }
+    }
+}
+
+/// The operator pair, how its rows map to input vertices, and the robust report.
+struct Operator {
+    l: SparseMatrix,
+    m: SparseMatrix,
+    /// Row of each input vertex (`None` when it is in no face).
+    row: Vec<Option<usize>>,
+    robust: Option<RobustReport>,
+}
+
+fn operator(
+    args: &SpectrumArgs,
+    soup: &egregium::core::PolygonSoup,
+    name: &str,
+) -> Result<Operator> {
+    let mut used = vec![false; soup.n_vertices()];
+    soup.polygons()
+        .flatten()
+        .for_each(|&v| used[v as usize] = true);
+    let row = |i: usize| used[i].then_some(i);
+    match args.laplacian {
+        LaplacianArg::Robust => {
+            let r = robust_laplacian_soup(soup, &RobustOptions::default()).map_err(named(name))?;
+            Ok(Operator {
+                l: r.laplacian,
+                m: r.mass,
+                row: (0..soup.n_vertices()).map(row).collect(),
+                robust: Some(r.report),
+            })
+        }
+        LaplacianArg::Cotan => {
+            let tm = TriangleMesh::from_soup(soup).map_err(named(name))?;
+            let g = tm.geometry().map_err(named(name))?;
+            let kind = match args.mass {
+                MassArg::MixedVoronoi => MassKind::MixedVoronoi,
+                MassArg::Barycentric => MassKind::Barycentric,
+            };
+            // Input vertex v is mesh vertex v (split fans get new ids after the input ones).
+            Ok(Operator {
+                l: g.cotan_laplacian().clone(),
+                m: mass_matrix(&g, kind),
+                row: (0..tm.n_input_vertices()).map(row).collect(),
+                robust: None,
+            })
+        }
+    }
+}
+
+/// The library error with the file name in front (one line).
+fn named(name: &str) -> impl Fn(egregium_geom::Error) -> anyhow::Error + '_ {
+    move |e| anyhow!("{name}: {e}")
+}
+
+/// `egregium spectrum`.
+pub fn spectrum_cmd(args: &SpectrumArgs, out: &mut dyn Write) -> Result<()> {
+    let name = args.file.display().to_string();
+    let loaded = load(&args.file, args.format)?;
+    let op = operator(args, &loaded.soup, &name)?;
+    let s = spectrum(&op.l, &op.m, args.k, &SpectrumOptions::default()).map_err(|e| {
+        let hint = match (&e, args.laplacian) {
+            // An indefinite cotan Laplacian (degenerate faces): the robust one is PSD.
+            (egregium_geom::Error::Factorization { .. }, LaplacianArg::Cotan) => {
+                " (try --laplacian robust)"
+            }
+            _ => "",
+        };
+        anyhow!("{name}: {e}{hint}")
+    })?;
+    if let Some(o) = &args.output {
+        let mut csv = String::from("vertex");
+        (0..s.values.len()).for_each(|j| {
+            let _ = write!(csv, ",phi{j}");
+        });
+        csv.push('\n');
+        for (v, r) in op.row.iter().enumerate() {
+            let _ = write!(csv, "{v}");
+            for x in &s.vectors {
+                let _ = write!(csv, ",{}", num(r.map_or(f64::NAN, |r| x[r])));
+            }
+            csv.push('\n');
+        }
+        std::fs::write(o, csv).with_context(|| o.display().to_string())?;
+    }
+    let (laplacian, mass) = match (args.laplacian, args.mass) {
+        (LaplacianArg::Robust, _) => ("robust", "barycentric"),
+        (LaplacianArg::Cotan, MassArg::MixedVoronoi) => ("cotan", "mixed_voronoi"),
+        (LaplacianArg::Cotan, MassArg::Barycentric) => ("cotan", "barycentric"),
+    };
+    if args.json {
+        let j = SpectrumJson {
+            input: name,
+            laplacian,
+            mass,
+            n_vertices: op.row.len(),
+            n_unreferenced_vertices: op.row.iter().filter(|r| r.is_none()).count(),
+            n_components: s.n_components,
+            k: args.k,
+            eigenvalues: s.values,
+            restarts: s.restarts,
+            robust: op.robust.as_ref().map(RobustJson::from),
+        };
+        serde_json::to_writer_pretty(&mut *out, &j)?;
+        writeln!(out)?;
+    } else {
+        writeln!(
+            out,
+            "{name}: {} smallest eigenvalues of L φ = λ M φ ({laplacian} Laplacian, {mass} mass, {} components)",
+            s.values.len(),
+            s.n_components
+        )?;
+        for (j, v) in s.values.iter().enumerate() {
+            writeln!(out, "{j:>4}  {}", num(*v))?;
+        }
+        if let Some(o) = &args.output {
+            writeln!(out, "eigenvectors -> {}", o.display())?;
+        }
+    }
+    Ok(())
+}

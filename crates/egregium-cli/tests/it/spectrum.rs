@@ -1,0 +1,106 @@
+//! `egregium spectrum`.
+
+use serde_json::Value;
+
+use crate::{CUBE_OBJ, SQUARE_WITH_STRAY_OBJ, TempDir, egregium, test_data};
+
+fn eigenvalues(j: &Value) -> Vec<f64> {
+    j["eigenvalues"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect()
+}
+
+#[test]
+fn spot_json_matches_scipy() {
+    let t = TempDir::new("spectrum-spot");
+    let spot = test_data().join("spot.obj");
+    let r = egregium(
+        t.dir(),
+        [
+            "spectrum".as_ref(),
+            spot.as_os_str(),
+            "--k".as_ref(),
+            "4".as_ref(),
+            "--json".as_ref(),
+        ],
+    )
+    .success();
+    let j = r.json();
+    for key in [
+        "input",
+        "laplacian",
+        "mass",
+        "n_vertices",
+        "n_components",
+        "eigenvalues",
+    ] {
+        assert!(j.get(key).is_some(), "{key} missing: {j}");
+    }
+    assert_eq!(j["laplacian"], "cotan");
+    assert_eq!(j["mass"], "mixed_voronoi");
+    assert_eq!(j["n_vertices"], 2930);
+    let v = eigenvalues(&j);
+    // scipy eigsh on libigl's matrices (../shared/peers/results/oracle_spot.json).
+    let scipy = [1.5918829420690657, 4.637369800372624, 6.737552428974555];
+    assert!(v[0].abs() < 1e-9);
+    for (a, b) in v[1..].iter().zip(scipy) {
+        assert!((a - b).abs() <= 1e-6 * b, "{a} vs {b}");
+    }
+}
+
+#[test]
+fn eigenvectors_csv_per_input_vertex_with_nan_for_strays() {
+    let t = TempDir::new("spectrum-csv");
+    t.write("sq.obj", SQUARE_WITH_STRAY_OBJ);
+    let r = egregium(t.dir(), ["spectrum", "sq.obj", "--k", "2", "-o", "phi.csv"]).success();
+    assert!(r.stdout.contains("eigenvectors -> phi.csv"), "{r:#?}");
+    let csv = std::fs::read_to_string(t.path("phi.csv")).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines[0], "vertex,phi0,phi1");
+    assert_eq!(lines.len(), 1 + 5);
+    assert_eq!(lines[5], "4,nan,nan");
+    // φ0 is constant, M-normalized on a unit-area square: 1 everywhere.
+    for l in &lines[1..5] {
+        let phi0: f64 = l.split(',').nth(1).unwrap().parse().unwrap();
+        assert!((phi0 - 1.0).abs() < 1e-12, "{l}");
+    }
+}
+
+#[test]
+fn robust_laplacian_on_a_cube_and_bad_requests() {
+    let t = TempDir::new("spectrum-robust");
+    t.write("cube.obj", CUBE_OBJ);
+    let r = egregium(
+        t.dir(),
+        [
+            "spectrum",
+            "cube.obj",
+            "--k",
+            "4",
+            "--laplacian",
+            "robust",
+            "--json",
+        ],
+    )
+    .success();
+    let j = r.json();
+    assert_eq!(j["laplacian"], "robust");
+    assert_eq!(j["n_components"], 1);
+    // The cube's surface area is 6: the robust mass adds nothing (no mollification needed).
+    assert!(
+        (j["robust"]["area"].as_f64().unwrap() - 6.0).abs() < 1e-12,
+        "{j}"
+    );
+    let v = eigenvalues(&j);
+    assert!(v[0].abs() < 1e-9 && v[1] > 0.1, "{v:?}");
+    // More eigenpairs than vertices: exit 2 with one line naming the file.
+    let bad = egregium(t.dir(), ["spectrum", "cube.obj", "--k", "9"]).failure();
+    assert_eq!(bad.stderr_lines().len(), 1, "{bad:#?}");
+    assert!(
+        bad.stderr.contains("cube.obj") && bad.stderr.contains("9 eigenpairs"),
+        "{bad:#?}"
+    );
+}
