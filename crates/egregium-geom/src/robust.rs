@@ -254,3 +254,64 @@ fn csr_with_diagonal(n: usize, mut entries: Vec<(u32, u32, f64)>) -> SparseMatri
     }
     SparseMatrix::from_parts_unchecked(n, row_ptr, col, val)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A grid with jittered vertices (many obtuse triangles) plus a three-page book edge.
+    fn dirty() -> (Vec<[f64; 3]>, Vec<[u32; 3]>) {
+        let soup = egregium_testkit::grid(12, 9);
+        let mut p = soup.positions.clone();
+        let mut seed = 1u64;
+        for q in p.iter_mut() {
+            for c in q.iter_mut().take(2) {
+                seed = seed
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                *c += 0.45 * ((seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5);
+            }
+        }
+        let mut t: Vec<[u32; 3]> = soup.polygons().map(|f| [f[0], f[1], f[2]]).collect();
+        let apex = p.len() as u32;
+        p.push([3.0, 3.0, 2.0]);
+        t.push([14, 15, apex]);
+        (p, t)
+    }
+
+    #[test]
+    fn flipped_cover_is_a_valid_delaunay_triangulation() {
+        let (p, t) = dirty();
+        let sides: Vec<[f64; 3]> = t
+            .iter()
+            .map(|f| {
+                let q = |k: usize| p[f[k] as usize];
+                [
+                    norm(sub(q(1), q(0))),
+                    norm(sub(q(2), q(1))),
+                    norm(sub(q(0), q(2))),
+                ]
+            })
+            .collect();
+        let mut cover = tufted::tufted_cover(&p, &t, &sides);
+        assert_eq!(cover.nonmanifold_edges, 1);
+        let area0: f64 = (0..cover.tri.tail.len() / 3)
+            .map(|f| cover.tri.area(f))
+            .sum();
+        let (flips, done) = cover.tri.flip_to_delaunay(1e-10, 1_000_000);
+        assert!(done && flips > 0, "{flips}");
+        let tri = &cover.tri;
+        for s in 0..tri.tail.len() {
+            let g = tri.twin[s] as usize;
+            // Gluing is an involution between opposite sides of one edge of equal length.
+            assert_eq!(tri.twin[g] as usize, s);
+            assert_eq!(tri.tail[g], tri.tail[next(s)]);
+            assert_eq!(tri.len[g], tri.len[s]);
+            // Every edge Delaunay.
+            assert!(tri.weight(s) >= -1e-10, "slot {s}: {}", tri.weight(s));
+        }
+        // Flips preserve the total area.
+        let area1: f64 = (0..tri.tail.len() / 3).map(|f| tri.area(f)).sum();
+        assert!((area1 - area0).abs() < 1e-12 * area0);
+    }
+}
