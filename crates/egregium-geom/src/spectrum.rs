@@ -38,8 +38,12 @@ pub struct SpectrumOptions {
     /// At most this many thick restarts per component before [`Error::NotConverged`].
     /// Default 300.
     pub max_restarts: usize,
-    /// Lanczos block size: eigenvalues of multiplicity up to this are found even in exact
-    /// arithmetic (meshes with symmetries have exact multiplicities). Default 6.
+    /// Lanczos block size: eigenvalues of multiplicity up to this are found. Meshes with
+    /// symmetries have exact multiplicities (up to 5 among the first eigenvalues of an
+    /// icosphere) which a smaller block misses: rounding does not reveal them (with block
+    /// 2 the icosphere test fails). Default 6. Block 1 (plain Lanczos, like ARPACK) is
+    /// about 5× faster on igea_loop1 (BENCHMARKS.md) and right on meshes without exact
+    /// symmetry.
     pub block_size: usize,
     /// Relative shift: σ = −shift · tr(L)/tr(M). Default 1e-8.
     pub shift: f64,
@@ -72,8 +76,11 @@ pub struct Spectrum {
 
 /// The `k` smallest eigenpairs of `L φ = λ M φ` (see the module docs for the conventions).
 ///
-/// Cost: per component one sparse Cholesky factorization and a few `k` (at least
-/// `k + 24 + block_size` per restart cycle) triangular solves.
+/// Cost: per component one sparse Cholesky factorization of `L − σM`, then one pair of
+/// triangular solves per Krylov vector: `max(2k, k + 24) + block_size` for the first cycle,
+/// about half of `24 + block_size` more per restart (a few restarts on typical meshes), plus
+/// the full reorthogonalization, `O(n · basis)` per vector. Larger blocks cost more
+/// restarts (see [`SpectrumOptions::block_size`]).
 ///
 /// # Errors
 /// - [`Error::MatrixSize`] if `m` and `l` differ in size;
