@@ -77,8 +77,8 @@ pub struct Spectrum {
 /// The `k` smallest eigenpairs of `L φ = λ M φ` (see the module docs for the conventions).
 ///
 /// Cost: per component one sparse Cholesky factorization of `L − σM`, then one pair of
-/// triangular solves per Krylov vector: `max(2k, k + 24) + block_size` for the first cycle,
-/// about half of `24 + block_size` more per restart (a few restarts on typical meshes), plus
+/// triangular solves per Krylov vector: `max(2k, k + 24) + 4 · block_size` for the first
+/// cycle, about half of `24 + 3 · block_size` more per restart (a few restarts on typical meshes), plus
 /// the full reorthogonalization, `O(n · basis)` per vector. Larger blocks cost more
 /// restarts (see [`SpectrumOptions::block_size`]).
 ///

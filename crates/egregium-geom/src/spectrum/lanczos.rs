@@ -158,7 +158,10 @@ pub(crate) fn largest(
     let n = dim;
     let factor = Cholesky::new(&l.add_scaled(-sigma, m))?;
     let b = plan.block.clamp(1, n);
-    let cap = ((2 * k).max(k + 24) + b).min(n);
+    // A block of b adds b vectors per Krylov degree: 4b more room keeps the polynomial
+    // degree per cycle high enough (with only + b, block 6 took 6 restarts on bunny_ascii
+    // instead of 2).
+    let cap = ((2 * k).max(k + 24) + 4 * b).min(n);
     let mut kr = Krylov {
         m,
         locked,
