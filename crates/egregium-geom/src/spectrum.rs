@@ -42,7 +42,7 @@ pub struct SpectrumOptions {
     /// symmetries have exact multiplicities (up to 5 among the first eigenvalues of an
     /// icosphere) which a smaller block misses: rounding does not reveal them (with block
     /// 2 the icosphere test fails). Default 6. Block 1 (plain Lanczos, like ARPACK) is
-    /// about 5× faster on igea_loop1 (BENCHMARKS.md) and right on meshes without exact
+    /// about 3× faster on igea_loop1 (BENCHMARKS.md) and right on meshes without exact
     /// symmetry.
     pub block_size: usize,
     /// Relative shift: σ = −shift · tr(L)/tr(M). Default 1e-8.
