@@ -97,23 +97,11 @@ fn unit_sphere_spectrum_converges_at_second_order() {
         let s = spectrum(&l, &m, 9, &SpectrumOptions::default()).unwrap();
         check_pairs(&l, &m, &s);
         assert!(s.values[0].abs() < 1e-10, "{}", s.values[0]);
-        let err = s
-            .values
-            .iter()
-            .zip(&exact)
-            .map(|(a, b)| (a - b).abs())
-            .fold(0.0, f64::max);
-        errors.push(err);
+        errors.push(max_error(&s.values, &exact));
     }
-    // Halving h: second-order convergence gives a slope log2(e_l / e_{l+1}) ≈ 2.
-    for w in errors.windows(2) {
-        let slope = (w[0] / w[1]).log2();
-        assert!(
-            (1.8..2.3).contains(&slope),
-            "slope {slope}, errors {errors:?}"
-        );
-    }
-    assert!(errors[2] < 0.02, "{errors:?}");
+    assert_second_order(&errors);
+    // Level 4 (2562 vertices): 0.14 % relative error measured; 0.3 % bounds it with margin.
+    assert!(errors[2] < 3e-3, "{errors:?}");
 }
 
 #[test]
@@ -130,13 +118,21 @@ fn neumann_rectangle_spectrum() {
         let s = spectrum(&l, &m, 5, &SpectrumOptions::default()).unwrap();
         check_pairs(&l, &m, &s);
         let scaled: Vec<f64> = s.values.iter().map(|v| v * f64::from(n * n)).collect();
-        let e = scaled
-            .iter()
-            .zip(&exact)
-            .map(|(a, b)| (a - b).abs() / b.max(1.0))
-            .fold(0.0, f64::max);
-        errors.push(e);
+        errors.push(max_error(&scaled, &exact));
     }
+    assert_second_order(&errors);
+}
+
+/// Largest error, absolute below 1 and relative above (the exact values span 0 to ~12).
+fn max_error(ours: &[f64], exact: &[f64]) -> f64 {
+    ours.iter()
+        .zip(exact)
+        .map(|(a, b)| (a - b).abs() / b.max(1.0))
+        .fold(0.0, f64::max)
+}
+
+/// Halving h each step: second-order convergence gives slopes log2(e_i / e_{i+1}) ≈ 2.
+fn assert_second_order(errors: &[f64]) {
     for w in errors.windows(2) {
         let slope = (w[0] / w[1]).log2();
         assert!(
