@@ -14,6 +14,7 @@ mod geometry_cmds;
 mod render_cmd;
 mod report;
 mod shape_cmds;
+mod spectrum_cmd;
 
 use std::io::{self, BufWriter, Write};
 use std::process::ExitCode;
@@ -56,6 +57,7 @@ fn run(cli: Cli, out: &mut dyn Write) -> anyhow::Result<()> {
         Some(Command::Energy(a)) => energy_cmd::energy(&a, out),
         Some(Command::Render(a)) => render_cmd::render(&a, out),
         Some(Command::Geodesic(a)) => geodesic_cmd::geodesic(&a, out),
+        Some(Command::Spectrum(a)) => spectrum_cmd::spectrum_cmd(&a, out),
         None => commands::analyze(&AnalyzeArgs::default(), out),
     }
 }

@@ -36,7 +36,9 @@ pub mod geometry;
 pub mod laplacian;
 pub mod normals;
 pub mod principal;
+pub mod robust;
 pub mod sparse;
+pub mod spectrum;
 
 pub use curvature::{Curvatures, SoupCurvatures, Undefined, curvatures, soup_curvatures};
 pub use error::Error;
@@ -51,4 +53,8 @@ pub use normals::{NormalWeighting, VertexNormals, vertex_normals};
 pub use principal::{
     ClassifyOptions, PointClass, PrincipalCurvatures, classify, point_classes, principal_curvatures,
 };
+pub use robust::{
+    RobustLaplacian, RobustOptions, RobustReport, robust_laplacian, robust_laplacian_soup,
+};
 pub use sparse::{CsrError, SparseMatrix};
+pub use spectrum::{Spectrum, SpectrumOptions, spectrum};

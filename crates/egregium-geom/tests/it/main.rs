@@ -7,6 +7,8 @@ mod geodesic;
 mod identities;
 mod peers;
 mod principal;
+mod robust;
+mod spectral;
 
 use std::path::Path;
 
