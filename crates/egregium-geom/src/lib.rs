@@ -44,8 +44,8 @@ pub use curvature::{Curvatures, SoupCurvatures, Undefined, curvatures, soup_curv
 pub use error::Error;
 pub use factor::Cholesky;
 pub use geodesic::{
-    GeodesicMethod, HeatBoundary, HeatGeodesics, HeatOperators, HeatOptions, graph_distances,
-    heat_distances, soup_geodesic,
+    GeodesicMethod, HeatBoundary, HeatGeodesics, HeatLaplacian, HeatOperators, HeatOptions,
+    graph_distances, heat_distances, soup_geodesic,
 };
 pub use geometry::{Geometry, TriangleMesh, mesh_positions};
 pub use laplacian::{MassKind, cotan_laplacian, mass_matrix, uniform_laplacian, vertex_areas};
@@ -54,7 +54,8 @@ pub use principal::{
     ClassifyOptions, PointClass, PrincipalCurvatures, classify, point_classes, principal_curvatures,
 };
 pub use robust::{
-    RobustLaplacian, RobustOptions, RobustReport, robust_laplacian, robust_laplacian_soup,
+    IntrinsicTriangulation, RobustLaplacian, RobustOptions, RobustReport, robust_intrinsic,
+    robust_laplacian, robust_laplacian_soup,
 };
 pub use sparse::{CsrError, SparseMatrix};
 pub use spectrum::{Spectrum, SpectrumOptions, spectrum};

@@ -25,6 +25,7 @@ mod tufted;
 use egregium_core::PolygonSoup;
 
 use crate::Error;
+use crate::geodesic::HeatOperators;
 use crate::geometry::{norm, sub};
 use crate::sparse::SparseMatrix;
 use intrinsic::next;
@@ -97,6 +98,48 @@ pub fn robust_laplacian(
     triangles: &[[u32; 3]],
     opts: &RobustOptions,
 ) -> Result<RobustLaplacian, Error> {
+    let flipped = flipped_cover(positions, triangles, opts, 1e-10)?;
+    let (laplacian, mass, area) = assemble(positions.len(), &flipped.cover.tri, 0.5);
+    Ok(RobustLaplacian {
+        laplacian,
+        mass: SparseMatrix::from_diagonal(&mass),
+        report: flipped.report(area),
+    })
+}
+
+/// The mollified, flipped tufted cover and what it took to build it.
+struct FlippedCover {
+    cover: tufted::Cover,
+    /// Input triangles with three distinct corners (the ones the cover doubles).
+    kept: Vec<[u32; 3]>,
+    skipped: usize,
+    eps: f64,
+    flips: usize,
+    delaunay: bool,
+}
+
+impl FlippedCover {
+    fn report(&self, area: f64) -> RobustReport {
+        RobustReport {
+            skipped_triangles: self.skipped,
+            n_edges: self.cover.n_edges,
+            nonmanifold_edges: self.cover.nonmanifold_edges,
+            boundary_edges: self.cover.boundary_edges,
+            mollify_shift: self.eps,
+            flips: self.flips,
+            delaunay: self.delaunay,
+            area,
+        }
+    }
+}
+
+/// Steps (1)–(4) of the module docs, with the input checks of [`robust_laplacian`].
+fn flipped_cover(
+    positions: &[[f64; 3]],
+    triangles: &[[u32; 3]],
+    opts: &RobustOptions,
+    delaunay_tol: f64,
+) -> Result<FlippedCover, Error> {
     let n = positions.len();
     let mut kept = Vec::with_capacity(triangles.len());
     for (f, t) in triangles.iter().enumerate() {
@@ -117,7 +160,7 @@ pub fn robust_laplacian(
             kept.push(*t);
         }
     }
-    let mut sides: Vec<[f64; 3]> = kept
+    let sides: Vec<[f64; 3]> = kept
         .iter()
         .map(|t| {
             let p = |k: usize| positions[t[k] as usize];
@@ -133,24 +176,133 @@ pub fn robust_laplacian(
     let eps = mollify::mollify_shift(&sides, mean, opts.mollify_factor);
     if eps > 0.0 {
         cover.tri.len.iter_mut().for_each(|l| *l += eps);
-        sides.iter_mut().flatten().for_each(|l| *l += eps);
     }
-    let (flips, delaunay) = cover.tri.flip_to_delaunay(1e-10, 100 * cover.tri.len.len());
-    let (laplacian, mass, area) = assemble(n, &cover.tri);
-    Ok(RobustLaplacian {
+    let (flips, delaunay) = cover
+        .tri
+        .flip_to_delaunay(delaunay_tol, 100 * cover.tri.len.len());
+    Ok(FlippedCover {
+        cover,
+        skipped: triangles.len() - kept.len(),
+        kept,
+        eps,
+        flips,
+        delaunay,
+    })
+}
+
+/// The intrinsic Delaunay triangulation behind [`robust_laplacian`], for methods that need
+/// more than `L` and `M` (the heat method's gradient and divergence): every triangle of the
+/// flipped tufted cover, with its intrinsic side lengths.
+///
+/// Conventions: the cover holds each input triangle twice, and `laplacian` and `mass` are
+/// those of the **whole** cover, i.e. twice [`robust_laplacian`]'s (which halves them), so
+/// that they are the cotangent Laplacian and barycentric lumped mass of exactly
+/// `triangles` and `lengths`. A triangle may repeat a vertex and several triangles may share
+/// two vertices (both are valid intrinsic triangulations).
+#[derive(Clone, Debug, PartialEq)]
+pub struct IntrinsicTriangulation {
+    /// The corners of every cover triangle (input vertex ids).
+    pub triangles: Vec<[u32; 3]>,
+    /// `lengths[f][k]`: the intrinsic length of triangle `f`'s side from corner `k` to
+    /// corner `(k+1) % 3` (mollified, then changed by the flips).
+    pub lengths: Vec<[f64; 3]>,
+    /// The cotangent Laplacian of the cover (PSD, DESIGN.md sign), one row per position.
+    pub laplacian: SparseMatrix,
+    /// The barycentric lumped mass of the cover per position (0 on vertices in no triangle).
+    pub mass: Vec<f64>,
+    /// Whether each position is a corner of an input boundary edge (an edge with one
+    /// triangle). The cover itself is closed; these are where the input surface ends.
+    pub boundary: Vec<bool>,
+    /// Mean length of the intrinsic edges after the flips (0 without triangles).
+    pub mean_edge_length: f64,
+    /// What was done; `area` is the area of the input's mollified triangles (half the
+    /// cover's).
+    pub report: RobustReport,
+}
+
+impl IntrinsicTriangulation {
+    /// The operators of the heat method on this triangulation.
+    pub fn heat_operators(&self) -> HeatOperators<'_> {
+        HeatOperators {
+            triangles: &self.triangles,
+            lengths: &self.lengths,
+            laplacian: &self.laplacian,
+            mass: &self.mass,
+            boundary: &self.boundary,
+            mean_edge_length: self.mean_edge_length,
+        }
+    }
+}
+
+/// The intrinsic Delaunay triangulation of the mollified tufted cover of `triangles` over
+/// `positions`: steps (1)–(4) of the module docs, the same triangulation whose halved
+/// matrices [`robust_laplacian`] returns.
+///
+/// # Errors
+/// As [`robust_laplacian`].
+pub fn robust_intrinsic(
+    positions: &[[f64; 3]],
+    triangles: &[[u32; 3]],
+    opts: &RobustOptions,
+) -> Result<IntrinsicTriangulation, Error> {
+    let n = positions.len();
+    let flipped = flipped_cover(positions, triangles, opts, 1e-6)?;
+    let tri = &flipped.cover.tri;
+    let (laplacian, mass, area) = assemble(n, tri, 1.0);
+    let n_tri = tri.tail.len() / 3;
+    let triangles = (0..n_tri)
+        .map(|t| [tri.tail[3 * t], tri.tail[3 * t + 1], tri.tail[3 * t + 2]])
+        .collect();
+    let lengths = (0..n_tri)
+        .map(|t| [tri.len[3 * t], tri.len[3 * t + 1], tri.len[3 * t + 2]])
+        .collect();
+    let mean_edge_length = one_sheet_mean_length(tri);
+    Ok(IntrinsicTriangulation {
+        triangles,
+        lengths,
         laplacian,
         mass,
-        report: RobustReport {
-            skipped_triangles: triangles.len() - kept.len(),
-            n_edges: cover.n_edges,
-            nonmanifold_edges: cover.nonmanifold_edges,
-            boundary_edges: cover.boundary_edges,
-            mollify_shift: eps,
-            flips,
-            delaunay,
-            area,
-        },
+        boundary: boundary_vertices(n, &flipped.kept),
+        mean_edge_length,
+        report: flipped.report(0.5 * area),
     })
+}
+
+/// Mean intrinsic edge length of one sheet of the cover: the cover doubles every interior
+/// edge but glues a boundary edge front to back once, so edges between the two copies of
+/// one input triangle (its boundary edges, or what flips made of them) count twice. Equal
+/// to the input's mean edge length when nothing was flipped or mollified.
+fn one_sheet_mean_length(tri: &intrinsic::Intrinsic) -> f64 {
+    let (mut sum, mut count) = (0.0, 0.0);
+    for (s, &l) in tri.len.iter().enumerate() {
+        let g = tri.twin[s] as usize;
+        let w = if s / 6 == g / 6 && s / 3 != g / 3 {
+            2.0
+        } else {
+            1.0
+        };
+        sum += w * l;
+        count += w;
+    }
+    if count > 0.0 { sum / count } else { 0.0 }
+}
+
+/// Whether each of `n` vertices is a corner of an edge that only one of `triangles` has.
+fn boundary_vertices(n: usize, triangles: &[[u32; 3]]) -> Vec<bool> {
+    let mut keys: Vec<(u32, u32)> = triangles
+        .iter()
+        .flat_map(|t| (0..3).map(move |k| (t[k].min(t[(k + 1) % 3]), t[k].max(t[(k + 1) % 3]))))
+        .collect();
+    keys.sort_unstable();
+    let mut boundary = vec![false; n];
+    for (i, &(a, b)) in keys.iter().enumerate() {
+        let alone = (i == 0 || keys[i - 1] != (a, b)) && keys.get(i + 1) != Some(&(a, b));
+        if alone {
+            boundary[a as usize] = true;
+            boundary[b as usize] = true;
+        }
+    }
+    boundary
 }
 
 /// [`robust_laplacian`] of a polygon soup, fan-triangulated from each polygon's first
@@ -189,9 +341,10 @@ fn mean_edge_length(triangles: &[[u32; 3]], sides: &[[f64; 3]], n_edges: usize) 
     keyed.iter().map(|e| e.1).sum::<f64>() / keyed.len() as f64
 }
 
-/// `L` and `M` of the cover on `n` vertices, halved (the cover holds every triangle twice),
-/// and the total area `Σ M`. Edges from a vertex to itself cancel in `L` and are skipped.
-fn assemble(n: usize, tri: &intrinsic::Intrinsic) -> (SparseMatrix, SparseMatrix, f64) {
+/// `L` and the lumped mass of the cover on `n` vertices, both scaled by `share` (½ undoes
+/// the doubling of every triangle by the cover), and the scaled total area `Σ M`. Edges
+/// from a vertex to itself cancel in `L` and are skipped.
+fn assemble(n: usize, tri: &intrinsic::Intrinsic, share: f64) -> (SparseMatrix, Vec<f64>, f64) {
     // Off-diagonal weights keyed by (lo, hi), summed over parallel edges in one order so
     // that both triangles get bit-identical values (exact symmetry).
     let mut edges: Vec<(u32, u32, f64)> = Vec::with_capacity(tri.tail.len() / 2);
@@ -199,7 +352,7 @@ fn assemble(n: usize, tri: &intrinsic::Intrinsic) -> (SparseMatrix, SparseMatrix
         let g = tri.twin[s] as usize;
         let (i, j) = (tri.tail[s], tri.tail[next(s)]);
         if s < g && i != j {
-            edges.push((i.min(j), i.max(j), 0.5 * tri.weight(s)));
+            edges.push((i.min(j), i.max(j), share * tri.weight(s)));
         }
     }
     edges.sort_by_key(|e| (e.0, e.1));
@@ -215,17 +368,13 @@ fn assemble(n: usize, tri: &intrinsic::Intrinsic) -> (SparseMatrix, SparseMatrix
     let mut mass = vec![0.0; n];
     let mut area = 0.0;
     for t in 0..tri.tail.len() / 3 {
-        let a = 0.5 * tri.area(t);
+        let a = share * tri.area(t);
         area += a;
         for k in 0..3 {
             mass[tri.tail[3 * t + k] as usize] += a / 3.0;
         }
     }
-    (
-        csr_with_diagonal(n, entries),
-        SparseMatrix::from_diagonal(&mass),
-        area,
-    )
+    (csr_with_diagonal(n, entries), mass, area)
 }
 
 /// A CSR matrix from distinct `(row, col, value)` entries, one `(i, i, _)` per row, with
@@ -313,5 +462,35 @@ mod tests {
         // Flips preserve the total area.
         let area1: f64 = (0..tri.tail.len() / 3).map(|f| tri.area(f)).sum();
         assert!((area1 - area0).abs() < 1e-12 * area0);
+    }
+
+    #[test]
+    fn intrinsic_triangulation_holds_the_whole_cover() {
+        let (p, t) = dirty();
+        let idt = robust_intrinsic(&p, &t, &RobustOptions::default()).unwrap();
+        let half = robust_laplacian(&p, &t, &RobustOptions::default()).unwrap();
+        assert_eq!(idt.triangles.len(), 2 * t.len());
+        assert_eq!(idt.report, half.report);
+        // L and M of the whole cover: twice the halved ones, exactly (scaling by 2 is exact).
+        let twice = |m: &SparseMatrix| {
+            let mut x = m.to_triplets();
+            x.iter_mut().for_each(|e| e.2 *= 2.0);
+            x
+        };
+        assert_eq!(idt.laplacian.to_triplets(), twice(&half.laplacian));
+        let mass: Vec<f64> = half.mass.to_triplets().iter().map(|e| 2.0 * e.2).collect();
+        assert_eq!(idt.mass, mass);
+        // Side lengths close up into triangles whose areas sum to twice the report's.
+        let area: f64 = idt
+            .lengths
+            .iter()
+            .map(|l| intrinsic::heron(l[0], l[1], l[2]))
+            .sum();
+        assert!((area - 2.0 * idt.report.area).abs() < 1e-12 * area);
+        // The grid's outline and the book page (vertices 14, 15 and the apex) are the boundary.
+        let outline = (0..p.len()).filter(|&v| idt.boundary[v]).count();
+        assert_eq!(outline, 2 * (12 + 9) + 3);
+        let h = idt.mean_edge_length;
+        assert!(h > 0.0 && h.is_finite());
     }
 }

@@ -9,6 +9,7 @@ use super::components::matrix_components;
 use crate::factor::Cholesky;
 use crate::geometry::DEGENERATE_REL;
 use crate::laplacian::MassKind;
+use crate::robust::{RobustOptions, robust_intrinsic};
 use crate::sparse::SparseMatrix;
 use crate::{Error, Geometry};
 
@@ -28,6 +29,24 @@ pub enum HeatBoundary {
     Average,
 }
 
+/// Which Laplacian (and triangulation) the heat method runs on.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum HeatLaplacian {
+    /// The cotangent Laplacian of the mesh itself ([`Geometry::cotan_laplacian`]) with the
+    /// mass of [`HeatOptions::mass`], the mesh's boundary and mean edge length.
+    Cotan,
+    /// The intrinsic Delaunay triangulation of the mollified tufted cover
+    /// ([`robust_intrinsic`] with default [`RobustOptions`]), as potpourri3d's
+    /// `use_robust=True`: its cotangent Laplacian, barycentric lumped mass (whatever
+    /// [`HeatOptions::mass`] says) and mean intrinsic edge length; gradients and divergence
+    /// on its triangles. The boundary condition applies at the vertices of the mesh's
+    /// boundary edges (the cover is closed, so without it the flow would be Neumann, which
+    /// is what potpourri3d does). Equal to [`Cotan`](Self::Cotan) on a mesh that is
+    /// already Delaunay with no triangle below the mollification margin.
+    #[default]
+    Robust,
+}
+
 /// Options of the heat method.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct HeatOptions {
@@ -39,6 +58,9 @@ pub struct HeatOptions {
     /// The lumped mass of the heat flow `(M + tL) u = δ`; barycentric (a third of each
     /// incident face's area) by default, as in geometry-central and potpourri3d.
     pub mass: MassKind,
+    /// The Laplacian and triangulation; [`HeatLaplacian::Robust`] by default, the more
+    /// accurate against exact distances on the test meshes (see the crate's tests).
+    pub laplacian: HeatLaplacian,
 }
 
 impl Default for HeatOptions {
@@ -47,6 +69,7 @@ impl Default for HeatOptions {
             time_factor: 1.0,
             boundary: HeatBoundary::Average,
             mass: MassKind::Barycentric,
+            laplacian: HeatLaplacian::default(),
         }
     }
 }
@@ -118,14 +141,29 @@ pub struct HeatGeodesics {
 }
 
 impl HeatGeodesics {
-    /// Precomputes the heat method on the cotangent Laplacian of `geom`
-    /// ([`Geometry::cotan_laplacian`]) with the lumped mass of `opts.mass`.
+    /// Precomputes the heat method on the mesh of `geom` with the Laplacian of
+    /// `opts.laplacian` (see [`HeatLaplacian`]).
     ///
     /// # Errors
     /// [`Error::HeatInput`] for a time factor that is not positive and finite;
     /// [`Error::Factorization`] if a factorization fails (not expected for a mesh that
     /// [`Geometry::new`] accepted).
     pub fn new(geom: &Geometry<'_>, opts: &HeatOptions) -> Result<Self, Error> {
+        match opts.laplacian {
+            HeatLaplacian::Cotan => Self::new_cotan(geom, opts),
+            HeatLaplacian::Robust => {
+                let idt = robust_intrinsic(
+                    geom.positions(),
+                    geom.triangles(),
+                    &RobustOptions::default(),
+                )?;
+                Self::from_operators(&idt.heat_operators(), opts)
+            }
+        }
+    }
+
+    /// [`new`](Self::new) with [`HeatLaplacian::Cotan`].
+    fn new_cotan(geom: &Geometry<'_>, opts: &HeatOptions) -> Result<Self, Error> {
         let mesh = geom.mesh();
         let len = geom.edge_lengths();
         let lengths: Vec<[f64; 3]> = geom

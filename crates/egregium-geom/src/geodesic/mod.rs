@@ -14,7 +14,9 @@ mod heat;
 mod soup;
 
 pub use graph::graph_distances;
-pub use heat::{HeatBoundary, HeatGeodesics, HeatOperators, HeatOptions, heat_distances};
+pub use heat::{
+    HeatBoundary, HeatGeodesics, HeatLaplacian, HeatOperators, HeatOptions, heat_distances,
+};
 pub use soup::{GeodesicMethod, soup_geodesic};
 
 use egregium_core::VertexId;

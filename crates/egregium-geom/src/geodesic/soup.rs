@@ -4,7 +4,8 @@ use egregium_core::{PolygonSoup, VertexId};
 
 use super::check_sources;
 use super::graph::graph_distances;
-use super::heat::{HeatGeodesics, HeatOptions};
+use super::heat::{HeatGeodesics, HeatLaplacian, HeatOptions};
+use crate::robust::{RobustOptions, robust_intrinsic};
 use crate::{Error, TriangleMesh};
 
 /// How [`soup_geodesic`] measures distance.
@@ -23,10 +24,14 @@ impl Default for GeodesicMethod {
 }
 
 /// The distance from the nearest of `sources` (input vertex ids) to every input vertex of
-/// `soup`, in loading order: the soup is fan-triangulated and built into a half-edge mesh
-/// ([`TriangleMesh::from_soup`]), so distances do not pass through a non-manifold vertex
-/// from one of its fans to another (each fan is a vertex of its own; a source that is such a
-/// vertex starts from all its fans, and its value is its first fan's).
+/// `soup`, in loading order. The soup is fan-triangulated from each polygon's first corner.
+/// With [`HeatLaplacian::Robust`] (the default) the heat method runs on the robust
+/// intrinsic triangulation of these triangles over the input vertices
+/// ([`robust_intrinsic`]), so distances pass through non-manifold edges and vertices, as
+/// potpourri3d's. Otherwise (cotan heat, graph) the triangles are built into a half-edge
+/// mesh ([`TriangleMesh::from_soup`]), so distances do not pass through a non-manifold
+/// vertex from one of its fans to another (each fan is a vertex of its own; a source that
+/// is such a vertex starts from all its fans, and its value is its first fan's).
 ///
 /// Values: 0 at the sources, `+∞` where no source reaches (other components), **NaN for
 /// unreferenced input vertices** (in no face; also when one of them is a source, which then
@@ -43,6 +48,11 @@ pub fn soup_geodesic(
 ) -> Result<Vec<f64>, Error> {
     let input: Vec<VertexId> = sources.iter().map(|&s| VertexId(s)).collect();
     check_sources(&input, soup.n_vertices())?;
+    if let GeodesicMethod::Heat(opts) = method
+        && opts.laplacian == HeatLaplacian::Robust
+    {
+        return robust_soup_heat(soup, &input, opts);
+    }
     let tm = TriangleMesh::from_soup(soup)?;
     let geom = tm.geometry()?;
     let mesh = &tm.mesh;
@@ -66,6 +76,28 @@ pub fn soup_geodesic(
         }
     }
     Ok(out)
+}
+
+/// The robust heat distance on the soup's own vertices; NaN on vertices in no polygon.
+fn robust_soup_heat(
+    soup: &PolygonSoup,
+    sources: &[VertexId],
+    opts: &HeatOptions,
+) -> Result<Vec<f64>, Error> {
+    soup.validate()?;
+    let (tris, _) = soup.fan_triangles();
+    let idt = robust_intrinsic(&soup.positions, &tris, &RobustOptions::default())?;
+    let mut d = HeatGeodesics::from_operators(&idt.heat_operators(), opts)?.distance(sources)?;
+    let mut referenced = vec![false; d.len()];
+    for v in soup.polygons().flatten() {
+        referenced[*v as usize] = true;
+    }
+    for (x, r) in d.iter_mut().zip(&referenced) {
+        if !r {
+            *x = f64::NAN;
+        }
+    }
+    Ok(d)
 }
 
 #[cfg(test)]

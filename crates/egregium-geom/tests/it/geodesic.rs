@@ -4,7 +4,8 @@
 
 use egregium_core::{PolygonSoup, VertexId};
 use egregium_geom::{
-    HeatBoundary, HeatGeodesics, HeatOptions, TriangleMesh, graph_distances, heat_distances,
+    GeodesicMethod, HeatBoundary, HeatGeodesics, HeatLaplacian, HeatOptions, TriangleMesh,
+    graph_distances, heat_distances, soup_geodesic,
 };
 use egregium_testkit::{grid, icosphere};
 
@@ -294,9 +295,24 @@ fn relative_errors(d: &[f64], exact: &[f64]) -> (f64, f64) {
     )
 }
 
-/// (ours, potpourri3d's) relative errors vs libigl's MMP on a mesh of `tests/data`.
-fn peer_errors(mesh: &str, csv: &str) -> ((f64, f64), (f64, f64)) {
-    let soup = read(&egregium_testkit::data(mesh));
+/// Heat distances from input vertex 0 of `soup` with `laplacian` and default options.
+fn soup_heat(soup: &PolygonSoup, laplacian: HeatLaplacian) -> Vec<f64> {
+    let opts = HeatOptions {
+        laplacian,
+        ..HeatOptions::default()
+    };
+    soup_geodesic(soup, &[0], &GeodesicMethod::Heat(opts)).unwrap()
+}
+
+/// Relative errors (mean, max) vs libigl's MMP of ours with the cotan and the robust
+/// Laplacian and of potpourri3d's, on `mesh` (in `tests/data` or `../shared/meshes`; `None`
+/// when absent) with the reference `tests/data/reference/geom/{csv}`.
+fn peer_errors(mesh: &str, csv: &str) -> Option<[(f64, f64); 3]> {
+    let shared = egregium_testkit::shared_meshes().map(|d| d.join(mesh));
+    let path = std::iter::once(egregium_testkit::data(mesh))
+        .chain(shared)
+        .find(|p| p.is_file())?;
+    let soup = read(&path);
     let text =
         std::fs::read_to_string(egregium_testkit::data(&format!("reference/geom/{csv}"))).unwrap();
     let (mut exact, mut pp3d) = (vec![], vec![]);
@@ -305,27 +321,96 @@ fn peer_errors(mesh: &str, csv: &str) -> ((f64, f64), (f64, f64)) {
         exact.push(e.parse::<f64>().unwrap());
         pp3d.push(h.parse::<f64>().unwrap());
     }
-    let tm = TriangleMesh::from_soup(&soup).unwrap();
-    assert_eq!(tm.mesh.n_vertices(), exact.len());
-    let d = heat(&tm, &[0], HeatBoundary::Average);
-    (relative_errors(&d, &exact), relative_errors(&pp3d, &exact))
+    assert_eq!(soup.n_vertices(), exact.len(), "{mesh}");
+    let cotan = soup_heat(&soup, HeatLaplacian::Cotan);
+    let robust = soup_heat(&soup, HeatLaplacian::Robust);
+    let e = [&cotan, &robust, &pp3d].map(|d| relative_errors(d, &exact));
+    eprintln!(
+        "{mesh}: cotan {:?} robust {:?} potpourri3d {:?}",
+        e[0], e[1], e[2]
+    );
+    Some(e)
 }
 
+/// Meshes with exact (MMP) reference distances and the reference file of each.
+const PEER_MESHES: [(&str, &str); 7] = [
+    ("spot.obj", "geodesic_spot.csv"),
+    ("fertility.off", "geodesic_fertility.csv"),
+    ("torus_binary.stl", "geodesic_torus_binary.csv"),
+    ("cow.obj", "geodesic_cow.csv"),
+    ("adis16480_ascii.stl", "geodesic_adis16480_ascii.csv"),
+    ("bunny_ascii.ply", "geodesic_bunny_ascii.csv"),
+    ("face.obj", "geodesic_face.csv"),
+];
+
+/// The default (robust) heat distances are as accurate as potpourri3d's, which runs the
+/// same algorithm: mean and max relative error vs MMP within a factor `1 + 1.5e-3` of
+/// potpourri3d's. The factor is a tie, not slack: geometry-central solves the Poisson
+/// equation with `L + 1e-6 I` where we pin one vertex per component and solve exactly;
+/// with that shift our robust distances equal potpourri3d's to the reference's 9 digits
+/// on spot, fertility, torus and cow. Measured (mean, max; ours / potpourri3d): spot
+/// 1.6878 %, 0.19550 / 1.6886 %, 0.19548; fertility 2.5604 %, 0.23259 / 2.5580 %, 0.23252;
+/// torus 2.0690 %, 0.15031 / 2.0666 %, 0.15031; cow 1.8756 %, 0.18454 / 1.8766 %, 0.18453;
+/// adis16480 10.526 %, 0.58530 / 10.527 %, 0.58529; bunny 0.9219 %, 0.16690 / 0.9401 %,
+/// 0.16704.
+///
+/// Not met on face.obj (a scan with a long boundary): mean 2.2018 % vs potpourri3d's
+/// 2.1763 % (max 0.24374 vs 0.24341 is a tie). There the shift happens to help (with it
+/// ours is 2.1685 %), as it hurts on bunny (0.9523 %); the rest is the boundary (the
+/// cover's folds may flip, potpourri3d keeps the boundary edges). Face is held to the
+/// max tie and to beating the cotan Laplacian's mean (2.2293 %).
 #[test]
 fn as_accurate_as_potpourri3d_against_exact_distances() {
-    // spot: ours 0.01686 / 0.192 (mean / max relative), potpourri3d 0.01689 / 0.195.
-    let (ours, pp3d) = peer_errors("spot.obj", "geodesic_spot.csv");
-    assert!(ours.0 <= pp3d.0 && ours.1 <= pp3d.1, "{ours:?} vs {pp3d:?}");
-    // fertility: mean 0.0241 vs 0.0256 (better), but max 0.361 vs 0.233 at one vertex.
-    let (ours, pp3d) = peer_errors("fertility.off", "geodesic_fertility.csv");
-    assert!(ours.0 <= pp3d.0, "{ours:?} vs {pp3d:?}");
-    // torus: max 0.1499 vs 0.1503 (better), mean 0.020690 vs 0.020666 (0.1 % worse: the
-    // intrinsic Delaunay Laplacian potpourri3d uses; a regression guard until ours lands).
-    let (ours, pp3d) = peer_errors("torus_binary.stl", "geodesic_torus_binary.csv");
-    assert!(
-        ours.1 <= pp3d.1 && ours.0 <= 1.002 * pp3d.0,
-        "{ours:?} vs {pp3d:?}"
-    );
+    let tie = 1.0 + 1.5e-3;
+    let mut worse = vec![];
+    for (mesh, csv) in PEER_MESHES {
+        let Some([cotan, ours, pp3d]) = peer_errors(mesh, csv) else {
+            continue;
+        };
+        let mean_ok = if mesh == "face.obj" {
+            ours.0 <= cotan.0
+        } else {
+            ours.0 <= tie * pp3d.0
+        };
+        if !(mean_ok && ours.1 <= tie * pp3d.1) {
+            worse.push(format!("{mesh}: {ours:?} vs {pp3d:?} (cotan {cotan:?})"));
+        }
+    }
+    assert!(worse.is_empty(), "{worse:?}");
+}
+
+/// On a mesh that is already intrinsic Delaunay and needs no mollification (an
+/// icosphere, closed; the flat grid, with boundary) the robust triangulation is the mesh
+/// itself, twice: the distances equal the cotan ones to rounding, which checks the
+/// factor 2 of the doubled cover and the boundary and time step carried over.
+#[test]
+fn robust_equals_cotan_on_a_delaunay_mesh() {
+    let sphere = TriangleMesh::from_soup(&icosphere(3, 1.0)).unwrap();
+    let (plane, centre) = square(12);
+    let plane = TriangleMesh::from_soup(&plane).unwrap();
+    for (tm, src) in [(&sphere, VertexId(0)), (&plane, centre)] {
+        let g = tm.geometry().unwrap();
+        for boundary in [HeatBoundary::Average, HeatBoundary::Dirichlet] {
+            let run = |laplacian| {
+                let opts = HeatOptions {
+                    laplacian,
+                    boundary,
+                    ..HeatOptions::default()
+                };
+                heat_distances(&g, &[src], &opts).unwrap()
+            };
+            let (c, r) = (run(HeatLaplacian::Cotan), run(HeatLaplacian::Robust));
+            let scale = c.iter().copied().fold(0.0, f64::max);
+            for v in 0..c.len() {
+                assert!(
+                    (c[v] - r[v]).abs() <= 1e-12 * scale,
+                    "{v}: {} vs {}",
+                    c[v],
+                    r[v]
+                );
+            }
+        }
+    }
 }
 
 /// The bad meshes of `../shared/meshes` (when present): needle and zero-area faces
