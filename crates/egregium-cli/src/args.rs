@@ -96,8 +96,9 @@ pub enum Command {
     /// Geodesic distances from source vertices as CSV: `vertex,distance`.
     ///
     /// One row per vertex of the file, in loading order. `--method heat` (default) is the
-    /// heat method of Crane et al. on the cotangent Laplacian (time step t = m·h², the
-    /// average of the Neumann and Dirichlet heat on meshes with boundary); `--method graph`
+    /// heat method of Crane et al. on the robust intrinsic Delaunay Laplacian (`--laplacian
+    /// cotan` for the mesh's own; time step t = m·h², the average of the Neumann and
+    /// Dirichlet heat on meshes with boundary); `--method graph`
     /// the exact shortest paths along the edges. Vertices no source reaches (other
     /// components) are `inf`, unreferenced vertices `nan`.
     Geodesic(crate::geodesic_cmd::GeodesicArgs),

@@ -7,7 +7,7 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
-use egregium_geom::{GeodesicMethod, HeatBoundary, HeatOptions, soup_geodesic};
+use egregium_geom::{GeodesicMethod, HeatBoundary, HeatLaplacian, HeatOptions, soup_geodesic};
 use serde::Serialize;
 
 use crate::args::FormatArg;
@@ -30,6 +30,9 @@ pub struct GeodesicArgs {
     /// Heat method: the boundary condition of the heat flow on meshes with boundary.
     #[arg(long, value_enum, default_value_t = BoundaryArg::Average)]
     pub boundary: BoundaryArg,
+    /// Heat method: the Laplacian, robust (intrinsic Delaunay, as potpourri3d) or cotan.
+    #[arg(long, value_enum, default_value_t = LaplacianArg::Robust)]
+    pub laplacian: LaplacianArg,
     /// Write the per-vertex CSV here (replaced if it exists) instead of to stdout.
     #[arg(short = 'o', long = "output", value_name = "OUT.csv")]
     pub output: Option<PathBuf>,
@@ -45,7 +48,7 @@ pub struct GeodesicArgs {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum MethodArg {
-    /// The heat method (Crane et al. 2013) on the cotangent Laplacian.
+    /// The heat method (Crane et al. 2013).
     Heat,
     /// Exact shortest paths along the mesh edges (Dijkstra).
     Graph,
@@ -62,6 +65,15 @@ pub enum BoundaryArg {
     Dirichlet,
 }
 
+/// A heat-method Laplacian named on the command line.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum LaplacianArg {
+    /// The intrinsic Delaunay triangulation of the mollified tufted cover (Sharp and Crane).
+    Robust,
+    /// The cotangent Laplacian of the mesh itself.
+    Cotan,
+}
+
 impl GeodesicArgs {
     /// The library's method and options.
     pub fn method(&self) -> GeodesicMethod {
@@ -73,6 +85,10 @@ impl GeodesicArgs {
                     BoundaryArg::Average => HeatBoundary::Average,
                     BoundaryArg::Neumann => HeatBoundary::Neumann,
                     BoundaryArg::Dirichlet => HeatBoundary::Dirichlet,
+                },
+                laplacian: match self.laplacian {
+                    LaplacianArg::Robust => HeatLaplacian::Robust,
+                    LaplacianArg::Cotan => HeatLaplacian::Cotan,
                 },
                 ..HeatOptions::default()
             }),

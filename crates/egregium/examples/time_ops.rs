@@ -22,7 +22,8 @@ fn time<T>(runs: usize, mut f: impl FnMut() -> T) -> (f64, f64) {
     (t[t.len() / 2], t[0])
 }
 
-/// The heat-method precomputation (Geometry, L, M, the factorizations) and one query from
+/// The heat-method precomputation with the default (robust) Laplacian: Geometry, the
+/// intrinsic Delaunay cover, its L and M, the factorizations; and one query from
 /// vertex 0: the comparison with potpourri3d's `MeshHeatMethodDistanceSolver`.
 fn time_geodesic(
     tm: &egregium_geom::TriangleMesh,

@@ -82,6 +82,45 @@ fn heat_distances_of_spot_to_file_and_json() {
     assert_eq!(max, d.iter().copied().fold(0.0, f64::max));
 }
 
+/// `--laplacian cotan` and the default robust one: both close to MMP on spot, different
+/// (spot is not intrinsic Delaunay), and an unknown name is refused.
+#[test]
+fn heat_laplacian_choice() {
+    let t = TempDir::new("geodesic-laplacian");
+    let spot = test_data().join("spot.obj");
+    let run = |extra: &[&str]| {
+        let mut a: Vec<&std::ffi::OsStr> = vec![
+            "geodesic".as_ref(),
+            spot.as_os_str(),
+            "--source".as_ref(),
+            "0".as_ref(),
+        ];
+        a.extend(extra.iter().map(std::ffi::OsStr::new));
+        let r = egregium(t.dir(), a).success();
+        distances(&r.stdout)
+            .iter()
+            .map(|x| x.parse::<f64>().unwrap())
+            .collect::<Vec<f64>>()
+    };
+    let robust = run(&[]);
+    assert_eq!(robust, run(&["--laplacian", "robust"]));
+    let cotan = run(&["--laplacian", "cotan"]);
+    assert_ne!(robust, cotan);
+    for d in [&robust, &cotan] {
+        assert_eq!(d.len(), 2930);
+        assert!((d[1] - 0.98406188).abs() < 0.03, "{}", d[1]);
+    }
+    let bad = [
+        "geodesic".as_ref(),
+        spot.as_os_str(),
+        "--source".as_ref(),
+        "0".as_ref(),
+        "--laplacian".as_ref(),
+        "uniform".as_ref(),
+    ];
+    egregium(t.dir(), bad).failure();
+}
+
 #[test]
 fn bad_sources_fail_with_one_line() {
     let t = TempDir::new("geodesic-bad");
