@@ -239,6 +239,48 @@ fn other_components_are_unreachable() {
     assert!(d[n as usize..].iter().all(|x| *x == f64::INFINITY));
 }
 
+/// Two squares touching at one corner (a non-manifold vertex): the robust heat method
+/// (on the soup's own vertices) reaches the second square through the shared corner, the
+/// cotan one (on the half-edge mesh, which splits that vertex into two fans) does not.
+#[test]
+fn robust_heat_passes_through_a_nonmanifold_vertex() {
+    let (a, _) = square(8);
+    let n = a.positions.len() as u32;
+    let corner = n - 1;
+    let mut positions = a.positions.clone();
+    positions.extend(a.positions.iter().map(|p| [p[0] + 2.0, p[1] + 2.0, p[2]]));
+    assert_eq!(positions[corner as usize], positions[n as usize]);
+    let shift = |v: u32| if v == 0 { corner } else { v + n };
+    let mut tris: Vec<[u32; 3]> = (0..a.n_faces())
+        .map(|f| [a.polygon(f)[0], a.polygon(f)[1], a.polygon(f)[2]])
+        .collect();
+    let second: Vec<[u32; 3]> = tris.iter().map(|t| t.map(shift)).collect();
+    tris.extend(second);
+    let soup = PolygonSoup::from_triangles(positions, &tris);
+    let far = (2 * n - 1) as usize;
+    let robust = soup_heat(&soup, HeatLaplacian::Robust);
+    assert!(
+        robust[n as usize].is_nan(),
+        "the replaced corner is unreferenced"
+    );
+    let exact = 4.0 * 2f64.sqrt();
+    assert!(
+        (robust[far] - exact).abs() < 0.05 * exact,
+        "{}",
+        robust[far]
+    );
+    let cotan = soup_heat(&soup, HeatLaplacian::Cotan);
+    assert_eq!(cotan[far], f64::INFINITY);
+    for v in 0..n as usize {
+        assert!(
+            (robust[v] - cotan[v]).abs() < 0.05,
+            "{v}: {} {}",
+            robust[v],
+            cotan[v]
+        );
+    }
+}
+
 #[test]
 fn boundary_sources_and_degenerate_faces_give_no_nan() {
     // A source on the boundary: the Dirichlet heat vanishes, Neumann's is used.
