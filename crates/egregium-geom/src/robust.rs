@@ -235,8 +235,11 @@ impl IntrinsicTriangulation {
 }
 
 /// The intrinsic Delaunay triangulation of the mollified tufted cover of `triangles` over
-/// `positions`: steps (1)–(4) of the module docs, the same triangulation whose halved
-/// matrices [`robust_laplacian`] returns.
+/// `positions`: steps (1)–(4) of the module docs, flipping while some edge's cotangent
+/// weight is below −1e-6 (geometry-central's `flipToDelaunay` default, which potpourri3d's
+/// heat method uses). [`robust_laplacian`] flips down to −1e-10; on nearly cocircular
+/// quads (a torus's parameter grid) that gives another, equally Delaunay, triangulation:
+/// the same Laplacian up to those weights, other triangles for a gradient.
 ///
 /// # Errors
 /// As [`robust_laplacian`].

@@ -42,7 +42,8 @@ pub enum HeatLaplacian {
     /// on its triangles. The boundary condition applies at the vertices of the mesh's
     /// boundary edges (the cover is closed, so without it the flow would be Neumann, which
     /// is what potpourri3d does). Equal to [`Cotan`](Self::Cotan) on a mesh that is
-    /// already Delaunay with no triangle below the mollification margin.
+    /// already Delaunay (every cotangent weight ≥ −1e-6) with no triangle below the
+    /// mollification margin.
     #[default]
     Robust,
 }
