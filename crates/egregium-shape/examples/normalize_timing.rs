@@ -1,6 +1,6 @@
 //! Times `normalize` (default options) on the benchmark's 1 M-triangle bent torus, printing
-//! the minimum of `N` runs per step, so that a loaded machine can still be read (the
-//! minimum is the run least disturbed). `cargo run --release -p egregium-shape --example
+//! the minimum and the median of `N` runs per step, so that a loaded machine can still be
+//! read (the minimum is the run least disturbed). `cargo run --release -p egregium-shape --example
 //! normalize_timing [N]`.
 
 use std::time::Instant;
@@ -22,22 +22,33 @@ fn main() {
         ];
     }
     let o = NormalizeOptions::default();
-    let mut best = f64::INFINITY;
-    let mut best_apply = f64::INFINITY;
+    let (mut norm_s, mut apply_s) = (Vec::with_capacity(n), Vec::with_capacity(n));
     let mut p = s.positions.clone();
-    for _ in 0..n {
+    for _ in 0..n.max(1) {
         let t = Instant::now();
         let r = normalize(&s, &o).expect("normalize");
-        best = best.min(t.elapsed().as_secs_f64());
+        norm_s.push(t.elapsed().as_secs_f64());
         p.copy_from_slice(&s.positions);
         let t = Instant::now();
         r.apply(&mut p);
-        best_apply = best_apply.min(t.elapsed().as_secs_f64());
+        apply_s.push(t.elapsed().as_secs_f64());
     }
+    let (nm, nd) = min_median(&mut norm_s);
+    let (am, ad) = min_median(&mut apply_s);
     println!(
-        "{} triangles: normalize {:.2} ms, apply {:.2} ms (min of {n})",
+        "{} triangles: normalize {:.2} ms (median {:.2}), apply {:.2} ms (median {:.2}), \
+         min of {} runs",
         s.n_faces(),
-        best * 1e3,
-        best_apply * 1e3
+        nm * 1e3,
+        nd * 1e3,
+        am * 1e3,
+        ad * 1e3,
+        norm_s.len()
     );
+}
+
+/// The minimum and the median of some timings.
+fn min_median(t: &mut [f64]) -> (f64, f64) {
+    t.sort_by(f64::total_cmp);
+    (t[0], t[t.len() / 2])
 }

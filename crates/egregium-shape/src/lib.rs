@@ -1,4 +1,4 @@
-//! Shape analysis (issue 4, in progress): what is left of a shape when translation, scale
+//! Shape analysis (issue 4): what is left of a shape when translation, scale
 //! and rotation are filtered away (Kendall), after Laga et al., *3D Shape Analysis*, §2.2.
 //!
 //! - [`normalize`](normalize::normalize) — the similarity that takes a mesh to a canonical
