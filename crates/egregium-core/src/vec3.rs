@@ -1,5 +1,5 @@
-//! Arithmetic on 3-vectors stored as `[f64; 3]` (the position type of [`PolygonSoup`]
-//! (crate::PolygonSoup)), shared by the geometry, shape and rendering crates. Plain
+//! Arithmetic on 3-vectors stored as `[f64; 3]` (the position type of
+//! [`PolygonSoup`](crate::PolygonSoup)), shared by the geometry, shape and rendering crates. Plain
 //! functions: no type of our own to convert to and from.
 
 /// `a − b`.

@@ -2,7 +2,7 @@
 //! [`Geometry`] cache, vertex normals, Laplace–Beltrami operators (cotangent, uniform and
 //! the robust intrinsic Delaunay Laplacian of Sharp and Crane), curvatures (mean, Gaussian,
 //! principal with directions and point classes), the sparse [`Cholesky`] factorization, the
-//! Laplace [`spectrum`] and geodesic distances (the heat method and edge-graph Dijkstra).
+//! Laplace [`spectrum()`] and geodesic distances (the heat method and edge-graph Dijkstra).
 //!
 //! Conventions (pinned in DESIGN.md): `L` is the positive semi-definite cotangent matrix,
 //! `L_ij = −½(cot α_ij + cot β_ij)`, `L_ii = −Σ_j L_ij`; `M` the lumped mass (mixed

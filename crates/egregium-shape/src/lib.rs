@@ -12,7 +12,7 @@
 //!   ([`sample_surface`]), the plane of maximal symmetry, the three principal symmetry
 //!   planes and the centre of symmetry ([`Rotate::Symmetry`] normalises by them).
 //! - [`procrustes`](procrustes::procrustes) and
-//!   [`full_procrustes`](procrustes::full_procrustes) — alignment of configurations in
+//!   [`full_procrustes`] — alignment of configurations in
 //!   correspondence and Kendall's shape distances.
 //! - [`energies`] and [`mesh_energies`] — bending (discrete shells, Willmore and
 //!   shape-operator differences) and stretching (Cauchy–Green strain, membrane energy,

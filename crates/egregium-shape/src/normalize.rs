@@ -13,7 +13,7 @@
 //! ```
 //!
 //! [`Rotate::Symmetry`] turns the normals of the principal symmetry planes (Podolak et
-//! al., see [`symmetry`](crate::symmetry)) onto x, y, z instead of the principal axes.
+//! al., see [`symmetry`](crate::symmetry())) onto x, y, z instead of the principal axes.
 
 use std::cell::OnceCell;
 
@@ -70,7 +70,7 @@ pub enum Rotate {
     /// decreasing variance, with the sign rule of [`Normalization::sign_rules`].
     #[default]
     Pca,
-    /// The principal symmetry planes ([`symmetry`](crate::symmetry::symmetry), with
+    /// The principal symmetry planes ([`symmetry`](crate::symmetry()), with
     /// [`NormalizeOptions::symmetry`]): their normals go onto x, y, z in order of decreasing
     /// symmetry score. A mirror symmetry leaves the sign of its own normal undetermined by
     /// the shape, so the signs of the *less* symmetric `e₁`, `e₂` are decided by the rules
@@ -251,7 +251,7 @@ impl Normalization {
 /// Computes the normalizing similarity of a polygon soup.
 ///
 /// Faces are fan-triangulated from their first corner; faces with fewer than three corners
-/// and unreferenced vertices take no part (see the [`measure`](crate::measure) module
+/// and unreferenced vertices take no part (see the [`measure`] module
 /// conventions, repeated on [`Center`], [`Scale`], [`Moments`]).
 ///
 /// The rotation (for [`Rotate::Pca`]) has as rows the eigenvectors of the covariance in
