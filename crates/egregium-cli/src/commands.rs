@@ -73,8 +73,7 @@ impl Input {
 
     /// Prints the reader's warnings on stderr, one line each, at most [`MAX_WARNINGS`].
     fn warn(&self) {
-        let warnings: Vec<Warning> = self.warnings().cloned().collect();
-        print_warnings(&self.name, &warnings);
+        print_warnings(&self.name, self.warnings());
     }
 
     /// The reader's warnings, less its notes on what the loading convention did (the STL
@@ -137,17 +136,23 @@ pub struct InputSummary {
 
 /// Prints reader warnings on stderr: `egregium: warning: FILE: message (line N)`, the first
 /// [`MAX_WARNINGS`] one by one, then how many more there were.
-fn print_warnings(name: &str, warnings: &[Warning]) {
+pub(crate) fn print_warnings<'a>(
+    name: &dyn std::fmt::Display,
+    warnings: impl IntoIterator<Item = &'a Warning>,
+) {
     let mut err = io::stderr().lock();
-    for w in warnings.iter().take(MAX_WARNINGS) {
-        let _ = writeln!(err, "egregium: warning: {name}: {w}");
+    let mut n = 0;
+    for w in warnings {
+        if n < MAX_WARNINGS {
+            let _ = writeln!(err, "egregium: warning: {name}: {w}");
+        }
+        n += 1;
     }
-    if warnings.len() > MAX_WARNINGS {
+    if n > MAX_WARNINGS {
         let _ = writeln!(
             err,
-            "egregium: warning: {name}: {} more warnings not shown ({} in all)",
-            warnings.len() - MAX_WARNINGS,
-            warnings.len()
+            "egregium: warning: {name}: {} more warnings not shown ({n} in all)",
+            n - MAX_WARNINGS
         );
     }
 }

@@ -14,6 +14,7 @@ use egregium_geom::{
 use serde::Serialize;
 
 use crate::args::FormatArg;
+use crate::commands::print_warnings;
 use crate::report::Section;
 
 /// Arguments of `egregium curvature`.
@@ -79,18 +80,7 @@ pub(crate) fn load(path: &Path, format: Option<FormatArg>) -> Result<Loaded> {
         ..ReadOptions::default()
     };
     let loaded = egregium::io::read_with(path, &opts)?;
-    let mut err = io::stderr().lock();
-    for w in loaded.warnings.iter().take(20) {
-        let _ = writeln!(err, "egregium: warning: {}: {w}", path.display());
-    }
-    if loaded.warnings.len() > 20 {
-        let _ = writeln!(
-            err,
-            "egregium: warning: {}: {} more warnings",
-            path.display(),
-            loaded.warnings.len() - 20
-        );
-    }
+    print_warnings(&path.display(), &loaded.warnings);
     Ok(loaded)
 }
 

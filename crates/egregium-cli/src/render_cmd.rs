@@ -5,12 +5,12 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
-use egregium::io::{Format, NonFinite, ReadOptions, WarningKind};
 use egregium_render::{
     ColorMap, Highlight, Projection, RenderOptions, ScalarField, Shading, UpAxis, View, Wireframe,
 };
 
 use crate::args::FormatArg;
+use crate::commands::Input;
 
 /// Arguments of `egregium render`.
 #[derive(Debug, Args)]
@@ -232,41 +232,14 @@ fn scalar_values(
 /// `egregium render`.
 pub fn render(args: &RenderArgs, out: &mut dyn Write) -> Result<()> {
     let scalar_spec = args.scalar.as_deref().map(scalar_source).transpose()?;
-    let read_opts = ReadOptions {
-        format: args.format.map(Format::from),
-        non_finite: if args.keep_non_finite {
-            NonFinite::Keep
-        } else {
-            NonFinite::Reject
-        },
-    };
-    let loaded = egregium::io::read_with(&args.file, &read_opts)?;
-    let name = args.file.display().to_string();
-    {
-        let mut err = io::stderr().lock();
-        // The STL weld is the loading convention, not a defect: `info` shows it as a note.
-        let warnings: Vec<_> = loaded
-            .warnings
-            .iter()
-            .filter(|w| w.kind != WarningKind::Welded)
-            .collect();
-        for w in warnings.iter().take(20) {
-            let _ = writeln!(err, "egregium: warning: {name}: {w}");
-        }
-        if warnings.len() > 20 {
-            let _ = writeln!(
-                err,
-                "egregium: warning: {name}: {} more warnings not shown",
-                warnings.len() - 20
-            );
-        }
-    }
-    let soup = &loaded.soup;
+    let input = Input::read(&args.file, args.format, args.keep_non_finite)?;
+    let name = &input.name;
+    let soup = &input.loaded.soup;
     let scalar = match &scalar_spec {
         Some(source) => Some(ScalarField::new(scalar_values(
             source,
             soup,
-            &name,
+            name,
             &args.source,
         )?)),
         None => None,

@@ -35,8 +35,7 @@ use egregium_shape::{
 };
 use serde::Serialize;
 
-/// Most reader warnings printed one by one.
-const MAX_WARNINGS: usize = 20;
+use crate::commands::print_warnings;
 
 /// Arguments of `egregium normalize`.
 #[derive(Debug, Args)]
@@ -153,23 +152,13 @@ pub enum PcaArg {
 /// Reads a mesh and prints the reader's warnings (less the STL weld note) on stderr.
 pub(crate) fn read(path: &Path) -> Result<PolygonSoup> {
     let loaded = egregium::io::read(path)?;
-    let name = path.display();
-    let warnings: Vec<_> = loaded
-        .warnings
-        .iter()
-        .filter(|w| w.kind != WarningKind::Welded)
-        .collect();
-    let mut err = io::stderr().lock();
-    for w in warnings.iter().take(MAX_WARNINGS) {
-        let _ = writeln!(err, "egregium: warning: {name}: {w}");
-    }
-    if warnings.len() > MAX_WARNINGS {
-        let _ = writeln!(
-            err,
-            "egregium: warning: {name}: {} more warnings not shown",
-            warnings.len() - MAX_WARNINGS
-        );
-    }
+    print_warnings(
+        &path.display(),
+        loaded
+            .warnings
+            .iter()
+            .filter(|w| w.kind != WarningKind::Welded),
+    );
     Ok(loaded.soup)
 }
 

@@ -18,7 +18,7 @@
 //! (Heron on the mollified lengths; flips preserve it), which exceeds the embedded area by
 //! O(ε · perimeter). Vertices in no triangle get zero rows in both.
 
-mod intrinsic;
+pub(crate) mod intrinsic;
 mod mollify;
 mod tufted;
 
@@ -110,8 +110,6 @@ pub fn robust_laplacian(
 /// The mollified, flipped tufted cover and what it took to build it.
 struct FlippedCover {
     cover: tufted::Cover,
-    /// Input triangles with three distinct corners (the ones the cover doubles).
-    kept: Vec<[u32; 3]>,
     skipped: usize,
     eps: f64,
     flips: usize,
@@ -172,8 +170,7 @@ fn flipped_cover(
         })
         .collect();
     let mut cover = tufted::tufted_cover(positions, &kept, &sides);
-    let mean = mean_edge_length(&kept, &sides, cover.n_edges);
-    let eps = mollify::mollify_shift(&sides, mean, opts.mollify_factor);
+    let eps = mollify::mollify_shift(&sides, cover.mean_edge_length, opts.mollify_factor);
     if eps > 0.0 {
         cover.tri.len.iter_mut().for_each(|l| *l += eps);
     }
@@ -183,7 +180,6 @@ fn flipped_cover(
     Ok(FlippedCover {
         cover,
         skipped: triangles.len() - kept.len(),
-        kept,
         eps,
         flips,
         delaunay,
@@ -260,14 +256,15 @@ pub fn robust_intrinsic(
         .map(|t| [tri.len[3 * t], tri.len[3 * t + 1], tri.len[3 * t + 2]])
         .collect();
     let mean_edge_length = one_sheet_mean_length(tri);
+    let report = flipped.report(0.5 * area);
     Ok(IntrinsicTriangulation {
         triangles,
         lengths,
         laplacian,
         mass,
-        boundary: boundary_vertices(n, &flipped.kept),
+        boundary: flipped.cover.boundary,
         mean_edge_length,
-        report: flipped.report(0.5 * area),
+        report,
     })
 }
 
@@ -290,24 +287,6 @@ fn one_sheet_mean_length(tri: &intrinsic::Intrinsic) -> f64 {
     if count > 0.0 { sum / count } else { 0.0 }
 }
 
-/// Whether each of `n` vertices is a corner of an edge that only one of `triangles` has.
-fn boundary_vertices(n: usize, triangles: &[[u32; 3]]) -> Vec<bool> {
-    let mut keys: Vec<(u32, u32)> = triangles
-        .iter()
-        .flat_map(|t| (0..3).map(move |k| (t[k].min(t[(k + 1) % 3]), t[k].max(t[(k + 1) % 3]))))
-        .collect();
-    keys.sort_unstable();
-    let mut boundary = vec![false; n];
-    for (i, &(a, b)) in keys.iter().enumerate() {
-        let alone = (i == 0 || keys[i - 1] != (a, b)) && keys.get(i + 1) != Some(&(a, b));
-        if alone {
-            boundary[a as usize] = true;
-            boundary[b as usize] = true;
-        }
-    }
-    boundary
-}
-
 /// [`robust_laplacian`] of a polygon soup, fan-triangulated from each polygon's first
 /// corner (the project's loading convention); one row per soup vertex.
 ///
@@ -320,28 +299,6 @@ pub fn robust_laplacian_soup(
     soup.validate()?;
     let (tris, _) = soup.fan_triangles();
     robust_laplacian(&soup.positions, &tris, opts)
-}
-
-/// Mean length of the distinct edges (geometry-central's mean over the mesh's edges, so a
-/// non-manifold edge counts once).
-fn mean_edge_length(triangles: &[[u32; 3]], sides: &[[f64; 3]], n_edges: usize) -> f64 {
-    let mut keyed: Vec<((u32, u32), f64)> = triangles
-        .iter()
-        .zip(sides)
-        .flat_map(|(t, s)| {
-            (0..3).map(move |k| {
-                let (a, b) = (t[k], t[(k + 1) % 3]);
-                ((a.min(b), a.max(b)), s[k])
-            })
-        })
-        .collect();
-    keyed.sort_unstable_by_key(|x| x.0);
-    keyed.dedup_by(|x, y| x.0 == y.0);
-    debug_assert_eq!(keyed.len(), n_edges);
-    if keyed.is_empty() {
-        return 0.0;
-    }
-    keyed.iter().map(|e| e.1).sum::<f64>() / keyed.len() as f64
 }
 
 /// `L` and the lumped mass of the cover on `n` vertices, both scaled by `share` (½ undoes

@@ -126,7 +126,10 @@ pub fn spectrum(
             members[*c].push(i as u32);
         }
     }
-    let mut pairs: Vec<(f64, Vec<f64>)> = Vec::new();
+    // Eigenvectors stay on their component's rows until the global `k` are chosen: each
+    // component finds up to `k` pairs, and scattering all of them to full length would
+    // take `components · k · n` memory on a soup of many small pieces.
+    let mut pairs: Vec<(f64, usize, Vec<f64>)> = Vec::new();
     let mut restarts = 0;
     for (c, rows) in members.iter().enumerate() {
         let (lc, mc) = (submatrix(l, rows), submatrix(m, rows));
@@ -143,20 +146,21 @@ pub fn spectrum(
         let found = locked.into_iter().map(|(x, _)| x).chain(ritz.vectors);
         for x in found.take(plan.k) {
             let lambda = lc.quadratic_form(&x) / mc.quadratic_form(&x);
-            let mut full = vec![0.0; n];
-            for (&r, xi) in rows.iter().zip(&x) {
-                full[r as usize] = *xi;
-            }
-            pairs.push((lambda, full));
+            pairs.push((lambda, c, x));
         }
+        // Keep only the k smallest so far (a stable sort keeps the component order of ties).
+        pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
+        pairs.truncate(k);
     }
-    pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
-    pairs.truncate(k);
     let (values, vectors) = pairs
         .into_iter()
-        .map(|(v, mut x)| {
-            normalize_sign(&mut x);
-            (v, x)
+        .map(|(v, c, x)| {
+            let mut full = vec![0.0; n];
+            for (&r, xi) in members[c].iter().zip(&x) {
+                full[r as usize] = *xi;
+            }
+            normalize_sign(&mut full);
+            (v, full)
         })
         .unzip();
     Ok(Spectrum {

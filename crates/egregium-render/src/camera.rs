@@ -46,7 +46,9 @@ impl View {
         }
     }
 
-    fn directions(self) -> Vec<(f64, f64)> {
+    /// The (azimuth, elevation) of each panel, at most `limit` of them (a turntable's
+    /// views beyond the panels that fit are never built, however many are asked for).
+    fn directions(self, limit: u32) -> Vec<(f64, f64)> {
         match self {
             View::Front => vec![(0.0, 0.0)],
             View::Side => vec![(90.0, 0.0)],
@@ -55,7 +57,7 @@ impl View {
             View::Orbit { azimuth, elevation } => vec![(azimuth, elevation)],
             View::Turntable { views, elevation } => {
                 let n = views.max(1);
-                (0..n)
+                (0..n.min(limit.max(1)))
                     .map(|k| (360.0 * f64::from(k) / f64::from(n), elevation))
                     .collect()
             }
@@ -225,7 +227,7 @@ pub(crate) fn panels(
             Some(radius / half.sin())
         }
     };
-    let dirs = opts.view.directions();
+    let dirs = opts.view.directions(width.max(1));
     let n = (dirs.len() as u32).clamp(1, width.max(1));
     let mut out: Vec<(Panel, f64)> = Vec::with_capacity(n as usize);
     for (k, &(az, el)) in dirs.iter().take(n as usize).enumerate() {
@@ -412,5 +414,18 @@ mod tests {
             let r = rotation(az, el, UpAxis::Y);
             assert!(close(cross(r[0], r[1]), r[2]), "{az} {el}");
         }
+    }
+
+    #[test]
+    fn turntable_builds_only_the_panels_that_fit() {
+        let huge = View::Turntable {
+            views: u32::MAX,
+            elevation: 0.0,
+        };
+        let dirs = huge.directions(4);
+        assert_eq!(dirs.len(), 4);
+        assert_eq!(dirs[1].0, 360.0 / f64::from(u32::MAX));
+        assert_eq!(View::turntable().directions(100).len(), 8);
+        assert_eq!(View::Front.directions(0).len(), 1);
     }
 }

@@ -71,15 +71,21 @@ pub(crate) fn triangulate(
 ) -> TriMesh {
     let flags_wanted = wireframe != Wireframe::None || highlight != Highlight::None;
     let defects = highlight == Highlight::Defects;
+    let n_idx = soup.indices.len();
+    // Offsets are not trusted: clamped to the indices exactly as the loop below clamps them,
+    // so that huge offsets cannot ask for a huge allocation.
     let n_fan: usize = soup
         .offsets
         .windows(2)
-        .map(|w| (w[1].saturating_sub(w[0])).saturating_sub(2) as usize)
+        .map(|w| {
+            ((w[1] as usize).min(n_idx))
+                .saturating_sub(w[0] as usize)
+                .saturating_sub(2)
+        })
         .sum();
     let mut tris = Vec::with_capacity(n_fan);
     let mut flags = Vec::with_capacity(if flags_wanted { n_fan } else { 0 });
     let mut fan_to_drawn = Vec::with_capacity(if defects { n_fan } else { 0 });
-    let n_idx = soup.indices.len();
     for w in soup.offsets.windows(2) {
         // Offsets are not trusted: a malformed soup gives no triangle, never a panic.
         let (s, e) = (w[0] as usize, (w[1] as usize).min(n_idx));
@@ -250,26 +256,22 @@ mod tests {
     }
 
     #[test]
+    fn huge_offsets_allocate_nothing() {
+        // Offsets far past the indices (a defective soup) give no triangle and no huge
+        // reservation.
+        let mut soup = PolygonSoup::from_triangles(
+            vec![[0.0; 3], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
+            &[[0, 1, 2]],
+        );
+        soup.offsets = vec![0, 3, u32::MAX, 3, u32::MAX, 3, u32::MAX];
+        let mut m = triangulate(&soup, Wireframe::Triangles, Highlight::Defects);
+        assert_eq!((m.n_fan_triangles, m.tris.len()), (1, 1));
+        assert_eq!(mark_defects(&soup, &mut m), (3, 0));
+    }
+
+    #[test]
     fn closed_quad_cube_has_no_defects() {
-        let quads: [[u32; 4]; 6] = [
-            [0, 3, 2, 1],
-            [4, 5, 6, 7],
-            [0, 1, 5, 4],
-            [1, 2, 6, 5],
-            [2, 3, 7, 6],
-            [3, 0, 4, 7],
-        ];
-        let p = vec![
-            [0.0, 0.0, 0.0],
-            [1.0, 0.0, 0.0],
-            [1.0, 1.0, 0.0],
-            [0.0, 1.0, 0.0],
-            [0.0, 0.0, 1.0],
-            [1.0, 0.0, 1.0],
-            [1.0, 1.0, 1.0],
-            [0.0, 1.0, 1.0],
-        ];
-        let soup = PolygonSoup::from_polygons(p, &quads);
+        let soup = egregium_testkit::cube_quads();
         let mut m = triangulate(&soup, Wireframe::None, Highlight::Defects);
         assert_eq!(mark_defects(&soup, &mut m), (0, 0));
         assert!(m.flags.iter().all(|&f| f == 0));

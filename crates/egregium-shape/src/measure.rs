@@ -402,9 +402,9 @@ pub(crate) fn vertex_mean(soup: &PolygonSoup, mask: &[bool]) -> Result<([f64; 3]
 /// Why not egregium-geom's `vertex_areas(MassKind::MixedVoronoi)`: that one needs a
 /// `Geometry` over a half-edge `SurfaceMesh`, whose build appends split copies of
 /// non-manifold vertices (their areas would have to be folded back onto the soup's
-/// vertices, which this crate's results index) and costs a half-edge build; depending on egregium-geom would pull faer into every build of this crate for ~40
-/// lines. The values are those of libigl, which the tests check against the peers'
-/// totals and extremes.
+/// vertices, which this crate's results index) and costs a half-edge build, for ~40 lines.
+/// The values are those of libigl, which the tests check against the peers' totals and
+/// extremes.
 pub(crate) fn voronoi_areas(soup: &PolygonSoup) -> Vec<f64> {
     let mut w = vec![0.0; soup.positions.len()];
     let (pos, idx) = (&soup.positions, &soup.indices);

@@ -116,7 +116,7 @@ impl Similarity {
 
 /// Reverses every polygon keeping its first corner, with the per-corner attributes.
 fn reverse_polygons(soup: &mut PolygonSoup) {
-    let offsets = soup.offsets.clone();
+    let offsets = &soup.offsets;
     let rev = |v: &mut Vec<u32>| {
         for w in offsets.windows(2) {
             let (s, e) = (w[0] as usize, w[1] as usize);
@@ -175,14 +175,9 @@ fn mean(x: &[[f64; 3]]) -> [f64; 3] {
     acc.value().map(|s| s / x.len() as f64)
 }
 
-/// `Σ (y_i − ȳ)(x_i − x̄)ᵀ` and `Σ ‖x_i − x̄‖²`, `Σ ‖y_i − ȳ‖²`.
-fn cross_covariance(
-    x: &[[f64; 3]],
-    xm: [f64; 3],
-    y: &[[f64; 3]],
-    ym: [f64; 3],
-) -> (Mat3, f64, f64) {
-    let mut acc = Blocked::<11>::new();
+/// `Σ (y_i − ȳ)(x_i − x̄)ᵀ` and `Σ ‖x_i − x̄‖²`.
+fn cross_covariance(x: &[[f64; 3]], xm: [f64; 3], y: &[[f64; 3]], ym: [f64; 3]) -> (Mat3, f64) {
+    let mut acc = Blocked::<10>::new();
     for (p, q) in x.iter().zip(y) {
         let (a, b) = (sub(*p, xm), sub(*q, ym));
         acc.add(&[
@@ -196,14 +191,12 @@ fn cross_covariance(
             b[2] * a[1],
             b[2] * a[2],
             dot(a, a),
-            dot(b, b),
         ]);
     }
     let v = acc.value();
     (
         [[v[0], v[1], v[2]], [v[3], v[4], v[5]], [v[6], v[7], v[8]]],
         v[9],
-        v[10],
     )
 }
 
@@ -247,7 +240,7 @@ pub fn procrustes(
 ) -> Result<Procrustes, Error> {
     check_pair(source, target)?;
     let (xm, ym) = (mean(source), mean(target));
-    let (m, xx, _) = cross_covariance(source, xm, target, ym);
+    let (m, xx) = cross_covariance(source, xm, target, ym);
     let (rotation, tr) = best_rotation(&m, opts.reflection);
     let s = match opts.scaling {
         Scaling::Fixed => 1.0,
@@ -340,7 +333,7 @@ pub fn full_procrustes(
         Ok(x.iter().map(|p| scale(sub(*p, m), 1.0 / size)).collect())
     };
     let (za, zb) = (pre(a, "first")?, pre(b, "second")?);
-    let (m, _, _) = cross_covariance(&za, [0.0; 3], &zb, [0.0; 3]);
+    let (m, _) = cross_covariance(&za, [0.0; 3], &zb, [0.0; 3]);
     let (rotation, tr) = best_rotation(&m, reflection);
     let rotated: Vec<[f64; 3]> = za.iter().map(|p| mat_vec(&rotation, *p)).collect();
     let mut acc = Blocked::<1>::new();

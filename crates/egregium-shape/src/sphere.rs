@@ -125,6 +125,9 @@ fn farthest_pair<const N: usize>(p: [[f64; 3]; N]) -> Sphere {
 /// diametral sphere of the extreme pair, coplanar points the sphere of their minimal circle.
 /// Every point lies within `radius·(1 + 1e-12)` of the centre (the containment slack that
 /// keeps rounding from being chased).
+///
+/// Requires finite coordinates: a NaN or infinite point is never contained, so the result
+/// is meaningless and the incremental loops degrade to their `O(n⁴)` worst case.
 pub fn min_enclosing_sphere(points: &[[f64; 3]]) -> Option<Sphere> {
     let mut p: Vec<[f64; 3]> = points.to_vec();
     if p.is_empty() {

@@ -64,7 +64,9 @@ use egregium_core::PolygonSoup;
 
 use crate::error::Error;
 use crate::kdtree::KdTree;
-use crate::linalg::{Mat3, add, cross, dot, norm, normalized, scale, sub, symmetric_eigen};
+use crate::linalg::{
+    Mat3, add, any_perpendicular, cross, dot, norm, normalized, scale, sub, symmetric_eigen,
+};
 use crate::sample::{SurfaceSamples, sample_surface};
 
 /// A plane `{x : normal · x = offset}`.
@@ -391,10 +393,10 @@ impl SymmetryMeasure {
         constraint: Constraint,
     ) -> Option<(Plane, f64)> {
         let n = p.normal;
-        let u = normalized(match constraint {
-            Constraint::PerpendicularTo(a) => cross(a, n),
+        let u = match constraint {
+            Constraint::PerpendicularTo(a) => normalized(cross(a, n)),
             _ => any_perpendicular(n),
-        });
+        };
         let w = cross(n, u);
         // parameters (a, b, c): n ← n + a u + b w, d ← d + c·ρ (scaled so that the three
         // are comparable); the constraint zeroes the columns it freezes
@@ -501,7 +503,7 @@ impl SymmetryMeasure {
 
     /// The best plane whose normal is perpendicular to `n1`.
     fn best_perpendicular(&self, n1: [f64; 3]) -> ScoredPlane {
-        let u = normalized(any_perpendicular(n1));
+        let u = any_perpendicular(n1);
         let w = cross(n1, u);
         let coarse = 2.0 * self.sigma();
         let planes: Vec<Plane> = (0..SCAN)
@@ -629,15 +631,6 @@ impl SymmetryMeasure {
 /// As [`SymmetryMeasure::new`].
 pub fn symmetry(soup: &PolygonSoup, opts: &SymmetryOptions) -> Result<Symmetry, Error> {
     Ok(SymmetryMeasure::new(soup, opts)?.detect())
-}
-
-/// A unit-free vector perpendicular to `n` (not normalised): `n` crossed with the axis it
-/// is least aligned with.
-fn any_perpendicular(n: [f64; 3]) -> [f64; 3] {
-    let k = (0..3).fold(0, |k, i| if n[i].abs() < n[k].abs() { i } else { k });
-    let mut e = [0.0; 3];
-    e[k] = 1.0;
-    cross(n, e)
 }
 
 /// The plane moved back into the constraint after rounding.

@@ -252,3 +252,27 @@ pub fn icosphere(level: u32, r: f64) -> PolygonSoup {
     }
     PolygonSoup::from_triangles(p, &f)
 }
+
+/// The rotation matrix (row-major, acting on column vectors) of the quaternion
+/// `q = [w, x, y, z]`, normalised first; `q` must not be zero.
+pub fn rotation_from_quaternion(q: [f64; 4]) -> [[f64; 3]; 3] {
+    let n = q.iter().map(|c| c * c).sum::<f64>().sqrt();
+    let [w, x, y, z] = q.map(|c| c / n);
+    [
+        [
+            1.0 - 2.0 * (y * y + z * z),
+            2.0 * (x * y - w * z),
+            2.0 * (x * z + w * y),
+        ],
+        [
+            2.0 * (x * y + w * z),
+            1.0 - 2.0 * (x * x + z * z),
+            2.0 * (y * z - w * x),
+        ],
+        [
+            2.0 * (x * z - w * y),
+            2.0 * (y * z + w * x),
+            1.0 - 2.0 * (x * x + y * y),
+        ],
+    ]
+}

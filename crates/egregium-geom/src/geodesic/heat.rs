@@ -9,6 +9,7 @@ use super::components::matrix_components;
 use crate::factor::Cholesky;
 use crate::geometry::DEGENERATE_REL;
 use crate::laplacian::MassKind;
+use crate::robust::intrinsic::heron;
 use crate::robust::{RobustOptions, robust_intrinsic};
 use crate::sparse::SparseMatrix;
 use crate::{Error, Geometry};
@@ -443,7 +444,7 @@ fn validate(ops: &HeatOperators<'_>, opts: &HeatOptions) -> Result<(), Error> {
 /// degenerate triangle (see [`Geometry`]'s criterion, here on the layout's height).
 fn hat_gradients(l: &[f64; 3]) -> [[f64; 2]; 3] {
     let (a, b, c) = (l[0], l[1], l[2]); // |p0p1|, |p1p2|, |p2p0|
-    let twice_area = 2.0 * heron_area(a, b, c);
+    let twice_area = 2.0 * heron(a, b, c);
     // Written so that a NaN area (lengths that are not a triangle) also counts as degenerate.
     let proper = twice_area > DEGENERATE_REL * a * c;
     if !proper || a == 0.0 {
@@ -460,16 +461,6 @@ fn hat_gradients(l: &[f64; 3]) -> [[f64; 2]; 3] {
         *gk = [-0.5 * e[1], 0.5 * e[0]];
     }
     g
-}
-
-/// The area of a triangle with side lengths `a, b, c`, by Kahan's stable form of Heron's
-/// formula; 0 when the lengths violate the triangle inequality.
-fn heron_area(a: f64, b: f64, c: f64) -> f64 {
-    let mut s = [a, b, c];
-    s.sort_by(|x, y| y.total_cmp(x));
-    let [a, b, c] = s; // a ≥ b ≥ c
-    let q = (a + (b + c)) * (c - (a - b)) * (c + (a - b)) * (a + (b - c));
-    if q > 0.0 { 0.25 * q.sqrt() } else { 0.0 }
 }
 
 /// `a` with the rows and columns of the `fixed` vertices replaced by those of the identity
@@ -514,7 +505,7 @@ mod tests {
         assert_eq!(hat_gradients(&[1.0, 2.0, 1.0]), [[0.0; 2]; 3]);
         assert_eq!(hat_gradients(&[1.0, 5.0, 1.0]), [[0.0; 2]; 3]);
         assert_eq!(hat_gradients(&[0.0, 0.0, 0.0]), [[0.0; 2]; 3]);
-        assert!((heron_area(3.0, 4.0, 5.0) - 6.0).abs() < 1e-14);
+        assert!((heron(3.0, 4.0, 5.0) - 6.0).abs() < 1e-14);
     }
 
     #[test]

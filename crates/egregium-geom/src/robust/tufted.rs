@@ -12,12 +12,18 @@ use egregium_core::vec3::{cross, dot, norm, sub};
 
 use super::intrinsic::Intrinsic;
 
-/// Counts of what the cover glued.
+/// Counts of what the cover glued, and what the grouping of the sides into edges gives
+/// for free.
 pub(crate) struct Cover {
     pub tri: Intrinsic,
     pub n_edges: usize,
     pub nonmanifold_edges: usize,
     pub boundary_edges: usize,
+    /// Mean input length of the distinct edges (geometry-central's mean over the mesh's
+    /// edges, so a non-manifold edge counts once); 0 without triangles.
+    pub mean_edge_length: f64,
+    /// Per position: whether it is a corner of an edge with one triangle.
+    pub boundary: Vec<bool>,
 }
 
 /// One side of an input triangle on its edge.
@@ -29,8 +35,9 @@ struct Side {
 }
 
 /// Builds the cover of `triangles` (three distinct vertices each) with side lengths `len`
-/// (`len[f][k]` the length of side `k` of triangle `f`, already mollified); `positions`
-/// give the angular order around non-manifold edges.
+/// (`len[f][k]` the length of side `k` of triangle `f`, not yet mollified: the mean edge
+/// length is taken from them); `positions` give the angular order around non-manifold edges
+/// and the number of vertices.
 pub(crate) fn tufted_cover(
     positions: &[[f64; 3]],
     triangles: &[[u32; 3]],
@@ -65,13 +72,21 @@ pub(crate) fn tufted_cover(
     sides.sort_unstable_by_key(|s| (s.key, s.face, s.corner));
     let mut twin = vec![0u32; 6 * nf];
     let (mut n_edges, mut nonmanifold_edges, mut boundary_edges) = (0, 0, 0);
+    let mut length_sum = 0.0;
+    let mut boundary = vec![false; positions.len()];
     let mut start = 0;
     while start < sides.len() {
         let end = start + sides[start..].partition_point(|s| s.key == sides[start].key);
         let group = &mut sides[start..end];
         n_edges += 1;
+        // Every side of one edge has the same (bit-identical) length.
+        length_sum += len[group[0].face as usize][group[0].corner as usize];
         match group.len() {
-            1 => boundary_edges += 1,
+            1 => {
+                boundary_edges += 1;
+                boundary[group[0].key.0 as usize] = true;
+                boundary[group[0].key.1 as usize] = true;
+            }
             2 => {}
             _ => {
                 nonmanifold_edges += 1;
@@ -90,6 +105,12 @@ pub(crate) fn tufted_cover(
         n_edges,
         nonmanifold_edges,
         boundary_edges,
+        mean_edge_length: if n_edges > 0 {
+            length_sum / n_edges as f64
+        } else {
+            0.0
+        },
+        boundary,
     }
 }
 

@@ -65,26 +65,7 @@ fn sphere_curvatures_converge() {
 /// A rotation matrix (unit quaternion, not axis-aligned) applied to every position and a
 /// uniform scale.
 pub fn transform(soup: &PolygonSoup, s: f64) -> PolygonSoup {
-    let (w, x, y, z) = (0.8f64, 0.2f64, -0.5f64, 0.26f64);
-    let l = (w * w + x * x + y * y + z * z).sqrt();
-    let (w, x, y, z) = (w / l, x / l, y / l, z / l);
-    let r = [
-        [
-            1.0 - 2.0 * (y * y + z * z),
-            2.0 * (x * y - w * z),
-            2.0 * (x * z + w * y),
-        ],
-        [
-            2.0 * (x * y + w * z),
-            1.0 - 2.0 * (x * x + z * z),
-            2.0 * (y * z - w * x),
-        ],
-        [
-            2.0 * (x * z - w * y),
-            2.0 * (y * z + w * x),
-            1.0 - 2.0 * (x * x + y * y),
-        ],
-    ];
+    let r = egregium_testkit::rotation_from_quaternion([0.8, 0.2, -0.5, 0.26]);
     let mut t = soup.clone();
     for p in t.positions.iter_mut() {
         let q = *p;
