@@ -44,6 +44,8 @@ use crate::curvature::Undefined;
 use crate::geometry::Geometry;
 use crate::laplacian::{MassKind, mixed_voronoi_corners};
 
+mod jet;
+
 /// Principal curvatures and directions of every mesh vertex (see the module's conventions).
 #[derive(Clone, Debug, PartialEq)]
 pub struct PrincipalCurvatures {
@@ -150,9 +152,27 @@ fn fit_face(
 /// uses its face's normal in the fit. Cost: two passes over the faces (Max's normals, then
 /// the fit; after the face cache) and one over the vertices.
 pub fn principal_curvatures(geom: &Geometry<'_>) -> PrincipalCurvatures {
+    estimate(geom, BoundaryShape::JetHessian)
+}
+
+/// Where a boundary vertex's own shape operator comes from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum BoundaryShape {
+    /// The one-sided average of its faces' tensors, as at interior vertices (kept for the
+    /// test that measures it against the jet).
+    #[cfg(test)]
+    FaceAverage,
+    /// The second fundamental form of its cubic jet, where the cubic fit succeeded.
+    JetHessian,
+}
+
+/// [`principal_curvatures`] with the boundary vertices' shape operator from `shape`.
+fn estimate(geom: &Geometry<'_>, shape: BoundaryShape) -> PrincipalCurvatures {
     let n = geom.n_vertices();
     let fd = geom.face_data();
-    let normals = &max_normals(geom, &fd.degenerate);
+    let mut normals = max_normals(geom, &fd.degenerate);
+    let jets = boundary_jets(geom, &mut normals);
+    let normals = &normals;
     let p = geom.positions();
     let mut acc = vec![Acc::default(); n];
     for (f, t) in geom.triangles().iter().enumerate() {
@@ -202,7 +222,42 @@ pub fn principal_curvatures(geom: &Geometry<'_>) -> PrincipalCurvatures {
             s.w += wk;
         }
     }
+    if shape == BoundaryShape::JetHessian {
+        for &(v, ref j) in &jets {
+            if j.degree == 3 {
+                let (up, vp) = tangent_frame(normals[v as usize]);
+                let [ku, kuv, kv] = j.second_form(up, vp);
+                acc[v as usize] = Acc {
+                    ku,
+                    kuv,
+                    kv,
+                    w: 1.0,
+                };
+            }
+        }
+    }
     finish(geom, normals, &acc)
+}
+
+/// Replaces the Max normal of every boundary vertex (that has one) by its jet's normal
+/// where the fit succeeds (see [`jet`]); returns the jets, by vertex.
+fn boundary_jets(geom: &Geometry<'_>, normals: &mut [[f64; 3]]) -> Vec<(u32, jet::Jet)> {
+    let mesh = geom.mesh();
+    let mut fitter = None;
+    let mut jets = Vec::new();
+    for v in mesh.vertices() {
+        let n0 = normals[v.idx()];
+        if n0[0].is_nan() || !mesh.is_boundary_vertex(v) {
+            continue;
+        }
+        let (u, t) = tangent_frame(n0);
+        let f = fitter.get_or_insert_with(|| jet::Fitter::new(geom.n_vertices()));
+        if let Some(j) = f.fit(mesh, geom.positions(), v, [u, t, n0]) {
+            normals[v.idx()] = j.normal();
+            jets.push((v.0, j));
+        }
+    }
+    jets
 }
 
 /// Max's vertex normals (see the module documentation): unit, NaN where the weighted sum
@@ -431,6 +486,55 @@ pub fn point_classes(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Max |k − k_true| · r at the boundary vertices of a torus (R = 2, r = 1) cut by the
+    /// plane y = 0 through its axis, `m` quads around the tube, for a boundary operator.
+    fn torus_patch_boundary_error(m: u32, shape: BoundaryShape) -> f64 {
+        let n = 2 * m;
+        let t = egregium_testkit::torus_with_radii(n, m, 2.0, 1.0);
+        // sin π is 1.2e-16, not 0: the tolerance keeps the faces on both meridians.
+        let faces: Vec<[u32; 3]> = t
+            .polygons()
+            .map(|c| [c[0], c[1], c[2]])
+            .filter(|c| c.iter().all(|&v| t.positions[v as usize][1] > -1e-9))
+            .collect();
+        let soup = egregium_core::PolygonSoup::from_triangles(t.positions.clone(), &faces);
+        let tm = crate::TriangleMesh::from_soup(&soup).unwrap();
+        let pc = estimate(&tm.geometry().unwrap(), shape);
+        let mut e = 0.0f64;
+        for v in tm
+            .mesh
+            .vertices()
+            .filter(|&v| tm.mesh.is_boundary_vertex(v))
+        {
+            let th = (v.0 / n) as f64 / m as f64 * std::f64::consts::TAU;
+            let k2 = th.cos() / (2.0 + th.cos());
+            e = e.max(
+                (pc.k1[v.idx()] - 1.0)
+                    .abs()
+                    .max((pc.k2[v.idx()] - k2).abs()),
+            );
+        }
+        e
+    }
+
+    #[test]
+    fn jet_second_form_converges_at_second_order_at_the_boundary() {
+        // Why the boundary vertices take the cubic jet's second fundamental form (O(h²))
+        // rather than the one-sided average of their face tensors: observed at m = 96 / 192,
+        // face average 4.22e-2 / 1.27e-2 (ratio 3.3), jet 4.48e-2 / 1.16e-2 (ratio 3.9,
+        // second order); on the oblique cut of tests/it both are within 1 % at m = 192.
+        let fa: Vec<f64> = [96, 192]
+            .map(|m| torus_patch_boundary_error(m, BoundaryShape::FaceAverage))
+            .to_vec();
+        let jh: Vec<f64> = [96, 192]
+            .map(|m| torus_patch_boundary_error(m, BoundaryShape::JetHessian))
+            .to_vec();
+        println!("boundary error, face average {fa:?}, jet {jh:?}");
+        // A ratio of 3.5 per halving is a slope of 1.8: second order, not first.
+        assert!(jh[0] / jh[1] > 3.5, "{jh:?}");
+        assert!(jh[1] < fa[1], "{jh:?} {fa:?}");
+    }
 
     #[test]
     fn tangent_frames_are_right_handed_and_orthonormal() {

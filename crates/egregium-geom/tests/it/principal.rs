@@ -7,7 +7,7 @@ use egregium_core::{PolygonSoup, VertexId};
 use egregium_geom::principal::length_scale;
 use egregium_geom::{
     ClassifyOptions, PointClass, PrincipalCurvatures, TriangleMesh, Undefined, point_classes,
-    principal_curvatures, soup_curvatures,
+    principal_curvatures,
 };
 use egregium_testkit::{icosphere, torus_with_radii};
 
@@ -179,6 +179,30 @@ fn invariant_under_rotation_and_scaling() {
 }
 
 #[test]
+fn invariant_under_rotation_and_scaling_with_boundary() {
+    // The sphere cap exercises the jets (their frames, scaled coordinates and conditioning
+    // test): the same bound as above, relative to the largest |k|.
+    let soup = sphere_cap(4);
+    let (_, p0) = principal_of(&soup);
+    let scale = p0
+        .k1
+        .iter()
+        .filter(|k| k.is_finite())
+        .fold(0.0f64, |m, x| m.max(x.abs()));
+    for s in [1e-8, 1.0, 1e8] {
+        let (_, p) = principal_of(&transform(&soup, s));
+        assert_eq!(p.undefined, p0.undefined);
+        for (a, b) in p0.k1.iter().chain(&p0.k2).zip(p.k1.iter().chain(&p.k2)) {
+            if a.is_nan() {
+                assert!(b.is_nan());
+                continue;
+            }
+            assert!((a - b * s).abs() <= 1e-8 * scale, "s={s}: {a} vs {}", b * s);
+        }
+    }
+}
+
+#[test]
 fn classes_on_sphere_cylinder_plane_and_saddle() {
     let o = ClassifyOptions::default();
     let (m, pc) = principal_of(&icosphere(3, 2.0));
@@ -240,58 +264,234 @@ fn small_meshes_have_finite_values() {
 }
 
 #[test]
-fn boundary_error_stays_within_one_ring_of_the_boundary() {
-    // A sphere cap (z > −0.2) at three resolutions. Max's normals are exact only for closed
-    // fans, so the boundary vertices' normals are tilted and the faces touching them fit a
-    // wrong tensor: the error there is O(1) and does not fall with h (observed: 0.50–0.51
-    // at boundary vertices, 0.25–0.28 one ring inside, levels 3–5). Every other vertex sees
-    // only exact normals and is exact to rounding. What must hold at the boundary: finite
-    // values of the right sign (the cap is convex) and the right order of magnitude.
-    for level in 3..=5 {
-        let cap = icosphere(level, 1.0);
-        let keep: Vec<[u32; 3]> = (0..cap.n_faces())
-            .map(|f| {
-                let c = cap.polygon(f);
-                [c[0], c[1], c[2]]
-            })
-            .filter(|t| t.iter().all(|&v| cap.positions[v as usize][2] > -0.2))
-            .collect();
-        let cap = PolygonSoup::from_triangles(cap.positions.clone(), &keep);
-        let sc = soup_curvatures(&cap).unwrap();
-        let pc = &sc.principal;
-        let m = TriangleMesh::from_soup(&cap).unwrap();
-        check_principal("cap", pc);
-        let mesh = &m.mesh;
-        let near_boundary = |v: VertexId| {
-            mesh.is_boundary_vertex(v)
-                || mesh
-                    .outgoing_halfedges(v)
-                    .any(|h| mesh.is_boundary_vertex(mesh.head(h)))
-        };
-        let (mut n_near, mut n_far) = (0, 0);
-        for v in mesh.vertices() {
-            let (k1, k2) = (pc.k1[v.idx()], pc.k2[v.idx()]);
-            if mesh.is_isolated(v) {
-                assert!(k1.is_nan() && k2.is_nan());
-            } else if near_boundary(v) {
-                n_near += 1;
-                assert!(k2 > 0.3 && k1 < 1.7, "level {level} v{}: {k1} {k2}", v.0);
-            } else {
-                n_far += 1;
-                assert!(
-                    (k1 - 1.0).abs() < 1e-12 && (k2 - 1.0).abs() < 1e-12,
-                    "{k1} {k2}"
-                );
-            }
-        }
-        assert!(n_near > 20 && n_far > n_near, "{n_near} {n_far}");
-        assert!(
-            pc.undefined
-                .iter()
-                .all(|(v, w)| *w == Undefined::Isolated && mesh.is_isolated(*v))
-        );
+fn flat_grids_with_boundary_stay_planar_exactly() {
+    // Every point of a plane has z = 0 in the frame of the (exact) plane normal, so the jets
+    // are exactly zero: no rounding enters, k1 = k2 = 0 bit for bit, boundary included.
+    for (n, m) in [(1, 1), (2, 1), (6, 5), (20, 20)] {
+        let (_, pc) = principal_of(&egregium_testkit::grid(n, m));
+        assert!(pc.undefined.is_empty());
+        assert!(pc.k1.iter().chain(&pc.k2).all(|&k| k == 0.0), "{n}×{m}");
     }
 }
+
+#[test]
+fn small_boundary_fans_fall_back_cleanly() {
+    // Open pyramids: an apex of valence 3, 4 or 5 over a square / polygon rim. The rim
+    // vertices have valence 3 and at most 2k − 1 < 8 neighbours within three rings, too few
+    // for a jet: they keep Max's normals (the estimator of before), finite, with k1 ≥ k2,
+    // and convex like the pyramid.
+    for k in [3usize, 4, 5] {
+        let mut p = vec![[0.0, 0.0, 0.5]];
+        let mut f = Vec::new();
+        for i in 0..k {
+            let a = i as f64 / k as f64 * std::f64::consts::TAU;
+            p.push([a.cos(), a.sin(), 0.0]);
+            f.push([0, 1 + i as u32, 1 + ((i + 1) % k) as u32]);
+        }
+        let (_, pc) = principal_of(&PolygonSoup::from_triangles(p, &f));
+        check_principal("pyramid", &pc);
+        assert!(pc.undefined.is_empty());
+        assert!(pc.k1.iter().all(|&k| k > 0.0), "k = {k}: {:?}", pc.k1);
+        // The rim is symmetric: every rim vertex gets the same values.
+        for v in 2..=k {
+            assert!((pc.k1[v] - pc.k1[1]).abs() < 1e-12 && (pc.k2[v] - pc.k2[1]).abs() < 1e-12);
+        }
+    }
+}
+
+/// The faces of `soup` whose corners all satisfy `keep` (positions and numbering kept, so
+/// the cut-off vertices become isolated).
+fn cut(soup: &PolygonSoup, keep: impl Fn([f64; 3]) -> bool) -> PolygonSoup {
+    let faces: Vec<[u32; 3]> = (0..soup.n_faces())
+        .map(|f| {
+            let c = soup.polygon(f);
+            [c[0], c[1], c[2]]
+        })
+        .filter(|t| t.iter().all(|&v| keep(soup.positions[v as usize])))
+        .collect();
+    PolygonSoup::from_triangles(soup.positions.clone(), &faces)
+}
+
+/// Where a vertex sits relative to the boundary.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+enum Zone {
+    Boundary,
+    /// An interior vertex with a boundary neighbour.
+    RingOne,
+    Inside,
+}
+
+fn zone(mesh: &egregium_core::SurfaceMesh, v: VertexId) -> Zone {
+    if mesh.is_boundary_vertex(v) {
+        Zone::Boundary
+    } else if mesh.vertex_vertices(v).any(|w| mesh.is_boundary_vertex(w)) {
+        Zone::RingOne
+    } else {
+        Zone::Inside
+    }
+}
+
+/// Max errors per zone (boundary, ring one, inside) of `err(v)` over the non-isolated
+/// vertices, with the mean edge length.
+fn zone_errors(
+    soup: &PolygonSoup,
+    err: impl Fn(&PrincipalCurvatures, usize) -> f64,
+) -> (f64, [f64; 3]) {
+    let (m, pc) = principal_of(soup);
+    check_principal("cut", &pc);
+    let mut e = [0.0f64; 3];
+    let mut count = [0usize; 3];
+    for v in m.mesh.vertices() {
+        if m.mesh.is_isolated(v) {
+            assert!(pc.k1[v.idx()].is_nan());
+            continue;
+        }
+        let z = zone(&m.mesh, v) as usize;
+        e[z] = e[z].max(err(&pc, v.idx()));
+        count[z] += 1;
+    }
+    assert!(count.iter().all(|&c| c > 10), "{count:?}");
+    assert!(
+        pc.undefined
+            .iter()
+            .all(|(v, w)| *w == Undefined::Isolated && m.mesh.is_isolated(*v))
+    );
+    (mean_edge(&m), e)
+}
+
+/// A sphere cap: the icosphere of radius 1 at `level` cut at z > −0.2.
+fn sphere_cap(level: u32) -> PolygonSoup {
+    cut(&icosphere(level, 1.0), |p| p[2] > -0.2)
+}
+
+#[test]
+fn sphere_cap_boundary_error_falls_at_second_order() {
+    // With Max's normals the boundary fans' one-sided normals left an O(1) error (0.50 at
+    // boundary vertices, 0.27 one ring in, at every level). Now the boundary normals come
+    // from cubic jets (error O(h³)), so the faces touching the boundary fit tensors to
+    // O(h²) (the normal differences over an edge are divided by h), and the boundary
+    // vertices' own operator is the cubic jet's second fundamental form, O(h²). Expected
+    // slope 2 at the boundary and one ring in; observed: see the printout.
+    let e: Vec<(f64, [f64; 3])> = (3..=6)
+        .map(|l| {
+            zone_errors(&sphere_cap(l), |pc, v| {
+                (pc.k1[v] - 1.0).abs().max((pc.k2[v] - 1.0).abs())
+            })
+        })
+        .collect();
+    println!("sphere cap (h, [boundary, ring one, inside]): {e:?}");
+    for (z, name) in [(0, "boundary"), (1, "ring one")] {
+        let pts: Vec<(f64, f64)> = e.iter().map(|x| (x.0, x.1[z])).collect();
+        let s = log_slope(&pts);
+        println!("{name}: slope {s}");
+        assert!(s > SLOPE_CAP, "{name}: slope {s}; {pts:?}");
+        for w in pts.windows(2) {
+            assert!(w[1].1 < w[0].1, "{name}: errors fall: {pts:?}");
+        }
+    }
+    // Away from the boundary every face sees exact normals: exact to rounding, as on the
+    // closed sphere.
+    for x in &e {
+        assert!(x.1[2] < 1e-12, "{x:?}");
+    }
+}
+
+/// Lower bound of the convergence slope at and next to the boundary of the sphere cap:
+/// second order expected (see the test), 1.8 fails a first-order estimate.
+const SLOPE_CAP: f64 = 1.8;
+
+/// A torus cut (R = 2, r = 1, about square quads, `m` around the tube).
+#[derive(Clone, Copy, Debug)]
+enum TorusCut {
+    /// By the plane y = 0 through the axis: the boundary runs along two meridians, the same
+    /// stencils at every resolution.
+    Axial,
+    /// By the plane x = 0.7: a staircase boundary across the outer (elliptic), top and inner
+    /// (hyperbolic) parts, whose stencils change with the resolution.
+    Oblique,
+}
+
+/// Errors on a torus patch: max |k − k_true| · r (k1 = 1/r along the meridian, k2 =
+/// cos θ / (R + r cos θ) along the parallel) and max |sin| of the angle between the
+/// directions and the meridian / parallel (up to sign), per zone, with h / r.
+fn torus_patch_errors(m: u32, how: TorusCut) -> (f64, [f64; 3], [f64; 3]) {
+    let (big, small) = (2.0, 1.0);
+    let n = 2 * m;
+    let torus = torus_with_radii(n, m, big, small);
+    let soup = match how {
+        // sin π is 1.2e-16, not 0: a tolerance far below an edge keeps both meridians.
+        TorusCut::Axial => cut(&torus, |p| p[1] > -1e-9),
+        TorusCut::Oblique => cut(&torus, |p| p[0] > 0.7),
+    };
+    let truth = |vtx: usize| {
+        let (i, j) = (vtx as u32 % n, vtx as u32 / n);
+        let u = i as f64 / n as f64 * std::f64::consts::TAU;
+        let v = j as f64 / m as f64 * std::f64::consts::TAU;
+        let meridian = [-v.sin() * u.cos(), -v.sin() * u.sin(), v.cos()];
+        let parallel = [-u.sin(), u.cos(), 0.0];
+        (
+            1.0 / small,
+            v.cos() / (big + small * v.cos()),
+            meridian,
+            parallel,
+        )
+    };
+    let (h, ek) = zone_errors(&soup, |pc, v| {
+        let (t1, t2, _, _) = truth(v);
+        ((pc.k1[v] - t1).abs().max((pc.k2[v] - t2).abs())) * small
+    });
+    let (_, ed) = zone_errors(&soup, |pc, v| {
+        let (_, _, d1, d2) = truth(v);
+        norm(cross(pc.d1[v], d1)).max(norm(cross(pc.d2[v], d2)))
+    });
+    (h / small, ek, ed)
+}
+
+/// The convergence slopes of k and of the directions per zone (boundary, ring one, inside)
+/// of a torus cut over `ms`.
+fn torus_patch_slopes(how: TorusCut, ms: &[u32]) -> [[f64; 2]; 3] {
+    let e: Vec<_> = ms.iter().map(|&m| torus_patch_errors(m, how)).collect();
+    println!("torus {how:?} (h, k errors per zone, direction errors per zone): {e:?}");
+    [0, 1, 2].map(|z| {
+        [1usize, 2].map(|pick| {
+            let pts: Vec<(f64, f64)> = e
+                .iter()
+                .map(|x| (x.0, if pick == 1 { x.1[z] } else { x.2[z] }))
+                .collect();
+            log_slope(&pts)
+        })
+    })
+}
+
+#[test]
+fn torus_patch_boundary_curvatures_and_directions_converge() {
+    // The torus has no umbilic, so the directions are defined and checked everywhere.
+    // Expected orders (module docs, Accuracy): 2 at the boundary (cubic jets' second
+    // fundamental form), 2 one ring in (face tensors from O(h³) jet normals), 2 inside.
+    // From m = 48 on: at m = 24 a 3-ring spans a third of the tube (observed local slopes
+    // 0.9 then 1.8–2.0 at the boundary).
+    let s = torus_patch_slopes(TorusCut::Axial, &[48, 96, 192]);
+    println!("axial slopes [k, d] per zone: {s:?}");
+    for (z, zs) in s.iter().enumerate() {
+        for &x in zs {
+            assert!(x > SLOPE_PATCH, "zone {z}: {s:?}");
+        }
+    }
+    let s = torus_patch_slopes(TorusCut::Oblique, &[24, 48, 96, 192]);
+    println!("oblique slopes [k, d] per zone: {s:?}");
+    for (z, zs) in s.iter().enumerate() {
+        for &x in zs {
+            assert!(x > SLOPE_OBLIQUE, "zone {z}: {s:?}");
+        }
+    }
+}
+
+/// Lower bound of the axial torus patch's convergence slopes (second order expected).
+const SLOPE_PATCH: f64 = 1.8;
+/// Lower bound for the oblique cut: second order expected too, but its staircase boundary
+/// has different stencils at each resolution, so the worst vertex's constant changes from
+/// level to level (observed level-to-level slopes 1.2–2.2, fitted 1.46–1.9).
+const SLOPE_OBLIQUE: f64 = 1.3;
 
 #[test]
 fn zero_area_faces_give_reasons_not_silent_nans() {
@@ -343,7 +543,7 @@ fn dirty_meshes_never_panic_and_explain_every_nan() {
         .iter()
         .map(|n| (n.to_string(), data_mesh(n)))
         .collect();
-    for n in ["adis16480_ascii.stl", "bunny_ascii.ply"] {
+    for n in ["adis16480_ascii.stl", "bunny_ascii.ply", "face.obj"] {
         if let Some(m) = shared_mesh(n) {
             meshes.push((n.to_string(), m));
         }
