@@ -53,7 +53,8 @@ pub use geometry::{Geometry, TriangleMesh, mesh_positions};
 pub use laplacian::{MassKind, cotan_laplacian, mass_matrix, uniform_laplacian, vertex_areas};
 pub use normals::{NormalWeighting, VertexNormals, vertex_normals};
 pub use principal::{
-    ClassifyOptions, PointClass, PrincipalCurvatures, classify, point_classes, principal_curvatures,
+    BoundaryOperator, ClassifyOptions, PointClass, PrincipalCurvatures, PrincipalOptions, classify,
+    point_classes, principal_curvatures, principal_curvatures_with,
 };
 pub use robust::{
     IntrinsicTriangulation, RobustLaplacian, RobustOptions, RobustReport, robust_intrinsic,

@@ -146,28 +146,46 @@ fn fit_face(
 }
 
 /// Principal curvatures and directions of every mesh vertex (Rusinkiewicz 2004, see the
-/// module documentation for the estimator, its conventions and why it was chosen).
+/// module documentation for the estimator, its conventions and why it was chosen), with the
+/// default [`PrincipalOptions`].
 ///
 /// Degenerate faces (see [`Geometry`]) contribute nothing; a corner without a vertex normal
 /// uses its face's normal in the fit. Cost: two passes over the faces (Max's normals, then
-/// the fit; after the face cache) and one over the vertices.
+/// the fit; after the face cache) and one over the vertices, plus one jet fit of at most
+/// 64 neighbours per boundary vertex.
 pub fn principal_curvatures(geom: &Geometry<'_>) -> PrincipalCurvatures {
-    estimate(geom, BoundaryShape::JetHessian)
+    principal_curvatures_with(geom, &PrincipalOptions::default())
 }
 
-/// Where a boundary vertex's own shape operator comes from.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum BoundaryShape {
-    /// The one-sided average of its faces' tensors, as at interior vertices (kept for the
-    /// test that measures it against the jet).
-    #[cfg(test)]
+/// Where a boundary vertex's own shape operator comes from (its normal is the jet's in
+/// both cases; interior vertices are not affected).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum BoundaryOperator {
+    /// The average of its faces' tensors, as at interior vertices: one-sided, so first order
+    /// in general (its faces' centroids lie on one side of the vertex), but it uses only
+    /// normals, which makes it the robust choice on scanned and noisy boundaries.
+    #[default]
     FaceAverage,
-    /// The second fundamental form of its cubic jet, where the cubic fit succeeded.
-    JetHessian,
+    /// The second fundamental form of its cubic jet (where the cubic fit succeeded, else
+    /// the face average): second order on smooth surfaces, but the cubic's second
+    /// derivatives amplify noise (on the scanned `face.obj` its boundary values are less
+    /// continuous with their neighbours' and agree less with libigl's quadric fit).
+    Jet,
 }
 
-/// [`principal_curvatures`] with the boundary vertices' shape operator from `shape`.
-fn estimate(geom: &Geometry<'_>, shape: BoundaryShape) -> PrincipalCurvatures {
+/// Options of [`principal_curvatures_with`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct PrincipalOptions {
+    /// The boundary vertices' shape operator (default [`BoundaryOperator::FaceAverage`]).
+    pub boundary: BoundaryOperator,
+}
+
+/// [`principal_curvatures`] with explicit options (see [`BoundaryOperator`] for the
+/// choice at boundary vertices). Same conventions, cost and `undefined` list.
+pub fn principal_curvatures_with(
+    geom: &Geometry<'_>,
+    opts: &PrincipalOptions,
+) -> PrincipalCurvatures {
     let n = geom.n_vertices();
     let fd = geom.face_data();
     let mut normals = max_normals(geom, &fd.degenerate);
@@ -222,7 +240,7 @@ fn estimate(geom: &Geometry<'_>, shape: BoundaryShape) -> PrincipalCurvatures {
             s.w += wk;
         }
     }
-    if shape == BoundaryShape::JetHessian {
+    if opts.boundary == BoundaryOperator::Jet {
         for &(v, ref j) in &jets {
             if j.degree == 3 {
                 let (up, vp) = tangent_frame(normals[v as usize]);
@@ -486,55 +504,6 @@ pub fn point_classes(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// Max |k − k_true| · r at the boundary vertices of a torus (R = 2, r = 1) cut by the
-    /// plane y = 0 through its axis, `m` quads around the tube, for a boundary operator.
-    fn torus_patch_boundary_error(m: u32, shape: BoundaryShape) -> f64 {
-        let n = 2 * m;
-        let t = egregium_testkit::torus_with_radii(n, m, 2.0, 1.0);
-        // sin π is 1.2e-16, not 0: the tolerance keeps the faces on both meridians.
-        let faces: Vec<[u32; 3]> = t
-            .polygons()
-            .map(|c| [c[0], c[1], c[2]])
-            .filter(|c| c.iter().all(|&v| t.positions[v as usize][1] > -1e-9))
-            .collect();
-        let soup = egregium_core::PolygonSoup::from_triangles(t.positions.clone(), &faces);
-        let tm = crate::TriangleMesh::from_soup(&soup).unwrap();
-        let pc = estimate(&tm.geometry().unwrap(), shape);
-        let mut e = 0.0f64;
-        for v in tm
-            .mesh
-            .vertices()
-            .filter(|&v| tm.mesh.is_boundary_vertex(v))
-        {
-            let th = (v.0 / n) as f64 / m as f64 * std::f64::consts::TAU;
-            let k2 = th.cos() / (2.0 + th.cos());
-            e = e.max(
-                (pc.k1[v.idx()] - 1.0)
-                    .abs()
-                    .max((pc.k2[v.idx()] - k2).abs()),
-            );
-        }
-        e
-    }
-
-    #[test]
-    fn jet_second_form_converges_at_second_order_at_the_boundary() {
-        // Why the boundary vertices take the cubic jet's second fundamental form (O(h²))
-        // rather than the one-sided average of their face tensors: observed at m = 96 / 192,
-        // face average 4.22e-2 / 1.27e-2 (ratio 3.3), jet 4.48e-2 / 1.16e-2 (ratio 3.9,
-        // second order); on the oblique cut of tests/it both are within 1 % at m = 192.
-        let fa: Vec<f64> = [96, 192]
-            .map(|m| torus_patch_boundary_error(m, BoundaryShape::FaceAverage))
-            .to_vec();
-        let jh: Vec<f64> = [96, 192]
-            .map(|m| torus_patch_boundary_error(m, BoundaryShape::JetHessian))
-            .to_vec();
-        println!("boundary error, face average {fa:?}, jet {jh:?}");
-        // A ratio of 3.5 per halving is a slope of 1.8: second order, not first.
-        assert!(jh[0] / jh[1] > 3.5, "{jh:?}");
-        assert!(jh[1] < fa[1], "{jh:?} {fa:?}");
-    }
 
     #[test]
     fn tangent_frames_are_right_handed_and_orthonormal() {

@@ -6,8 +6,8 @@ use egregium_core::vec3::{cross, dot, norm};
 use egregium_core::{PolygonSoup, VertexId};
 use egregium_geom::principal::length_scale;
 use egregium_geom::{
-    ClassifyOptions, PointClass, PrincipalCurvatures, TriangleMesh, Undefined, point_classes,
-    principal_curvatures,
+    BoundaryOperator, ClassifyOptions, PointClass, PrincipalCurvatures, PrincipalOptions,
+    TriangleMesh, Undefined, point_classes, principal_curvatures, principal_curvatures_with,
 };
 use egregium_testkit::{icosphere, torus_with_radii};
 
@@ -332,12 +332,14 @@ fn zone(mesh: &egregium_core::SurfaceMesh, v: VertexId) -> Zone {
 }
 
 /// Max errors per zone (boundary, ring one, inside) of `err(v)` over the non-isolated
-/// vertices, with the mean edge length.
+/// vertices, with the mean edge length, for the boundary operator `boundary`.
 fn zone_errors(
     soup: &PolygonSoup,
+    boundary: BoundaryOperator,
     err: impl Fn(&PrincipalCurvatures, usize) -> f64,
 ) -> (f64, [f64; 3]) {
-    let (m, pc) = principal_of(soup);
+    let m = TriangleMesh::from_soup(soup).unwrap();
+    let pc = principal_curvatures_with(&m.geometry().unwrap(), &PrincipalOptions { boundary });
     check_principal("cut", &pc);
     let mut e = [0.0f64; 3];
     let mut count = [0usize; 3];
@@ -369,30 +371,33 @@ fn sphere_cap_boundary_error_falls_at_second_order() {
     // With Max's normals the boundary fans' one-sided normals left an O(1) error (0.50 at
     // boundary vertices, 0.27 one ring in, at every level). Now the boundary normals come
     // from cubic jets (error O(h³)), so the faces touching the boundary fit tensors to
-    // O(h²) (the normal differences over an edge are divided by h), and the boundary
-    // vertices' own operator is the cubic jet's second fundamental form, O(h²). Expected
-    // slope 2 at the boundary and one ring in; observed: see the printout.
-    let e: Vec<(f64, [f64; 3])> = (3..=6)
-        .map(|l| {
-            zone_errors(&sphere_cap(l), |pc, v| {
-                (pc.k1[v] - 1.0).abs().max((pc.k2[v] - 1.0).abs())
+    // O(h²) (the normal differences over an edge are divided by h). On a sphere the
+    // curvature is the same everywhere, so the one-sided face average has no bias and both
+    // boundary operators are second order, as is the ring one. Observed slopes: see the
+    // printout (face average: 1.96 at the boundary, 1.88 one ring in).
+    for boundary in [BoundaryOperator::FaceAverage, BoundaryOperator::Jet] {
+        let e: Vec<(f64, [f64; 3])> = (3..=6)
+            .map(|l| {
+                zone_errors(&sphere_cap(l), boundary, |pc, v| {
+                    (pc.k1[v] - 1.0).abs().max((pc.k2[v] - 1.0).abs())
+                })
             })
-        })
-        .collect();
-    println!("sphere cap (h, [boundary, ring one, inside]): {e:?}");
-    for (z, name) in [(0, "boundary"), (1, "ring one")] {
-        let pts: Vec<(f64, f64)> = e.iter().map(|x| (x.0, x.1[z])).collect();
-        let s = log_slope(&pts);
-        println!("{name}: slope {s}");
-        assert!(s > SLOPE_CAP, "{name}: slope {s}; {pts:?}");
-        for w in pts.windows(2) {
-            assert!(w[1].1 < w[0].1, "{name}: errors fall: {pts:?}");
+            .collect();
+        println!("sphere cap {boundary:?} (h, [boundary, ring one, inside]): {e:?}");
+        for (z, name) in [(0, "boundary"), (1, "ring one")] {
+            let pts: Vec<(f64, f64)> = e.iter().map(|x| (x.0, x.1[z])).collect();
+            let s = log_slope(&pts);
+            println!("{name}: slope {s}");
+            assert!(s > SLOPE_CAP, "{boundary:?} {name}: slope {s}; {pts:?}");
+            for w in pts.windows(2) {
+                assert!(w[1].1 < w[0].1, "{name}: errors fall: {pts:?}");
+            }
         }
-    }
-    // Away from the boundary every face sees exact normals: exact to rounding, as on the
-    // closed sphere.
-    for x in &e {
-        assert!(x.1[2] < 1e-12, "{x:?}");
+        // Away from the boundary every face sees exact normals: exact to rounding, as on
+        // the closed sphere.
+        for x in &e {
+            assert!(x.1[2] < 1e-12, "{x:?}");
+        }
     }
 }
 
@@ -414,7 +419,11 @@ enum TorusCut {
 /// Errors on a torus patch: max |k − k_true| · r (k1 = 1/r along the meridian, k2 =
 /// cos θ / (R + r cos θ) along the parallel) and max |sin| of the angle between the
 /// directions and the meridian / parallel (up to sign), per zone, with h / r.
-fn torus_patch_errors(m: u32, how: TorusCut) -> (f64, [f64; 3], [f64; 3]) {
+fn torus_patch_errors(
+    m: u32,
+    how: TorusCut,
+    boundary: BoundaryOperator,
+) -> (f64, [f64; 3], [f64; 3]) {
     let (big, small) = (2.0, 1.0);
     let n = 2 * m;
     let torus = torus_with_radii(n, m, big, small);
@@ -436,11 +445,11 @@ fn torus_patch_errors(m: u32, how: TorusCut) -> (f64, [f64; 3], [f64; 3]) {
             parallel,
         )
     };
-    let (h, ek) = zone_errors(&soup, |pc, v| {
+    let (h, ek) = zone_errors(&soup, boundary, |pc, v| {
         let (t1, t2, _, _) = truth(v);
         ((pc.k1[v] - t1).abs().max((pc.k2[v] - t2).abs())) * small
     });
-    let (_, ed) = zone_errors(&soup, |pc, v| {
+    let (_, ed) = zone_errors(&soup, boundary, |pc, v| {
         let (_, _, d1, d2) = truth(v);
         norm(cross(pc.d1[v], d1)).max(norm(cross(pc.d2[v], d2)))
     });
@@ -449,9 +458,12 @@ fn torus_patch_errors(m: u32, how: TorusCut) -> (f64, [f64; 3], [f64; 3]) {
 
 /// The convergence slopes of k and of the directions per zone (boundary, ring one, inside)
 /// of a torus cut over `ms`.
-fn torus_patch_slopes(how: TorusCut, ms: &[u32]) -> [[f64; 2]; 3] {
-    let e: Vec<_> = ms.iter().map(|&m| torus_patch_errors(m, how)).collect();
-    println!("torus {how:?} (h, k errors per zone, direction errors per zone): {e:?}");
+fn torus_patch_slopes(how: TorusCut, boundary: BoundaryOperator, ms: &[u32]) -> [[f64; 2]; 3] {
+    let e: Vec<_> = ms
+        .iter()
+        .map(|&m| torus_patch_errors(m, how, boundary))
+        .collect();
+    println!("torus {how:?} {boundary:?} (h, k errors per zone, direction errors per zone): {e:?}");
     [0, 1, 2].map(|z| {
         [1usize, 2].map(|pick| {
             let pts: Vec<(f64, f64)> = e
@@ -466,22 +478,28 @@ fn torus_patch_slopes(how: TorusCut, ms: &[u32]) -> [[f64; 2]; 3] {
 #[test]
 fn torus_patch_boundary_curvatures_and_directions_converge() {
     // The torus has no umbilic, so the directions are defined and checked everywhere.
-    // Expected orders (module docs, Accuracy): 2 at the boundary (cubic jets' second
-    // fundamental form), 2 one ring in (face tensors from O(h³) jet normals), 2 inside.
-    // From m = 48 on: at m = 24 a 3-ring spans a third of the tube (observed local slopes
-    // 0.9 then 1.8–2.0 at the boundary).
-    let s = torus_patch_slopes(TorusCut::Axial, &[48, 96, 192]);
-    println!("axial slopes [k, d] per zone: {s:?}");
-    for (z, zs) in s.iter().enumerate() {
-        for &x in zs {
-            assert!(x > SLOPE_PATCH, "zone {z}: {s:?}");
-        }
-    }
-    let s = torus_patch_slopes(TorusCut::Oblique, &[24, 48, 96, 192]);
-    println!("oblique slopes [k, d] per zone: {s:?}");
-    for (z, zs) in s.iter().enumerate() {
-        for &x in zs {
-            assert!(x > SLOPE_OBLIQUE, "zone {z}: {s:?}");
+    // Expected orders (module docs, Accuracy): inside 2; one ring in 2 (face tensors from
+    // O(h³) jet normals); at the boundary 2 with the jet's second fundamental form and 1
+    // with the one-sided face average (on the axial cut the faces' offsets run along the
+    // parallels, where the curvature is constant, so its bias vanishes there: observed
+    // 1.77). The axial cut starts at m = 48: at m = 24 a 3-ring spans a third of the tube
+    // (observed local slopes 0.9 then 1.8–2.0 at the boundary).
+    for boundary in [BoundaryOperator::FaceAverage, BoundaryOperator::Jet] {
+        for (how, ms, second) in [
+            (TorusCut::Axial, &[48u32, 96, 192][..], SLOPE_PATCH),
+            (TorusCut::Oblique, &[24u32, 48, 96, 192][..], SLOPE_OBLIQUE),
+        ] {
+            let s = torus_patch_slopes(how, boundary, ms);
+            println!("{how:?} {boundary:?} slopes [k, d] per zone: {s:?}");
+            let at_boundary = match boundary {
+                BoundaryOperator::FaceAverage => SLOPE_FIRST,
+                _ => second,
+            };
+            for (z, bound) in [(0, at_boundary), (1, second), (2, SLOPE_PATCH)] {
+                for x in s[z] {
+                    assert!(x > bound, "{how:?} {boundary:?} zone {z}: {s:?}");
+                }
+            }
         }
     }
 }
@@ -492,6 +510,8 @@ const SLOPE_PATCH: f64 = 1.8;
 /// has different stencils at each resolution, so the worst vertex's constant changes from
 /// level to level (observed level-to-level slopes 1.2–2.2, fitted 1.46–1.9).
 const SLOPE_OBLIQUE: f64 = 1.3;
+/// Lower bound where first order is expected (the face average at a boundary vertex).
+const SLOPE_FIRST: f64 = 0.9;
 
 #[test]
 fn zero_area_faces_give_reasons_not_silent_nans() {
