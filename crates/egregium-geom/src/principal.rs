@@ -30,12 +30,45 @@
 //! - Where a value cannot be defined every component is NaN and the vertex is listed in
 //!   [`PrincipalCurvatures::undefined`] with its [`Undefined`] reason.
 //!
+//! # Boundary vertices: jet normals
+//!
+//! Max's normals are exact only for closed fans; at a boundary vertex the fan is one-sided
+//! and its normal is tilted by O(h), which the face fit divides by h: an O(1) error at the
+//! boundary and one ring in (measured 50 % and 27 % on a sphere cap at every resolution).
+//! So every boundary vertex (of the half-edge mesh: split non-manifold fans included) takes
+//! the normal of a cubic height-field fit over its 2- or 3-ring instead (`principal/jet.rs`:
+//! gradient error O(h³), falling back to a quadratic, O(h²), when the cubic is ill
+//! conditioned or has too few points, and to Max's normal when neither fits, e.g. lone
+//! triangles and small fans). The per-face fit then runs unchanged: with normals to
+//! O(h³) the faces at the boundary have tensors to O(h²). The vertex's own operator is
+//! chosen by [`BoundaryOperator`]: the one-sided face average (default) or the jet's second
+//! fundamental form. Interior vertices keep Max's normals, so a closed mesh gets exactly
+//! the values it had before, and so does every vertex more than one ring from a boundary.
+//! The jets never create or remove a NaN: `undefined` is as without them.
+//!
 //! # Accuracy (tests/it/principal.rs)
 //!
 //! Exact to rounding on spheres (regular or jittered vertices); second order on tori
-//! (error of k and of the direction angle ∝ h², measured slopes 1.99–2.00). Boundary
-//! vertices and their one-ring have an O(1) error that does not fall with h (one-sided
-//! normals: about 50 % and 27 % on a sphere cap), with the right sign and magnitude.
+//! (error of k and of the direction angle ∝ h², measured slopes 1.99–2.00). With a
+//! boundary, fitted slopes of the max error over 3–4 resolutions:
+//!
+//! | surface, zone | face average (default) | jet |
+//! |---|---|---|
+//! | sphere cap (icosphere z > −0.2, levels 3–6), boundary k | 1.96 | 1.86 |
+//! | sphere cap, one ring in | 1.88 | 1.88 |
+//! | torus cut through its axis (m = 48–192), boundary k / direction | 1.77 / 1.11 | 1.88 / 1.96 |
+//! | torus cut by x = 0.7 (m = 24–192), boundary k / direction | 1.51 / 1.37 | 1.46 / 1.70 |
+//! | both tori, one ring in, k / direction | 1.66–1.93 / 1.68–2.06 | same |
+//!
+//! Expected: second order one ring in and with the jet; first order for the one-sided face
+//! average in general (its faces' centroids lie on one side, so a curvature gradient
+//! across the boundary biases it by O(h); on the sphere there is none, on the axial cut it
+//! runs along the boundary). The oblique cut's staircase boundary has different stencils
+//! at each resolution, so its slopes scatter (level to level 1.2–2.2). On the scanned
+//! `face.obj` the face average agrees better with libigl's quadric fit at the boundary
+//! (median relative difference 0.12, correlation 0.95; with Max's normals it was 0.15,
+//! 0.95) than the jet (0.17, 0.90), whose second derivatives amplify the scan's noise; hence
+//! the default.
 
 use egregium_core::VertexId;
 use egregium_core::vec3::{cross, dot, norm, sub};
@@ -258,7 +291,7 @@ pub fn principal_curvatures_with(
 }
 
 /// Replaces the Max normal of every boundary vertex (that has one) by its jet's normal
-/// where the fit succeeds (see [`jet`]); returns the jets, by vertex.
+/// where the fit succeeds (see `principal/jet.rs`); returns the jets, by vertex.
 fn boundary_jets(geom: &Geometry<'_>, normals: &mut [[f64; 3]]) -> Vec<(u32, jet::Jet)> {
     let mesh = geom.mesh();
     let mut fitter = None;
