@@ -30,8 +30,13 @@
 //! non-manifold vertex or two nearby components): the 1-ring and 2-ring, and the 3-ring when
 //! those hold fewer than [`TARGET_POINTS`] points (a boundary 2-ring is half a disc).
 //! Gathering stops at [`MAX_POINTS`] points and scans at most [`MAX_POINTS`] halfedges per
-//! ring vertex, so a vertex of huge valence costs O(`MAX_POINTS`²), never O(valence²): the
-//! cost is linear in the number of boundary vertices.
+//! ring vertex, so a neighbourhood costs O(`MAX_POINTS`²), never O(valence²): the cost is
+//! linear in the number of boundary vertices. A vertex of more than [`MAX_POINTS`] edges
+//! gets no jet (it keeps Max's normal, which sees its whole fan, where the first
+//! [`MAX_POINTS`] neighbours would see an arc of it), and is not expanded when it is a ring
+//! vertex (its first neighbours could lie anywhere on its fan): the rim of a huge open fan
+//! fits its rim neighbours and the apex, or falls back to Max's normal when they are too
+//! few.
 
 use egregium_core::SurfaceMesh;
 use egregium_core::VertexId;
@@ -141,7 +146,8 @@ impl Fitter {
     }
 
     /// The jet of vertex `v` over the frame `(u, v, n)` of its normal `n`, `None` when no
-    /// degree is possible or well conditioned (see the module documentation).
+    /// degree is possible or well conditioned, or `v` has more than [`MAX_POINTS`] edges
+    /// (see the module documentation).
     pub fn fit(
         &mut self,
         mesh: &SurfaceMesh,
@@ -149,6 +155,10 @@ impl Fitter {
         v: VertexId,
         frame: [[f64; 3]; 3],
     ) -> Option<Jet> {
+        // A fan too large for the neighbourhood keeps Max's normal, which sees all of it.
+        if mesh.outgoing_halfedges(v).nth(MAX_POINTS).is_some() {
+            return None;
+        }
         self.gather(mesh, v);
         let x0 = positions[v.idx()];
         let [u, t, n] = frame;
@@ -203,6 +213,11 @@ impl Fitter {
             let end = self.ring.len();
             for i in start..end {
                 let c = VertexId(self.ring[i]);
+                // A ring vertex of huge valence is fitted but not expanded: the first
+                // MAX_POINTS of its neighbours could be anywhere on its fan.
+                if i > 0 && mesh.outgoing_halfedges(c).nth(MAX_POINTS).is_some() {
+                    continue;
+                }
                 for h in mesh.outgoing_halfedges(c).take(MAX_POINTS) {
                     if self.ring.len() > MAX_POINTS {
                         return;

@@ -264,6 +264,42 @@ fn small_meshes_have_finite_values() {
 }
 
 #[test]
+fn huge_open_fans_stay_finite_and_local() {
+    // Half a cone's open fan, 20 000 triangles: the apex has 20 001 edges, more than the jets'
+    // neighbourhood cap, so it keeps Max's normal (its whole fan) and is not expanded from
+    // its rim neighbours (its first edges lie at one end of the fan), so the rim vertices
+    // fit only their rim and the apex and the cost stays linear. All values finite, and
+    // mirror symmetric about the fan's middle, as the mesh is.
+    let m = 20_000u32;
+    let mut p = vec![[0.0, 0.0, 1.0]];
+    for i in 0..=m {
+        let a = i as f64 / m as f64 * std::f64::consts::PI;
+        p.push([a.cos(), a.sin(), 0.0]);
+    }
+    let f: Vec<[u32; 3]> = (0..m).map(|i| [0, i + 1, i + 2]).collect();
+    let (_, pc) = principal_of(&PolygonSoup::from_triangles(p, &f));
+    check_principal("fan", &pc);
+    assert!(pc.undefined.is_empty());
+    let big = pc.k1.iter().fold(0.0f64, |a, k| a.max(k.abs()));
+    for v in [2usize, 10, 100, 5000] {
+        let w = m as usize + 2 - v;
+        // The mirror images of the positions differ by rounding of sin and cos.
+        assert!(
+            (pc.k1[v] - pc.k1[w]).abs() <= 1e-6 * big,
+            "v{v}: {} {}",
+            pc.k1[v],
+            pc.k1[w]
+        );
+        assert!(
+            (pc.k2[v] - pc.k2[w]).abs() <= 1e-6 * big,
+            "v{v}: {} {}",
+            pc.k2[v],
+            pc.k2[w]
+        );
+    }
+}
+
+#[test]
 fn flat_grids_with_boundary_stay_planar_exactly() {
     // Every point of a plane has z = 0 in the frame of the (exact) plane normal, so the jets
     // are exactly zero: no rounding enters, k1 = k2 = 0 bit for bit, boundary included.
