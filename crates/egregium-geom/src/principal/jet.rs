@@ -127,12 +127,19 @@ impl Jet {
     }
 }
 
-/// Reusable buffers for [`Fitter::fit`]: the visited marks and the gathered neighbours.
+/// The column-major least-squares system: the cubic's columns, then the right-hand side.
+type Design = [[f64; MAX_POINTS]; N_CUBIC + 1];
+
+/// Reusable buffers for [`Fitter::fit`] (no per-fit allocation or zeroing: every entry read
+/// is written first): the visited marks, the gathered neighbours, their frame coordinates
+/// and the least-squares system.
 pub(super) struct Fitter {
     /// `mark[w] == stamp` when `w` is in the current neighbourhood.
     mark: Vec<u32>,
     stamp: u32,
     ring: Vec<u32>,
+    pts: Vec<[f64; 3]>,
+    design: Box<Design>,
 }
 
 impl Fitter {
@@ -142,6 +149,8 @@ impl Fitter {
             mark: vec![0; n],
             stamp: 0,
             ring: Vec::with_capacity(MAX_POINTS + 1),
+            pts: Vec::with_capacity(MAX_POINTS),
+            design: Box::new([[0.0; MAX_POINTS]; N_CUBIC + 1]),
         }
     }
 
@@ -162,14 +171,18 @@ impl Fitter {
         self.gather(mesh, v);
         let x0 = positions[v.idx()];
         let [u, t, n] = frame;
-        let mut pts = [[0.0f64; 3]; MAX_POINTS];
         let m = self.ring.len() - 1;
-        let mut radius = 0.0f64;
-        for (p, &w) in pts.iter_mut().zip(&self.ring[1..]) {
+        self.pts.clear();
+        let mut r2 = 0.0f64;
+        for &w in &self.ring[1..] {
             let q = sub(positions[w as usize], x0);
-            *p = [dot(q, u), dot(q, t), dot(q, n)];
-            radius = radius.max(p[0].hypot(p[1]));
+            let p = [dot(q, u), dot(q, t), dot(q, n)];
+            // Squares, not `hypot` (a libm call per point): they overflow only for
+            // coordinates beyond 1e150.
+            r2 = r2.max(p[0] * p[0] + p[1] * p[1]);
+            self.pts.push(p);
         }
+        let radius = r2.sqrt();
         if !(radius > 0.0 && radius.is_finite()) {
             return None;
         }
@@ -180,7 +193,7 @@ impl Fitter {
         } else {
             return None;
         };
-        let (c, degree) = solve_scaled(&pts[..m], radius, cols)?;
+        let (c, degree) = solve_scaled(&self.pts, radius, cols, &mut self.design)?;
         let grad = [c[0], c[1]];
         if grad[0].abs().max(grad[1].abs()) > MAX_SLOPE {
             return None;
@@ -237,10 +250,13 @@ impl Fitter {
 /// Least squares of `z` on the first `cols` monomials of `(x, y) / s` for the points, by
 /// Householder QR; returns the coefficients (of the scaled variables, padded with zeros)
 /// and the degree, the cubic falling back to the quadratic when ill conditioned.
-fn solve_scaled(pts: &[[f64; 3]], s: f64, cols: usize) -> Option<([f64; N_CUBIC], u8)> {
+fn solve_scaled(
+    pts: &[[f64; 3]],
+    s: f64,
+    cols: usize,
+    a: &mut Design,
+) -> Option<([f64; N_CUBIC], u8)> {
     let m = pts.len();
-    // Column-major design matrix with the right-hand side as its last column.
-    let mut a = [[0.0f64; MAX_POINTS]; N_CUBIC + 1];
     for (i, p) in pts.iter().enumerate() {
         let (x, y) = (p[0] / s, p[1] / s);
         let row = [
@@ -341,7 +357,13 @@ mod tests {
         for half in [false, true] {
             let p = stencil(f, 0.1, half);
             let s = 0.3;
-            let (c, deg) = solve_scaled(&p, s, N_CUBIC).unwrap();
+            let (c, deg) = solve_scaled(
+                &p,
+                s,
+                N_CUBIC,
+                &mut Box::new([[0.0; MAX_POINTS]; N_CUBIC + 1]),
+            )
+            .unwrap();
             assert_eq!(deg, 3);
             // Scaled coefficients: c_j = coef · s^(order − 1).
             let want = [
@@ -364,6 +386,7 @@ mod tests {
     #[test]
     fn collinear_points_are_rejected() {
         let p: Vec<[f64; 3]> = (1..=20).map(|i| [i as f64, 0.0, 0.1 * i as f64]).collect();
-        assert!(solve_scaled(&p, 20.0, N_CUBIC).is_none());
+        let mut a = Box::new([[0.0; MAX_POINTS]; N_CUBIC + 1]);
+        assert!(solve_scaled(&p, 20.0, N_CUBIC, &mut a).is_none());
     }
 }
