@@ -195,7 +195,11 @@ impl Fitter {
         };
         let (c, degree) = solve_scaled(&self.pts, radius, cols, &mut self.design)?;
         let grad = [c[0], c[1]];
-        if grad[0].abs().max(grad[1].abs()) > MAX_SLOPE {
+        // Written so that a NaN fails too (`f64::max` would drop it).
+        if !(c.iter().all(|x| x.is_finite())
+            && grad[0].abs() <= MAX_SLOPE
+            && grad[1].abs() <= MAX_SLOPE)
+        {
             return None;
         }
         // f(x, y) = s · g(x/s, y/s): first derivatives unchanged, second ones divided by s.
