@@ -275,7 +275,8 @@ pub fn principal_curvatures_with(
     }
     if opts.boundary == BoundaryOperator::Jet {
         for &(v, ref j) in &jets {
-            if j.degree == 3 {
+            // Only where the faces gave a tensor too, so `undefined` stays the same.
+            if j.degree == 3 && acc[v as usize].w > 0.0 {
                 let (up, vp) = tangent_frame(normals[v as usize]);
                 let [ku, kuv, kv] = j.second_form(up, vp);
                 acc[v as usize] = Acc {

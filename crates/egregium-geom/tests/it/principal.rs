@@ -615,6 +615,13 @@ fn dirty_meshes_never_panic_and_explain_every_nan() {
             assert!(listed.contains(&v.0), "{name} v{}", v.0);
         }
         println!("{name}: {} undefined", pc.undefined.len());
+        // The jet operator changes values at boundary vertices only, never which are NaN.
+        let jet = PrincipalOptions {
+            boundary: BoundaryOperator::Jet,
+        };
+        let pj = principal_curvatures_with(&g, &jet);
+        check_principal(name, &pj);
+        assert_eq!(pj.undefined, pc.undefined, "{name}");
     }
 }
 
