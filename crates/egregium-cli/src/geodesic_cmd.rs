@@ -33,6 +33,11 @@ pub struct GeodesicArgs {
     /// Heat method: the Laplacian, robust (intrinsic Delaunay, as potpourri3d) or cotan.
     #[arg(long, value_enum, default_value_t = LaplacianArg::Robust)]
     pub laplacian: LaplacianArg,
+    /// Heat method: s in the Poisson step (L + s·I) φ = b; 0 solves it exactly.
+    /// potpourri3d / geometry-central use 1e-6 (with `--boundary neumann` this reproduces
+    /// their distances); the shift biases distances on fine meshes.
+    #[arg(long, default_value_t = 0.0, value_name = "S")]
+    pub poisson_shift: f64,
     /// Write the per-vertex CSV here (replaced if it exists) instead of to stdout.
     #[arg(short = 'o', long = "output", value_name = "OUT.csv")]
     pub output: Option<PathBuf>,
@@ -90,6 +95,7 @@ impl GeodesicArgs {
                     LaplacianArg::Robust => HeatLaplacian::Robust,
                     LaplacianArg::Cotan => HeatLaplacian::Cotan,
                 },
+                poisson_shift: self.poisson_shift,
                 ..HeatOptions::default()
             }),
         }

@@ -110,6 +110,25 @@ fn heat_laplacian_choice() {
         assert_eq!(d.len(), 2930);
         assert!((d[1] - 0.98406188).abs() < 0.03, "{}", d[1]);
     }
+    // geometry-central's Poisson shift with the Neumann heat reproduces potpourri3d.
+    let shifted = run(&["--poisson-shift", "1e-6", "--boundary", "neumann"]);
+    let reference =
+        std::fs::read_to_string(test_data().join("reference/geom/geodesic_spot.csv")).unwrap();
+    for line in reference.lines().skip(1) {
+        let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        let (row, pp3d) = (v[0] as usize, v[2]);
+        assert!(
+            (shifted[row] - pp3d).abs() < 1e-8,
+            "{row}: {} {pp3d}",
+            shifted[row]
+        );
+    }
+    assert!(
+        shifted
+            .iter()
+            .zip(&robust)
+            .any(|(s, r)| (s - r).abs() > 1e-6)
+    );
     let bad = [
         "geodesic".as_ref(),
         spot.as_os_str(),
@@ -142,6 +161,12 @@ fn bad_sources_fail_with_one_line() {
     )
     .failure();
     assert!(r.stderr.contains("time factor"), "{r:#?}");
+    let r = egregium(
+        t.dir(),
+        ["geodesic", "sq.obj", "--source", "0", "--poisson-shift=-1"],
+    )
+    .failure();
+    assert!(r.stderr.contains("Poisson shift -1"), "{r:#?}");
 }
 
 #[test]

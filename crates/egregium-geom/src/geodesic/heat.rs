@@ -63,6 +63,16 @@ pub struct HeatOptions {
     /// The Laplacian and triangulation; [`HeatLaplacian::Robust`] by default, the more
     /// accurate against exact distances on the test meshes (see the crate's tests).
     pub laplacian: HeatLaplacian,
+    /// `s` in the Poisson step `(L + s I) φ = b`. 0 (the default) solves the singular
+    /// `L φ = b` exactly, pinning one vertex per component. geometry-central (and so
+    /// potpourri3d) use `s = 1e-6` to make `L` definite: with it and
+    /// [`HeatBoundary::Neumann`] the distances reproduce theirs (to 1e-7 on clean meshes).
+    /// The shift is not scale-free: `L`'s smallest nonzero eigenvalue falls like `1/n`, so
+    /// the shift damps the distance's smooth part more as meshes get finer. Measured at
+    /// 1e-6: igea_loop1 (537 k vertices) distances shrink by 0.93 % on average, and on
+    /// icospheres the error stops falling (0.39 % exact vs 0.62 % shifted at 164 k
+    /// vertices).
+    pub poisson_shift: f64,
 }
 
 impl Default for HeatOptions {
@@ -72,6 +82,7 @@ impl Default for HeatOptions {
             boundary: HeatBoundary::Average,
             mass: MassKind::Barycentric,
             laplacian: HeatLaplacian::default(),
+            poisson_shift: 0.0,
         }
     }
 }
@@ -111,9 +122,10 @@ pub struct HeatOperators<'a> {
 ///
 /// - `L` is singular (constants per connected component): the Poisson solve pins one
 ///   vertex per component of `L`'s graph (its smallest id; the nonzero off-diagonal
-///   entries are the edges), which makes the system definite without perturbing it, and
-///   each component's result is shifted so that its minimum is 0 (the sources sit at that
-///   minimum up to discretization error).
+///   entries are the edges), which makes the system definite without perturbing it
+///   (unless [`HeatOptions::poisson_shift`] asks for geometry-central's perturbed solve),
+///   and each component's result is shifted so that its minimum is 0 (the sources sit at
+///   that minimum up to discretization error).
 /// - Components of `L`'s graph that hold no source, and vertices in no face, get `+∞`
 ///   (a source in no face gets 0). Components are those of `L`: parts joined only through
 ///   degenerate faces (no cotangent weight) are separate, as they are for the heat flow.
@@ -133,8 +145,10 @@ pub struct HeatGeodesics {
     /// Rows replaced by the identity in the Dirichlet heat operator.
     dirichlet_fixed: Vec<bool>,
     poisson: Cholesky,
-    /// The pinned vertex of every Poisson component.
+    /// The pinned vertex of every Poisson component (one per component of `L`'s graph).
     pins: Vec<u32>,
+    /// Whether the Poisson operator pins `pins` (`false`: shifted by `s I`, nothing pinned).
+    pinned: bool,
     /// Component of every vertex in `L`'s graph.
     component: Vec<u32>,
     /// Whether each vertex has a nonzero Laplacian row, or in-face mass (false: no face).
@@ -147,7 +161,8 @@ impl HeatGeodesics {
     /// `opts.laplacian` (see [`HeatLaplacian`]).
     ///
     /// # Errors
-    /// [`Error::HeatInput`] for a time factor that is not positive and finite;
+    /// [`Error::HeatInput`] for a time factor that is not positive and finite or a Poisson
+    /// shift that is negative or not finite;
     /// [`Error::Factorization`] if a factorization fails (not expected for a mesh that
     /// [`Geometry::new`] accepted).
     pub fn new(geom: &Geometry<'_>, opts: &HeatOptions) -> Result<Self, Error> {
@@ -230,11 +245,19 @@ impl HeatGeodesics {
             HeatBoundary::Neumann => None,
             _ => Some(Cholesky::new(&identity_rows(&heat_op, &dirichlet_fixed))?),
         };
-        let mut pinned = vec![false; n];
-        for &p in &pins {
-            pinned[p as usize] = true;
-        }
-        let poisson = Cholesky::new(&identity_rows(ops.laplacian, &pinned))?;
+        let poisson = if opts.poisson_shift > 0.0 {
+            let shift = SparseMatrix::from_diagonal(&vec![opts.poisson_shift; n]);
+            Cholesky::new(&identity_rows(
+                &ops.laplacian.add_scaled(1.0, &shift),
+                &free_rows,
+            ))?
+        } else {
+            let mut pinned = vec![false; n];
+            for &p in &pins {
+                pinned[p as usize] = true;
+            }
+            Cholesky::new(&identity_rows(ops.laplacian, &pinned))?
+        };
         Ok(Self {
             grads: ops.lengths.iter().map(hat_gradients).collect(),
             triangles: ops.triangles.to_vec(),
@@ -244,6 +267,7 @@ impl HeatGeodesics {
             dirichlet_fixed,
             poisson,
             pins,
+            pinned: opts.poisson_shift == 0.0,
             component,
             in_face,
             time_step,
@@ -282,8 +306,10 @@ impl HeatGeodesics {
         }
         let u = self.heat_flow(&delta);
         let mut rhs = self.divergence_of_unit_gradient(&u);
-        for &p in &self.pins {
-            rhs[p as usize] = 0.0;
+        if self.pinned {
+            for &p in &self.pins {
+                rhs[p as usize] = 0.0;
+            }
         }
         self.poisson.solve_in_place(&mut rhs);
         Ok(self.shift_to_sources(rhs, &delta))
@@ -393,6 +419,12 @@ fn validate(ops: &HeatOperators<'_>, opts: &HeatOptions) -> Result<(), Error> {
         return bad(format!(
             "time factor {} is not a positive finite number",
             opts.time_factor
+        ));
+    }
+    if !(opts.poisson_shift >= 0.0 && opts.poisson_shift.is_finite()) {
+        return bad(format!(
+            "Poisson shift {} is not a non-negative finite number",
+            opts.poisson_shift
         ));
     }
     if ops.mass.len() != n || ops.boundary.len() != n {

@@ -4,8 +4,8 @@
 
 use egregium_core::{PolygonSoup, VertexId};
 use egregium_geom::{
-    GeodesicMethod, HeatBoundary, HeatGeodesics, HeatLaplacian, HeatOptions, TriangleMesh,
-    graph_distances, heat_distances, soup_geodesic,
+    GeodesicMethod, HeatBoundary, HeatGeodesics, HeatLaplacian, HeatOptions, RobustOptions,
+    TriangleMesh, graph_distances, heat_distances, robust_intrinsic, soup_geodesic,
 };
 use egregium_testkit::{grid, icosphere};
 
@@ -324,19 +324,6 @@ fn boundary_sources_and_degenerate_faces_give_no_nan() {
     ));
 }
 
-/// Mean and max relative error against the exact distances, over the vertices with a
-/// positive exact distance.
-fn relative_errors(d: &[f64], exact: &[f64]) -> (f64, f64) {
-    let r: Vec<f64> = (0..d.len())
-        .filter(|&v| exact[v] > 0.0)
-        .map(|v| (d[v] - exact[v]).abs() / exact[v])
-        .collect();
-    (
-        mean(r.iter().copied()),
-        r.iter().copied().fold(0.0, f64::max),
-    )
-}
-
 /// Heat distances from input vertex 0 of `soup` with `laplacian` and default options.
 fn soup_heat(soup: &PolygonSoup, laplacian: HeatLaplacian) -> Vec<f64> {
     let opts = HeatOptions {
@@ -346,79 +333,248 @@ fn soup_heat(soup: &PolygonSoup, laplacian: HeatLaplacian) -> Vec<f64> {
     soup_geodesic(soup, &[0], &GeodesicMethod::Heat(opts)).unwrap()
 }
 
-/// Relative errors (mean, max) vs libigl's MMP of ours with the cotan and the robust
-/// Laplacian and of potpourri3d's, on `mesh` (in `tests/data` or `../shared/meshes`; `None`
-/// when absent) with the reference `tests/data/reference/geom/{csv}`.
-fn peer_errors(mesh: &str, csv: &str) -> Option<[(f64, f64); 3]> {
+/// Exact (libigl MMP) and potpourri3d heat distances from several sources, on a sample of
+/// the input vertices (`tests/data/reference/geom/geodesic_<mesh>.csv`).
+struct PeerReference {
+    soup: PolygonSoup,
+    /// The sampled input vertices.
+    rows: Vec<usize>,
+    /// Per source: (source vertex, exact distances on `rows`, potpourri3d's on `rows`).
+    sources: Vec<(u32, Vec<f64>, Vec<f64>)>,
+}
+
+/// The reference of `mesh` (in `tests/data` or `../shared/meshes`; `None` when absent).
+fn peer_reference(mesh: &str) -> Option<PeerReference> {
     let shared = egregium_testkit::shared_meshes().map(|d| d.join(mesh));
     let path = std::iter::once(egregium_testkit::data(mesh))
         .chain(shared)
         .find(|p| p.is_file())?;
-    let soup = read(&path);
-    let text =
-        std::fs::read_to_string(egregium_testkit::data(&format!("reference/geom/{csv}"))).unwrap();
-    let (mut exact, mut pp3d) = (vec![], vec![]);
-    for line in text.lines().skip(1) {
-        let (e, h) = line.split_once(',').unwrap();
-        exact.push(e.parse::<f64>().unwrap());
-        pp3d.push(h.parse::<f64>().unwrap());
+    let stem = mesh.rsplit_once('.').unwrap().0;
+    let csv = egregium_testkit::data(&format!("reference/geom/geodesic_{stem}.csv"));
+    let text = std::fs::read_to_string(&csv).unwrap_or_else(|e| panic!("{csv:?}: {e}"));
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let mut columns = vec![vec![]; header.len()];
+    for line in lines {
+        for (c, x) in line.split(',').enumerate() {
+            columns[c].push(x.parse::<f64>().unwrap());
+        }
     }
-    assert_eq!(soup.n_vertices(), exact.len(), "{mesh}");
-    let cotan = soup_heat(&soup, HeatLaplacian::Cotan);
-    let robust = soup_heat(&soup, HeatLaplacian::Robust);
-    let e = [&cotan, &robust, &pp3d].map(|d| relative_errors(d, &exact));
-    eprintln!(
-        "{mesh}: cotan {:?} robust {:?} potpourri3d {:?}",
-        e[0], e[1], e[2]
-    );
-    Some(e)
+    let rows = columns[0].iter().map(|&v| v as usize).collect();
+    let sources = (1..header.len())
+        .step_by(2)
+        .map(|c| {
+            let s = header[c].strip_prefix("exact_").unwrap().parse().unwrap();
+            (s, columns[c].clone(), columns[c + 1].clone())
+        })
+        .collect();
+    Some(PeerReference {
+        soup: read(&path),
+        rows,
+        sources,
+    })
 }
 
-/// Meshes with exact (MMP) reference distances and the reference file of each.
-const PEER_MESHES: [(&str, &str); 7] = [
-    ("spot.obj", "geodesic_spot.csv"),
-    ("fertility.off", "geodesic_fertility.csv"),
-    ("torus_binary.stl", "geodesic_torus_binary.csv"),
-    ("cow.obj", "geodesic_cow.csv"),
-    ("adis16480_ascii.stl", "geodesic_adis16480_ascii.csv"),
-    ("bunny_ascii.ply", "geodesic_bunny_ascii.csv"),
-    ("face.obj", "geodesic_face.csv"),
+/// Mean and max relative error of `d` (all vertices) on the sampled `rows` with a
+/// positive exact distance.
+fn relative_errors(d: &[f64], rows: &[usize], exact: &[f64]) -> (f64, f64) {
+    let r: Vec<f64> = rows
+        .iter()
+        .zip(exact)
+        .filter(|(_, e)| **e > 0.0)
+        .map(|(&v, e)| (d[v] - e).abs() / e)
+        .collect();
+    (
+        mean(r.iter().copied()),
+        r.iter().copied().fold(0.0, f64::max),
+    )
+}
+
+/// The meshes with exact reference distances: spot and fertility are those of the peers'
+/// own results (`../shared/peers/results`); the rest were added for boundaries (bunny's
+/// holes, face's long boundary), genus (torus), a non-manifold vertex (cow), needles
+/// (adis16480) and size (igea, 134 k vertices, one source: MMP took 27 min).
+const PEER_MESHES: [&str; 8] = [
+    "spot.obj",
+    "fertility.off",
+    "torus_binary.stl",
+    "cow.obj",
+    "adis16480_ascii.stl",
+    "bunny_ascii.ply",
+    "face.obj",
+    "igea.ply",
 ];
 
-/// The default (robust) heat distances are as accurate as potpourri3d's, which runs the
-/// same algorithm: mean and max relative error vs MMP within a factor `1 + 1.5e-3` of
-/// potpourri3d's. The factor is a tie, not slack: geometry-central solves the Poisson
-/// equation with `L + 1e-6 I` where we pin one vertex per component and solve exactly;
-/// with that shift our robust distances equal potpourri3d's to the reference's 9 digits
-/// on spot, fertility, torus and cow. Measured (mean, max; ours / potpourri3d): spot
-/// 1.6878 %, 0.19550 / 1.6886 %, 0.19548; fertility 2.5604 %, 0.23259 / 2.5580 %, 0.23252;
-/// torus 2.0690 %, 0.15031 / 2.0666 %, 0.15031; cow 1.8756 %, 0.18454 / 1.8766 %, 0.18453;
-/// adis16480 10.526 %, 0.58530 / 10.527 %, 0.58529; bunny 0.9219 %, 0.16690 / 0.9401 %,
-/// 0.16704.
-///
-/// Not met on face.obj (a scan with a long boundary): mean 2.2018 % vs potpourri3d's
-/// 2.1763 % (max 0.24374 vs 0.24341 is a tie). There the shift happens to help (with it
-/// ours is 2.1685 %), as it hurts on bunny (0.9523 %); the rest is the boundary (the
-/// cover's folds may flip, potpourri3d keeps the boundary edges). Face is held to the
-/// max tie and to beating the cotan Laplacian's mean (2.2293 %).
+/// Per source, the (mean, max) relative errors of ours with `opts` and of potpourri3d's.
+fn errors_per_source(r: &PeerReference, opts: HeatOptions) -> Vec<[(f64, f64); 2]> {
+    let solver = SoupSolver::new(&r.soup, opts);
+    r.sources
+        .iter()
+        .map(|(s, exact, pp3d)| {
+            let d = solver.distance(*s);
+            [
+                relative_errors(&d, &r.rows, exact),
+                relative_errors_sampled(pp3d, exact),
+            ]
+        })
+        .collect()
+}
+
+/// [`relative_errors`] of values that are already sampled on the rows.
+fn relative_errors_sampled(d: &[f64], exact: &[f64]) -> (f64, f64) {
+    let rows: Vec<usize> = (0..d.len()).collect();
+    relative_errors(d, &rows, exact)
+}
+
+/// One robust heat factorization of a soup on its own vertices, as [`soup_geodesic`] does
+/// it, queried once per source.
+struct SoupSolver(HeatGeodesics);
+
+impl SoupSolver {
+    fn new(soup: &PolygonSoup, opts: HeatOptions) -> Self {
+        assert_eq!(opts.laplacian, HeatLaplacian::Robust);
+        let (tris, _) = soup.fan_triangles();
+        let idt = robust_intrinsic(&soup.positions, &tris, &RobustOptions::default()).unwrap();
+        Self(HeatGeodesics::from_operators(&idt.heat_operators(), &opts).unwrap())
+    }
+
+    /// Distances per input vertex from input vertex `s` (unreferenced ones are not read).
+    fn distance(&self, s: u32) -> Vec<f64> {
+        self.0.distance(&[VertexId(s)]).unwrap()
+    }
+}
+
+/// With geometry-central's Poisson shift and the Neumann heat, our robust heat method is
+/// potpourri3d's: the same distances to 1e-8 of the largest one (measured: at most
+/// 4.6e-9, the reference's 9 digits) on all 8 sources of the clean meshes. This checks the whole pipeline against
+/// theirs (tufted cover, mollification, flips, time step, gradient, divergence).
 #[test]
-fn as_accurate_as_potpourri3d_against_exact_distances() {
-    let tie = 1.0 + 1.5e-3;
+fn shifted_neumann_reproduces_potpourri3d() {
+    let opts = HeatOptions {
+        boundary: HeatBoundary::Neumann,
+        poisson_shift: 1e-6,
+        ..HeatOptions::default()
+    };
+    for mesh in ["spot.obj", "fertility.off", "torus_binary.stl", "cow.obj"] {
+        let r = peer_reference(mesh).unwrap();
+        let solver = SoupSolver::new(&r.soup, opts);
+        for (s, exact, pp3d) in &r.sources {
+            let d = solver.distance(*s);
+            let scale = exact.iter().copied().fold(0.0, f64::max);
+            let worst = r
+                .rows
+                .iter()
+                .zip(pp3d)
+                .filter(|(_, p)| p.is_finite())
+                .map(|(&v, p)| (d[v] - p).abs())
+                .fold(0.0, f64::max);
+            eprintln!(
+                "{mesh} source {s}: max |ours − potpourri3d| = {:.2e} of the largest distance",
+                worst / scale
+            );
+            assert!(
+                worst <= 1e-8 * scale,
+                "{mesh} source {s}: {worst} vs {scale}"
+            );
+        }
+    }
+}
+
+/// Mean over the sources of each (mean, max) relative error: ours with `opts`, potpourri3d.
+fn mean_errors(r: &PeerReference, opts: HeatOptions) -> [(f64, f64); 2] {
+    let e = errors_per_source(r, opts);
+    let avg = |k: usize| {
+        let n = e.len() as f64;
+        (
+            e.iter().map(|x| x[k].0).sum::<f64>() / n,
+            e.iter().map(|x| x[k].1).sum::<f64>() / n,
+        )
+    };
+    [avg(0), avg(1)]
+}
+
+/// Our default heat distances against libigl's exact (MMP) ones next to potpourri3d's: per
+/// mesh, the mean over its sources of the mean and of the max relative error on the
+/// sampled rows. Measured (mean %, max; ours / potpourri3d):
+///
+/// | mesh | ours | potpourri3d |
+/// |---|---|---|
+/// | spot | 1.58103, 0.21224 | 1.58216, 0.21223 |
+/// | cow | 2.78270, 0.20639 | 2.78349, 0.20638 |
+/// | adis16480 (needles) | 10.86719, 0.67114 | 10.90392, 0.68926 |
+/// | face (long boundary) | 1.63910, 0.09963 | 1.64536, 0.10021 |
+/// | igea (134 k vertices) | 0.50346, 0.04418 | 0.64946, 0.04491 |
+/// | fertility | 2.77959, 0.16903 | 2.77348, 0.16903 |
+/// | torus | 2.36656, 0.17465 | 2.36375, 0.17465 |
+/// | bunny (five holes) | 0.86629, 0.08588 | 0.83771, 0.08651 |
+///
+/// The two differ only in the Poisson step (potpourri3d's `L + 1e-6 I`, see
+/// [`shifted_neumann_reproduces_potpourri3d`]) and the boundary condition (potpourri3d's
+/// is Neumann, ours the paper's average). The shift damps the distance's smooth part, by
+/// more on finer meshes: it happens to help where the heat method overestimates
+/// (fertility, torus: potpourri3d ahead by 0.22 % and 0.12 % of the error) and costs it
+/// 29 % on igea. On bunny the average boundary condition is what trails (by 3.4 %; with
+/// Neumann ours is 0.84254, 0.6 % behind): sources near its holes lose heat to the
+/// Dirichlet half. Asserted: at least as accurate on the first five (the max error is the
+/// source's first ring, a tie to 1e-4 on the closed meshes), and the measured gap as a
+/// ceiling on the last three, so that it cannot grow unnoticed.
+#[test]
+fn accuracy_against_exact_distances_next_to_potpourri3d() {
+    let ceiling = |mesh: &str| match mesh {
+        "fertility.off" => 1.0025,
+        "torus_binary.stl" => 1.0015,
+        "bunny_ascii.ply" => 1.036,
+        _ => 1.0,
+    };
     let mut worse = vec![];
-    for (mesh, csv) in PEER_MESHES {
-        let Some([cotan, ours, pp3d]) = peer_errors(mesh, csv) else {
+    for mesh in PEER_MESHES {
+        let Some(r) = peer_reference(mesh) else {
             continue;
         };
-        let mean_ok = if mesh == "face.obj" {
-            ours.0 <= cotan.0
-        } else {
-            ours.0 <= tie * pp3d.0
-        };
-        if !(mean_ok && ours.1 <= tie * pp3d.1) {
-            worse.push(format!("{mesh}: {ours:?} vs {pp3d:?} (cotan {cotan:?})"));
+        let [ours, pp3d] = mean_errors(&r, HeatOptions::default());
+        eprintln!(
+            "{mesh}: ours {:.5} %, {:.5}; potpourri3d {:.5} %, {:.5}",
+            100.0 * ours.0,
+            ours.1,
+            100.0 * pp3d.0,
+            pp3d.1
+        );
+        let c = ceiling(mesh);
+        if !(ours.0 <= c * pp3d.0 && ours.1 <= c.max(1.0 + 1e-4) * pp3d.1) {
+            worse.push(format!("{mesh}: {ours:?} vs {pp3d:?}"));
         }
     }
     assert!(worse.is_empty(), "{worse:?}");
+}
+
+/// The exact Poisson solve keeps converging under refinement where geometry-central's
+/// shift `L + 1e-6 I` stalls: on icospheres (levels 3–7, 642 to 163 842 vertices) the
+/// mean relative error against the great-circle distance falls at every level with the
+/// exact solve, while with the shift it rises from level 6 on and ends above ours
+/// (measured: 0.393 % vs 0.623 % at level 7).
+#[test]
+fn exact_poisson_converges_where_the_shift_stalls() {
+    let error = |level: u32, poisson_shift: f64| {
+        let soup = icosphere(level, 1.0);
+        let opts = HeatOptions {
+            poisson_shift,
+            ..HeatOptions::default()
+        };
+        let d = SoupSolver::new(&soup, opts).distance(0);
+        let s = soup.positions[0];
+        mean(soup.positions.iter().zip(&d).skip(1).map(|(p, d)| {
+            let exact = (p[0] * s[0] + p[1] * s[1] + p[2] * s[2])
+                .clamp(-1.0, 1.0)
+                .acos();
+            (d - exact).abs() / exact
+        }))
+    };
+    let exact: Vec<f64> = (3..=7).map(|l| error(l, 0.0)).collect();
+    let shifted: Vec<f64> = (3..=7).map(|l| error(l, 1e-6)).collect();
+    eprintln!("exact {exact:?}\nshifted {shifted:?}");
+    assert!(exact.windows(2).all(|w| w[1] < w[0]), "{exact:?}");
+    assert!(shifted[4] > shifted[3], "{shifted:?}");
+    assert!(shifted[4] > 1.5 * exact[4], "{shifted:?} {exact:?}");
 }
 
 /// On a mesh that is already intrinsic Delaunay and needs no mollification (an
