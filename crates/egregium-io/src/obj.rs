@@ -90,7 +90,8 @@
 //! - Hand-made soups may come back in a normalised form that compares unequal: label names
 //!   are renumbered in order of first use and unused names dropped; an attribute that is
 //!   present but empty (zero vertices), or labels that are all `NONE`, come back as `None`;
-//!   line breaks inside a comment start a new comment; weights and colours together on a
+//!   line breaks inside a comment start a new comment, and carriage returns ending one are
+//!   dropped; weights and colours together on a
 //!   soup of one vertex with default values come back as weights only (each attribute needs
 //!   a `v` line of its own form to be allocated on reading).
 
@@ -638,7 +639,11 @@ impl<'a> Parser<'a> {
             end -= 1;
         }
         let mut t = &self.b[start.min(end)..end];
-        t = t.strip_suffix(b"\r").unwrap_or(t);
+        // Every trailing CR goes, not just CRLF's: the writer ends each line with LF, so a
+        // kept CR would read back as part of a CRLF and the text would not be a fixed point.
+        while let Some(rest) = t.strip_suffix(b"\r") {
+            t = rest;
+        }
         t = t.strip_prefix(b" ").unwrap_or(t);
         self.comments.push(String::from_utf8_lossy(t).into_owned());
     }
@@ -1826,6 +1831,21 @@ mod tests {
             .unwrap()
             .soup;
         assert_eq!(back, soup);
+    }
+
+    #[test]
+    fn comments_ending_in_carriage_returns_are_a_fixed_point() {
+        // Found by `arbitrary_bytes_never_panic`: "#\r\r" kept a CR that the written
+        // "# \r\n" then lost as a CRLF.
+        for s in ["#\r\r", "#\r\r\n", "# a\r\r\n", "#a\rb\n"] {
+            let l = read(s.as_bytes(), &ReadOptions::default()).unwrap();
+            let text = write_vec(&l.soup);
+            let back = read(&text, &ReadOptions::default()).unwrap();
+            assert_eq!(back.soup, l.soup, "{s:?}");
+            assert_eq!(write_vec(&back.soup), text, "{s:?}");
+        }
+        let l = read(b"#a\rb\r\n", &ReadOptions::default()).unwrap();
+        assert_eq!(l.soup.attributes.comments, ["a\rb"]);
     }
 
     #[test]
