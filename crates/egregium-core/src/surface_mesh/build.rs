@@ -573,6 +573,9 @@ pub(crate) fn match_manifold_triangles(
 /// Buckets the corners of triangles `idx` by their vertex with a counting sort, in face order
 /// within each bucket. `pos` holds the vertex degrees on entry and each bucket's start on
 /// return (bucket `v` ends where bucket `v + 1` starts, the last one at `idx.len()`).
+///
+/// An entry is `4f + k` for corner `k` of face `f`: shifts give both back, where a corner id
+/// would need a division by 3. [`prepare`] caps the corners below 2³¹, so `4f + k` fits.
 fn bucket_corners(idx: &[u32], pos: &mut [u32]) -> Vec<u32> {
     // Inclusive prefix sums (each bucket's end); the scatter runs over the corners backwards
     // and decrements, which leaves each bucket's start and its corners in face order.
@@ -583,11 +586,11 @@ fn bucket_corners(idx: &[u32], pos: &mut [u32]) -> Vec<u32> {
     }
     let mut bucket = vec![0u32; idx.len()];
     for (f, t) in idx.chunks_exact(3).enumerate().rev() {
-        let c = 3 * f as u32;
+        let x = 4 * f as u32;
         for k in (0..3).rev() {
             let p = &mut pos[t[k] as usize];
             *p -= 1;
-            bucket[*p as usize] = c + k as u32;
+            bucket[*p as usize] = x + k as u32;
         }
     }
     bucket
@@ -663,7 +666,8 @@ impl FanScratch {
         }
     }
 
-    /// The twins of the corners of bucket `b` (written to `partner`) and the vertex's fan
+    /// The twins of the corners of bucket `b` (entries `4f + k`, see [`bucket_corners`];
+    /// written to `partner` by corner id `3f + k`) and the vertex's fan
     /// entry, with the number of its corners without a partner; `None` on any defect (the
     /// scratch is then left dirty: the fast path is abandoned).
     #[inline]
@@ -678,9 +682,9 @@ impl FanScratch {
         if d > FAST_MAX_DEG {
             return None;
         }
-        for (i, &c) in b.iter().enumerate() {
-            let f = c / 3;
-            let k = (c - 3 * f) as usize;
+        for (i, &x) in b.iter().enumerate() {
+            let (f, k) = (x >> 2, (x & 3) as usize);
+            let c = 3 * f + k as u32;
             let t = &tris[f as usize];
             let u = t[PREV[k]];
             let slot = &mut self.from[u as usize];

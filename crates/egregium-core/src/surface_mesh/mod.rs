@@ -156,8 +156,8 @@ impl SurfaceMesh {
     /// first corner ([`face_halfedge`](Self::face_halfedge) leaves corner 0).
     ///
     /// Cost: O(corners) time with sequential passes and a counting sort (no hashing). A
-    /// triangle soup without defects takes a fast path whose temporaries mostly become the
-    /// result's arrays (about 3 bytes per corner and 1 per vertex beyond the result); the
+    /// triangle soup without defects takes a fast path whose temporaries become the result's
+    /// arrays (about 1 byte per vertex and 4 per boundary corner beyond the result); the
     /// general path's temporaries are about 16 bytes per corner.
     ///
     /// # Errors

@@ -1195,4 +1195,38 @@ fn callgrind_build() {
             b - a
         );
     }
+    // EGREGIUM_REPS=n: then n builds, each dropped before the next (as `time_ops` does), so
+    // the allocator reuses memory the way it does there.
+    let reps: usize = std::env::var("EGREGIUM_REPS")
+        .ok()
+        .and_then(|r| r.parse().ok())
+        .unwrap_or(0);
+    if reps == 0 {
+        return;
+    }
+    let (mut wall, mut cpu, mut faults) = (Vec::new(), Vec::new(), Vec::new());
+    for _ in 0..reps {
+        let (f0, c0, t) = (minor_faults(), cpu_ns(), std::time::Instant::now());
+        if which.starts_with("de") {
+            std::hint::black_box(DirectedEdgeMesh::from_soup(&s).unwrap());
+        } else {
+            std::hint::black_box(SurfaceMesh::from_soup(&s).unwrap());
+        }
+        wall.push(t.elapsed().as_secs_f64() * 1e3);
+        if let (Some(a), Some(b)) = (c0, cpu_ns()) {
+            cpu.push((b - a) as f64 * 1e-6);
+        }
+        if let (Some(a), Some(b)) = (f0, minor_faults()) {
+            faults.push((b - a) as f64);
+        }
+    }
+    let min = |v: &[f64]| v.iter().copied().fold(f64::INFINITY, f64::min);
+    println!(
+        "{which}: {reps} dropped builds: wall median {:.1} ms (fastest {:.1}), on CPU median {:.1} ms (fastest {:.1}), {:.0} minor page faults (median)",
+        median(&mut wall.clone()),
+        min(&wall),
+        median(&mut cpu.clone()),
+        min(&cpu),
+        median(&mut faults)
+    );
 }
