@@ -700,7 +700,10 @@ impl FanScratch {
             self.cps[i] = 3 * f + PREV[k] as u32;
         }
         // The clockwise neighbour of entry j is the entry i arriving from w_j (u_i == w_j);
-        // `is_pred`: entries that are some entry's clockwise neighbour, each only once.
+        // `is_pred`: entries that are some entry's clockwise neighbour. An entry that is the
+        // neighbour of two (an edge traversed twice in one direction) needs no test here: the
+        // walk below then cannot cover the bucket (a cycle through all entries, or a path
+        // through all of them ending at the one without neighbour, makes the links one-to-one).
         let mut is_pred = 0u64;
         let mut n_start = 0;
         let mut start = 0;
@@ -715,10 +718,6 @@ impl FanScratch {
                 }
                 s => {
                     let i = (s as usize - 1) & ENTRY;
-                    if is_pred >> i & 1 != 0 {
-                        // An edge traversed twice in one direction: not manifold.
-                        return None;
-                    }
                     is_pred |= 1 << i;
                     self.pred[j] = i as u8;
                     partner[c] = self.cps[i];

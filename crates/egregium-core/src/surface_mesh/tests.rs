@@ -625,6 +625,25 @@ fn double_cone_apex_is_split() {
 }
 
 #[test]
+fn edge_twice_in_one_direction_at_a_fan() {
+    // Around vertex 0 the corners arrive from distinct vertices but two leave along 0 → 1:
+    // the fan links are not one-to-one, which the fast path must refuse (the general path
+    // cuts the edge and reports the conflict).
+    let closed_plus = soup(5, &[&[0, 1, 2], &[0, 2, 3], &[0, 3, 1], &[0, 1, 4]]);
+    let (_, r) = build(&closed_plus);
+    // Edge {0, 1} has three faces (two of them 0 → 1).
+    assert_eq!(r.non_manifold_edges.len(), 1);
+    let mut prep = super::prepare(&closed_plus, false).unwrap();
+    assert!(super::match_manifold_triangles(&mut prep, false).is_none());
+    // The same on an open fan (one corner without clockwise neighbour): 0 → 2 twice.
+    let open = soup(6, &[&[0, 1, 2], &[0, 2, 3], &[0, 3, 4], &[0, 2, 5]]);
+    let (_, r) = build(&open);
+    assert_eq!(r.non_manifold_edges.len(), 1);
+    let mut prep = super::prepare(&open, false).unwrap();
+    assert!(super::match_manifold_triangles(&mut prep, false).is_none());
+}
+
+#[test]
 fn high_valence_fans() {
     // Vertex 0 has valence n, above the fast path's per-vertex cap (64 corners).
     let n = 100u32;
