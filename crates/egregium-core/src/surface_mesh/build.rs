@@ -526,6 +526,9 @@ pub(crate) struct ManifoldTriangles {
     pub fan: Vec<u32>,
     /// Number of corners without a partner.
     pub n_boundary: u32,
+    /// The corners without a partner (one per open fan, its clockwise-most corner), in
+    /// vertex order.
+    pub boundary: Vec<u32>,
     /// The corner buckets' allocation (one `u32` per corner, contents dead), handed on so that
     /// the caller can reuse its already touched pages instead of faulting in fresh ones.
     pub scratch: Vec<u32>,
@@ -609,7 +612,7 @@ fn match_in_buckets(
     let mut partner = vec![0u32; n_c];
     let tris = idx.as_chunks::<3>().0;
     let mut scratch = FanScratch::new(pos.len());
-    let mut n_boundary = 0u32;
+    let mut boundary = Vec::new();
     for v in 0..pos.len() {
         let s = pos[v] as usize;
         let e = pos.get(v + 1).map_or(n_c, |&e| e as usize);
@@ -618,15 +621,18 @@ fn match_in_buckets(
             NONE
         } else {
             let b = &bucket[s..e];
-            let (fan, n_start) = scratch.fan(b, tris, &mut partner, open_at_start)?;
-            n_boundary += n_start;
+            let (fan, start) = scratch.fan(b, tris, &mut partner, open_at_start)?;
+            if start != NONE {
+                boundary.push(start);
+            }
             fan
         };
     }
     Some(ManifoldTriangles {
         partner,
         fan: pos,
-        n_boundary,
+        n_boundary: boundary.len() as u32,
+        boundary,
         scratch: bucket,
     })
 }
@@ -667,9 +673,10 @@ impl FanScratch {
     }
 
     /// The twins of the corners of bucket `b` (entries `4f + k`, see [`bucket_corners`];
-    /// written to `partner` by corner id `3f + k`) and the vertex's fan
-    /// entry, with the number of its corners without a partner; `None` on any defect (the
-    /// scratch is then left dirty: the fast path is abandoned).
+    /// written to `partner` by corner id `3f + k`) and the vertex's fan entry, with its
+    /// corner without a partner (the clockwise-most of an open fan; [`NONE`] if the fan is
+    /// closed); `None` on any defect (the scratch is then left dirty: the fast path is
+    /// abandoned).
     #[inline]
     fn fan(
         &mut self,
@@ -757,6 +764,6 @@ impl FanScratch {
             }
             _ => return None,
         };
-        (count == d).then_some((out, n_start))
+        (count == d).then_some((out, if n_start == 0 { NONE } else { self.cs[start] }))
     }
 }

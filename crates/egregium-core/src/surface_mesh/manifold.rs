@@ -34,12 +34,7 @@ impl SurfaceMesh {
         let mut face = vec![0u32; n_he];
         // The corner → halfedge map takes the partners' place.
         let mut corner_he = m.partner;
-        let (f_he, boundary) = face_pass(
-            idx,
-            &mut corner_he,
-            m.n_boundary,
-            (&mut next, &mut head, &mut face),
-        );
+        let f_he = face_pass(idx, &mut corner_he, (&mut next, &mut head, &mut face));
         // A closed fan's outgoing halfedge is its first corner's, an open one's the boundary
         // halfedge twin of the halfedge into the vertex that has no face on its right.
         let mut out = m.fan;
@@ -48,7 +43,7 @@ impl SurfaceMesh {
         }
         // The twin of a corner without partner runs from its head back to its tail; its next
         // is the tail's outgoing (boundary) halfedge.
-        for &c in &boundary {
+        for &c in &m.boundary {
             let b = corner_he[c as usize] as usize + 1;
             let v = idx[c as usize];
             next[b] = out[v as usize];
@@ -81,20 +76,17 @@ impl SurfaceMesh {
 /// appearance: a corner starts a new edge, its even halfedge, unless its partner comes
 /// earlier, whose edge's odd halfedge it then is), so that `partner` becomes the corner →
 /// halfedge map, and writes each face halfedge's next, head and face into `arrays` (next,
-/// head, face). Returns each face's halfedge and the corners without a partner
-/// (`n_boundary` of them).
+/// head, face). Returns each face's halfedge.
 fn face_pass(
     idx: &[u32],
     partner: &mut [u32],
-    n_boundary: u32,
     arrays: (&mut [u32], &mut [u32], &mut [u32]),
-) -> (Vec<u32>, Vec<u32>) {
+) -> Vec<u32> {
     let (next, head, face) = arrays;
     // One bounds check per halfedge for the three arrays.
     let n_he = next.len().min(head.len()).min(face.len());
     let (next, head, face) = (&mut next[..n_he], &mut head[..n_he], &mut face[..n_he]);
     let mut f_he = Vec::with_capacity(idx.len() / 3);
-    let mut boundary = Vec::with_capacity(n_boundary as usize);
     let mut e = 0u32;
     for (f, t) in idx.chunks_exact(3).enumerate() {
         let mut hs = [0u32; 3];
@@ -109,9 +101,6 @@ fn face_pass(
             *h = select_unpredictable(later, 2 * e, earlier | 1);
             e += u32::from(later);
             partner[c] = *h;
-            if p == NONE {
-                boundary.push(c as u32);
-            }
         }
         let [h0, h1, h2] = hs;
         for (h, hn, v) in [(h0, h1, t[1]), (h1, h2, t[2]), (h2, h0, t[0])] {
@@ -122,5 +111,5 @@ fn face_pass(
         }
         f_he.push(h0);
     }
-    (f_he, boundary)
+    f_he
 }
