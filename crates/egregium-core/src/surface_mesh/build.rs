@@ -731,38 +731,38 @@ impl FanScratch {
                 }
             }
         }
-        for &u in &self.us[..d] {
-            self.from[u as usize] = 0;
-        }
         // The links form paths and cycles; walk clockwise through the one holding entry 0
         // (closed: all entries have a clockwise neighbour) or through the single path, from
         // its counter-clockwise-most entry (the one that is nobody's clockwise neighbour) to
-        // `start`. It must cover the bucket.
-        let pred = |x: usize| self.pred[x & ENTRY] as usize;
-        let mut count = 1;
-        let out = match n_start {
-            0 => {
-                let mut x = pred(0);
-                while x != 0 && count <= d {
-                    x = pred(x);
-                    count += 1;
-                }
-                self.cs[0]
-            }
-            1 => {
-                let end = (!is_pred).trailing_zeros() as usize;
-                let mut x = end;
-                while x != start && count <= d {
-                    x = pred(x);
-                    count += 1;
-                }
-                OPEN | if open_at_start {
-                    self.cs[start]
-                } else {
-                    tri_prev(self.cs[end & ENTRY])
-                }
-            }
+        // `start`. It must cover the bucket. The walk clears the `from` slot of each entry it
+        // visits: all of them when it covers the bucket, and otherwise the fast path is
+        // abandoned anyway.
+        let (first, last) = match n_start {
+            0 => (0, 0),
+            1 => ((!is_pred).trailing_zeros() as usize, start),
             _ => return None,
+        };
+        let mut x = first;
+        let mut count = 0;
+        loop {
+            self.from[self.us[x & ENTRY] as usize] = 0;
+            count += 1;
+            if n_start == 1 && x == last || count > d {
+                break;
+            }
+            x = self.pred[x & ENTRY] as usize;
+            if n_start == 0 && x == last {
+                break;
+            }
+        }
+        let out = if n_start == 0 {
+            self.cs[0]
+        } else {
+            OPEN | if open_at_start {
+                self.cs[start]
+            } else {
+                tri_prev(self.cs[first & ENTRY])
+            }
         };
         (count == d).then_some((out, if n_start == 0 { NONE } else { self.cs[start] }))
     }
