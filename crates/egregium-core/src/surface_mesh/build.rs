@@ -742,17 +742,24 @@ impl FanScratch {
             1 => ((!is_pred).trailing_zeros() as usize, start),
             _ => return None,
         };
+        let clear = |from: &mut [u8], x: usize| from[self.us[x & ENTRY] as usize] = 0;
         let mut x = first;
-        let mut count = 0;
-        loop {
-            self.from[self.us[x & ENTRY] as usize] = 0;
-            count += 1;
-            if n_start == 1 && x == last || count > d {
-                break;
+        let mut count = 1;
+        clear(&mut self.from, x);
+        if n_start == 0 {
+            // Closed: back at entry 0 after exactly d steps.
+            x = self.pred[x] as usize;
+            while x != last && count <= d {
+                clear(&mut self.from, x);
+                x = self.pred[x & ENTRY] as usize;
+                count += 1;
             }
-            x = self.pred[x & ENTRY] as usize;
-            if n_start == 0 && x == last {
-                break;
+        } else {
+            // Open: from the counter-clockwise-most entry to `start`, d entries in all.
+            while x != last && count <= d {
+                x = self.pred[x & ENTRY] as usize;
+                clear(&mut self.from, x);
+                count += 1;
             }
         }
         let out = if n_start == 0 {
