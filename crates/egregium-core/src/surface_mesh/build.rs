@@ -526,6 +526,9 @@ pub(crate) struct ManifoldTriangles {
     pub fan: Vec<u32>,
     /// Number of corners without a partner.
     pub n_boundary: u32,
+    /// The corners without a partner (one per open fan, its clockwise-most corner), in
+    /// vertex order.
+    pub boundary: Vec<u32>,
     /// The corner buckets' allocation (one `u32` per corner, contents dead), handed on so that
     /// the caller can reuse its already touched pages instead of faulting in fresh ones.
     pub scratch: Vec<u32>,
@@ -573,6 +576,9 @@ pub(crate) fn match_manifold_triangles(
 /// Buckets the corners of triangles `idx` by their vertex with a counting sort, in face order
 /// within each bucket. `pos` holds the vertex degrees on entry and each bucket's start on
 /// return (bucket `v` ends where bucket `v + 1` starts, the last one at `idx.len()`).
+///
+/// An entry is `4f + k` for corner `k` of face `f`: shifts give both back, where a corner id
+/// would need a division by 3. [`prepare`] caps the corners below 2³¹, so `4f + k` fits.
 fn bucket_corners(idx: &[u32], pos: &mut [u32]) -> Vec<u32> {
     // Inclusive prefix sums (each bucket's end); the scatter runs over the corners backwards
     // and decrements, which leaves each bucket's start and its corners in face order.
@@ -583,11 +589,11 @@ fn bucket_corners(idx: &[u32], pos: &mut [u32]) -> Vec<u32> {
     }
     let mut bucket = vec![0u32; idx.len()];
     for (f, t) in idx.chunks_exact(3).enumerate().rev() {
-        let c = 3 * f as u32;
+        let x = 4 * f as u32;
         for k in (0..3).rev() {
             let p = &mut pos[t[k] as usize];
             *p -= 1;
-            bucket[*p as usize] = c + k as u32;
+            bucket[*p as usize] = x + k as u32;
         }
     }
     bucket
@@ -606,7 +612,7 @@ fn match_in_buckets(
     let mut partner = vec![0u32; n_c];
     let tris = idx.as_chunks::<3>().0;
     let mut scratch = FanScratch::new(pos.len());
-    let mut n_boundary = 0u32;
+    let mut boundary = Vec::new();
     for v in 0..pos.len() {
         let s = pos[v] as usize;
         let e = pos.get(v + 1).map_or(n_c, |&e| e as usize);
@@ -615,15 +621,18 @@ fn match_in_buckets(
             NONE
         } else {
             let b = &bucket[s..e];
-            let (fan, n_start) = scratch.fan(b, tris, &mut partner, open_at_start)?;
-            n_boundary += n_start;
+            let (fan, start) = scratch.fan(b, tris, &mut partner, open_at_start)?;
+            if start != NONE {
+                boundary.push(start);
+            }
             fan
         };
     }
     Some(ManifoldTriangles {
         partner,
         fan: pos,
-        n_boundary,
+        n_boundary: boundary.len() as u32,
+        boundary,
         scratch: bucket,
     })
 }
@@ -663,9 +672,11 @@ impl FanScratch {
         }
     }
 
-    /// The twins of the corners of bucket `b` (written to `partner`) and the vertex's fan
-    /// entry, with the number of its corners without a partner; `None` on any defect (the
-    /// scratch is then left dirty: the fast path is abandoned).
+    /// The twins of the corners of bucket `b` (entries `4f + k`, see [`bucket_corners`];
+    /// written to `partner` by corner id `3f + k`) and the vertex's fan entry, with its
+    /// corner without a partner (the clockwise-most of an open fan; [`NONE`] if the fan is
+    /// closed); `None` on any defect (the scratch is then left dirty: the fast path is
+    /// abandoned).
     #[inline]
     fn fan(
         &mut self,
@@ -678,9 +689,9 @@ impl FanScratch {
         if d > FAST_MAX_DEG {
             return None;
         }
-        for (i, &c) in b.iter().enumerate() {
-            let f = c / 3;
-            let k = (c - 3 * f) as usize;
+        for (i, &x) in b.iter().enumerate() {
+            let (f, k) = (x >> 2, (x & 3) as usize);
+            let c = 3 * f + k as u32;
             let t = &tris[f as usize];
             let u = t[PREV[k]];
             let slot = &mut self.from[u as usize];
@@ -696,7 +707,10 @@ impl FanScratch {
             self.cps[i] = 3 * f + PREV[k] as u32;
         }
         // The clockwise neighbour of entry j is the entry i arriving from w_j (u_i == w_j);
-        // `is_pred`: entries that are some entry's clockwise neighbour, each only once.
+        // `is_pred`: entries that are some entry's clockwise neighbour. An entry that is the
+        // neighbour of two (an edge traversed twice in one direction) needs no test here: the
+        // walk below then cannot cover the bucket (a cycle through all entries, or a path
+        // through all of them ending at the one without neighbour, makes the links one-to-one).
         let mut is_pred = 0u64;
         let mut n_start = 0;
         let mut start = 0;
@@ -711,49 +725,52 @@ impl FanScratch {
                 }
                 s => {
                     let i = (s as usize - 1) & ENTRY;
-                    if is_pred >> i & 1 != 0 {
-                        // An edge traversed twice in one direction: not manifold.
-                        return None;
-                    }
                     is_pred |= 1 << i;
                     self.pred[j] = i as u8;
                     partner[c] = self.cps[i];
                 }
             }
         }
-        for &u in &self.us[..d] {
-            self.from[u as usize] = 0;
-        }
         // The links form paths and cycles; walk clockwise through the one holding entry 0
         // (closed: all entries have a clockwise neighbour) or through the single path, from
         // its counter-clockwise-most entry (the one that is nobody's clockwise neighbour) to
-        // `start`. It must cover the bucket.
-        let pred = |x: usize| self.pred[x & ENTRY] as usize;
-        let mut count = 1;
-        let out = match n_start {
-            0 => {
-                let mut x = pred(0);
-                while x != 0 && count <= d {
-                    x = pred(x);
-                    count += 1;
-                }
-                self.cs[0]
-            }
-            1 => {
-                let end = (!is_pred).trailing_zeros() as usize;
-                let mut x = end;
-                while x != start && count <= d {
-                    x = pred(x);
-                    count += 1;
-                }
-                OPEN | if open_at_start {
-                    self.cs[start]
-                } else {
-                    tri_prev(self.cs[end & ENTRY])
-                }
-            }
+        // `start`. It must cover the bucket. The walk clears the `from` slot of each entry it
+        // visits: all of them when it covers the bucket, and otherwise the fast path is
+        // abandoned anyway.
+        let (first, last) = match n_start {
+            0 => (0, 0),
+            1 => ((!is_pred).trailing_zeros() as usize, start),
             _ => return None,
         };
-        (count == d).then_some((out, n_start))
+        let clear = |from: &mut [u8], x: usize| from[self.us[x & ENTRY] as usize] = 0;
+        let mut x = first;
+        let mut count = 1;
+        clear(&mut self.from, x);
+        if n_start == 0 {
+            // Closed: back at entry 0 after exactly d steps.
+            x = self.pred[x] as usize;
+            while x != last && count <= d {
+                clear(&mut self.from, x);
+                x = self.pred[x & ENTRY] as usize;
+                count += 1;
+            }
+        } else {
+            // Open: from the counter-clockwise-most entry to `start`, d entries in all.
+            while x != last && count <= d {
+                x = self.pred[x & ENTRY] as usize;
+                clear(&mut self.from, x);
+                count += 1;
+            }
+        }
+        let out = if n_start == 0 {
+            self.cs[0]
+        } else {
+            OPEN | if open_at_start {
+                self.cs[start]
+            } else {
+                tri_prev(self.cs[first & ENTRY])
+            }
+        };
+        (count == d).then_some((out, if n_start == 0 { NONE } else { self.cs[start] }))
     }
 }

@@ -625,6 +625,25 @@ fn double_cone_apex_is_split() {
 }
 
 #[test]
+fn edge_twice_in_one_direction_at_a_fan() {
+    // Around vertex 0 the corners arrive from distinct vertices but two leave along 0 → 1:
+    // the fan links are not one-to-one, which the fast path must refuse (the general path
+    // cuts the edge and reports the conflict).
+    let closed_plus = soup(5, &[&[0, 1, 2], &[0, 2, 3], &[0, 3, 1], &[0, 1, 4]]);
+    let (_, r) = build(&closed_plus);
+    // Edge {0, 1} has three faces (two of them 0 → 1).
+    assert_eq!(r.non_manifold_edges.len(), 1);
+    let mut prep = super::prepare(&closed_plus, false).unwrap();
+    assert!(super::match_manifold_triangles(&mut prep, false).is_none());
+    // The same on an open fan (one corner without clockwise neighbour): 0 → 2 twice.
+    let open = soup(6, &[&[0, 1, 2], &[0, 2, 3], &[0, 3, 4], &[0, 2, 5]]);
+    let (_, r) = build(&open);
+    assert_eq!(r.non_manifold_edges.len(), 1);
+    let mut prep = super::prepare(&open, false).unwrap();
+    assert!(super::match_manifold_triangles(&mut prep, false).is_none());
+}
+
+#[test]
 fn high_valence_fans() {
     // Vertex 0 has valence n, above the fast path's per-vertex cap (64 corners).
     let n = 100u32;
@@ -1195,4 +1214,38 @@ fn callgrind_build() {
             b - a
         );
     }
+    // EGREGIUM_REPS=n: then n builds, each dropped before the next (as `time_ops` does), so
+    // the allocator reuses memory the way it does there.
+    let reps: usize = std::env::var("EGREGIUM_REPS")
+        .ok()
+        .and_then(|r| r.parse().ok())
+        .unwrap_or(0);
+    if reps == 0 {
+        return;
+    }
+    let (mut wall, mut cpu, mut faults) = (Vec::new(), Vec::new(), Vec::new());
+    for _ in 0..reps {
+        let (f0, c0, t) = (minor_faults(), cpu_ns(), std::time::Instant::now());
+        if which.starts_with("de") {
+            std::hint::black_box(DirectedEdgeMesh::from_soup(&s).unwrap());
+        } else {
+            std::hint::black_box(SurfaceMesh::from_soup(&s).unwrap());
+        }
+        wall.push(t.elapsed().as_secs_f64() * 1e3);
+        if let (Some(a), Some(b)) = (c0, cpu_ns()) {
+            cpu.push((b - a) as f64 * 1e-6);
+        }
+        if let (Some(a), Some(b)) = (f0, minor_faults()) {
+            faults.push((b - a) as f64);
+        }
+    }
+    let min = |v: &[f64]| v.iter().copied().fold(f64::INFINITY, f64::min);
+    println!(
+        "{which}: {reps} dropped builds: wall median {:.1} ms (fastest {:.1}), on CPU median {:.1} ms (fastest {:.1}), {:.0} minor page faults (median)",
+        median(&mut wall.clone()),
+        min(&wall),
+        median(&mut cpu.clone()),
+        min(&cpu),
+        median(&mut faults)
+    );
 }
