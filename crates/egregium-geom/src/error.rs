@@ -58,6 +58,16 @@ pub enum Error {
         /// What is wrong, naming the element.
         reason: String,
     },
+    /// The options given to [`spectrum`] are invalid: a tolerance that is not a positive
+    /// finite number, a shift that is negative or not finite, or a block size outside
+    /// `1..=MAX_BLOCK_SIZE`.
+    ///
+    /// [`spectrum`]: crate::spectrum()
+    #[error("spectrum: {reason}")]
+    SpectrumInput {
+        /// What is wrong, naming the option and its value.
+        reason: String,
+    },
     /// Two matrices of one problem differ in size (e.g. `L` and `M` of [`spectrum`]).
     ///
     /// [`spectrum`]: crate::spectrum()

@@ -43,10 +43,40 @@ pub struct SpectrumOptions {
     /// icosphere) which a smaller block misses: rounding does not reveal them (with block
     /// 2 the icosphere test fails). Default 6. Block 1 (plain Lanczos, like ARPACK) is
     /// about 3× faster on igea_loop1 (BENCHMARKS.md) and right on meshes without exact
-    /// symmetry.
+    /// symmetry. At most [`MAX_BLOCK_SIZE`].
     pub block_size: usize,
     /// Relative shift: σ = −shift · tr(L)/tr(M). Default 1e-8.
     pub shift: f64,
+}
+
+/// The largest [`SpectrumOptions::block_size`]: the Krylov basis holds `4 · block_size`
+/// vectors of length n beyond the wanted ones, so the block bounds the memory.
+pub const MAX_BLOCK_SIZE: usize = 64;
+
+impl SpectrumOptions {
+    /// Checks the options (see [`Error::SpectrumInput`]).
+    fn validate(&self) -> Result<(), Error> {
+        let bad = |reason: String| Err(Error::SpectrumInput { reason });
+        if !(self.tolerance > 0.0 && self.tolerance.is_finite()) {
+            return bad(format!(
+                "tolerance {} is not a positive finite number",
+                self.tolerance
+            ));
+        }
+        if !(self.shift >= 0.0 && self.shift.is_finite()) {
+            return bad(format!(
+                "shift {} is not a non-negative finite number",
+                self.shift
+            ));
+        }
+        if !(1..=MAX_BLOCK_SIZE).contains(&self.block_size) {
+            return bad(format!(
+                "block size {} is not in 1..={MAX_BLOCK_SIZE}",
+                self.block_size
+            ));
+        }
+        Ok(())
+    }
 }
 
 impl Default for SpectrumOptions {
@@ -83,6 +113,7 @@ pub struct Spectrum {
 /// restarts (see [`SpectrumOptions::block_size`]).
 ///
 /// # Errors
+/// - [`Error::SpectrumInput`] for invalid options (see [`SpectrumOptions`]);
 /// - [`Error::MatrixSize`] if `m` and `l` differ in size;
 /// - [`Error::InvalidMass`] naming a row whose mass is negative or non-finite, or zero
 ///   while its `L` row is not;
@@ -95,6 +126,7 @@ pub fn spectrum(
     k: usize,
     opts: &SpectrumOptions,
 ) -> Result<Spectrum, Error> {
+    opts.validate()?;
     let n = l.n();
     if m.n() != n {
         return Err(Error::MatrixSize {

@@ -116,8 +116,10 @@ pub enum Cull {
 /// orthographic, 2× supersampled, on white.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RenderOptions {
-    /// Width and height of the picture in pixels (each at least 1). A turntable divides
-    /// the width between its views; a colour bar takes a strip on the right.
+    /// Width and height of the picture in pixels, each clamped to `1..=`[`MAX_SIDE`] (so
+    /// that no request allocates without bound; [`RenderReport::size`] says what was
+    /// drawn). A turntable divides the width between its views; a colour bar takes a
+    /// strip on the right.
     pub size: (u32, u32),
     /// Which view or views.
     pub view: View,
@@ -194,7 +196,13 @@ pub struct RenderReport {
     /// Samples per pixel along each axis used: `supersample` of the options, lowered where
     /// the picture is so large that the sample buffers would pass 2^26 samples (512 MiB).
     pub supersample: u32,
+    /// Width and height drawn: [`RenderOptions::size`] clamped to `1..=`[`MAX_SIDE`].
+    pub size: (u32, u32),
 }
+
+/// The largest width or height [`render`] draws: 8192, where one sample per pixel fills
+/// the 2^26-sample buffer bound.
+pub const MAX_SIDE: u32 = 8192;
 
 /// Most samples of one panel's visibility buffer.
 const MAX_SAMPLES: u64 = 1 << 26;
@@ -221,8 +229,8 @@ pub fn render(soup: &PolygonSoup, opts: &RenderOptions) -> Image {
 
 /// Renders a soup and reports what was drawn and skipped.
 pub fn render_with_report(soup: &PolygonSoup, opts: &RenderOptions) -> (Image, RenderReport) {
-    let width = opts.size.0.max(1);
-    let height = opts.size.1.max(1);
+    let width = opts.size.0.clamp(1, MAX_SIDE);
+    let height = opts.size.1.clamp(1, MAX_SIDE);
     // Fewer samples per pixel where the sample buffers (8 bytes a sample) would pass
     // MAX_SAMPLES: a 4096×4096 picture gets at most 2×2.
     let mut ss = opts.supersample.clamp(1, 8);
@@ -231,6 +239,7 @@ pub fn render_with_report(soup: &PolygonSoup, opts: &RenderOptions) -> (Image, R
     }
     let mut report = RenderReport {
         supersample: ss,
+        size: (width, height),
         ..RenderReport::default()
     };
 

@@ -257,6 +257,46 @@ fn refuses_bad_requests() {
         spectrum(&l, &SparseMatrix::from_diagonal(&bad), 2, &o),
         Err(Error::InvalidMass { row: 2 })
     ));
+    // Options that would never converge, or whose Krylov basis would be unbounded.
+    for (opts, what) in [
+        (
+            SpectrumOptions {
+                tolerance: f64::NAN,
+                ..o
+            },
+            "tolerance NaN",
+        ),
+        (
+            SpectrumOptions {
+                tolerance: 0.0,
+                ..o
+            },
+            "tolerance 0",
+        ),
+        (SpectrumOptions { shift: -1.0, ..o }, "shift -1"),
+        (
+            SpectrumOptions {
+                shift: f64::INFINITY,
+                ..o
+            },
+            "shift inf",
+        ),
+        (SpectrumOptions { block_size: 0, ..o }, "block size 0"),
+        (
+            SpectrumOptions {
+                block_size: 1 << 40,
+                ..o
+            },
+            "block size 1099511627776",
+        ),
+    ] {
+        match spectrum(&l, &m, 2, &opts) {
+            Err(e @ Error::SpectrumInput { .. }) => {
+                assert!(e.to_string().contains(what), "{e} / {what}")
+            }
+            r => panic!("{what}: {r:?}"),
+        }
+    }
     // All six eigenpairs of the octahedron: the Krylov space is the whole space.
     let s = spectrum(&l, &m, 6, &o).unwrap();
     check_pairs(&l, &m, &s);

@@ -2,8 +2,8 @@
 
 use egregium_core::PolygonSoup;
 use egregium_render::{
-    ColorBar, ColorMap, Cull, Highlight, Projection, RenderOptions, ScalarField, ScalarRange,
-    Shading, View, Wireframe, render, render_with_report,
+    ColorBar, ColorMap, Cull, Highlight, MAX_SIDE, Projection, RenderOptions, ScalarField,
+    ScalarRange, Shading, View, Wireframe, render, render_with_report,
 };
 use egregium_testkit::{cube_quads, grid, octahedron, torus};
 
@@ -215,6 +215,17 @@ fn colour_bar_is_drawn_with_labels() {
         "plain picture is centred over the full width: {x1}"
     );
     assert!(x1_bar < x1, "{x1_bar} {x1}");
+}
+
+#[test]
+fn sizes_are_clamped_so_no_request_is_unbounded() {
+    let (img, report) = render_with_report(&octahedron(), &opts(0, u32::MAX));
+    assert_eq!(report.size, (1, MAX_SIDE));
+    assert_eq!((img.width(), img.height()), (1, MAX_SIDE));
+    assert_eq!(
+        render_with_report(&octahedron(), &opts(3, 2)).1.size,
+        (3, 2)
+    );
 }
 
 #[test]
