@@ -135,14 +135,15 @@ pub struct InputSummary {
 }
 
 /// Prints reader warnings on stderr: `egregium: warning: FILE: message (line N)`, the first
-/// [`MAX_WARNINGS`] one by one, then how many more there were.
+/// [`MAX_WARNINGS`] one by one, then how many more there were. Notes on what the loading
+/// convention did (the STL weld) are not warnings and are left out.
 pub(crate) fn print_warnings<'a>(
     name: &dyn std::fmt::Display,
     warnings: impl IntoIterator<Item = &'a Warning>,
 ) {
     let mut err = io::stderr().lock();
     let mut n = 0;
-    for w in warnings {
+    for w in warnings.into_iter().filter(|w| !is_note(w)) {
         if n < MAX_WARNINGS {
             let _ = writeln!(err, "egregium: warning: {name}: {w}");
         }

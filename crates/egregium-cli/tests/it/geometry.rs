@@ -209,3 +209,21 @@ fn curvature_of_a_missing_file_fails_with_one_line() {
     let r = egregium(t.dir(), ["curvature", "nope.obj"]).failure();
     assert_eq!(r.stderr_lines().len(), 1, "{r:#?}");
 }
+
+#[test]
+fn stl_weld_is_no_warning() {
+    // The weld is the loading convention, not a defect of the file: no warning line.
+    let t = TempDir::new("curvature-stl");
+    let stl = test_data().join("torus_binary.stl");
+    for cmd in ["curvature", "normals"] {
+        let out = t.path("out.ply");
+        let mut args = vec![cmd.as_ref(), stl.as_os_str()];
+        if cmd == "normals" {
+            args.extend(["-o".as_ref(), out.as_os_str()]);
+        } else {
+            args.push("--json".as_ref());
+        }
+        let r = egregium(t.dir(), args).success();
+        assert!(r.stderr.is_empty(), "{cmd}: {r:#?}");
+    }
+}
