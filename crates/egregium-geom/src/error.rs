@@ -58,9 +58,9 @@ pub enum Error {
         /// What is wrong, naming the element.
         reason: String,
     },
-    /// The options given to [`spectrum`] are invalid: a tolerance that is not a positive
-    /// finite number, a shift that is negative or not finite, or a block size outside
-    /// `1..=MAX_BLOCK_SIZE`.
+    /// The request to [`spectrum`] is invalid: a tolerance or shift that is not a positive
+    /// finite number, a block size outside `1..=MAX_BLOCK_SIZE`, or more than
+    /// `MAX_EIGENPAIRS` eigenpairs.
     ///
     /// [`spectrum`]: crate::spectrum()
     #[error("spectrum: {reason}")]

@@ -61,4 +61,4 @@ pub use robust::{
     robust_laplacian, robust_laplacian_soup,
 };
 pub use sparse::{CsrError, SparseMatrix};
-pub use spectrum::{MAX_BLOCK_SIZE, Spectrum, SpectrumOptions, spectrum};
+pub use spectrum::{MAX_BLOCK_SIZE, MAX_EIGENPAIRS, Spectrum, SpectrumOptions, spectrum};

@@ -60,7 +60,8 @@
 //! | torus cut by x = 0.7 (m = 24–192), boundary k / direction | 1.51 / 1.37 | 1.46 / 1.70 |
 //! | both tori, one ring in, k / direction | 1.66–1.93 / 1.68–2.06 | same |
 //!
-//! Expected: second order one ring in and with the jet; first order for the one-sided face
+//! Expected: second order one ring in and with the jet (where the boundary's stencils
+//! repeat; see the oblique cut below); first order for the one-sided face
 //! average in general (its faces' centroids lie on one side, so a curvature gradient
 //! across the boundary biases it by O(h); on the sphere there is none, on the axial cut it
 //! runs along the boundary). The oblique cut's staircase boundary has different stencils
@@ -200,8 +201,9 @@ pub enum BoundaryOperator {
     #[default]
     FaceAverage,
     /// The second fundamental form of its cubic jet (where the cubic fit succeeded, else
-    /// the face average): second order on smooth surfaces, but the cubic's second
-    /// derivatives amplify noise (on the scanned `face.obj` its boundary values are less
+    /// the face average): second order where the boundary's stencils repeat under
+    /// refinement (sphere cap, axial torus cut; slopes 1.46–1.70 on an oblique cut), but
+    /// the cubic's second derivatives amplify noise (on the scanned `face.obj` its boundary values are less
     /// continuous with their neighbours' and agree less with libigl's quadric fit).
     Jet,
 }

@@ -45,9 +45,14 @@ pub struct SpectrumOptions {
     /// about 3× faster on igea_loop1 (BENCHMARKS.md) and right on meshes without exact
     /// symmetry. At most [`MAX_BLOCK_SIZE`].
     pub block_size: usize,
-    /// Relative shift: σ = −shift · tr(L)/tr(M). Default 1e-8.
+    /// Relative shift: σ = −shift · tr(L)/tr(M), positive so that `L − σM` is definite
+    /// (`L` is singular). Default 1e-8.
     pub shift: f64,
 }
+
+/// The most eigenpairs [`spectrum`] computes: the Lanczos basis holds about `2k` vectors
+/// of length n and its dense projection `(2k)²` entries, re-solved at every restart.
+pub const MAX_EIGENPAIRS: usize = 1000;
 
 /// The largest [`SpectrumOptions::block_size`]: the Krylov basis holds `4 · block_size`
 /// vectors of length n beyond the wanted ones, so the block bounds the memory.
@@ -63,9 +68,9 @@ impl SpectrumOptions {
                 self.tolerance
             ));
         }
-        if !(self.shift >= 0.0 && self.shift.is_finite()) {
+        if !(self.shift > 0.0 && self.shift.is_finite()) {
             return bad(format!(
-                "shift {} is not a non-negative finite number",
+                "shift {} is not a positive finite number",
                 self.shift
             ));
         }
@@ -113,7 +118,8 @@ pub struct Spectrum {
 /// restarts (see [`SpectrumOptions::block_size`]).
 ///
 /// # Errors
-/// - [`Error::SpectrumInput`] for invalid options (see [`SpectrumOptions`]);
+/// - [`Error::SpectrumInput`] for invalid options (see [`SpectrumOptions`]) or `k` above
+///   [`MAX_EIGENPAIRS`];
 /// - [`Error::MatrixSize`] if `m` and `l` differ in size;
 /// - [`Error::InvalidMass`] naming a row whose mass is negative or non-finite, or zero
 ///   while its `L` row is not;
@@ -127,6 +133,11 @@ pub fn spectrum(
     opts: &SpectrumOptions,
 ) -> Result<Spectrum, Error> {
     opts.validate()?;
+    if k > MAX_EIGENPAIRS {
+        return Err(Error::SpectrumInput {
+            reason: format!("{k} eigenpairs requested, at most {MAX_EIGENPAIRS} are computed"),
+        });
+    }
     let n = l.n();
     if m.n() != n {
         return Err(Error::MatrixSize {

@@ -66,7 +66,11 @@ pub struct HeatOptions {
     /// `s` in the Poisson step `(L + s I) φ = b`. 0 (the default) solves the singular
     /// `L φ = b` exactly, pinning one vertex per component. geometry-central (and so
     /// potpourri3d) use `s = 1e-6` to make `L` definite: with it and
-    /// [`HeatBoundary::Neumann`] the distances reproduce theirs (to 1e-7 on clean meshes).
+    /// [`HeatBoundary::Neumann`] the distances reproduce theirs (to 5e-9 of the largest
+    /// distance on clean meshes). A positive shift must lie in `1e-12..=1e-2`: below, `L +
+    /// s I` is not definite in floating point (an [`Error::HeatInput`] says so when the
+    /// factorization finds it); above, the equation is a screened Poisson equation whose
+    /// solution is no distance.
     /// The shift is not scale-free: `L`'s smallest nonzero eigenvalue falls like `1/n`, so
     /// the shift damps the distance's smooth part more as meshes get finer. Measured at
     /// 1e-6: igea_loop1 (537 k vertices) distances shrink by 0.93 % on average, and on
@@ -161,8 +165,8 @@ impl HeatGeodesics {
     /// `opts.laplacian` (see [`HeatLaplacian`]).
     ///
     /// # Errors
-    /// [`Error::HeatInput`] for a time factor that is not positive and finite or a Poisson
-    /// shift that is negative or not finite;
+    /// [`Error::HeatInput`] for a time factor that is not positive and finite, or a Poisson
+    /// shift that is neither 0 nor in `1e-12..=1e-2` or too small for the mesh;
     /// [`Error::Factorization`] if a factorization fails (not expected for a mesh that
     /// [`Geometry::new`] accepted).
     pub fn new(geom: &Geometry<'_>, opts: &HeatOptions) -> Result<Self, Error> {
@@ -247,10 +251,14 @@ impl HeatGeodesics {
         };
         let poisson = if opts.poisson_shift > 0.0 {
             let shift = SparseMatrix::from_diagonal(&vec![opts.poisson_shift; n]);
-            Cholesky::new(&identity_rows(
-                &ops.laplacian.add_scaled(1.0, &shift),
-                &free_rows,
-            ))?
+            let shifted = identity_rows(&ops.laplacian.add_scaled(1.0, &shift), &free_rows);
+            Cholesky::new(&shifted).map_err(|_| Error::HeatInput {
+                reason: format!(
+                    "Poisson shift {} is too small for this mesh: L + s I is not definite in \
+                     floating point (use 0, the exact solve, or a larger shift)",
+                    opts.poisson_shift
+                ),
+            })?
         } else {
             let mut pinned = vec![false; n];
             for &p in &pins {
@@ -421,9 +429,10 @@ fn validate(ops: &HeatOperators<'_>, opts: &HeatOptions) -> Result<(), Error> {
             opts.time_factor
         ));
     }
-    if !(opts.poisson_shift >= 0.0 && opts.poisson_shift.is_finite()) {
+    let s = opts.poisson_shift;
+    if !(s == 0.0 || (1e-12..=1e-2).contains(&s)) {
         return bad(format!(
-            "Poisson shift {} is not a non-negative finite number",
+            "Poisson shift {} is neither 0 nor in 1e-12..=1e-2",
             opts.poisson_shift
         ));
     }

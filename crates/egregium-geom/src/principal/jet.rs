@@ -52,9 +52,9 @@ pub(super) const MIN_POINTS_QUADRATIC: usize = 8;
 pub(super) const TARGET_POINTS: usize = 40;
 /// Cap on the neighbourhood (and on the halfedges scanned per ring vertex).
 pub(super) const MAX_POINTS: usize = 64;
-/// Lower bound on `min |R_ii| / max |R_ii|` of the scaled least-squares system: an estimate
-/// of the condition number of at most about 1e3, where rounding and the points' own
-/// deviation from a polynomial stay far below the fit's truncation error.
+/// Lower bound on `min |R_ii| / max |R_ii|` of the scaled least-squares system. Without
+/// column pivoting that ratio only bounds the condition number from below, so this rejects
+/// the clearly ill-conditioned fits (a ratio under 1e-3), not every one.
 pub(super) const RCOND: f64 = 1e-3;
 /// Largest gradient accepted: a jet normal more than about 80° from Max's normal means the
 /// neighbourhood is not a height field over the frame.

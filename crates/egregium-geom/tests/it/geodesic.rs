@@ -322,6 +322,19 @@ fn boundary_sources_and_degenerate_faces_give_no_nan() {
         HeatGeodesics::new(&g, &bad),
         Err(egregium_geom::Error::HeatInput { .. })
     ));
+    // Shifts that are not definite in floating point, or that make it no distance.
+    for poisson_shift in [-1.0, 1e-20, 1e-300, 0.5, 1e300, f64::NAN] {
+        let bad = HeatOptions {
+            poisson_shift,
+            ..HeatOptions::default()
+        };
+        match HeatGeodesics::new(&g, &bad) {
+            Err(e @ egregium_geom::Error::HeatInput { .. }) => {
+                assert!(e.to_string().contains("Poisson shift"), "{e}")
+            }
+            r => panic!("{poisson_shift}: {r:?}"),
+        }
+    }
 }
 
 /// Heat distances from input vertex 0 of `soup` with `laplacian` and default options.
@@ -384,10 +397,18 @@ fn relative_errors(d: &[f64], rows: &[usize], exact: &[f64]) -> (f64, f64) {
         .filter(|(_, e)| **e > 0.0)
         .map(|(&v, e)| (d[v] - e).abs() / e)
         .collect();
-    (
-        mean(r.iter().copied()),
-        r.iter().copied().fold(0.0, f64::max),
-    )
+    (mean(r.iter().copied()), max_or_nan(r.iter().copied()))
+}
+
+/// The largest value, NaN if any is NaN (where `f64::max` would drop it).
+fn max_or_nan(x: impl Iterator<Item = f64>) -> f64 {
+    x.fold(0.0, |m, v| {
+        if v.is_nan() || m.is_nan() {
+            f64::NAN
+        } else {
+            m.max(v)
+        }
+    })
 }
 
 /// The meshes with exact reference distances: spot and fertility are those of the peers'
@@ -461,13 +482,13 @@ fn shifted_neumann_reproduces_potpourri3d() {
         for (s, exact, pp3d) in &r.sources {
             let d = solver.distance(*s);
             let scale = exact.iter().copied().fold(0.0, f64::max);
-            let worst = r
-                .rows
-                .iter()
-                .zip(pp3d)
-                .filter(|(_, p)| p.is_finite())
-                .map(|(&v, p)| (d[v] - p).abs())
-                .fold(0.0, f64::max);
+            let worst = max_or_nan(
+                r.rows
+                    .iter()
+                    .zip(pp3d)
+                    .filter(|(_, p)| p.is_finite())
+                    .map(|(&v, p)| (d[v] - p).abs()),
+            );
             eprintln!(
                 "{mesh} source {s}: max |ours − potpourri3d| = {:.2e} of the largest distance",
                 worst / scale

@@ -183,21 +183,32 @@ fn invariant_under_rotation_and_scaling_with_boundary() {
     // The sphere cap exercises the jets (their frames, scaled coordinates and conditioning
     // test): the same bound as above, relative to the largest |k|.
     let soup = sphere_cap(4);
-    let (_, p0) = principal_of(&soup);
-    let scale = p0
-        .k1
-        .iter()
-        .filter(|k| k.is_finite())
-        .fold(0.0f64, |m, x| m.max(x.abs()));
-    for s in [1e-8, 1.0, 1e8] {
-        let (_, p) = principal_of(&transform(&soup, s));
-        assert_eq!(p.undefined, p0.undefined);
-        for (a, b) in p0.k1.iter().chain(&p0.k2).zip(p.k1.iter().chain(&p.k2)) {
-            if a.is_nan() {
-                assert!(b.is_nan());
-                continue;
+    for boundary in [BoundaryOperator::FaceAverage, BoundaryOperator::Jet] {
+        let opts = PrincipalOptions { boundary };
+        let of = |soup: &PolygonSoup| {
+            let m = TriangleMesh::from_soup(soup).unwrap();
+            principal_curvatures_with(&m.geometry().unwrap(), &opts)
+        };
+        let p0 = of(&soup);
+        let scale = p0
+            .k1
+            .iter()
+            .filter(|k| k.is_finite())
+            .fold(0.0f64, |m, x| m.max(x.abs()));
+        for s in [1e-8, 1.0, 1e8] {
+            let p = of(&transform(&soup, s));
+            assert_eq!(p.undefined, p0.undefined);
+            for (a, b) in p0.k1.iter().chain(&p0.k2).zip(p.k1.iter().chain(&p.k2)) {
+                if a.is_nan() {
+                    assert!(b.is_nan());
+                    continue;
+                }
+                assert!(
+                    (a - b * s).abs() <= 1e-8 * scale,
+                    "{boundary:?} s={s}: {a} vs {}",
+                    b * s
+                );
             }
-            assert!((a - b * s).abs() <= 1e-8 * scale, "s={s}: {a} vs {}", b * s);
         }
     }
 }
@@ -266,10 +277,12 @@ fn small_meshes_have_finite_values() {
 #[test]
 fn huge_open_fans_stay_finite_and_local() {
     // Half a cone's open fan, 20 000 triangles: the apex has 20 001 edges, more than the jets'
-    // neighbourhood cap, so it keeps Max's normal (its whole fan) and is not expanded from
-    // its rim neighbours (its first edges lie at one end of the fan), so the rim vertices
-    // fit only their rim and the apex and the cost stays linear. All values finite, and
-    // mirror symmetric about the fan's middle, as the mesh is.
+    // neighbourhood cap, so it keeps Max's normal (its whole fan). Every rim vertex sees only
+    // its two rim neighbours and the apex (the apex is not expanded), too few points for a
+    // jet: no jet is fitted here, so this checks that a huge boundary fan stays finite and
+    // mirror symmetric about its middle, as the mesh is, in linear time (without the
+    // valence guards each rim vertex would scan the apex's 20 001 edges; that cost is not
+    // asserted).
     let m = 20_000u32;
     let mut p = vec![[0.0, 0.0, 1.0]];
     for i in 0..=m {
@@ -312,9 +325,8 @@ fn flat_grids_with_boundary_stay_planar_exactly() {
 
 #[test]
 fn small_boundary_fans_fall_back_cleanly() {
-    // Open pyramids: an apex of valence 3, 4 or 5 over a square / polygon rim. The rim
-    // vertices have valence 3 and at most 2k − 1 < 8 neighbours within three rings, too few
-    // for a jet: they keep Max's normals (the estimator of before), finite, with k1 ≥ k2,
+    // Open pyramids: an apex of valence 3, 4 or 5 over a polygon rim. The mesh has k + 1
+    // vertices, so a rim vertex sees at most k ≤ 5 other points, too few for a jet (8): they keep Max's normals (the estimator of before), finite, with k1 ≥ k2,
     // and convex like the pyramid.
     for k in [3usize, 4, 5] {
         let mut p = vec![[0.0, 0.0, 0.5]];

@@ -274,6 +274,7 @@ fn refuses_bad_requests() {
             "tolerance 0",
         ),
         (SpectrumOptions { shift: -1.0, ..o }, "shift -1"),
+        (SpectrumOptions { shift: 0.0, ..o }, "shift 0"),
         (
             SpectrumOptions {
                 shift: f64::INFINITY,
@@ -297,6 +298,10 @@ fn refuses_bad_requests() {
             r => panic!("{what}: {r:?}"),
         }
     }
+    assert!(matches!(
+        spectrum(&l, &m, 1001, &o),
+        Err(Error::SpectrumInput { .. })
+    ));
     // All six eigenpairs of the octahedron: the Krylov space is the whole space.
     let s = spectrum(&l, &m, 6, &o).unwrap();
     check_pairs(&l, &m, &s);
