@@ -33,7 +33,8 @@ pub struct GeodesicArgs {
     /// Heat method: the Laplacian, robust (intrinsic Delaunay, as potpourri3d) or cotan.
     #[arg(long, value_enum, default_value_t = LaplacianArg::Robust)]
     pub laplacian: LaplacianArg,
-    /// Heat method: s in the Poisson step (L + s·I) φ = b; 0 solves it exactly.
+    /// Heat method: s in the Poisson step (L + s·I) φ = b; 0 solves it exactly, else s
+    /// must lie in 1e-12..=1e-2.
     /// potpourri3d / geometry-central use 1e-6 (with `--boundary neumann` this reproduces
     /// their distances); the shift biases distances on fine meshes.
     #[arg(long, default_value_t = 0.0, value_name = "S")]
