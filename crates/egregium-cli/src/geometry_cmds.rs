@@ -9,7 +9,8 @@ use clap::{Args, ValueEnum};
 use egregium::core::{Property, PropertyData, ScalarType};
 use egregium::io::{Format, Loaded, ReadOptions, WriteOptions};
 use egregium_geom::{
-    NormalWeighting, PointClass, SoupCurvatures, TriangleMesh, Undefined, soup_curvatures,
+    BoundaryOperator, NormalWeighting, PointClass, PrincipalOptions, SoupCurvatures, TriangleMesh,
+    Undefined, soup_curvatures_with,
 };
 use serde::Serialize;
 
@@ -33,6 +34,20 @@ pub struct CurvatureArgs {
     /// Read FILE as this format instead of the one its extension names.
     #[arg(long, value_name = "FMT")]
     pub format: Option<FormatArg>,
+    /// The principal curvatures' operator at boundary vertices: the average of their faces'
+    /// tensors (robust on scans) or the second fundamental form of their cubic jet (second
+    /// order on smooth surfaces, noisier on scans).
+    #[arg(long, value_enum, default_value_t = BoundaryOperatorArg::FaceAverage)]
+    pub boundary_operator: BoundaryOperatorArg,
+}
+
+/// A boundary operator named on the command line.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum BoundaryOperatorArg {
+    /// The one-sided average of the faces' tensors.
+    FaceAverage,
+    /// The cubic jet's second fundamental form.
+    Jet,
 }
 
 /// Arguments of `egregium normals`.
@@ -269,7 +284,12 @@ impl CurvatureSummary {
 pub fn curvature(args: &CurvatureArgs, out: &mut dyn Write) -> Result<()> {
     let name = args.file.display().to_string();
     let loaded = load(&args.file, args.format)?;
-    let sc = soup_curvatures(&loaded.soup).with_context(|| name.clone())?;
+    let boundary = match args.boundary_operator {
+        BoundaryOperatorArg::FaceAverage => BoundaryOperator::FaceAverage,
+        BoundaryOperatorArg::Jet => BoundaryOperator::Jet,
+    };
+    let sc = soup_curvatures_with(&loaded.soup, &PrincipalOptions { boundary })
+        .with_context(|| name.clone())?;
     let c = &sc.curvatures;
     // Rows per input vertex in loading order; unreferenced ones are all `nan`.
     let n = loaded.soup.n_vertices();

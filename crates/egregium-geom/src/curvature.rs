@@ -13,7 +13,7 @@ use egregium_core::VertexId;
 use crate::geometry::Geometry;
 use crate::laplacian::MassKind;
 use crate::normals::NormalWeighting;
-use crate::principal::{self, ClassifyOptions, PointClass, PrincipalCurvatures};
+use crate::principal::{self, ClassifyOptions, PointClass, PrincipalCurvatures, PrincipalOptions};
 
 /// Why a vertex has no pointwise curvature.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -186,6 +186,18 @@ pub struct SoupCurvatures {
 /// [`Geometry::new`] report (structurally invalid soups, non-finite positions on vertices
 /// with faces).
 pub fn soup_curvatures(soup: &egregium_core::PolygonSoup) -> Result<SoupCurvatures, crate::Error> {
+    soup_curvatures_with(soup, &PrincipalOptions::default())
+}
+
+/// [`soup_curvatures`] with the principal curvatures' options (the boundary vertices'
+/// operator, see [`PrincipalOptions`]).
+///
+/// # Errors
+/// As [`soup_curvatures`].
+pub fn soup_curvatures_with(
+    soup: &egregium_core::PolygonSoup,
+    opts: &PrincipalOptions,
+) -> Result<SoupCurvatures, crate::Error> {
     let tm = crate::TriangleMesh::from_soup(soup)?;
     let geom = tm.geometry()?;
     let all = curvatures(&geom);
@@ -207,7 +219,7 @@ pub fn soup_curvatures(soup: &egregium_core::PolygonSoup) -> Result<SoupCurvatur
             curvatures.area[v.idx()] = f64::NAN;
         }
     }
-    let principal = principal::principal_curvatures(&geom).prefix(n);
+    let principal = principal::principal_curvatures_with(&geom, opts).prefix(n);
     let class = principal::point_classes(
         &principal,
         principal::length_scale(&geom),

@@ -42,7 +42,9 @@ pub mod robust;
 pub mod sparse;
 pub mod spectrum;
 
-pub use curvature::{Curvatures, SoupCurvatures, Undefined, curvatures, soup_curvatures};
+pub use curvature::{
+    Curvatures, SoupCurvatures, Undefined, curvatures, soup_curvatures, soup_curvatures_with,
+};
 pub use error::Error;
 pub use factor::Cholesky;
 pub use geodesic::{

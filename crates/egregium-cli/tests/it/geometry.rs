@@ -227,3 +227,57 @@ fn stl_weld_is_no_warning() {
         assert!(r.stderr.is_empty(), "{cmd}: {r:#?}");
     }
 }
+
+#[test]
+fn curvature_boundary_operator_choice() {
+    // A unit sphere cap (z > −0.2): k1 = k2 = 1. Only vertices at the boundary change with
+    // the operator, and both are within 2 % there at this resolution (measured 1.35 % face
+    // average, 1.40 % jet: on a sphere the one-sided average has no bias to lose).
+    let sphere = egregium_testkit::icosphere(4, 1.0);
+    let mut obj = String::new();
+    for p in &sphere.positions {
+        obj += &format!("v {} {} {}\n", p[0], p[1], p[2]);
+    }
+    for f in 0..sphere.n_faces() {
+        let c = sphere.polygon(f);
+        if c.iter().all(|&v| sphere.positions[v as usize][2] > -0.2) {
+            obj += &format!("f {} {} {}\n", c[0] + 1, c[1] + 1, c[2] + 1);
+        }
+    }
+    let t = TempDir::new("curvature-boundary-operator");
+    t.write("cap.obj", obj);
+    let k = |extra: &[&str]| -> Vec<Option<(f64, f64)>> {
+        let mut args = vec!["curvature", "cap.obj"];
+        args.extend(extra);
+        let r = egregium(t.dir(), args).success();
+        r.stdout
+            .lines()
+            .skip(1)
+            .map(|l| {
+                let c: Vec<f64> = l
+                    .split(',')
+                    .map(|x| x.parse().unwrap_or(f64::NAN))
+                    .collect();
+                (!c[3].is_nan()).then_some((c[3], c[4]))
+            })
+            .collect()
+    };
+    let average = k(&[]);
+    assert_eq!(average, k(&["--boundary-operator", "face-average"]));
+    let jet = k(&["--boundary-operator", "jet"]);
+    let err = |x: (f64, f64)| (x.0 - 1.0).abs().max((x.1 - 1.0).abs());
+    let (mut changed, mut same, mut worst) = (0, 0, [0.0f64; 2]);
+    for (a, j) in average.iter().zip(&jet) {
+        match (a, j) {
+            (Some(a), Some(j)) if a == j => same += 1,
+            (Some(a), Some(j)) => {
+                changed += 1;
+                worst = [worst[0].max(err(*a)), worst[1].max(err(*j))];
+            }
+            (None, None) => {}
+            _ => panic!("{a:?} {j:?}"),
+        }
+    }
+    assert!(changed > 30 && same > 3 * changed, "{changed} {same}");
+    assert!(worst[0] < 0.02 && worst[1] < 0.02, "{worst:?}");
+}
