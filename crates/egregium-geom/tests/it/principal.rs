@@ -313,6 +313,54 @@ fn huge_open_fans_stay_finite_and_local() {
 }
 
 #[test]
+fn jets_fit_next_to_a_high_valence_boundary_vertex() {
+    // A half-disc polar grid on the paraboloid z = r²/2: an apex of valence 81 (above the
+    // jets' cap of 64 edges, so it keeps Max's normal and is never expanded) on the
+    // straight boundary, rings at r = 0.02 i. The straight-edge boundary vertices near the
+    // apex still fit jets from their other neighbours: their principal curvatures match
+    // the paraboloid's (|k| = 1/(1 + r²)^{3/2} along the meridian and 1/(1 + r²)^{1/2}
+    // along the parallel; with Max's one-sided normals they were O(1) off). Checked from
+    // ring 5 out (measured ≤ 1.4 %); rings 3–4 have triangles of aspect ratio 10 and more
+    // and are off by up to 5.7 %.
+    let (n, rings) = (80u32, 20u32);
+    let id = |i: u32, j: u32| 1 + (i - 1) * (n + 1) + j;
+    let mut p = vec![[0.0, 0.0, 0.0]];
+    for i in 1..=rings {
+        let r = 0.02 * f64::from(i);
+        for j in 0..=n {
+            let a = f64::from(j) / f64::from(n) * std::f64::consts::PI;
+            p.push([r * a.cos(), r * a.sin(), 0.5 * r * r]);
+        }
+    }
+    let mut f: Vec<[u32; 3]> = (0..n).map(|j| [0, id(1, j), id(1, j + 1)]).collect();
+    for i in 1..rings {
+        for j in 0..n {
+            f.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
+            f.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
+        }
+    }
+    let (_, pc) = principal_of(&PolygonSoup::from_triangles(p, &f));
+    check_principal("half disc", &pc);
+    assert!(pc.undefined.is_empty());
+    let mut worst = 0.0f64;
+    for i in 5..rings {
+        let r = 0.02 * f64::from(i);
+        let (km, kp) = (1.0 / (1.0 + r * r).powf(1.5), 1.0 / (1.0 + r * r).sqrt());
+        for j in [0, n] {
+            let v = id(i, j) as usize;
+            let (a, b) = (
+                pc.k1[v].abs().max(pc.k2[v].abs()),
+                pc.k1[v].abs().min(pc.k2[v].abs()),
+            );
+            worst = worst.max((a - kp).abs() / kp).max((b - km).abs() / km);
+        }
+    }
+    eprintln!("worst relative error at the straight boundary: {worst}");
+    assert!(worst < 0.02, "{worst}");
+    assert!(pc.k1[0].is_finite() && pc.k2[0].is_finite());
+}
+
+#[test]
 fn flat_grids_with_boundary_stay_planar_exactly() {
     // Every point of a plane has z = 0 in the frame of the (exact) plane normal, so the jets
     // are exactly zero: no rounding enters, k1 = k2 = 0 bit for bit, boundary included.
