@@ -60,8 +60,10 @@ pub struct HeatOptions {
     /// The lumped mass of the heat flow `(M + tL) u = δ`; barycentric (a third of each
     /// incident face's area) by default, as in geometry-central and potpourri3d.
     pub mass: MassKind,
-    /// The Laplacian and triangulation; [`HeatLaplacian::Robust`] by default, the more
-    /// accurate against exact distances on the test meshes (see the crate's tests).
+    /// The Laplacian and triangulation; [`HeatLaplacian::Robust`] by default: against exact
+    /// distances from vertex 0 it is far ahead on needles (adis16480: 10.5 % vs 20.2 %)
+    /// and ahead on cow, bunny and face, while the cotan one is slightly ahead on spot and
+    /// fertility.
     pub laplacian: HeatLaplacian,
     /// `s` in the Poisson step `(L + s I) φ = b`. 0 (the default) solves the singular
     /// `L φ = b` exactly, pinning one vertex per component. geometry-central (and so
@@ -71,6 +73,7 @@ pub struct HeatOptions {
     /// s I` is not definite in floating point (an [`Error::HeatInput`] says so when the
     /// factorization finds it); above, the equation is a screened Poisson equation whose
     /// solution is no distance.
+    ///
     /// The shift is not scale-free: `L`'s smallest nonzero eigenvalue falls like `1/n`, so
     /// the shift damps the distance's smooth part more as meshes get finer. Measured at
     /// 1e-6: igea_loop1 (537 k vertices) distances shrink by 0.93 % on average, and on

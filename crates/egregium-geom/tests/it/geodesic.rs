@@ -388,14 +388,21 @@ fn peer_reference(mesh: &str) -> Option<PeerReference> {
     })
 }
 
-/// Mean and max relative error of `d` (all vertices) on the sampled `rows` with a
-/// positive exact distance.
-fn relative_errors(d: &[f64], rows: &[usize], exact: &[f64]) -> (f64, f64) {
-    let r: Vec<f64> = rows
+impl PeerReference {
+    /// The values of `d` (one per input vertex) on the sampled rows.
+    fn sample(&self, d: &[f64]) -> Vec<f64> {
+        self.rows.iter().map(|&v| d[v]).collect()
+    }
+}
+
+/// Mean and max relative error of `d` against `exact` (aligned slices) where the exact
+/// distance is positive.
+fn relative_errors(d: &[f64], exact: &[f64]) -> (f64, f64) {
+    let r: Vec<f64> = d
         .iter()
         .zip(exact)
         .filter(|(_, e)| **e > 0.0)
-        .map(|(&v, e)| (d[v] - e).abs() / e)
+        .map(|(x, e)| (x - e).abs() / e)
         .collect();
     (mean(r.iter().copied()), max_or_nan(r.iter().copied()))
 }
@@ -432,19 +439,10 @@ fn errors_per_source(r: &PeerReference, opts: HeatOptions) -> Vec<[(f64, f64); 2
     r.sources
         .iter()
         .map(|(s, exact, pp3d)| {
-            let d = solver.distance(*s);
-            [
-                relative_errors(&d, &r.rows, exact),
-                relative_errors_sampled(pp3d, exact),
-            ]
+            let d = r.sample(&solver.distance(*s));
+            [relative_errors(&d, exact), relative_errors(pp3d, exact)]
         })
         .collect()
-}
-
-/// [`relative_errors`] of values that are already sampled on the rows.
-fn relative_errors_sampled(d: &[f64], exact: &[f64]) -> (f64, f64) {
-    let rows: Vec<usize> = (0..d.len()).collect();
-    relative_errors(d, &rows, exact)
 }
 
 /// One robust heat factorization of a soup on its own vertices, as [`soup_geodesic`] does
@@ -467,8 +465,9 @@ impl SoupSolver {
 
 /// With geometry-central's Poisson shift and the Neumann heat, our robust heat method is
 /// potpourri3d's: the same distances to 1e-8 of the largest one (measured: at most
-/// 4.6e-9, the reference's 9 digits) on all 8 sources of the clean meshes. This checks the whole pipeline against
-/// theirs (tufted cover, mollification, flips, time step, gradient, divergence).
+/// 4.6e-9, the reference's 9 digits) on all 8 sources of the clean meshes. This checks the
+/// whole pipeline against theirs (tufted cover, mollification, flips, time step, gradient,
+/// divergence).
 #[test]
 fn shifted_neumann_reproduces_potpourri3d() {
     let opts = HeatOptions {
@@ -483,11 +482,11 @@ fn shifted_neumann_reproduces_potpourri3d() {
             let d = solver.distance(*s);
             let scale = exact.iter().copied().fold(0.0, f64::max);
             let worst = max_or_nan(
-                r.rows
+                r.sample(&d)
                     .iter()
                     .zip(pp3d)
                     .filter(|(_, p)| p.is_finite())
-                    .map(|(&v, p)| (d[v] - p).abs()),
+                    .map(|(x, p)| (x - p).abs()),
             );
             eprintln!(
                 "{mesh} source {s}: max |ours − potpourri3d| = {:.2e} of the largest distance",
