@@ -387,6 +387,45 @@ mod tests {
         }
     }
 
+    /// A fan of `k` triangles around apex 0 over a half-disc, rim vertices `1..=k + 1`
+    /// alternating between radii 1 and 0.7 (so the rim is no circle), on `z = (x² + y²) / 2`.
+    fn half_fan(k: u32) -> (SurfaceMesh, Vec<[f64; 3]>) {
+        let mut positions = vec![[0.0; 3]];
+        for i in 0..=k {
+            let a = std::f64::consts::PI * i as f64 / k as f64;
+            let r = if i % 2 == 0 { 1.0 } else { 0.7 };
+            positions.push([r * a.cos(), r * a.sin(), 0.5 * r * r]);
+        }
+        let tris: Vec<[u32; 3]> = (1..=k).map(|i| [0, i, i + 1]).collect();
+        let soup = egregium_core::PolygonSoup::from_triangles(positions.clone(), &tris);
+        (SurfaceMesh::from_soup(&soup).unwrap().0, positions)
+    }
+
+    const UP: [[f64; 3]; 3] = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+
+    #[test]
+    fn a_fan_beyond_max_points_edges_gets_no_jet() {
+        // The apex of k triangles has k + 1 edges (the last one on the boundary).
+        let (mesh, p) = half_fan(MAX_POINTS as u32 - 1);
+        let mut fitter = Fitter::new(p.len());
+        assert!(fitter.fit(&mesh, &p, VertexId(0), UP).is_some());
+        let (mesh, p) = half_fan(MAX_POINTS as u32);
+        let mut fitter = Fitter::new(p.len());
+        assert!(fitter.fit(&mesh, &p, VertexId(0), UP).is_none());
+    }
+
+    #[test]
+    fn a_huge_fan_in_the_ring_is_not_expanded() {
+        // Rim vertex 50 sees the apex (101 edges) in its first ring; expanding the apex would
+        // add up to MAX_POINTS rim vertices from anywhere on the half-disc.
+        let (mesh, p) = half_fan(100);
+        let mut fitter = Fitter::new(p.len());
+        fitter.gather(&mesh, VertexId(50));
+        let mut ring = fitter.ring.clone();
+        ring.sort_unstable();
+        assert_eq!(ring, [0, 47, 48, 49, 50, 51, 52, 53]);
+    }
+
     #[test]
     fn collinear_points_are_rejected() {
         let p: Vec<[f64; 3]> = (1..=20).map(|i| [i as f64, 0.0, 0.1 * i as f64]).collect();
