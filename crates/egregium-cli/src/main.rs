@@ -36,9 +36,9 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) if is_broken_pipe(&e) => ExitCode::SUCCESS,
         Err(e) => {
-            // The library errors name the file and the line or byte; `{:#}` adds the
-            // context chain (`FILE: cannot write: Permission denied`).
-            let _ = writeln!(io::stderr(), "egregium: {}", one_line(&format!("{e:#}")));
+            // The library errors name the file and the line or byte; the chain adds the
+            // context (`FILE: cannot write: Permission denied`).
+            let _ = writeln!(io::stderr(), "egregium: {}", one_line(&chain_message(&e)));
             ExitCode::from(EXIT_ERROR)
         }
     }
@@ -70,6 +70,21 @@ fn is_broken_pipe(e: &anyhow::Error) -> bool {
 }
 
 /// Keeps an error message on one line, whatever the operating system or a file put in it.
+/// The error and its causes joined by `": "`, leaving out a cause whose text the message
+/// already holds (errors that print their source, as `FILE: No such file or directory`
+/// does, would otherwise say it twice).
+fn chain_message(e: &anyhow::Error) -> String {
+    let mut msg = e.to_string();
+    for cause in e.chain().skip(1) {
+        let c = cause.to_string();
+        if !msg.contains(&c) {
+            msg.push_str(": ");
+            msg.push_str(&c);
+        }
+    }
+    msg
+}
+
 fn one_line(s: &str) -> String {
     s.split(['\n', '\r'])
         .map(str::trim)

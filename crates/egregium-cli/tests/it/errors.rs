@@ -50,7 +50,9 @@ fn a_bad_ply_index_names_the_file_and_line() {
 fn a_missing_file_is_one_line() {
     let t = TempDir::new("err-missing");
     let r = egregium(t.dir(), ["info", "nope.obj"]).failure();
-    one_error_line(&r, "nope.obj");
+    let line = one_error_line(&r, "nope.obj");
+    // The OS reason once, not once from the error and again from its source.
+    assert_eq!(line.matches("(os error").count(), 1, "{line}");
 }
 
 #[test]
