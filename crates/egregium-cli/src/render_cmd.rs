@@ -6,7 +6,8 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
 use egregium_render::{
-    ColorMap, Highlight, Projection, RenderOptions, ScalarField, Shading, UpAxis, View, Wireframe,
+    ColorMap, Highlight, Projection, RenderOptions, ScalarField, ScalarRange, Shading, UpAxis,
+    View, Wireframe,
 };
 
 use crate::args::FormatArg;
@@ -55,6 +56,14 @@ pub struct RenderArgs {
     /// Colour map of --scalar.
     #[arg(long, value_enum, default_value_t = ColormapArg::Auto)]
     pub colormap: ColormapArg,
+    /// Value range of the colour map of --scalar: `robust` (the 2nd to 98th percentile of
+    /// the finite values, so a few outliers do not wash out the picture), `full` (smallest to
+    /// largest), `pLOW,pHIGH` (percentiles 0–100, e.g. `p5,p95`) or `MIN,MAX` (fixed values,
+    /// e.g. `0,1.5` to compare pictures on one scale). The diverging map makes it symmetric
+    /// about 0.
+    #[arg(long, value_name = "robust|full|pLOW,pHIGH|MIN,MAX", value_parser = parse_range,
+          default_value = "robust", allow_hyphen_values = true, requires = "scalar")]
+    pub range: ScalarRange,
     /// Which axis points up.
     #[arg(long, value_enum, default_value_t = UpArg::Y)]
     pub up: UpArg,
@@ -229,6 +238,34 @@ fn scalar_values(
     })
 }
 
+/// Parses `--range`: `robust`, `full`, `pLOW,pHIGH` or `MIN,MAX`.
+fn parse_range(s: &str) -> Result<ScalarRange, String> {
+    match s {
+        "robust" => return Ok(ScalarRange::Robust),
+        "full" => return Ok(ScalarRange::Full),
+        _ => {}
+    }
+    let expected = || {
+        format!(
+            "{s:?}: expected robust, full, pLOW,pHIGH (percentiles, 0 <= LOW < HIGH <= 100) or MIN,MAX (finite, MIN < MAX)"
+        )
+    };
+    let (a, b) = s.split_once(',').ok_or_else(expected)?;
+    let (a, b) = (a.trim(), b.trim());
+    let percent = |x: &str| x.strip_prefix('p').and_then(|v| v.parse::<f64>().ok());
+    let number = |x: &str| x.parse::<f64>().ok().filter(|v| v.is_finite());
+    if let (Some(low), Some(high)) = (percent(a), percent(b)) {
+        if (0.0..=100.0).contains(&low) && (0.0..=100.0).contains(&high) && low < high {
+            return Ok(ScalarRange::Percentile { low, high });
+        }
+    } else if let (Some(min), Some(max)) = (number(a), number(b))
+        && min < max
+    {
+        return Ok(ScalarRange::Fixed { min, max });
+    }
+    Err(expected())
+}
+
 /// `egregium render`.
 pub fn render(args: &RenderArgs, out: &mut dyn Write) -> Result<()> {
     let scalar_spec = args.scalar.as_deref().map(scalar_source).transpose()?;
@@ -236,12 +273,10 @@ pub fn render(args: &RenderArgs, out: &mut dyn Write) -> Result<()> {
     let name = &input.name;
     let soup = &input.loaded.soup;
     let scalar = match &scalar_spec {
-        Some(source) => Some(ScalarField::new(scalar_values(
-            source,
-            soup,
-            name,
-            &args.source,
-        )?)),
+        Some(source) => Some(ScalarField {
+            values: scalar_values(source, soup, name, &args.source)?,
+            range: args.range,
+        }),
         None => None,
     };
     let view = match args.view {

@@ -126,6 +126,52 @@ fn scalar_from_csv_gets_a_colour_map_and_a_bar() {
 }
 
 #[test]
+fn range_sets_the_colour_map_range() {
+    let t = TempDir::new("render-range");
+    t.write("cube.obj", CUBE_OBJ);
+    // Heights 0 (four vertices) and 1 (four vertices).
+    let mut csv = String::from("height\n");
+    for i in 0..8 {
+        csv.push_str(&format!("{}\n", i / 4));
+    }
+    t.write("values.csv", csv);
+    let run = |range: &str| {
+        let args = [
+            "render",
+            "cube.obj",
+            "-o",
+            "r.png",
+            "--scalar",
+            "values.csv:height",
+        ];
+        let mut args: Vec<&str> = args.to_vec();
+        args.extend(["--size", "60x40", "--range", range]);
+        egregium(t.dir(), args)
+    };
+    for (range, says) in [
+        ("robust", "viridis 0.000000e0 to 1.000000e0"),
+        ("full", "viridis 0.000000e0 to 1.000000e0"),
+        ("-2,3", "diverging -3.000000e0 to 3.000000e0"),
+        ("0.5,4", "viridis 5.000000e-1 to 4.000000e0"),
+        ("p0,p40", "viridis 0.000000e0 to 0.000000e0"),
+        ("p25,p75", "viridis 0.000000e0 to 1.000000e0"),
+    ] {
+        let r = run(range).success();
+        assert!(r.stdout.contains(says), "{range}: {r:#?}");
+    }
+    for bad in ["1,0", "p0,p101", "p50,p50", "nan,1", "0,inf", "wide"] {
+        let r = run(bad).failure();
+        assert!(r.stderr.contains("expected robust, full"), "{bad}: {r:#?}");
+    }
+    // A range without a field to colour is a usage error, not silently ignored.
+    egregium(
+        t.dir(),
+        ["render", "cube.obj", "-o", "r.png", "--range", "full"],
+    )
+    .failure();
+}
+
+#[test]
 fn bad_scalar_arguments_are_one_line_errors() {
     let t = TempDir::new("render-errors");
     t.write("cube.obj", CUBE_OBJ);
