@@ -72,6 +72,10 @@ pub struct NormalizeArgs {
 pub struct SymmetryArgs {
     /// The mesh file (.obj, .ply, .stl, .off).
     pub file: PathBuf,
+    /// Area-uniform surface samples that stand for the surface: more find the planes more
+    /// finely and take longer. At most 5000000 (a larger count is an error).
+    #[arg(long, value_name = "N", default_value_t = SymmetryOptions::default().samples)]
+    pub samples: usize,
     /// Print the planes and the centre as pretty JSON and nothing else on stdout.
     #[arg(long)]
     pub json: bool,
@@ -278,8 +282,11 @@ struct SymmetryReport<'a> {
 /// `egregium symmetry`.
 pub fn symmetry_cmd(args: &SymmetryArgs, out: &mut dyn Write) -> Result<()> {
     let soup = read(&args.file)?;
-    let s = symmetry(&soup, &SymmetryOptions::default())
-        .map_err(|e| anyhow!("{}: {e}", args.file.display()))?;
+    let opts = SymmetryOptions {
+        samples: args.samples,
+        ..Default::default()
+    };
+    let s = symmetry(&soup, &opts).map_err(|e| anyhow!("{}: {e}", args.file.display()))?;
     if args.json {
         let report = SymmetryReport {
             input: args.file.display().to_string(),

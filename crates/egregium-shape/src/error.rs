@@ -1,6 +1,24 @@
-//! Errors of shape analysis.
+//! Errors of shape analysis, the deformation energies' included.
 
 use thiserror::Error;
+
+/// Which of the two meshes of an energy comparison an error is about.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Which {
+    /// The reference (undeformed) mesh.
+    Reference,
+    /// The deformed mesh.
+    Deformed,
+}
+
+impl std::fmt::Display for Which {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Which::Reference => "reference",
+            Which::Deformed => "deformed",
+        })
+    }
+}
 
 /// Why a shape computation could not be done. Each variant names what was wrong.
 #[derive(Debug, Error, Clone, PartialEq)]
@@ -50,12 +68,23 @@ pub enum Error {
         threshold: f64,
     },
     /// An option is out of its range.
-    #[error("invalid option {option}: it must be {requirement}")]
+    #[error("invalid option {option} = {value}: it must be {requirement}")]
     InvalidOption {
         /// The option's name (a field of the options struct).
         option: &'static str,
+        /// Its value.
+        value: f64,
         /// What it must be.
         requirement: &'static str,
+    },
+    /// More surface samples were asked for than
+    /// [`MAX_SAMPLES`](crate::sample::MAX_SAMPLES) (refused before allocating).
+    #[error("{requested} surface samples asked for: at most {limit} are drawn")]
+    TooManySamples {
+        /// The count asked for.
+        requested: usize,
+        /// The limit, [`MAX_SAMPLES`](crate::sample::MAX_SAMPLES).
+        limit: usize,
     },
     /// Two configurations that must be in correspondence have different numbers of points.
     #[error("the shapes are not in correspondence: {source_len} points against {target_len}")]
@@ -71,5 +100,47 @@ pub enum Error {
     ZeroSize {
         /// `"source"`, `"target"`, `"first"` or `"second"`.
         which: &'static str,
+    },
+    /// The two meshes of an energy comparison have different numbers of vertices.
+    #[error(
+        "the meshes are not in correspondence: {reference} reference vertices against {deformed} deformed"
+    )]
+    VertexCount {
+        /// Vertices of the reference mesh.
+        reference: usize,
+        /// Vertices of the deformed mesh.
+        deformed: usize,
+    },
+    /// The two meshes of an energy comparison have different numbers of faces.
+    #[error(
+        "the meshes are not in correspondence: {reference} reference faces against {deformed} deformed"
+    )]
+    FaceCount {
+        /// Faces of the reference mesh.
+        reference: usize,
+        /// Faces of the deformed mesh.
+        deformed: usize,
+    },
+    /// A face has different corners in the two meshes of an energy comparison (the
+    /// connectivity must be the same).
+    #[error(
+        "the meshes have different connectivity: face {face} is {reference:?} in the reference and {deformed:?} in the deformed mesh"
+    )]
+    Connectivity {
+        /// The first such face (file order).
+        face: usize,
+        /// Its corners in the reference.
+        reference: Vec<u32>,
+        /// Its corners in the deformed mesh.
+        deformed: Vec<u32>,
+    },
+    /// A mesh of an energy comparison could not be set up (malformed soup, non-finite
+    /// coordinates, position count).
+    #[error("{which} mesh: {source}")]
+    Geometry {
+        /// The mesh at fault.
+        which: Which,
+        /// What geometry reported.
+        source: egregium_geom::Error,
     },
 }

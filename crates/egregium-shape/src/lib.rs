@@ -38,10 +38,10 @@ pub mod sphere;
 pub mod symmetry;
 
 pub use energy::{
-    EnergyCounts, EnergyError, EnergyOptions, EnergyTotals, FaceEnergy, MeshEnergies, SoupEnergies,
-    energies, mesh_energies,
+    EnergyCounts, EnergyOptions, EnergyTotals, FaceEnergy, MeshEnergies, SoupEnergies, energies,
+    mesh_energies,
 };
-pub use error::Error;
+pub use error::{Error, Which};
 pub use measure::{centroid, covariance, enclosed_volume, vertex_voronoi_areas};
 pub use normalize::{
     Ambiguity, Center, Moments, Normalization, NormalizeOptions, Rotate, Scale, SignRule, normalize,
@@ -50,7 +50,7 @@ pub use procrustes::{
     FullProcrustes, Procrustes, ProcrustesOptions, Reflection, Scaling, Similarity,
     full_procrustes, procrustes,
 };
-pub use sample::{SurfaceSamples, sample_surface};
+pub use sample::{MAX_SAMPLES, SurfaceSamples, sample_surface};
 pub use sphere::{Sphere, min_enclosing_sphere};
 pub use symmetry::{
     Constraint, Plane, ScoredPlane, Symmetry, SymmetryMeasure, SymmetryOptions, symmetry,

@@ -282,34 +282,33 @@ impl Normalization {
 /// [`Error::ZeroSize`] when the scale is zero (all referenced vertices at one point).
 pub fn normalize(soup: &PolygonSoup, opts: &NormalizeOptions) -> Result<Normalization, Error> {
     measure::check_soup(soup)?;
-    // the surface mean is needed by the default centre, area scale and surface PCA, and
-    // rejects soups without area early; once it is finite, so is every referenced vertex
-    // the rotation's surface moments come from the same single pass as the area and
-    // centroid
-    let moments = if opts.rotate != Rotate::None && opts.moments == Moments::Surface {
-        Some(measure::surface_moments(soup)?)
-    } else {
-        None
-    };
-    let surface = match moments {
-        Some(m) => m.mean,
-        None => measure::surface_mean(soup)?,
-    };
     // the referenced vertices, computed only where a vertex measure needs them
     let mask: OnceCell<Vec<bool>> = OnceCell::new();
     let mask = || mask.get_or_init(|| measure::referenced(soup)).as_slice();
-    let vertex = if opts.center == Center::Vertex
-        || (opts.rotate != Rotate::None && opts.moments == Moments::Vertex)
-    {
-        Some(measure::vertex_mean(soup, mask())?)
-    } else {
-        None
+    // the surface mean is needed by the default centre, area scale and surface PCA, and
+    // rejects soups without area early; once it is finite, so is every referenced vertex.
+    // The measure of the rotation rules comes with it: the surface moments from the same
+    // single pass as the area and centroid, or the vertex mean after it.
+    let (surface, rotation) = match (opts.rotate, opts.moments) {
+        (Rotate::None, _) => (measure::surface_mean(soup)?, None),
+        (_, Moments::Surface) => {
+            let m = measure::surface_moments(soup)?;
+            (m.mean, Some(Measure::Surface(m)))
+        }
+        (_, Moments::Vertex) => {
+            let surface = measure::surface_mean(soup)?;
+            let (mean, count) = measure::vertex_mean(soup, mask())?;
+            (surface, Some(Measure::Vertex { mean, count }))
+        }
     };
-    let centroid = match (opts.center, vertex) {
-        (Center::Vertex, Some((v, _))) => v,
-        (Center::Voronoi, _) => measure::weighted_vertex_mean(soup, &measure::voronoi_areas(soup))?,
-        (Center::Volume, _) => measure::solid_mean(soup, surface.area)?.0,
-        _ => surface.centroid,
+    let centroid = match opts.center {
+        Center::Area => surface.centroid,
+        Center::Vertex => match rotation {
+            Some(Measure::Vertex { mean, .. }) => mean,
+            _ => measure::vertex_mean(soup, mask())?.0,
+        },
+        Center::Voronoi => measure::weighted_vertex_mean(soup, &measure::voronoi_areas(soup))?,
+        Center::Volume => measure::solid_mean(soup, surface.area)?.0,
     };
 
     let mut sphere = None;
@@ -354,17 +353,19 @@ pub fn normalize(soup: &PolygonSoup, opts: &NormalizeOptions) -> Result<Normaliz
         symmetry: None,
         ambiguities: Vec::new(),
     };
-    let frame = Frame {
-        soup,
-        opts,
-        surface: moments,
-        vertex,
-        mask: &mask,
-    };
-    match opts.rotate {
-        Rotate::Pca => frame.pca(&mut out)?,
-        Rotate::Symmetry => frame.symmetry(&mut out)?,
-        Rotate::None => {}
+    // `rotation` holds a measure exactly when a rotation is asked for
+    if let Some(measure) = rotation {
+        let frame = Frame {
+            soup,
+            opts,
+            measure,
+            mask: &mask,
+        };
+        if opts.rotate == Rotate::Symmetry {
+            frame.symmetry(&mut out)?;
+        } else {
+            frame.pca(&mut out)?;
+        }
     }
     let (r, s, c) = (out.rotation, out.scale, out.centroid);
     let t = scale(mat_vec(&r, c), -s);
@@ -375,31 +376,41 @@ pub fn normalize(soup: &PolygonSoup, opts: &NormalizeOptions) -> Result<Normaliz
     Ok(out)
 }
 
-/// What the rotation rules measure: the soup, its surface moments or the vertex mean and
-/// the referenced-vertex mask.
+/// The distribution the rotation rules measure (of [`Moments`]), computed once.
+#[derive(Clone, Copy)]
+#[expect(
+    clippy::large_enum_variant,
+    reason = "one value per normalize call, on the stack: a box would only add an allocation"
+)]
+enum Measure {
+    /// The surface: its moments up to the third.
+    Surface(measure::SurfaceMoments),
+    /// The referenced vertices: their mean and number.
+    Vertex {
+        /// The vertex mean.
+        mean: [f64; 3],
+        /// How many vertices are referenced.
+        count: usize,
+    },
+}
+
+/// What the rotation rules work on: the soup, the measure and the referenced-vertex mask.
 struct Frame<'a, 'm> {
     soup: &'a PolygonSoup,
     opts: &'a NormalizeOptions,
-    /// Present for [`Moments::Surface`].
-    surface: Option<measure::SurfaceMoments>,
-    vertex: Option<([f64; 3], usize)>,
+    measure: Measure,
     mask: &'a dyn Fn() -> &'m [bool],
 }
 
 impl Frame<'_, '_> {
     /// The mean and covariance of the [`Moments`] measure.
     fn moments(&self) -> Result<([f64; 3], Mat3), Error> {
-        let (mean, cov) = match (self.surface, self.vertex) {
-            (Some(s), _) => (s.mean.centroid, s.covariance),
-            (None, Some((m, n))) => (
-                m,
-                measure::vertex_covariance(self.soup, (self.mask)(), m, n),
+        let (mean, cov) = match self.measure {
+            Measure::Surface(s) => (s.mean.centroid, s.covariance),
+            Measure::Vertex { mean, count } => (
+                mean,
+                measure::vertex_covariance(self.soup, (self.mask)(), mean, count),
             ),
-            // normalize computes the measure the rotation needs; this is only a fallback
-            (None, None) => {
-                let s = measure::surface_moments(self.soup)?;
-                (s.mean.centroid, s.covariance)
-            }
         };
         if !cov.iter().flatten().all(|x| x.is_finite()) {
             return Err(Error::Overflow);
@@ -466,13 +477,11 @@ impl Frame<'_, '_> {
         out: &mut Normalization,
     ) -> Result<(), Error> {
         let dirs = [e[axes[0]], e[axes[1]]];
-        let m3 = match (self.surface, self.vertex) {
-            (Some(s), _) => s.third_moments(dirs),
-            (_, Some((_, n))) => {
-                measure::vertex_third_moments(self.soup, (self.mask)(), mean, dirs, n)
+        let m3 = match self.measure {
+            Measure::Surface(s) => s.third_moments(dirs),
+            Measure::Vertex { count, .. } => {
+                measure::vertex_third_moments(self.soup, (self.mask)(), mean, dirs, count)
             }
-            // as in `moments`: a fallback only
-            (None, None) => measure::surface_moments(self.soup)?.third_moments(dirs),
         };
         if !m3.iter().all(|x| x.is_finite()) {
             return Err(Error::Overflow);

@@ -39,15 +39,30 @@ impl SurfaceSamples {
     }
 }
 
+/// The most samples [`sample_surface`] draws: 48 bytes each (a point and a normal), so at
+/// most 240 MB, and about as much again for the kd-tree and copies of
+/// [`SymmetryMeasure`](crate::symmetry::SymmetryMeasure). A larger request is an error, not
+/// a silent clamp: the count sets how finely the surface is represented, and each sample
+/// stands for `area / n`.
+pub const MAX_SAMPLES: usize = 5_000_000;
+
 /// About `n` stratified area-uniform samples of the soup's fan triangles (see the module
 /// notes; rounding of the cumulative area can drop the last one). Faces with fewer than
 /// three corners and triangles of zero area get none.
 ///
 /// # Errors
-/// [`Error::InvalidSoup`] for malformed offsets or indices, [`Error::NonFinite`] for a
-/// referenced vertex with a NaN or infinite coordinate, [`Error::Overflow`] when the area
-/// overflows, [`Error::Empty`] when there is no face with positive area or `n` is 0.
+/// [`Error::TooManySamples`] when `n` exceeds [`MAX_SAMPLES`] (checked first, before any
+/// work or allocation); [`Error::InvalidSoup`] for malformed offsets or indices,
+/// [`Error::NonFinite`] for a referenced vertex with a NaN or infinite coordinate,
+/// [`Error::Overflow`] when the area overflows, [`Error::Empty`] when there is no face with
+/// positive area or `n` is 0.
 pub fn sample_surface(soup: &PolygonSoup, n: usize, seed: u64) -> Result<SurfaceSamples, Error> {
+    if n > MAX_SAMPLES {
+        return Err(Error::TooManySamples {
+            requested: n,
+            limit: MAX_SAMPLES,
+        });
+    }
     measure::check_soup(soup)?;
     // the reference area is the mean's (compensated); rejects non-finite input and no area
     measure::surface_mean(soup)?;
@@ -135,6 +150,35 @@ mod tests {
         assert!(matches!(
             sample_surface(&soup, 0, 3),
             Err(Error::Empty { .. })
+        ));
+    }
+
+    #[test]
+    fn counts_above_the_limit_are_refused_before_any_work() {
+        let soup = PolygonSoup::from_triangles(
+            vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
+            &[[0, 1, 2]],
+        );
+        // the limit itself is drawn: the refusal starts one above it
+        let s = sample_surface(&soup, MAX_SAMPLES, 1).unwrap();
+        assert_eq!(s.len(), MAX_SAMPLES);
+        drop(s);
+        let e = sample_surface(&soup, MAX_SAMPLES + 1, 1).unwrap_err();
+        assert_eq!(
+            e,
+            Error::TooManySamples {
+                requested: MAX_SAMPLES + 1,
+                limit: MAX_SAMPLES
+            }
+        );
+        assert!(e.to_string().contains("5000001") && e.to_string().contains("5000000"));
+        // before the soup is looked at: a malformed soup gets the count error too, and a
+        // count near usize::MAX is refused rather than attempted
+        let mut bad = soup.clone();
+        bad.indices[0] = 7;
+        assert!(matches!(
+            sample_surface(&bad, usize::MAX, 1),
+            Err(Error::TooManySamples { .. })
         ));
     }
 }

@@ -141,7 +141,8 @@ pub struct ScoredPlane {
 /// meshes of any size in well under a second.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SymmetryOptions {
-    /// `M`, the surface samples that stand for the surface (kd-tree). Default 20 000.
+    /// `M`, the surface samples that stand for the surface (kd-tree). Default 20 000, at
+    /// most [`MAX_SAMPLES`](crate::sample::MAX_SAMPLES).
     pub samples: usize,
     /// `N`, the query samples reflected and matched (an evenly spread subset of the
     /// surface samples). Default 4 000.
@@ -231,7 +232,8 @@ impl SymmetryMeasure {
     /// Samples the surface and builds the kd-tree.
     ///
     /// # Errors
-    /// As [`sample_surface`]: invalid soup, non-finite coordinates, no area; also
+    /// As [`sample_surface`]: more than [`MAX_SAMPLES`](crate::sample::MAX_SAMPLES)
+    /// `samples` ([`Error::TooManySamples`]), invalid soup, non-finite coordinates, no area; also
     /// [`Error::Empty`] when `samples`, `queries` or `vote_samples` is 0,
     /// [`Error::InvalidOption`] when `sigma` is not positive and finite, and [`Error::ZeroSize`] when the
     /// samples all lie at one point.
@@ -239,6 +241,7 @@ impl SymmetryMeasure {
         if !(opts.sigma > 0.0 && opts.sigma.is_finite()) {
             return Err(Error::InvalidOption {
                 option: "sigma",
+                value: opts.sigma,
                 requirement: "positive and finite",
             });
         }

@@ -119,6 +119,8 @@ fn meshes_out_of_correspondence_fail_with_one_line() {
         ["energy", "ref.obj", "ref.obj", "--lambda", "-1"],
     )
     .failure();
-    assert!(run.stderr.contains("lambda"), "{run:#?}");
+    let lines = run.stderr_lines();
+    assert_eq!(lines.len(), 1, "{run:#?}");
+    assert!(lines[0].contains("lambda = -1"), "{run:#?}");
     egregium(dir.dir(), ["energy", "ref.obj", "missing.obj"]).failure();
 }

@@ -271,6 +271,29 @@ fn symmetry_finds_the_mirror_plane() {
 }
 
 #[test]
+fn symmetry_sample_count_is_limited() {
+    let t = TempDir::new("symmetry-samples");
+    t.write("tetra.obj", MIRROR_TETRA_OBJ);
+    // one above egregium_shape::MAX_SAMPLES: refused before sampling, naming both counts
+    let run = egregium(t.dir(), ["symmetry", "tetra.obj", "--samples", "5000001"]).failure();
+    assert_eq!(
+        run.stderr_lines(),
+        ["egregium: tetra.obj: 5000001 surface samples asked for: at most 5000000 are drawn"],
+        "{run:#?}"
+    );
+    assert!(run.stdout.is_empty(), "{run:#?}");
+    // a count within the limit is used: the plane is still found
+    let j = egregium(
+        t.dir(),
+        ["symmetry", "tetra.obj", "--samples", "5000", "--json"],
+    )
+    .success()
+    .json();
+    let n0 = [0, 1, 2].map(|i| f(&j["planes"][0]["plane"]["normal"][i]));
+    assert!(dist(n0, [1.0, 0.0, 0.0]) < 1e-2, "{n0:?}");
+}
+
+#[test]
 fn normalize_by_symmetry_puts_the_mirror_normal_on_x() {
     let t = TempDir::new("normalize-symmetry");
     t.write("tetra.obj", MIRROR_TETRA_OBJ);

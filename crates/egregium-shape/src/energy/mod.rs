@@ -44,11 +44,11 @@
 //! to their reference areas. Both rules keep the totals.
 
 mod bending;
-mod error;
 mod frame;
 mod stretching;
 
-pub use error::{EnergyError, Which};
+use crate::error::Error;
+pub use crate::error::Which;
 
 use egregium_core::PolygonSoup;
 use egregium_geom::{Geometry, NormalWeighting, TriangleMesh, mesh_positions};
@@ -195,24 +195,24 @@ pub struct SoupEnergies {
 /// cotangent Laplacians of both meshes for the mean curvature).
 ///
 /// # Errors
-/// [`EnergyError::InvalidOption`] for a negative or non-finite modulus;
-/// [`EnergyError::FaceCount`] or [`EnergyError::Connectivity`] naming the first triangle
+/// [`Error::InvalidOption`] for a negative or non-finite modulus;
+/// [`Error::FaceCount`] or [`Error::Connectivity`] naming the first triangle
 /// whose corners differ.
 pub fn mesh_energies(
     reference: &Geometry<'_>,
     deformed: &Geometry<'_>,
     opts: &EnergyOptions,
-) -> Result<MeshEnergies, EnergyError> {
+) -> Result<MeshEnergies, Error> {
     check_options(opts)?;
     let (tr, td) = (reference.triangles(), deformed.triangles());
     if tr.len() != td.len() {
-        return Err(EnergyError::FaceCount {
+        return Err(Error::FaceCount {
             reference: tr.len(),
             deformed: td.len(),
         });
     }
     if let Some(f) = (0..tr.len()).find(|&f| tr[f] != td[f]) {
-        return Err(EnergyError::Connectivity {
+        return Err(Error::Connectivity {
             face: f,
             reference: tr[f].to_vec(),
             deformed: td[f].to_vec(),
@@ -239,17 +239,17 @@ pub fn mesh_energies(
 /// [`TriangleMesh::from_soup`] documents.
 ///
 /// # Errors
-/// [`EnergyError::VertexCount`], [`EnergyError::FaceCount`], [`EnergyError::Connectivity`]
+/// [`Error::VertexCount`], [`Error::FaceCount`], [`Error::Connectivity`]
 /// (naming the first differing face) when the soups are not in correspondence;
-/// [`EnergyError::Geometry`] naming the mesh for a malformed soup or a non-finite
-/// coordinate on a face's vertex; [`EnergyError::InvalidOption`].
+/// [`Error::Geometry`] naming the mesh for a malformed soup or a non-finite
+/// coordinate on a face's vertex; [`Error::InvalidOption`].
 pub fn energies(
     reference: &PolygonSoup,
     deformed: &PolygonSoup,
     opts: &EnergyOptions,
-) -> Result<SoupEnergies, EnergyError> {
+) -> Result<SoupEnergies, Error> {
     check_correspondence(reference, deformed)?;
-    let geom_err = |which| move |source| EnergyError::Geometry { which, source };
+    let geom_err = |which| move |source| Error::Geometry { which, source };
     let tm = TriangleMesh::from_soup(reference).map_err(geom_err(Which::Reference))?;
     let def_positions = mesh_positions(&tm.mesh, &deformed.positions);
     let g_ref = tm.geometry().map_err(geom_err(Which::Reference))?;
@@ -272,37 +272,41 @@ pub fn energies(
     })
 }
 
-fn check_options(opts: &EnergyOptions) -> Result<(), EnergyError> {
-    for (name, value) in [("mu", opts.mu), ("lambda", opts.lambda)] {
+fn check_options(opts: &EnergyOptions) -> Result<(), Error> {
+    for (option, value) in [("mu", opts.mu), ("lambda", opts.lambda)] {
         if !(value.is_finite() && value >= 0.0) {
-            return Err(EnergyError::InvalidOption { name, value });
+            return Err(Error::InvalidOption {
+                option,
+                value,
+                requirement: "finite and ≥ 0",
+            });
         }
     }
     Ok(())
 }
 
 /// Same vertex count, same polygons; both soups well formed.
-fn check_correspondence(r: &PolygonSoup, d: &PolygonSoup) -> Result<(), EnergyError> {
+fn check_correspondence(r: &PolygonSoup, d: &PolygonSoup) -> Result<(), Error> {
     for (which, s) in [(Which::Reference, r), (Which::Deformed, d)] {
-        s.validate().map_err(|e| EnergyError::Geometry {
+        s.validate().map_err(|e| Error::Geometry {
             which,
             source: egregium_geom::Error::Mesh(e),
         })?;
     }
     if r.n_vertices() != d.n_vertices() {
-        return Err(EnergyError::VertexCount {
+        return Err(Error::VertexCount {
             reference: r.n_vertices(),
             deformed: d.n_vertices(),
         });
     }
     if r.n_faces() != d.n_faces() {
-        return Err(EnergyError::FaceCount {
+        return Err(Error::FaceCount {
             reference: r.n_faces(),
             deformed: d.n_faces(),
         });
     }
     match (0..r.n_faces()).find(|&f| r.polygon(f) != d.polygon(f)) {
-        Some(face) => Err(EnergyError::Connectivity {
+        Some(face) => Err(Error::Connectivity {
             face,
             reference: r.polygon(face).to_vec(),
             deformed: d.polygon(face).to_vec(),
@@ -421,7 +425,9 @@ fn distribute_bending(
     }
 }
 
-/// Sums over the elements with a value (NaN left out, `+∞` kept) and the counts.
+/// Sums over the elements with a value (NaN left out, `+∞` kept) and the counts: one pass
+/// over the faces, one over the edges, one over the vertices (the per-element arrays are
+/// large; reading each once is what pays).
 fn totals_and_counts(
     reference: &Geometry<'_>,
     faces: &[FaceEnergy],
@@ -429,89 +435,121 @@ fn totals_and_counts(
     vertex_mean: &[f64],
 ) -> (EnergyTotals, EnergyCounts) {
     let mesh = reference.mesh();
-    // fold from +0 (`Sum` starts at −0, printed "-0.0" for an empty sum).
-    let sum = |x: &mut dyn Iterator<Item = f64>| x.filter(|v| !v.is_nan()).fold(0.0, |a, b| a + b);
-    let fsum = |g: fn(&FaceEnergy) -> f64| sum(&mut faces.iter().map(g));
-    let totals = EnergyTotals {
-        bending_shell: sum(&mut edge_shell.iter().copied()),
-        bending_mean: sum(&mut vertex_mean.iter().copied()),
-        bending_shape_operator: fsum(|f| f.bending_shape_operator),
-        membrane: fsum(|f| f.membrane),
-        area: fsum(|f| f.area),
-        shape: fsum(|f| f.shape),
-        metric: fsum(|f| f.metric),
-        reference_area: fsum(|f| f.reference_area),
-        deformed_area: fsum(|f| f.deformed_area),
-    };
-    let boundary_edges = mesh.edges().filter(|&e| mesh.is_boundary_edge(e)).count();
-    let interior_edges = edge_shell.iter().filter(|w| !w.is_nan()).count();
-    let interior_vertices = vertex_mean.iter().filter(|w| !w.is_nan()).count();
-    let all_interior = mesh
-        .vertices()
-        .filter(|&v| !mesh.is_isolated(v) && !mesh.is_boundary_vertex(v))
-        .count();
-    let degenerate_faces = faces.iter().filter(|f| f.trace_g.is_nan()).count();
+    // Default starts the sums at +0 (`Sum` starts at −0, printed "-0.0" for an empty sum).
+    let mut totals = EnergyTotals::default();
+    let (mut degenerate_faces, mut faces_without_normals) = (0, 0);
+    for f in faces {
+        totals.add_face(f);
+        if f.trace_g.is_nan() {
+            degenerate_faces += 1;
+        } else if f.bending_shape_operator.is_nan() {
+            faces_without_normals += 1;
+        }
+    }
+    let edges = Terms::sum(edge_shell, |e| {
+        mesh.is_boundary_edge(egregium_core::EdgeId(e as u32))
+    });
+    let vertices = Terms::sum(vertex_mean, |v| {
+        let v = egregium_core::VertexId(v as u32);
+        mesh.is_isolated(v) || mesh.is_boundary_vertex(v)
+    });
+    totals.bending_shell = edges.sum;
+    totals.bending_mean = vertices.sum;
     let counts = EnergyCounts {
         faces: faces.len(),
         degenerate_faces,
-        faces_without_normals: faces
-            .iter()
-            .filter(|f| !f.trace_g.is_nan() && f.bending_shape_operator.is_nan())
-            .count(),
-        interior_edges,
-        boundary_edges,
-        skipped_edges: mesh.n_edges() - boundary_edges - interior_edges,
-        interior_vertices,
-        skipped_vertices: all_interior - interior_vertices,
+        faces_without_normals,
+        interior_edges: edges.defined,
+        boundary_edges: edges.excused,
+        skipped_edges: edges.skipped(),
+        interior_vertices: vertices.defined,
+        skipped_vertices: vertices.skipped(),
     };
     (totals, counts)
+}
+
+/// `s += x` unless `x` is NaN: sums leave out the elements without a value.
+fn add_defined(s: &mut f64, x: f64) {
+    if !x.is_nan() {
+        *s += x;
+    }
+}
+
+impl EnergyTotals {
+    /// Adds a face's integrated fields and areas (not the bending of edges and vertices).
+    fn add_face(&mut self, f: &FaceEnergy) {
+        add_defined(&mut self.bending_shape_operator, f.bending_shape_operator);
+        add_defined(&mut self.membrane, f.membrane);
+        add_defined(&mut self.area, f.area);
+        add_defined(&mut self.shape, f.shape);
+        add_defined(&mut self.metric, f.metric);
+        add_defined(&mut self.reference_area, f.reference_area);
+        add_defined(&mut self.deformed_area, f.deformed_area);
+    }
+}
+
+/// The per-edge or per-vertex bending terms summed, with the counts of those with a value,
+/// those without one by definition (boundary, isolated) and the rest.
+struct Terms {
+    sum: f64,
+    len: usize,
+    defined: usize,
+    excused: usize,
+}
+
+impl Terms {
+    /// Sums the defined terms in order and sorts the undefined ones by `excused(index)`.
+    fn sum(terms: &[f64], excused: impl Fn(usize) -> bool) -> Self {
+        let mut t = Terms {
+            sum: 0.0,
+            len: terms.len(),
+            defined: 0,
+            excused: 0,
+        };
+        for (i, &x) in terms.iter().enumerate() {
+            if !x.is_nan() {
+                t.sum += x;
+                t.defined += 1;
+            } else if excused(i) {
+                t.excused += 1;
+            }
+        }
+        t
+    }
+
+    /// Undefined terms of elements that should have one (a degenerate neighbour, no
+    /// curvature).
+    fn skipped(&self) -> usize {
+        self.len - self.defined - self.excused
+    }
 }
 
 /// A soup face's sums over its fan triangles.
 #[derive(Clone, Copy, Debug, Default)]
 struct Acc {
     triangles: usize,
-    /// Reference and deformed area of every triangle.
-    ref_area: f64,
-    def_area: f64,
-    /// The same over the triangles with a strain (non-degenerate reference).
+    /// Areas and integrated fields of every triangle, NaN left out, the bending shares
+    /// included.
+    sums: EnergyTotals,
+    /// The areas over the triangles with a strain (non-degenerate reference).
     ref_strained: f64,
     def_strained: f64,
     trace_ref: f64,
     det_ref: f64,
-    /// Integrated fields, NaN left out.
-    membrane: f64,
-    area: f64,
-    shape: f64,
-    metric: f64,
-    bending_shell: f64,
-    bending_mean: f64,
-    bending_shape_operator: f64,
 }
 
 impl Acc {
     fn add(&mut self, e: &FaceEnergy) {
-        let plus = |s: &mut f64, x: f64| {
-            if !x.is_nan() {
-                *s += x;
-            }
-        };
         self.triangles += 1;
-        self.ref_area += e.reference_area;
-        self.def_area += e.deformed_area;
+        self.sums.add_face(e);
+        add_defined(&mut self.sums.bending_shell, e.bending_shell);
+        add_defined(&mut self.sums.bending_mean, e.bending_mean);
         if !e.trace_g.is_nan() {
             self.ref_strained += e.reference_area;
             self.def_strained += e.deformed_area;
             self.trace_ref += e.reference_area * e.trace_g;
             self.det_ref += e.reference_area * e.det_g;
         }
-        plus(&mut self.membrane, e.membrane);
-        plus(&mut self.area, e.area);
-        plus(&mut self.shape, e.shape);
-        plus(&mut self.metric, e.metric);
-        plus(&mut self.bending_shell, e.bending_shell);
-        plus(&mut self.bending_mean, e.bending_mean);
-        plus(&mut self.bending_shape_operator, e.bending_shape_operator);
     }
 
     fn finish(&self) -> FaceEnergy {
@@ -523,20 +561,21 @@ impl Acc {
         let strained = self.ref_strained > 0.0;
         let or_nan = |x: f64| if strained { x } else { nan };
         let w = self.ref_strained;
+        let t = &self.sums;
         FaceEnergy {
-            reference_area: self.ref_area,
-            deformed_area: self.def_area,
+            reference_area: t.reference_area,
+            deformed_area: t.deformed_area,
             trace_g: or_nan(self.trace_ref / w),
             det_g: or_nan(self.det_ref / w),
             log_area_ratio: or_nan((self.def_strained / w).ln()),
-            shape_strain: or_nan((self.shape / w).sqrt()),
-            membrane: or_nan(self.membrane),
-            area: or_nan(self.area),
-            shape: or_nan(self.shape),
-            metric: or_nan(self.metric),
-            bending_shell: self.bending_shell,
-            bending_mean: self.bending_mean,
-            bending_shape_operator: or_nan(self.bending_shape_operator),
+            shape_strain: or_nan((t.shape / w).sqrt()),
+            membrane: or_nan(t.membrane),
+            area: or_nan(t.area),
+            shape: or_nan(t.shape),
+            metric: or_nan(t.metric),
+            bending_shell: t.bending_shell,
+            bending_mean: t.bending_mean,
+            bending_shape_operator: or_nan(t.bending_shape_operator),
         }
     }
 }

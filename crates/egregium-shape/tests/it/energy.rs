@@ -3,7 +3,7 @@
 //! convergence slopes under refinement, and the correspondence errors.
 
 use egregium_core::PolygonSoup;
-use egregium_shape::{EnergyError, EnergyOptions, EnergyTotals, SoupEnergies, energies};
+use egregium_shape::{EnergyOptions, EnergyTotals, Error, SoupEnergies, energies};
 
 use crate::{Rng, bent_torus, rotate};
 
@@ -313,7 +313,7 @@ fn meshes_out_of_correspondence_are_errors() {
     b.positions.push([0.0; 3]);
     assert!(matches!(
         energies(&a, &b, &o),
-        Err(EnergyError::VertexCount {
+        Err(Error::VertexCount {
             reference: 12,
             deformed: 13
         })
@@ -321,7 +321,7 @@ fn meshes_out_of_correspondence_are_errors() {
     let mut c = a.clone();
     c.indices.swap(6, 7); // face 2's last two corners
     match energies(&a, &c, &o) {
-        Err(EnergyError::Connectivity { face: 2, .. }) => {}
+        Err(Error::Connectivity { face: 2, .. }) => {}
         other => panic!("{other:?}"),
     }
     let mut d = a.clone();
@@ -334,14 +334,11 @@ fn meshes_out_of_correspondence_are_errors() {
     let bad = EnergyOptions { mu: -1.0, ..o };
     assert!(matches!(
         energies(&a, &a, &bad),
-        Err(EnergyError::InvalidOption { name: "mu", .. })
+        Err(Error::InvalidOption { option: "mu", .. })
     ));
     let mut e = a.clone();
     e.push_polygon(&[0, 1, 5]);
-    assert!(matches!(
-        energies(&a, &e, &o),
-        Err(EnergyError::FaceCount { .. })
-    ));
+    assert!(matches!(energies(&a, &e, &o), Err(Error::FaceCount { .. })));
 }
 
 #[test]

@@ -260,12 +260,29 @@ fn errors_are_typed() {
         sigma: f64::NAN,
         ..Default::default()
     };
+    let err = symmetry(&egregium_testkit::torus(8, 4), &o).unwrap_err();
+    assert!(
+        matches!(
+            err,
+            Error::InvalidOption {
+                option: "sigma",
+                ..
+            }
+        ),
+        "{err:?}"
+    );
+    // the message names the option and the value given
+    assert_eq!(
+        err.to_string(),
+        "invalid option sigma = NaN: it must be positive and finite"
+    );
+    let o = SymmetryOptions {
+        samples: egregium_shape::MAX_SAMPLES + 1,
+        ..Default::default()
+    };
     assert!(matches!(
         symmetry(&egregium_testkit::torus(8, 4), &o),
-        Err(Error::InvalidOption {
-            option: "sigma",
-            ..
-        })
+        Err(Error::TooManySamples { .. })
     ));
     let o = SymmetryOptions {
         queries: 0,
