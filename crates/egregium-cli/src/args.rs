@@ -194,6 +194,15 @@ impl Default for AnalyzeArgs {
     }
 }
 
+/// `--format FMT` of the commands that read one FILE (`info` and `analyze` word theirs
+/// differently).
+#[derive(Debug, Args)]
+pub struct ReadFormat {
+    /// Read FILE as this format instead of the one its extension names.
+    #[arg(long, value_name = "FMT")]
+    pub format: Option<FormatArg>,
+}
+
 /// A mesh format named on the command line.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum FormatArg {

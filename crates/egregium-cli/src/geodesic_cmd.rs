@@ -10,7 +10,7 @@ use clap::{Args, ValueEnum};
 use egregium_geom::{GeodesicMethod, HeatBoundary, HeatLaplacian, HeatOptions, soup_geodesic};
 use serde::Serialize;
 
-use crate::args::FormatArg;
+use crate::args::ReadFormat;
 use crate::geometry_cmds::{load, num};
 
 /// Arguments of `egregium geodesic`.
@@ -45,9 +45,8 @@ pub struct GeodesicArgs {
     /// Print a JSON summary on stdout instead of the CSV; with -o the CSV still goes to OUT.
     #[arg(long)]
     pub json: bool,
-    /// Read FILE as this format instead of the one its extension names.
-    #[arg(long, value_name = "FMT")]
-    pub format: Option<FormatArg>,
+    #[command(flatten)]
+    pub read: ReadFormat,
 }
 
 /// A distance method named on the command line.
@@ -132,7 +131,7 @@ fn cell(x: f64) -> String {
 /// `egregium geodesic`.
 pub fn geodesic(args: &GeodesicArgs, out: &mut dyn Write) -> Result<()> {
     let name = args.file.display().to_string();
-    let loaded = load(&args.file, args.format)?;
+    let loaded = load(&args.file, args.read.format)?;
     let d = soup_geodesic(&loaded.soup, &args.source, &args.method())
         // The library error names the bad source or element; the file goes in front.
         .map_err(|e| anyhow::anyhow!("{name}: {e}"))?;

@@ -14,7 +14,7 @@ use egregium_geom::{
 };
 use serde::Serialize;
 
-use crate::args::FormatArg;
+use crate::args::{FormatArg, ReadFormat};
 use crate::commands::print_warnings;
 use crate::report::Section;
 
@@ -31,9 +31,8 @@ pub struct CurvatureArgs {
     /// point-class counts) instead of the CSV; with -o the values still go to OUT.
     #[arg(long)]
     pub json: bool,
-    /// Read FILE as this format instead of the one its extension names.
-    #[arg(long, value_name = "FMT")]
-    pub format: Option<FormatArg>,
+    #[command(flatten)]
+    pub read: ReadFormat,
     /// The principal curvatures' operator at boundary vertices: the average of their faces'
     /// tensors (robust on scans) or the second fundamental form of their cubic jet (second
     /// order on smooth surfaces, noisier on scans).
@@ -62,9 +61,8 @@ pub struct NormalsArgs {
     /// How face normals are weighted.
     #[arg(long, value_enum, default_value_t = WeightingArg::Area)]
     pub weighting: WeightingArg,
-    /// Read FILE as this format instead of the one its extension names.
-    #[arg(long, value_name = "FMT")]
-    pub format: Option<FormatArg>,
+    #[command(flatten)]
+    pub read: ReadFormat,
 }
 
 /// A normal weighting named on the command line.
@@ -283,7 +281,7 @@ impl CurvatureSummary {
 /// `egregium curvature`.
 pub fn curvature(args: &CurvatureArgs, out: &mut dyn Write) -> Result<()> {
     let name = args.file.display().to_string();
-    let loaded = load(&args.file, args.format)?;
+    let loaded = load(&args.file, args.read.format)?;
     let boundary = match args.boundary_operator {
         BoundaryOperatorArg::FaceAverage => BoundaryOperator::FaceAverage,
         BoundaryOperatorArg::Jet => BoundaryOperator::Jet,
@@ -450,7 +448,7 @@ fn write_curvature_ply(
 /// `egregium normals`.
 pub fn normals(args: &NormalsArgs, out: &mut dyn Write) -> Result<()> {
     let name = args.file.display().to_string();
-    let loaded = load(&args.file, args.format)?;
+    let loaded = load(&args.file, args.read.format)?;
     let tm = TriangleMesh::from_soup(&loaded.soup).with_context(|| name.clone())?;
     let geom = tm.geometry().with_context(|| name.clone())?;
     let vn = geom.vertex_normals(args.weighting.into());

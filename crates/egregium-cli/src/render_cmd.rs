@@ -9,7 +9,7 @@ use egregium_render::{
     ColorMap, Highlight, Projection, RenderOptions, ScalarField, Shading, UpAxis, View, Wireframe,
 };
 
-use crate::args::FormatArg;
+use crate::args::ReadFormat;
 use crate::commands::Input;
 
 /// Arguments of `egregium render`.
@@ -61,9 +61,8 @@ pub struct RenderArgs {
     /// Samples per pixel along each axis (anti-aliasing), 1 to 8.
     #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=8))]
     pub supersample: u32,
-    /// Read FILE as this format instead of the one its extension names.
-    #[arg(long, value_name = "FMT")]
-    pub format: Option<FormatArg>,
+    #[command(flatten)]
+    pub read: ReadFormat,
     /// Keep NaN and infinite coordinates (with a warning; their faces are not drawn)
     /// instead of failing on them.
     #[arg(long)]
@@ -232,7 +231,7 @@ fn scalar_values(
 /// `egregium render`.
 pub fn render(args: &RenderArgs, out: &mut dyn Write) -> Result<()> {
     let scalar_spec = args.scalar.as_deref().map(scalar_source).transpose()?;
-    let input = Input::read(&args.file, args.format, args.keep_non_finite)?;
+    let input = Input::read(&args.file, args.read.format, args.keep_non_finite)?;
     let name = &input.name;
     let soup = &input.loaded.soup;
     let scalar = match &scalar_spec {

@@ -13,7 +13,7 @@ use egregium_geom::{
 };
 use serde::Serialize;
 
-use crate::args::FormatArg;
+use crate::args::ReadFormat;
 use crate::geometry_cmds::{load, num};
 
 /// Arguments of `egregium spectrum`.
@@ -39,9 +39,8 @@ pub struct SpectrumArgs {
     /// n_unreferenced_vertices, n_components, k, eigenvalues, restarts, robust).
     #[arg(long)]
     pub json: bool,
-    /// Read FILE as this format instead of the one its extension names.
-    #[arg(long, value_name = "FMT")]
-    pub format: Option<FormatArg>,
+    #[command(flatten)]
+    pub read: ReadFormat,
 }
 
 /// A Laplacian named on the command line.
@@ -157,7 +156,7 @@ fn named(name: &str) -> impl Fn(egregium_geom::Error) -> anyhow::Error + '_ {
 /// `egregium spectrum`.
 pub fn spectrum_cmd(args: &SpectrumArgs, out: &mut dyn Write) -> Result<()> {
     let name = args.file.display().to_string();
-    let loaded = load(&args.file, args.format)?;
+    let loaded = load(&args.file, args.read.format)?;
     let op = operator(args, &loaded.soup, &name)?;
     let s = spectrum(&op.l, &op.m, args.k, &SpectrumOptions::default()).map_err(|e| {
         let hint = match (&e, args.laplacian) {
