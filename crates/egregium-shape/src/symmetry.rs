@@ -148,7 +148,7 @@ pub struct SymmetryOptions {
     /// surface samples). Default 4 000.
     pub queries: usize,
     /// `V`, the samples whose pairs vote for candidate planes (`V²/2` pairs). Default
-    /// 1 000.
+    /// 1 000, at most [`MAX_VOTE_SAMPLES`].
     pub vote_samples: usize,
     /// `σ` relative to the RMS radius `ρ` of the surface about its centroid: the distance
     /// within which a reflected sample counts as on the surface. Default 0.02.
@@ -228,6 +228,11 @@ const CUTOFF: f64 = 5.0;
 /// `|R(m_i)·m_j|` below this: the pair's normals cannot be mirror images (45°).
 const NORMAL_COMPAT: f64 = 0.7;
 
+/// The most [`SymmetryOptions::vote_samples`]: the vote visits every pair, so its time
+/// grows with `V²`: 2·10⁸ pairs at the limit, 400 times the default's 5·10⁵. (`V` is
+/// also at most the number of samples drawn.)
+pub const MAX_VOTE_SAMPLES: usize = 20_000;
+
 impl SymmetryMeasure {
     /// Samples the surface and builds the kd-tree.
     ///
@@ -235,14 +240,22 @@ impl SymmetryMeasure {
     /// As [`sample_surface`]: more than [`MAX_SAMPLES`](crate::sample::MAX_SAMPLES)
     /// `samples` ([`Error::TooManySamples`]), invalid soup, non-finite coordinates, no area; also
     /// [`Error::Empty`] when `samples`, `queries` or `vote_samples` is 0,
-    /// [`Error::InvalidOption`] when `sigma` is not positive and finite, and [`Error::ZeroSize`] when the
-    /// samples all lie at one point.
+    /// [`Error::InvalidOption`] when `sigma` is not positive and finite or `vote_samples`
+    /// exceeds [`MAX_VOTE_SAMPLES`], and [`Error::ZeroSize`] when the samples all lie at
+    /// one point.
     pub fn new(soup: &PolygonSoup, opts: &SymmetryOptions) -> Result<Self, Error> {
         if !(opts.sigma > 0.0 && opts.sigma.is_finite()) {
             return Err(Error::InvalidOption {
                 option: "sigma",
                 value: opts.sigma,
                 requirement: "positive and finite",
+            });
+        }
+        if opts.vote_samples > MAX_VOTE_SAMPLES {
+            return Err(Error::InvalidOption {
+                option: "vote_samples",
+                value: opts.vote_samples as f64,
+                requirement: "at most MAX_VOTE_SAMPLES = 20000 (the vote is quadratic in it)",
             });
         }
         if opts.queries == 0 || opts.vote_samples == 0 {

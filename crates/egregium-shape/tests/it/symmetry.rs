@@ -284,6 +284,18 @@ fn errors_are_typed() {
         symmetry(&egregium_testkit::torus(8, 4), &o),
         Err(Error::TooManySamples { .. })
     ));
+    // the quadratic vote is bounded too (refused before sampling)
+    let o = SymmetryOptions {
+        vote_samples: egregium_shape::symmetry::MAX_VOTE_SAMPLES + 1,
+        ..Default::default()
+    };
+    assert!(matches!(
+        symmetry(&egregium_testkit::torus(8, 4), &o),
+        Err(Error::InvalidOption {
+            option: "vote_samples",
+            ..
+        })
+    ));
     let o = SymmetryOptions {
         queries: 0,
         ..Default::default()
