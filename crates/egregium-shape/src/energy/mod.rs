@@ -425,9 +425,9 @@ fn distribute_bending(
     }
 }
 
-/// Sums over the elements with a value (NaN left out, `+∞` kept) and the counts: one pass
-/// over the faces, one over the edges, one over the vertices (the per-element arrays are
-/// large; reading each once is what pays).
+/// Sums over the elements with a value (NaN left out, `+∞` kept) and the counts, in one
+/// pass over the faces, one over the edges and one over the vertices (BENCHMARKS.md: 1.7 %
+/// fewer instructions than a pass per sum, the same sums bit for bit).
 fn totals_and_counts(
     reference: &Geometry<'_>,
     faces: &[FaceEnergy],
@@ -498,7 +498,8 @@ struct Terms {
 }
 
 impl Terms {
-    /// Sums the defined terms in order and sorts the undefined ones by `excused(index)`.
+    /// Sums the defined terms in order and sorts the undefined ones by `excused(index)`
+    /// (only those: a boundary or isolated element never has a term).
     fn sum(terms: &[f64], excused: impl Fn(usize) -> bool) -> Self {
         let mut t = Terms {
             sum: 0.0,

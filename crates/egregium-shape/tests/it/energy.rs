@@ -3,7 +3,7 @@
 //! convergence slopes under refinement, and the correspondence errors.
 
 use egregium_core::PolygonSoup;
-use egregium_shape::{EnergyOptions, EnergyTotals, Error, SoupEnergies, energies};
+use egregium_shape::{EnergyCounts, EnergyOptions, EnergyTotals, Error, SoupEnergies, energies};
 
 use crate::{Rng, bent_torus, rotate};
 
@@ -283,7 +283,20 @@ fn polygons_sum_their_triangles_and_degenerate_faces_are_counted() {
     let s = 1.5;
     let e = run(&cube, &with_positions(&cube, |p| [s * p[0], p[1], p[2]]));
     assert_eq!(e.faces.len(), 6);
-    assert_eq!(e.counts.faces, 12);
+    // closed: 12 triangles, 18 edges and 8 vertices, all with a term
+    assert_eq!(
+        e.counts,
+        EnergyCounts {
+            faces: 12,
+            degenerate_faces: 0,
+            faces_without_normals: 0,
+            interior_edges: 18,
+            boundary_edges: 0,
+            skipped_edges: 0,
+            interior_vertices: 8,
+            skipped_vertices: 0,
+        }
+    );
     let total: f64 = e.faces.iter().map(|f| f.membrane).sum();
     egregium_testkit::assert_close!(total, e.totals.membrane, 1e-14);
     let bend: f64 = e.faces.iter().map(|f| f.bending_shell).sum();
@@ -300,6 +313,19 @@ fn polygons_sum_their_triangles_and_degenerate_faces_are_counted() {
         &with_positions(&grid, |p| [p[0], p[1], 0.2 * p[0] * p[1]]),
     );
     assert_eq!(e.counts.degenerate_faces, 1, "{:?}", e.counts);
+    // 18 triangles; of the 33 edges the 12 on the rim have no dihedral angle and the two
+    // interior edges of the collinear face [0, 1, 5] (0–5, 1–5) none that counts; the four
+    // interior vertices either have a term or are skipped
+    let c = e.counts;
+    assert_eq!(
+        (c.faces, c.boundary_edges, c.skipped_edges),
+        (18, 12, 2),
+        "{c:?}"
+    );
+    assert_eq!(c.interior_edges, 33 - 12 - 2, "{c:?}");
+    assert_eq!(c.interior_vertices + c.skipped_vertices, 4, "{c:?}");
+    let terms = e.faces.iter().filter(|f| f.bending_shell > 0.0).count();
+    assert!(terms > 0 && c.interior_vertices > 0, "{c:?}");
     assert!(e.totals.membrane.is_finite() && e.totals.bending_shell.is_finite());
     let nan_rows = e.faces.iter().filter(|f| f.membrane.is_nan()).count();
     assert_eq!(nan_rows, e.counts.degenerate_faces);
