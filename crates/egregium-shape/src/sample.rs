@@ -40,10 +40,10 @@ impl SurfaceSamples {
 }
 
 /// The most samples [`sample_surface`] draws: 48 bytes each (a point and a normal), so at
-/// most 240 MB, and about as much again for the kd-tree and copies of
-/// [`SymmetryMeasure`](crate::symmetry::SymmetryMeasure). A larger request is an error, not
-/// a silent clamp: the count sets how finely the surface is represented, and each sample
-/// stands for `area / n`.
+/// most 240 MB, and 29 bytes more each for the kd-tree of
+/// [`SymmetryMeasure`](crate::symmetry::SymmetryMeasure) (~0.4 GB in all). A larger
+/// request is an error, not a silent clamp: the count sets how finely the surface is
+/// represented, and each sample stands for `area / n`.
 pub const MAX_SAMPLES: usize = 5_000_000;
 
 /// About `n` stratified area-uniform samples of the soup's fan triangles (see the module
