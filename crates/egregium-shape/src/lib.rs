@@ -53,5 +53,6 @@ pub use procrustes::{
 pub use sample::{MAX_SAMPLES, SurfaceSamples, sample_surface};
 pub use sphere::{Sphere, min_enclosing_sphere};
 pub use symmetry::{
-    Constraint, Plane, ScoredPlane, Symmetry, SymmetryMeasure, SymmetryOptions, symmetry,
+    Constraint, MAX_VOTE_SAMPLES, Plane, ScoredPlane, Symmetry, SymmetryMeasure, SymmetryOptions,
+    symmetry,
 };
