@@ -3,7 +3,7 @@
 //! convergence slopes under refinement, and the correspondence errors.
 
 use egregium_core::PolygonSoup;
-use egregium_shape::{EnergyError, EnergyOptions, EnergyTotals, SoupEnergies, energies};
+use egregium_shape::{EnergyCounts, EnergyOptions, EnergyTotals, Error, SoupEnergies, energies};
 
 use crate::{Rng, bent_torus, rotate};
 
@@ -283,7 +283,20 @@ fn polygons_sum_their_triangles_and_degenerate_faces_are_counted() {
     let s = 1.5;
     let e = run(&cube, &with_positions(&cube, |p| [s * p[0], p[1], p[2]]));
     assert_eq!(e.faces.len(), 6);
-    assert_eq!(e.counts.faces, 12);
+    // closed: 12 triangles, 18 edges and 8 vertices, all with a term
+    assert_eq!(
+        e.counts,
+        EnergyCounts {
+            faces: 12,
+            degenerate_faces: 0,
+            faces_without_normals: 0,
+            interior_edges: 18,
+            boundary_edges: 0,
+            skipped_edges: 0,
+            interior_vertices: 8,
+            skipped_vertices: 0,
+        }
+    );
     let total: f64 = e.faces.iter().map(|f| f.membrane).sum();
     egregium_testkit::assert_close!(total, e.totals.membrane, 1e-14);
     let bend: f64 = e.faces.iter().map(|f| f.bending_shell).sum();
@@ -300,6 +313,19 @@ fn polygons_sum_their_triangles_and_degenerate_faces_are_counted() {
         &with_positions(&grid, |p| [p[0], p[1], 0.2 * p[0] * p[1]]),
     );
     assert_eq!(e.counts.degenerate_faces, 1, "{:?}", e.counts);
+    // 18 triangles; of the 33 edges the 12 on the rim have no dihedral angle and the two
+    // interior edges of the collinear face [0, 1, 5] (0–5, 1–5) none that counts; the four
+    // interior vertices either have a term or are skipped
+    let c = e.counts;
+    assert_eq!(
+        (c.faces, c.boundary_edges, c.skipped_edges),
+        (18, 12, 2),
+        "{c:?}"
+    );
+    assert_eq!(c.interior_edges, 33 - 12 - 2, "{c:?}");
+    assert_eq!(c.interior_vertices + c.skipped_vertices, 4, "{c:?}");
+    let terms = e.faces.iter().filter(|f| f.bending_shell > 0.0).count();
+    assert!(terms > 0 && c.interior_vertices > 0, "{c:?}");
     assert!(e.totals.membrane.is_finite() && e.totals.bending_shell.is_finite());
     let nan_rows = e.faces.iter().filter(|f| f.membrane.is_nan()).count();
     assert_eq!(nan_rows, e.counts.degenerate_faces);
@@ -313,7 +339,7 @@ fn meshes_out_of_correspondence_are_errors() {
     b.positions.push([0.0; 3]);
     assert!(matches!(
         energies(&a, &b, &o),
-        Err(EnergyError::VertexCount {
+        Err(Error::VertexCount {
             reference: 12,
             deformed: 13
         })
@@ -321,7 +347,7 @@ fn meshes_out_of_correspondence_are_errors() {
     let mut c = a.clone();
     c.indices.swap(6, 7); // face 2's last two corners
     match energies(&a, &c, &o) {
-        Err(EnergyError::Connectivity { face: 2, .. }) => {}
+        Err(Error::Connectivity { face: 2, .. }) => {}
         other => panic!("{other:?}"),
     }
     let mut d = a.clone();
@@ -334,14 +360,11 @@ fn meshes_out_of_correspondence_are_errors() {
     let bad = EnergyOptions { mu: -1.0, ..o };
     assert!(matches!(
         energies(&a, &a, &bad),
-        Err(EnergyError::InvalidOption { name: "mu", .. })
+        Err(Error::InvalidOption { option: "mu", .. })
     ));
     let mut e = a.clone();
     e.push_polygon(&[0, 1, 5]);
-    assert!(matches!(
-        energies(&a, &e, &o),
-        Err(EnergyError::FaceCount { .. })
-    ));
+    assert!(matches!(energies(&a, &e, &o), Err(Error::FaceCount { .. })));
 }
 
 #[test]
