@@ -23,8 +23,8 @@ use crate::error::Error;
 use crate::ids::{FaceId, HalfedgeId, VertexId};
 use crate::soup::PolygonSoup;
 use crate::surface_mesh::{
-    BuildReport, FanGraph, NONE, OPEN, Prepared, match_edges, match_manifold_triangles, prepare,
-    split_fans,
+    BuildReport, FanGraph, FastTarget, NONE, OPEN, Prepared, match_edges, match_manifold_triangles,
+    prepare, split_fans,
 };
 
 /// A triangle mesh in directed-edge form: connectivity only (positions stay in the soup).
@@ -111,7 +111,7 @@ impl DirectedEdgeMesh {
         let mut prep = prepare(soup, true)?;
         // Fast path (no defects): the twins are the partner corners, and each vertex's
         // outgoing halfedge is its fan's first corner (closed) or its clockwise-most corner.
-        if let Some(m) = match_manifold_triangles(&mut prep, true) {
+        if let Some(m) = match_manifold_triangles(&mut prep, FastTarget::DirectedEdge) {
             let mut v_out = m.fan;
             for x in v_out.iter_mut().filter(|x| **x != NONE) {
                 *x &= !OPEN;
@@ -385,6 +385,22 @@ impl DirectedEdgeMesh {
             + self.v_out.len()
             + self.split_origin.len()
             + self.face_origin.len())
+    }
+
+    /// Bytes allocated beyond [`connectivity_bytes`](Self::connectivity_bytes) (capacity
+    /// minus length of each array): what a build's growth left behind.
+    #[cfg(test)]
+    pub(crate) fn spare_capacity_bytes(&self) -> usize {
+        12 * (self.tris.capacity() - self.tris.len())
+            + [
+                &self.twin,
+                &self.v_out,
+                &self.split_origin,
+                &self.face_origin,
+            ]
+            .iter()
+            .map(|v| 4 * (v.capacity() - v.len()))
+            .sum::<usize>()
     }
 
     // ----- iterators -----

@@ -182,7 +182,7 @@ pub(crate) fn prepare(soup: &PolygonSoup, triangles_only: bool) -> Result<Prepar
     } else {
         let mut ki = Vec::with_capacity(idx.len());
         let mut ko = Vec::with_capacity(offs.len() - report.skipped_faces.len());
-        let mut fo = Vec::with_capacity(ko.capacity());
+        let mut fo = Vec::with_capacity(ko.capacity() - 1);
         ko.push(0u32);
         let mut skip = report.skipped_faces.iter().map(|s| s.face.idx()).peekable();
         for f in 0..offs.len() - 1 {
@@ -512,25 +512,41 @@ const FAST_MAX_DEG: usize = 64;
 /// Flag of [`ManifoldTriangles::fan`] entries whose fan is open (the vertex is on the boundary).
 pub(crate) const OPEN: u32 = 1 << 31;
 
+/// The mesh the fast path builds, which decides what [`ManifoldTriangles`] holds.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub(crate) enum FastTarget {
+    /// [`SurfaceMesh`](super::SurfaceMesh): an open fan's entry is the corner before its
+    /// counter-clockwise-most corner, the corners without a partner are listed, and the
+    /// partner and bucket arrays have room for the boundary halfedges (see
+    /// [`boundary_room`]).
+    HalfEdge,
+    /// [`DirectedEdgeMesh`](crate::directed_edge::DirectedEdgeMesh): an open fan's entry is
+    /// its clockwise-most corner, and the corners without a partner are only counted.
+    DirectedEdge,
+}
+
 /// The twins and fans of a triangle soup without defects, from [`match_manifold_triangles`].
 pub(crate) struct ManifoldTriangles {
     /// Corner → opposite corner (the other face's corner of the same edge, reversed), or
     /// [`NONE`] on the boundary. Corner `c` denotes the directed edge from `indices[c]` to the
-    /// next corner of its face.
+    /// next corner of its face. For [`FastTarget::HalfEdge`] its capacity has room for
+    /// [`boundary_room`] more entries.
     pub partner: Vec<u32>,
     /// Per input vertex: [`NONE`] if isolated; for a closed fan its first corner (in face
     /// order); for an open fan [`OPEN`] | its clockwise-most corner (the one whose edge has no
-    /// partner) with `open_at_start`, else [`OPEN`] | the corner before its
+    /// partner) for [`FastTarget::DirectedEdge`], else [`OPEN`] | the corner before its
     /// counter-clockwise-most corner (whose edge, into the vertex, has no partner). Held in
     /// the allocation that was [`Prepared::deg`].
     pub fan: Vec<u32>,
     /// Number of corners without a partner.
     pub n_boundary: u32,
-    /// The corners without a partner (one per open fan, its clockwise-most corner), in
-    /// vertex order.
+    /// For [`FastTarget::HalfEdge`], the corners without a partner (one per open fan, its
+    /// clockwise-most corner), in vertex order; empty for [`FastTarget::DirectedEdge`],
+    /// which does not read them.
     pub boundary: Vec<u32>,
     /// The corner buckets' allocation (one `u32` per corner, contents dead), handed on so that
-    /// the caller can reuse its already touched pages instead of faulting in fresh ones.
+    /// the caller can reuse its already touched pages instead of faulting in fresh ones; with
+    /// the same room as `partner`.
     pub scratch: Vec<u32>,
 }
 
@@ -547,6 +563,8 @@ fn tri_prev(c: u32) -> u32 {
 ///
 /// The fan takes over the allocation of `prep.deg` (its pages are already touched); on
 /// failure `prep.deg` is counted again, so the general path finds it as [`prepare`] left it.
+/// For [`FastTarget::HalfEdge`], `partner` and `scratch` come with room for the boundary
+/// halfedges the half-edge build appends ([`boundary_room`]), which the caller gives back.
 ///
 /// One counting sort buckets the corners by their vertex (in face order within a bucket), and
 /// each bucket alone then gives both the twins and the fan: corner `j` at `v` leaves along
@@ -558,11 +576,17 @@ fn tri_prev(c: u32) -> u32 {
 /// All random access is thus limited to one bucket and the faces around its vertex.
 pub(crate) fn match_manifold_triangles(
     prep: &mut Prepared<'_>,
-    open_at_start: bool,
+    target: FastTarget,
 ) -> Option<ManifoldTriangles> {
     debug_assert!(prep.all_triangles);
+    let room = match target {
+        FastTarget::HalfEdge => {
+            boundary_room(prep.n_vertices as usize - prep.report.unreferenced_vertices.len())
+        }
+        FastTarget::DirectedEdge => 0,
+    };
     let deg = std::mem::take(&mut prep.deg);
-    let m = match_in_buckets(&prep.indices, deg, open_at_start);
+    let m = match_in_buckets(&prep.indices, deg, target, room);
     if m.is_none() {
         let mut deg = vec![0u32; prep.n_vertices as usize];
         for &v in prep.indices.iter() {
@@ -573,13 +597,26 @@ pub(crate) fn match_manifold_triangles(
     m
 }
 
+/// Room for boundary halfedges to reserve in the arrays the half-edge build extends, for a
+/// mesh of `v_ref` referenced vertices, before their number is known: with a fan per vertex,
+/// at most one per vertex, and on a typical mesh the boundary is a few curves of O(√V)
+/// vertices (a square grid has 4√V). So `8√V + 64`, at most `v_ref`: a grown array would be
+/// copied into fresh pages (or its capacity doubled), while an untouched tail costs no page
+/// faults, and only this much of it is wasted (and given back) on a closed mesh. A longer
+/// boundary is reserved exactly once counted.
+pub(super) fn boundary_room(v_ref: usize) -> usize {
+    (8 * v_ref.isqrt() + 64).min(v_ref)
+}
+
 /// Buckets the corners of triangles `idx` by their vertex with a counting sort, in face order
 /// within each bucket. `pos` holds the vertex degrees on entry and each bucket's start on
 /// return (bucket `v` ends where bucket `v + 1` starts, the last one at `idx.len()`).
 ///
 /// An entry is `4f + k` for corner `k` of face `f`: shifts give both back, where a corner id
 /// would need a division by 3. [`prepare`] caps the corners below 2³¹, so `4f + k` fits.
-fn bucket_corners(idx: &[u32], pos: &mut [u32]) -> Vec<u32> {
+/// `bucket` (`idx.len()` entries) receives the entries.
+#[inline(never)]
+fn bucket_corners(idx: &[u32], pos: &mut [u32], bucket: &mut [u32]) {
     // Inclusive prefix sums (each bucket's end); the scatter runs over the corners backwards
     // and decrements, which leaves each bucket's start and its corners in face order.
     let mut acc = 0u32;
@@ -587,7 +624,6 @@ fn bucket_corners(idx: &[u32], pos: &mut [u32]) -> Vec<u32> {
         acc += *p;
         *p = acc;
     }
-    let mut bucket = vec![0u32; idx.len()];
     for (f, t) in idx.chunks_exact(3).enumerate().rev() {
         let x = 4 * f as u32;
         for k in (0..3).rev() {
@@ -596,23 +632,59 @@ fn bucket_corners(idx: &[u32], pos: &mut [u32]) -> Vec<u32> {
             bucket[*p as usize] = x + k as u32;
         }
     }
-    bucket
 }
 
 /// [`match_manifold_triangles`] on the triangles `idx`, with the vertex degrees in `pos`
-/// (whose allocation becomes the fan).
+/// (whose allocation becomes the fan); `partner` and the bucket get capacity for `room`
+/// more entries.
 fn match_in_buckets(
     idx: &[u32],
     mut pos: Vec<u32>,
-    open_at_start: bool,
+    target: FastTarget,
+    room: usize,
 ) -> Option<ManifoldTriangles> {
     let n_c = idx.len();
-    let bucket = bucket_corners(idx, &mut pos);
+    // Zeroed allocations (not `with_capacity` and `resize`) leave fresh pages to the kernel
+    // until written, the room included; the vectors are cut to `n_c` once the passes, which
+    // see slices only, are done.
+    let mut bucket = vec![0u32; n_c + room];
+    bucket_corners(idx, &mut pos, &mut bucket[..n_c]);
     // Every corner's partner is written once, from the bucket of its vertex.
-    let mut partner = vec![0u32; n_c];
+    let mut partner = vec![0u32; n_c + room];
+    let (n_boundary, boundary) =
+        match_fans(idx, &mut pos, &bucket[..n_c], &mut partner[..n_c], target)?;
+    partner.truncate(n_c);
+    bucket.truncate(n_c);
+    Some(ManifoldTriangles {
+        partner,
+        fan: pos,
+        n_boundary,
+        boundary,
+        scratch: bucket,
+    })
+}
+
+/// The per-vertex pass of [`match_in_buckets`]: writes every corner's partner and replaces
+/// each bucket start in `pos` by the vertex's fan entry. Returns the number of corners
+/// without a partner and, for [`FastTarget::HalfEdge`], their list; `None` on any defect.
+///
+/// Not inlined (nor is [`bucket_corners`]): the caller's vectors, whose capacities now differ
+/// from their lengths, then take no registers from the hot loops; inlined, the loops spilled
+/// and reloaded pointers, +10 M instructions (2.4 %) on igea_loop1 under callgrind.
+#[inline(never)]
+fn match_fans(
+    idx: &[u32],
+    pos: &mut [u32],
+    bucket: &[u32],
+    partner: &mut [u32],
+    target: FastTarget,
+) -> Option<(u32, Vec<u32>)> {
+    let n_c = idx.len();
     let tris = idx.as_chunks::<3>().0;
     let mut scratch = FanScratch::new(pos.len());
-    let mut boundary = Vec::new();
+    let open_at_start = target == FastTarget::DirectedEdge;
+    let list_boundary = target == FastTarget::HalfEdge;
+    let (mut boundary, mut n_boundary) = (Vec::new(), 0u32);
     for v in 0..pos.len() {
         let s = pos[v] as usize;
         let e = pos.get(v + 1).map_or(n_c, |&e| e as usize);
@@ -621,20 +693,17 @@ fn match_in_buckets(
             NONE
         } else {
             let b = &bucket[s..e];
-            let (fan, start) = scratch.fan(b, tris, &mut partner, open_at_start)?;
+            let (fan, start) = scratch.fan(b, tris, partner, open_at_start)?;
             if start != NONE {
-                boundary.push(start);
+                n_boundary += 1;
+                if list_boundary {
+                    boundary.push(start);
+                }
             }
             fan
         };
     }
-    Some(ManifoldTriangles {
-        partner,
-        fan: pos,
-        n_boundary: boundary.len() as u32,
-        boundary,
-        scratch: bucket,
-    })
+    Some((n_boundary, boundary))
 }
 
 /// Position of the next and of the previous corner of corner `k` in its triangle (index 3 is

@@ -27,8 +27,10 @@ impl SurfaceMesh {
         let n_he = idx.len() + m.n_boundary as usize;
         // Every slot of these is written below (a face halfedge in the face pass, a boundary
         // one from its fan); fresh zeroed pages need no memset, and the reused ones are only
-        // extended by the boundary's count.
+        // extended by the boundary's count, within the room reserved for it (a longer boundary
+        // is reserved exactly: `resize` alone would double the capacity).
         let mut next = m.scratch;
+        next.reserve_exact(m.n_boundary as usize);
         next.resize(n_he, 0);
         let mut head = vec![0u32; n_he];
         let mut face = vec![0u32; n_he];
@@ -52,11 +54,16 @@ impl SurfaceMesh {
         }
         // `next` is a permutation of all halfedges: `prev` is its inverse.
         let mut prev = corner_he;
+        prev.reserve_exact(m.n_boundary as usize);
         prev.resize(n_he, 0);
         let prev_s = &mut prev[..n_he];
         for (h, &n) in next.iter().enumerate() {
             prev_s[n as usize] = h as u32;
         }
+        // Give back the room the boundary did not use (a shrinking realloc, which glibc does
+        // in place; nothing on a mesh whose boundary used all of it).
+        next.shrink_to_fit();
+        prev.shrink_to_fit();
         let mesh = SurfaceMesh {
             he_next: next,
             he_prev: prev,

@@ -36,8 +36,8 @@ mod report;
 mod tests;
 
 pub(crate) use build::{
-    FanGraph, ManifoldTriangles, NONE, OPEN, Prepared, match_edges, match_manifold_triangles,
-    prepare, split_fans,
+    FanGraph, FastTarget, ManifoldTriangles, NONE, OPEN, Prepared, match_edges,
+    match_manifold_triangles, prepare, split_fans,
 };
 pub use report::{BuildReport, NonManifoldEdge, SkipReason, SkippedFace, WindingConflict};
 
@@ -168,7 +168,7 @@ impl SurfaceMesh {
     pub fn from_soup(soup: &PolygonSoup) -> Result<(SurfaceMesh, BuildReport), Error> {
         let mut prep = prepare(soup, false)?;
         if prep.all_triangles
-            && let Some(m) = match_manifold_triangles(&mut prep, false)
+            && let Some(m) = match_manifold_triangles(&mut prep, FastTarget::HalfEdge)
         {
             return Ok(Self::from_manifold_triangles(prep, m));
         }
@@ -552,6 +552,25 @@ impl SurfaceMesh {
             + self.f_he.len()
             + self.split_origin.len()
             + self.face_origin.len())
+    }
+
+    /// Bytes allocated beyond [`connectivity_bytes`](Self::connectivity_bytes) (capacity
+    /// minus length of each array): what a build's growth left behind.
+    #[cfg(test)]
+    pub(crate) fn spare_capacity_bytes(&self) -> usize {
+        [
+            &self.he_next,
+            &self.he_prev,
+            &self.he_head,
+            &self.he_face,
+            &self.v_out,
+            &self.f_he,
+            &self.split_origin,
+            &self.face_origin,
+        ]
+        .iter()
+        .map(|v| 4 * (v.capacity() - v.len()))
+        .sum()
     }
 
     // ----- iterators -----

@@ -411,9 +411,20 @@ fn build(soup: &PolygonSoup) -> (SurfaceMesh, BuildReport) {
     // The manifold-triangle fast path gives exactly what the general path gives.
     let general = SurfaceMesh::from_soup_general(soup).expect("valid soup");
     assert_eq!((&m, &r), (&general.0, &general.1), "fast path differs");
+    // The fast path's arrays are exactly as long as they need to be: the room reserved for
+    // the boundary halfedges is given back, and nothing grew by doubling.
+    let mut prep = prepare(soup, false).expect("valid soup");
+    let fast =
+        prep.all_triangles && match_manifold_triangles(&mut prep, FastTarget::HalfEdge).is_some();
+    if fast {
+        assert_eq!(m.spare_capacity_bytes(), 0, "fast path left spare capacity");
+    }
     if soup.is_triangle_mesh() {
         let (d, rd) = DirectedEdgeMesh::from_soup(soup).expect("triangle soup");
         check_directed(&d, &rd, soup);
+        if fast {
+            assert_eq!(d.spare_capacity_bytes(), 0, "fast path left spare capacity");
+        }
         let general = DirectedEdgeMesh::from_soup_general(soup).expect("triangle soup");
         assert_eq!((&d, &rd), (&general.0, &general.1), "fast path differs");
     }
@@ -634,13 +645,13 @@ fn edge_twice_in_one_direction_at_a_fan() {
     // Edge {0, 1} has three faces (two of them 0 → 1).
     assert_eq!(r.non_manifold_edges.len(), 1);
     let mut prep = super::prepare(&closed_plus, false).unwrap();
-    assert!(super::match_manifold_triangles(&mut prep, false).is_none());
+    assert!(super::match_manifold_triangles(&mut prep, FastTarget::HalfEdge).is_none());
     // The same on an open fan (one corner without clockwise neighbour): 0 → 2 twice.
     let open = soup(6, &[&[0, 1, 2], &[0, 2, 3], &[0, 3, 4], &[0, 2, 5]]);
     let (_, r) = build(&open);
     assert_eq!(r.non_manifold_edges.len(), 1);
     let mut prep = super::prepare(&open, false).unwrap();
-    assert!(super::match_manifold_triangles(&mut prep, false).is_none());
+    assert!(super::match_manifold_triangles(&mut prep, FastTarget::HalfEdge).is_none());
 }
 
 #[test]
@@ -1017,10 +1028,26 @@ fn shared_meshes_fast_path_equals_general() {
         assert_eq!(r.is_manifold(), manifold, "{name}");
         if soup.is_triangle_mesh() {
             let mut prep = super::prepare(&soup, false).unwrap();
-            let fast = super::match_manifold_triangles(&mut prep, false).is_some();
+            let fast = super::match_manifold_triangles(&mut prep, FastTarget::HalfEdge).is_some();
             assert_eq!(fast, manifold, "{name}: fast path taken");
         }
     }
+}
+
+/// A boundary longer than the room the fast path reserves for it before counting it (a
+/// 400 × 1 strip: all 802 vertices on the boundary, room for 288) is reserved exactly once
+/// counted: the same mesh as the general path, and no spare capacity (both checked by
+/// `build`).
+#[test]
+fn boundary_longer_than_the_reserved_room() {
+    let s = tk!(egregium_testkit::grid(400, 1));
+    assert!(s.n_vertices() > super::build::boundary_room(s.n_vertices()));
+    let (m, r) = build(&s);
+    assert!(r.is_manifold());
+    assert_eq!(loop_lengths(&m), vec![802]);
+    let mut prep = prepare(&s, false).unwrap();
+    let fast = match_manifold_triangles(&mut prep, FastTarget::HalfEdge).unwrap();
+    assert_eq!(fast.n_boundary, 802);
 }
 
 // ----- speed (release, run with `--ignored --nocapture`) -----
@@ -1177,34 +1204,52 @@ fn speed_build() {
     }
 }
 
-/// One build of igea_loop1 for instruction counts: `EGREGIUM_BUILD=sm|de|sm-shuffled|de-shuffled`
-/// picks it; run under `valgrind --tool=callgrind --toggle-collect='*from_soup*'`. Natively
-/// (`--nocapture`) it prints the build's time and minor page faults in a fresh process.
+/// One build for instruction counts: `EGREGIUM_BUILD=sm|de|sm-shuffled|de-shuffled` picks
+/// it; run under `valgrind --tool=callgrind --toggle-collect='*from_soup*'`. Natively
+/// (`--nocapture`) it prints the build's time and minor page faults in a fresh process. The
+/// mesh is igea_loop1 unless `EGREGIUM_MESH` names a binary PLY or an OBJ (as the readers
+/// above take them) or `grid:N` (the testkit's N × N grid, 2N² triangles, with a boundary).
 #[test]
 #[ignore]
 fn callgrind_build() {
-    let Some(igea) = egregium_testkit::shared_meshes()
-        .map(|p| p.join("igea_loop1.ply"))
-        .and_then(|p| read_simple_ply(&p))
-    else {
+    let mesh = std::env::var("EGREGIUM_MESH").ok();
+    let soup = match mesh.as_deref() {
+        Some(g) if g.starts_with("grid:") => {
+            let n = g[5..].parse().expect("EGREGIUM_MESH=grid:N");
+            Some(tk!(egregium_testkit::grid(n, n)))
+        }
+        Some(p) if p.ends_with(".obj") => read_simple_obj(std::path::Path::new(p)),
+        Some(p) => read_simple_ply(std::path::Path::new(p)),
+        None => egregium_testkit::shared_meshes()
+            .map(|p| p.join("igea_loop1.ply"))
+            .and_then(|p| read_simple_ply(&p)),
+    };
+    let Some(soup) = soup else {
+        assert!(mesh.is_none(), "EGREGIUM_MESH={mesh:?}: unreadable");
         return;
     };
     let which = std::env::var("EGREGIUM_BUILD").unwrap_or_else(|_| "sm".into());
     let s = if which.ends_with("shuffled") {
-        shuffle_faces(&igea)
+        shuffle_faces(&soup)
     } else {
-        igea
+        soup
     };
     let (f0, c0, t) = (minor_faults(), cpu_ns(), std::time::Instant::now());
-    if which.starts_with("de") {
+    let spare = if which.starts_with("de") {
         let (d, _) = DirectedEdgeMesh::from_soup(&s).unwrap();
         assert_eq!(d.n_faces(), s.n_faces());
+        d.spare_capacity_bytes()
     } else {
         let (m, _) = SurfaceMesh::from_soup(&s).unwrap();
         assert_eq!(m.n_faces(), s.n_faces());
-    }
+        m.spare_capacity_bytes()
+    };
     // The first build of a process: every array is fresh memory.
     let ms = t.elapsed().as_secs_f64() * 1e3;
+    println!(
+        "{which}: {} faces, {spare} bytes of spare capacity",
+        s.n_faces()
+    );
     let cpu = cpu_ns()
         .zip(c0)
         .map_or(f64::NAN, |(b, a)| (b - a) as f64 * 1e-6);
