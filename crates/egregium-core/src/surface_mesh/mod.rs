@@ -157,8 +157,10 @@ impl SurfaceMesh {
     ///
     /// Cost: O(corners) time with sequential passes and a counting sort (no hashing). A
     /// triangle soup without defects takes a fast path whose temporaries become the result's
-    /// arrays (about 1 byte per vertex and 4 per boundary corner beyond the result); the
-    /// general path's temporaries are about 16 bytes per corner.
+    /// arrays (about 1 byte per vertex and 4 per boundary corner beyond the result, plus room
+    /// for 8√V + 64 boundary halfedges, reserved untouched and given back); the general
+    /// path's temporaries are about 16 bytes per corner. The result's arrays hold no spare
+    /// capacity.
     ///
     /// # Errors
     ///
