@@ -29,6 +29,19 @@ pub enum Error {
         /// The mesh vertex.
         vertex: u32,
     },
+    /// A vertex that belongs to a face has a coordinate beyond ±[`MAX_COORDINATE`], where
+    /// products of lengths (areas, their squares in Heron's formula) overflow f64.
+    #[error(
+        "vertex {vertex} has coordinate {value:e}, beyond ±{:e}: areas would overflow f64 \
+         (scale the mesh down)",
+        MAX_COORDINATE
+    )]
+    CoordinateTooLarge {
+        /// The mesh vertex.
+        vertex: u32,
+        /// The offending coordinate.
+        value: f64,
+    },
     /// A sparse Cholesky factorization failed: the matrix is not (numerically) positive
     /// definite, e.g. a Laplacian without a shift or pinned vertex, or it has non-finite
     /// entries.
@@ -117,4 +130,22 @@ pub enum Error {
     /// of range, too large).
     #[error(transparent)]
     Mesh(#[from] egregium_core::Error),
+}
+
+/// The largest coordinate magnitude the geometry accepts: lengths up to `2·10⁷⁵` keep the
+/// fourth powers of Heron's formula (`< 10³⁰⁸`) and the squared cross products of the areas
+/// finite. Every f32 coordinate (`< 3.5·10³⁸`) is well inside; beyond it a mesh is either
+/// that large or, far from the origin, has no significant digits left in its edges.
+pub const MAX_COORDINATE: f64 = 1e75;
+
+/// Checks the position of vertex `v` that belongs to a face: finite and within
+/// ±[`MAX_COORDINATE`].
+pub(crate) fn check_position(v: u32, p: &[f64; 3]) -> Result<(), Error> {
+    if !p.iter().all(|c| c.is_finite()) {
+        return Err(Error::NonFinitePosition { vertex: v });
+    }
+    match p.iter().find(|c| c.abs() > MAX_COORDINATE) {
+        Some(&value) => Err(Error::CoordinateTooLarge { vertex: v, value }),
+        None => Ok(()),
+    }
 }

@@ -6,7 +6,7 @@ use std::cell::OnceCell;
 
 use egregium_core::{BuildReport, FaceId, HalfedgeId, PolygonSoup, SurfaceMesh, VertexId};
 
-use crate::error::Error;
+use crate::error::{Error, check_position};
 use crate::laplacian::{self, MassKind};
 use crate::normals::{self, NormalWeighting, VertexNormals};
 use crate::sparse::SparseMatrix;
@@ -74,7 +74,8 @@ impl<'m> Geometry<'m> {
     /// # Errors
     /// [`Error::PositionCount`] if the lengths differ, [`Error::NotTriangle`] naming the
     /// first face with more than three corners, [`Error::NonFinitePosition`] naming the first
-    /// non-isolated vertex with a NaN or infinite coordinate (isolated vertices may hold
+    /// non-isolated vertex with a NaN or infinite coordinate, [`Error::CoordinateTooLarge`]
+    /// for one beyond ±[`MAX_COORDINATE`](crate::MAX_COORDINATE) (isolated vertices may hold
     /// anything: no quantity reads them).
     pub fn new(mesh: &'m SurfaceMesh, positions: &'m [[f64; 3]]) -> Result<Self, Error> {
         if positions.len() != mesh.n_vertices() {
@@ -100,8 +101,8 @@ impl<'m> Geometry<'m> {
             tri_he.push([h0.0, h1.0, h2.0]);
         }
         for v in mesh.vertices() {
-            if !mesh.is_isolated(v) && !positions[v.idx()].iter().all(|c| c.is_finite()) {
-                return Err(Error::NonFinitePosition { vertex: v.0 });
+            if !mesh.is_isolated(v) {
+                check_position(v.0, &positions[v.idx()])?;
             }
         }
         Ok(Self {
@@ -401,7 +402,8 @@ impl TriangleMesh {
     /// The geometry cache over this mesh.
     ///
     /// # Errors
-    /// [`Error::NonFinitePosition`] if a vertex of a face has a NaN or infinite coordinate.
+    /// [`Error::NonFinitePosition`] if a vertex of a face has a NaN or infinite coordinate,
+    /// [`Error::CoordinateTooLarge`] if one is beyond ±[`MAX_COORDINATE`](crate::MAX_COORDINATE).
     pub fn geometry(&self) -> Result<Geometry<'_>, Error> {
         Geometry::new(&self.mesh, &self.positions)
     }

@@ -45,7 +45,7 @@ pub mod spectrum;
 pub use curvature::{
     Curvatures, SoupCurvatures, Undefined, curvatures, soup_curvatures, soup_curvatures_with,
 };
-pub use error::Error;
+pub use error::{Error, MAX_COORDINATE};
 pub use factor::Cholesky;
 pub use geodesic::{
     GeodesicMethod, HeatBoundary, HeatGeodesics, HeatLaplacian, HeatOperators, HeatOptions,

@@ -25,6 +25,7 @@ mod tufted;
 use egregium_core::PolygonSoup;
 
 use crate::Error;
+use crate::error::check_position;
 use crate::geodesic::HeatOperators;
 use crate::geometry::{norm, sub};
 use crate::sparse::SparseMatrix;
@@ -92,7 +93,7 @@ pub struct RobustLaplacian {
 /// # Errors
 /// [`Error::VertexIndex`] naming the first triangle with an out-of-range vertex,
 /// [`Error::NonFinitePosition`] naming the first vertex of a triangle with a NaN or
-/// infinite coordinate.
+/// infinite coordinate, [`Error::CoordinateTooLarge`] one beyond ±[`MAX_COORDINATE`](crate::MAX_COORDINATE).
 pub fn robust_laplacian(
     positions: &[[f64; 3]],
     triangles: &[[u32; 3]],
@@ -148,11 +149,8 @@ fn flipped_cover(
                 n_vertices: n,
             });
         }
-        if let Some(&v) = t
-            .iter()
-            .find(|&&v| !positions[v as usize].iter().all(|c| c.is_finite()))
-        {
-            return Err(Error::NonFinitePosition { vertex: v });
+        for &v in t {
+            check_position(v, &positions[v as usize])?;
         }
         if t[0] != t[1] && t[1] != t[2] && t[2] != t[0] {
             kept.push(*t);

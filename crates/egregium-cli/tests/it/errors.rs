@@ -127,3 +127,21 @@ fn the_bad_input_corpus_gives_one_error_line_or_a_report() {
         }
     }
 }
+
+#[test]
+fn coordinates_too_large_for_areas_are_one_line_errors() {
+    let t = TempDir::new("err-huge");
+    t.write(
+        "huge.obj",
+        "v 0 0 0\nv 1e80 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n",
+    );
+    for cmd in [
+        vec!["curvature", "huge.obj"],
+        vec!["geodesic", "huge.obj", "--source", "0"],
+        vec!["spectrum", "huge.obj", "--k", "2"],
+    ] {
+        let r = egregium(t.dir(), &cmd).failure();
+        let line = one_error_line(&r, "huge.obj");
+        assert!(line.contains("vertex 1 has coordinate 1e80"), "{line}");
+    }
+}

@@ -4,7 +4,8 @@
 use egregium_core::{PolygonSoup, VertexId};
 use egregium_geom::curvature::{euler_characteristic_of_faces, total_angle_defect};
 use egregium_geom::{
-    Curvatures, Error, Geometry, MassKind, NormalWeighting, TriangleMesh, Undefined, curvatures,
+    Curvatures, Error, Geometry, MAX_COORDINATE, MassKind, NormalWeighting, RobustOptions,
+    TriangleMesh, Undefined, curvatures, robust_laplacian,
 };
 
 use crate::{data_mesh, shared_mesh};
@@ -122,6 +123,45 @@ fn isolated_vertices_are_reported() {
     assert_eq!(c.area[6], 0.0);
     assert_eq!(euler_characteristic_of_faces(&g), 2);
     assert!((total_angle_defect(&g) - 4.0 * std::f64::consts::PI).abs() < 1e-12);
+}
+
+/// Coordinates beyond ±MAX_COORDINATE are refused by name, where areas would overflow (and
+/// were reported as zero-area faces); the whole f32 range is accepted, and its results are
+/// those of the unit mesh scaled.
+#[test]
+fn coordinates_beyond_the_limit_are_an_error_and_f32_range_works() {
+    let soup = egregium_testkit::octahedron();
+    let unit_area: f64 = {
+        let m = TriangleMesh::from_soup(&soup).unwrap();
+        m.geometry().unwrap().face_areas().iter().sum()
+    };
+    let scaled = |k: f64| {
+        let mut s = soup.clone();
+        s.positions.iter_mut().flatten().for_each(|c| *c *= k);
+        s
+    };
+    let f32_max = scaled(f64::from(f32::MAX));
+    let m = TriangleMesh::from_soup(&f32_max).unwrap();
+    let area: f64 = m.geometry().unwrap().face_areas().iter().sum();
+    let k2 = f64::from(f32::MAX).powi(2);
+    assert!((area / k2 - unit_area).abs() < 1e-12 * unit_area, "{area}");
+    let (tris, _) = f32_max.fan_triangles();
+    robust_laplacian(&f32_max.positions, &tris, &RobustOptions::default()).unwrap();
+
+    let mut big = scaled(1.0);
+    big.positions[4][2] = 2.0 * MAX_COORDINATE;
+    let m = TriangleMesh::from_soup(&big).unwrap();
+    let want = Error::CoordinateTooLarge {
+        vertex: 4,
+        value: 2.0 * MAX_COORDINATE,
+    };
+    assert_eq!(m.geometry().unwrap_err(), want);
+    let (tris, _) = big.fan_triangles();
+    assert_eq!(
+        robust_laplacian(&big.positions, &tris, &RobustOptions::default()).unwrap_err(),
+        want
+    );
+    assert!(want.to_string().contains("vertex 4"), "{want}");
 }
 
 #[test]
