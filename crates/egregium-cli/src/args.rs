@@ -194,8 +194,8 @@ impl Default for AnalyzeArgs {
     }
 }
 
-/// `--format FMT` of the commands that read one FILE (`info` and `analyze` word theirs
-/// differently).
+/// `--format FMT` of the commands that read one FILE (`info` words its own differently,
+/// `analyze`'s requires FILE, which is optional there).
 #[derive(Debug, Args)]
 pub struct ReadFormat {
     /// Read FILE as this format instead of the one its extension names.

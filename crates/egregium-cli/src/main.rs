@@ -69,7 +69,6 @@ fn is_broken_pipe(e: &anyhow::Error) -> bool {
         .is_some_and(|e| e.kind() == io::ErrorKind::BrokenPipe)
 }
 
-/// Keeps an error message on one line, whatever the operating system or a file put in it.
 /// The error and its causes joined by `": "`, leaving out a cause whose text the message
 /// already holds (errors that print their source, as `FILE: No such file or directory`
 /// does, would otherwise say it twice).
@@ -85,6 +84,7 @@ fn chain_message(e: &anyhow::Error) -> String {
     msg
 }
 
+/// Keeps an error message on one line, whatever the operating system or a file put in it.
 fn one_line(s: &str) -> String {
     s.split(['\n', '\r'])
         .map(str::trim)
