@@ -180,9 +180,10 @@ pub(crate) fn prepare(soup: &PolygonSoup, triangles_only: bool) -> Result<Prepar
             Vec::new(),
         )
     } else {
+        let kept = offs.len() - 1 - report.skipped_faces.len();
         let mut ki = Vec::with_capacity(idx.len());
-        let mut ko = Vec::with_capacity(offs.len() - report.skipped_faces.len());
-        let mut fo = Vec::with_capacity(ko.capacity() - 1);
+        let mut ko = Vec::with_capacity(kept + 1);
+        let mut fo = Vec::with_capacity(kept);
         ko.push(0u32);
         let mut skip = report.skipped_faces.iter().map(|s| s.face.idx()).peekable();
         for f in 0..offs.len() - 1 {
