@@ -132,9 +132,9 @@ pub enum Error {
     Mesh(#[from] egregium_core::Error),
 }
 
-/// The largest coordinate magnitude the geometry accepts: lengths up to `2·10⁷⁵` keep the
-/// fourth powers of Heron's formula (`< 10³⁰⁸`) and the squared cross products of the areas
-/// finite. Every f32 coordinate (`< 3.5·10³⁸`) is well inside; beyond it a mesh is either
+/// The largest coordinate magnitude the geometry accepts: edges up to `2√3·10⁷⁵` long keep
+/// the fourth powers of Heron's formula (`~10³⁰²`, below f64's `1.8·10³⁰⁸`) and the squared
+/// cross products of the areas finite. Every f32 coordinate (`< 3.5·10³⁸`) is well inside; beyond it a mesh is either
 /// that large or, far from the origin, has no significant digits left in its edges.
 pub const MAX_COORDINATE: f64 = 1e75;
 
