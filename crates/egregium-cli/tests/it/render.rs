@@ -130,24 +130,20 @@ fn range_sets_the_colour_map_range() {
     let t = TempDir::new("render-range");
     t.write("cube.obj", CUBE_OBJ);
     // Heights 0 (four vertices) and 1 (four vertices).
-    let mut csv = String::from("height\n");
+    // and, to tell the percentile ranges from the full one, indices 0 to 7.
+    let mut csv = String::from("height,index\n");
     for i in 0..8 {
-        csv.push_str(&format!("{}\n", i / 4));
+        csv.push_str(&format!("{},{i}\n", i / 4));
     }
     t.write("values.csv", csv);
-    let run = |range: &str| {
-        let args = [
-            "render",
-            "cube.obj",
-            "-o",
-            "r.png",
-            "--scalar",
-            "values.csv:height",
-        ];
+    let run_on = |column: &str, range: &str| {
+        let scalar = format!("values.csv:{column}");
+        let args = ["render", "cube.obj", "-o", "r.png", "--scalar", &scalar];
         let mut args: Vec<&str> = args.to_vec();
         args.extend(["--size", "60x40", "--range", range]);
         egregium(t.dir(), args)
     };
+    let run = |range: &str| run_on("height", range);
     for (range, says) in [
         ("robust", "viridis 0.000000e0 to 1.000000e0"),
         ("full", "viridis 0.000000e0 to 1.000000e0"),
@@ -157,6 +153,15 @@ fn range_sets_the_colour_map_range() {
         ("p25,p75", "viridis 0.000000e0 to 1.000000e0"),
     ] {
         let r = run(range).success();
+        assert!(r.stdout.contains(says), "{range}: {r:#?}");
+    }
+    // On 0..7, the percentiles interpolate between the sorted values (2 % of 7 = 0.14).
+    for (range, says) in [
+        ("robust", "viridis 1.400000e-1 to 6.860000e0"),
+        ("full", "viridis 0.000000e0 to 7.000000e0"),
+        ("p50,p100", "viridis 3.500000e0 to 7.000000e0"),
+    ] {
+        let r = run_on("index", range).success();
         assert!(r.stdout.contains(says), "{range}: {r:#?}");
     }
     for bad in ["1,0", "p0,p101", "p50,p50", "nan,1", "0,inf", "wide"] {

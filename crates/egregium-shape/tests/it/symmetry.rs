@@ -296,6 +296,10 @@ fn errors_are_typed() {
             ..
         })
     ));
+    // the message's limit is the constant's (it is spelled out in a &'static str)
+    let err = symmetry(&egregium_testkit::torus(8, 4), &o).unwrap_err();
+    let limit = egregium_shape::MAX_VOTE_SAMPLES;
+    assert!(err.to_string().contains(&format!("= {limit} ")), "{err}");
     let o = SymmetryOptions {
         queries: 0,
         ..Default::default()
