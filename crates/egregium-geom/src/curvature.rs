@@ -183,8 +183,8 @@ pub struct SoupCurvatures {
 ///
 /// # Errors
 /// What [`TriangleMesh::from_soup`](crate::TriangleMesh::from_soup) and
-/// [`Geometry::new`] report (structurally invalid soups, non-finite positions on vertices
-/// with faces).
+/// [`Geometry::new`] report (structurally invalid soups, non-finite positions or
+/// coordinates beyond ±[`MAX_COORDINATE`](crate::MAX_COORDINATE) on vertices with faces).
 pub fn soup_curvatures(soup: &egregium_core::PolygonSoup) -> Result<SoupCurvatures, crate::Error> {
     soup_curvatures_with(soup, &PrincipalOptions::default())
 }

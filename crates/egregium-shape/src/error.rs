@@ -135,7 +135,7 @@ pub enum Error {
         deformed: Vec<u32>,
     },
     /// A mesh of an energy comparison could not be set up (malformed soup, non-finite
-    /// coordinates, position count).
+    /// coordinates or ones beyond ±[`egregium_geom::MAX_COORDINATE`], position count).
     #[error("{which} mesh: {source}")]
     Geometry {
         /// The mesh at fault.

@@ -40,7 +40,8 @@ impl Default for GeodesicMethod {
 /// # Errors
 /// [`Error::NoSource`] and [`Error::SourceOutOfRange`] (checked against the soup's vertex
 /// count), the structural soup defects of [`TriangleMesh::from_soup`], non-finite positions
-/// ([`Error::NonFinitePosition`]), and those of [`HeatGeodesics::new`].
+/// ([`Error::NonFinitePosition`]) and coordinates beyond ±[`MAX_COORDINATE`](crate::MAX_COORDINATE)
+/// ([`Error::CoordinateTooLarge`]) on vertices with faces, and those of [`HeatGeodesics::new`].
 pub fn soup_geodesic(
     soup: &PolygonSoup,
     sources: &[u32],

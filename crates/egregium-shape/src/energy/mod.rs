@@ -241,8 +241,9 @@ pub fn mesh_energies(
 /// # Errors
 /// [`Error::VertexCount`], [`Error::FaceCount`], [`Error::Connectivity`]
 /// (naming the first differing face) when the soups are not in correspondence;
-/// [`Error::Geometry`] naming the mesh for a malformed soup or a non-finite
-/// coordinate on a face's vertex; [`Error::InvalidOption`].
+/// [`Error::Geometry`] naming the mesh for a malformed soup or a non-finite coordinate, or
+/// one beyond ±[`egregium_geom::MAX_COORDINATE`], on a face's vertex;
+/// [`Error::InvalidOption`].
 pub fn energies(
     reference: &PolygonSoup,
     deformed: &PolygonSoup,
