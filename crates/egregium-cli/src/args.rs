@@ -104,10 +104,11 @@ pub enum Command {
     Geodesic(crate::geodesic_cmd::GeodesicArgs),
     /// The smallest eigenvalues of the Laplace–Beltrami operator, L φ = λ M φ.
     ///
-    /// Shift-invert block Lanczos on the cotangent Laplacian (mixed Voronoi or barycentric
+    /// Shift-invert Lanczos on the cotangent Laplacian (mixed Voronoi or barycentric
     /// mass) or on Sharp and Crane's robust Laplacian (for non-manifold and badly shaped
-    /// meshes). L is positive semi-definite, so λ ≥ 0; each connected component has its own
-    /// zero eigenvalue. With -o the M-orthonormal eigenvectors are written as CSV.
+    /// meshes), with deflation checks that find every copy of an exact multiplicity
+    /// (symmetric meshes). L is positive semi-definite, so λ ≥ 0; each connected component
+    /// has its own zero eigenvalue. With -o the M-orthonormal eigenvectors are written as CSV.
     Spectrum(crate::spectrum_cmd::SpectrumArgs),
 }
 

@@ -63,4 +63,6 @@ pub use robust::{
     robust_laplacian, robust_laplacian_soup,
 };
 pub use sparse::{CsrError, SparseMatrix};
-pub use spectrum::{MAX_BLOCK_SIZE, MAX_EIGENPAIRS, Spectrum, SpectrumOptions, spectrum};
+pub use spectrum::{
+    MAX_BLOCK_SIZE, MAX_EIGENPAIRS, Multiplicities, Spectrum, SpectrumOptions, spectrum,
+};

@@ -22,10 +22,12 @@
 //! [`robust_laplacian`]: crate::robust::robust_laplacian
 //! [`Cholesky`]: crate::Cholesky
 
+mod deflation;
 mod jacobi;
 mod lanczos;
 
 use crate::Error;
+use crate::factor::Cholesky;
 use crate::sparse::SparseMatrix;
 
 /// Settings of [`spectrum`].
@@ -38,16 +40,37 @@ pub struct SpectrumOptions {
     /// At most this many thick restarts per component before [`Error::NotConverged`].
     /// Default 300.
     pub max_restarts: usize,
-    /// Lanczos block size: eigenvalues of multiplicity up to this are found. Meshes with
-    /// symmetries have exact multiplicities (up to 5 among the first eigenvalues of an
-    /// icosphere) which a smaller block misses: rounding does not reveal them (with block
-    /// 2 the icosphere test fails). Default 6. Block 1 (plain Lanczos, like ARPACK) is
-    /// about 3× faster on igea_loop1 (BENCHMARKS.md) and right on meshes without exact
-    /// symmetry. At most [`MAX_BLOCK_SIZE`].
+    /// Lanczos block size: one run finds eigenvalues of multiplicity up to this. Meshes
+    /// with symmetries have exact multiplicities (up to 5 among the first eigenvalues of an
+    /// icosphere) which a smaller block misses: rounding does not reveal them. Default 1
+    /// (plain Lanczos, like ARPACK), with [`Multiplicities::Deflation`] finding the missed
+    /// copies; a larger block costs more restarts (block 6 with
+    /// [`Multiplicities::Block`], the former default, was 2.3–3× slower, BENCHMARKS.md).
+    /// At most [`MAX_BLOCK_SIZE`].
     pub block_size: usize,
+    /// How copies of exact multiplicities beyond the block size are found. Default
+    /// [`Multiplicities::Deflation`].
+    pub multiplicities: Multiplicities,
     /// Relative shift: σ = −shift · tr(L)/tr(M), positive so that `L − σM` is definite
     /// (`L` is singular). Default 1e-8.
     pub shift: f64,
+}
+
+/// How [`spectrum`] finds every copy of an eigenvalue of exact multiplicity.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Multiplicities {
+    /// After the block Lanczos run, check by deflation: a further Lanczos run kept
+    /// M-orthogonal to every pair found converges the smallest eigenvalue not yet found;
+    /// while it lies below the k-th (by more than the tolerance in `θ = 1/(λ − σ)`), it is
+    /// a missed copy that replaces the largest, and the check repeats. Costs one extreme
+    /// pair on meshes without exact symmetry, a few more checks per missed copy (about one
+    /// per copy of the largest multiplicity) on symmetric ones. Default.
+    #[default]
+    Deflation,
+    /// Trust the block: multiplicities up to [`SpectrumOptions::block_size`] are found,
+    /// larger ones may lose copies. Cheapest with block 1 on meshes known to have no
+    /// exact symmetry.
+    Block,
 }
 
 /// The most eigenpairs [`spectrum`] computes: the Lanczos basis holds about `2k` vectors
@@ -89,7 +112,8 @@ impl Default for SpectrumOptions {
         Self {
             tolerance: 1e-10,
             max_restarts: 300,
-            block_size: 6,
+            block_size: 1,
+            multiplicities: Multiplicities::Deflation,
             shift: 1e-8,
         }
     }
@@ -105,7 +129,7 @@ pub struct Spectrum {
     pub vectors: Vec<Vec<f64>>,
     /// Number of connected components that hold at least one row.
     pub n_components: usize,
-    /// Thick restarts done, summed over the components.
+    /// Thick restarts done, summed over the components and the deflation checks.
     pub restarts: usize,
 }
 
@@ -115,7 +139,8 @@ pub struct Spectrum {
 /// triangular solves per Krylov vector: `max(2k, k + 24) + 4 · block_size` for the first
 /// cycle, about half of `24 + 3 · block_size` more per restart (a few restarts on typical meshes), plus
 /// the full reorthogonalization, `O(n · basis)` per vector. Larger blocks cost more
-/// restarts (see [`SpectrumOptions::block_size`]).
+/// restarts (see [`SpectrumOptions::block_size`]). Each deflation check
+/// ([`Multiplicities::Deflation`]) is a run of the same kind for one to a few pairs.
 ///
 /// # Errors
 /// - [`Error::SpectrumInput`] for invalid options (see [`SpectrumOptions`]) or `k` above
@@ -125,7 +150,8 @@ pub struct Spectrum {
 ///   while its `L` row is not;
 /// - [`Error::TooManyEigenpairs`] if `k` exceeds the number of rows in components;
 /// - [`Error::Factorization`] if `L − σM` is not positive definite (`L` not PSD);
-/// - [`Error::NotConverged`] after `max_restarts`.
+/// - [`Error::NotConverged`] after `max_restarts` (in the main run or a check), or when
+///   the deflation checks keep finding missed copies after `k` of them.
 pub fn spectrum(
     l: &SparseMatrix,
     m: &SparseMatrix,
@@ -183,11 +209,9 @@ pub fn spectrum(
             max_restarts: opts.max_restarts,
             seed: 0x5EED ^ (c as u64).wrapping_mul(0x9E37_79B9),
         };
-        let locked = constant_null_vector(&lc, &mc);
-        let ritz = lanczos::largest(&lc, &mc, sigma, &locked, &plan)?;
-        restarts += ritz.restarts;
-        let found = locked.into_iter().map(|(x, _)| x).chain(ritz.vectors);
-        for x in found.take(plan.k) {
+        let (found, r) = component_pairs(&lc, &mc, sigma, &plan, opts.multiplicities)?;
+        restarts += r;
+        for (x, _) in found.pairs {
             let lambda = lc.quadratic_form(&x) / mc.quadratic_form(&x);
             pairs.push((lambda, c, x));
         }
@@ -212,6 +236,36 @@ pub fn spectrum(
         n_components,
         restarts,
     })
+}
+
+/// The `plan.k` smallest pairs of one component (`x`, `M x`) and the restarts done.
+fn component_pairs(
+    l: &SparseMatrix,
+    m: &SparseMatrix,
+    sigma: f64,
+    plan: &lanczos::Plan,
+    mode: Multiplicities,
+) -> Result<(deflation::Found, usize), Error> {
+    let factor = Cholesky::new(&l.add_scaled(-sigma, m))?;
+    let mut pairs = constant_null_vector(l, m);
+    let ritz = lanczos::largest(m, &factor, &pairs, plan)?;
+    pairs.extend(ritz.vectors.into_iter().map(|x| {
+        let mx = m.matvec(&x);
+        (x, mx)
+    }));
+    pairs.truncate(plan.k);
+    let lambda = pairs
+        .iter()
+        .map(|(x, _)| l.quadratic_form(x) / m.quadratic_form(x))
+        .collect();
+    let found = deflation::Found { pairs, lambda };
+    match mode {
+        Multiplicities::Block => Ok((found, ritz.restarts)),
+        Multiplicities::Deflation => {
+            let (found, r) = deflation::add_missed(l, m, &factor, sigma, found, plan)?;
+            Ok((found, ritz.restarts + r))
+        }
+    }
 }
 
 /// The M-normalized constant vector (with `M 1`) when it is a null vector of `l` (a

@@ -57,9 +57,10 @@ fn axpy(y: &mut [f64], s: f64, x: &[f64]) {
 
 struct Krylov<'a> {
     m: &'a SparseMatrix,
-    factor: Cholesky,
-    /// Known eigenvectors (the constant null vector), M-orthonormal, with `M v`: kept out
-    /// of the basis so that their huge `θ = −1/σ` does not swamp the others' accuracy.
+    factor: &'a Cholesky,
+    /// Known eigenvectors, M-orthonormal, with `M v`: kept out of the basis, the constant
+    /// null vector so that its huge `θ = −1/σ` does not swamp the others' accuracy, the
+    /// pairs already found when a deflated run looks for missed ones.
     locked: &'a [(Vec<f64>, Vec<f64>)],
     /// M-orthonormal basis and `M v` of each basis vector.
     v: Vec<Vec<f64>>,
@@ -137,17 +138,16 @@ impl Krylov<'_> {
     }
 }
 
-/// The `plan.k` largest eigenpairs of `Op` on the component `(l, m)` (both restricted to
-/// it, every mass positive), with shift `sigma`, in the M-orthogonal complement of the
+/// The `plan.k` largest eigenpairs of `Op` on one component (`m` restricted to it, every
+/// mass positive; `factor` that of `L − σM` there), in the M-orthogonal complement of the
 /// eigenvectors `locked` (with their `M v`), which are not returned.
 pub(crate) fn largest(
-    l: &SparseMatrix,
     m: &SparseMatrix,
-    sigma: f64,
+    factor: &Cholesky,
     locked: &[(Vec<f64>, Vec<f64>)],
     plan: &Plan,
 ) -> Result<RitzPairs, Error> {
-    let dim = l.n() - locked.len();
+    let dim = m.n().saturating_sub(locked.len());
     let k = plan.k.min(dim);
     if k == 0 {
         return Ok(RitzPairs {
@@ -156,7 +156,6 @@ pub(crate) fn largest(
         });
     }
     let n = dim;
-    let factor = Cholesky::new(&l.add_scaled(-sigma, m))?;
     let b = plan.block.clamp(1, n);
     // A block of b adds b vectors per Krylov degree: 4b more room keeps the polynomial
     // degree per cycle high enough (with only + b, block 6 took 6 restarts on bunny_ascii

@@ -7,8 +7,8 @@ use std::f64::consts::PI;
 use egregium_core::PolygonSoup;
 use egregium_geom::robust::robust_laplacian_soup;
 use egregium_geom::{
-    Error, MassKind, RobustOptions, SparseMatrix, Spectrum, SpectrumOptions, TriangleMesh,
-    mass_matrix, spectrum,
+    Error, MassKind, Multiplicities, RobustOptions, SparseMatrix, Spectrum, SpectrumOptions,
+    TriangleMesh, mass_matrix, spectrum,
 };
 use serde_json::Value;
 
@@ -102,6 +102,70 @@ fn unit_sphere_spectrum_converges_at_second_order() {
     assert_second_order(&errors);
     // Level 4 (2562 vertices): 0.14 % relative error measured; 0.3 % bounds it with margin.
     assert!(errors[2] < 3e-3, "{errors:?}");
+}
+
+/// Sizes of the runs of equal values in ascending `values`: equal means within 1e-9
+/// relative (the solver's eigenvalues are accurate to ~1e-14, and the icosphere's distinct
+/// ones near 19.5 are 1.5e-3 apart).
+fn multiplicities(values: &[f64]) -> Vec<usize> {
+    let mut sizes = vec![1];
+    for w in values.windows(2) {
+        if (w[1] - w[0]).abs() <= 1e-9 * w[1].abs() {
+            *sizes.last_mut().unwrap() += 1;
+        } else {
+            sizes.push(1);
+        }
+    }
+    sizes
+}
+
+#[test]
+fn deflation_finds_the_copies_block_one_misses() {
+    // The first 25 of an icosphere: l = 0, 1, 2 (multiplicities 1, 3, 5), l = 3 split by
+    // the icosahedral group into 3 + 4, l = 4 into 5 + 4.
+    let want = [1, 3, 5, 3, 4, 5, 4];
+    let o = SpectrumOptions::default();
+    let plain = SpectrumOptions {
+        multiplicities: Multiplicities::Block,
+        ..o
+    };
+    let former = SpectrumOptions {
+        block_size: 6,
+        ..plain
+    };
+    for level in [2, 3] {
+        let (l, m) = cotan(
+            &egregium_testkit::icosphere(level, 1.0),
+            MassKind::MixedVoronoi,
+        );
+        // Block 1 alone misses copies of the l = 4 pairs (measured: 3 + 3 instead of 5 + 4).
+        let p = spectrum(&l, &m, 25, &plain).unwrap();
+        assert_ne!(
+            multiplicities(&p.values),
+            want,
+            "level {level}: {:?}",
+            p.values
+        );
+        let s = spectrum(&l, &m, 25, &o).unwrap();
+        check_pairs(&l, &m, &s);
+        assert_eq!(
+            multiplicities(&s.values),
+            want,
+            "level {level}: {:?}",
+            s.values
+        );
+        // The former default (block 6, no check) agrees to the eigenvalues' accuracy
+        // (~1e-14 relative; 1e-10 for rounding across different bases).
+        let r = spectrum(&l, &m, 25, &former).unwrap();
+        for (a, b) in s.values.iter().zip(&r.values).skip(1) {
+            assert!(
+                (a - b).abs() <= 1e-10 * b,
+                "{:?} vs {:?}",
+                s.values,
+                r.values
+            );
+        }
+    }
 }
 
 #[test]
