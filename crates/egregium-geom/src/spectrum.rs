@@ -248,7 +248,12 @@ fn component_pairs(
 ) -> Result<(deflation::Found, usize), Error> {
     let factor = Cholesky::new(&l.add_scaled(-sigma, m))?;
     let mut pairs = constant_null_vector(l, m);
-    let ritz = lanczos::largest(m, &factor, &pairs, plan)?;
+    // The locked null vector is one of the k: Lanczos converges only the others.
+    let main = lanczos::Plan {
+        k: plan.k.saturating_sub(pairs.len()),
+        ..*plan
+    };
+    let ritz = lanczos::largest(m, &factor, &pairs, &main)?;
     pairs.extend(ritz.vectors.into_iter().map(|x| {
         let mx = m.matvec(&x);
         (x, mx)

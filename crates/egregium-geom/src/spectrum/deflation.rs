@@ -6,7 +6,8 @@
 //! found so far converges the largest `θ` of the deflated operator, i.e. the smallest
 //! eigenvalue not yet found. If it lies below the current k-th, it is a missed copy: it is
 //! added, the largest dropped, and the check repeated; one that is not below ends it. Each
-//! check converges only a few extreme pairs, far fewer than the main run.
+//! check converges only a few extreme pairs with the main run's basis size for them (29
+//! vectors for one; 13 or 7 took as many instructions on fertility.off, by restarting).
 
 use super::lanczos::{self, Plan};
 use crate::Error;
