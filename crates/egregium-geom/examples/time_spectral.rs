@@ -5,7 +5,7 @@
 use std::time::Instant;
 
 use egregium_geom::robust::robust_laplacian_soup;
-use egregium_geom::{RobustOptions, SpectrumOptions, spectrum};
+use egregium_geom::{Multiplicities, RobustOptions, SpectrumOptions, spectrum};
 
 fn median(mut t: Vec<f64>) -> f64 {
     t.sort_by(f64::total_cmp);
@@ -26,6 +26,10 @@ fn main() {
         .and_then(|b| b.parse().ok())
     {
         opts.block_size = b;
+    }
+    // EGREGIUM_MULTIPLICITIES=block turns the deflation checks off (the block alone).
+    if std::env::var("EGREGIUM_MULTIPLICITIES").is_ok_and(|m| m == "block") {
+        opts.multiplicities = Multiplicities::Block;
     }
     let (mut tl, mut ts) = (Vec::new(), Vec::new());
     let mut last = None;

@@ -1,5 +1,7 @@
 //! The smallest eigenpairs of the generalized problem `L φ = λ M φ` (Laplace spectrum,
-//! "manifold harmonics"), by shift-invert block Lanczos with thick restarts.
+//! "manifold harmonics"), by shift-invert block Lanczos with thick restarts, then (by
+//! default) deflation checks that add the copies of exact multiplicities the block missed
+//! ([`Multiplicities`]).
 //!
 //! Conventions: `L` is positive semi-definite (DESIGN.md sign, as [`cotan_laplacian`] and
 //! [`robust_laplacian`] return it) and `M` a symmetric positive semi-definite mass matrix
@@ -45,7 +47,7 @@ pub struct SpectrumOptions {
     /// icosphere) which a smaller block misses: rounding does not reveal them. Default 1
     /// (plain Lanczos, like ARPACK), with [`Multiplicities::Deflation`] finding the missed
     /// copies; a larger block costs more restarts (block 6 with
-    /// [`Multiplicities::Block`], the former default, was 2.3–3× slower, BENCHMARKS.md).
+    /// [`Multiplicities::Block`], the former default, took 2–3× longer, BENCHMARKS.md).
     /// At most [`MAX_BLOCK_SIZE`].
     pub block_size: usize,
     /// How copies of exact multiplicities beyond the block size are found. Default
