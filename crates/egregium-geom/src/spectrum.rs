@@ -64,9 +64,10 @@ pub enum Multiplicities {
     /// After the block Lanczos run, check by deflation: a further Lanczos run kept
     /// M-orthogonal to every pair found converges the smallest eigenvalue not yet found;
     /// while it lies below the k-th (by more than the tolerance in `θ = 1/(λ − σ)`), it is
-    /// a missed copy that replaces the largest, and the check repeats. Costs one extreme
-    /// pair on meshes without exact symmetry, a few more checks per missed copy (about one
-    /// per copy of the largest multiplicity) on symmetric ones. Default.
+    /// a missed copy that replaces the largest, and the check repeats, converging one
+    /// pair more than the last check added. Costs one extreme pair (about 10–15 % more
+    /// than block 1 alone, BENCHMARKS.md) on meshes without exact symmetry, a few more
+    /// checks on symmetric ones. Default.
     #[default]
     Deflation,
     /// Trust the block: multiplicities up to [`SpectrumOptions::block_size`] are found,
