@@ -12,6 +12,7 @@ use serde::Serialize;
 
 use crate::args::ReadFormat;
 use crate::geometry_cmds::{load, num};
+use crate::progress::Progress;
 
 /// Arguments of `egregium geodesic`.
 #[derive(Debug, Args)]
@@ -132,9 +133,12 @@ fn cell(x: f64) -> String {
 pub fn geodesic(args: &GeodesicArgs, out: &mut dyn Write) -> Result<()> {
     let name = args.file.display().to_string();
     let loaded = load(&args.file, args.read.format)?;
+    let mut progress = Progress::new("geodesic");
+    progress.step("distances");
     let d = soup_geodesic(&loaded.soup, &args.source, &args.method())
         // The library error names the bad source or element; the file goes in front.
         .map_err(|e| anyhow::anyhow!("{name}: {e}"))?;
+    progress.done();
     let csv = || {
         let mut s = String::with_capacity(24 * (d.len() + 1));
         s.push_str("vertex,distance\n");

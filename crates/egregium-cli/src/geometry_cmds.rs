@@ -16,6 +16,7 @@ use serde::Serialize;
 
 use crate::args::{FormatArg, ReadFormat};
 use crate::commands::print_warnings;
+use crate::progress::Progress;
 use crate::report::Section;
 
 /// Arguments of `egregium curvature`.
@@ -286,8 +287,11 @@ pub fn curvature(args: &CurvatureArgs, out: &mut dyn Write) -> Result<()> {
         BoundaryOperatorArg::FaceAverage => BoundaryOperator::FaceAverage,
         BoundaryOperatorArg::Jet => BoundaryOperator::Jet,
     };
+    let mut progress = Progress::new("curvature");
+    progress.step("curvatures");
     let sc = soup_curvatures_with(&loaded.soup, &PrincipalOptions { boundary })
         .with_context(|| name.clone())?;
+    progress.done();
     let c = &sc.curvatures;
     // Rows per input vertex in loading order; unreferenced ones are all `nan`.
     let n = loaded.soup.n_vertices();

@@ -11,6 +11,7 @@ mod commands;
 mod energy_cmd;
 mod geodesic_cmd;
 mod geometry_cmds;
+mod progress;
 mod render_cmd;
 mod report;
 mod shape_cmds;

@@ -15,6 +15,7 @@ use serde::Serialize;
 
 use crate::args::ReadFormat;
 use crate::geometry_cmds::{load, num};
+use crate::progress::Progress;
 
 /// Arguments of `egregium spectrum`.
 #[derive(Debug, Args)]
@@ -157,7 +158,10 @@ fn named(name: &str) -> impl Fn(egregium_geom::Error) -> anyhow::Error + '_ {
 pub fn spectrum_cmd(args: &SpectrumArgs, out: &mut dyn Write) -> Result<()> {
     let name = args.file.display().to_string();
     let loaded = load(&args.file, args.read.format)?;
+    let mut progress = Progress::new("spectrum");
+    progress.step("Laplacian");
     let op = operator(args, &loaded.soup, &name)?;
+    progress.step(&format!("{} eigenpairs", args.k));
     let s = spectrum(&op.l, &op.m, args.k, &SpectrumOptions::default()).map_err(|e| {
         let hint = match (&e, args.laplacian) {
             // An indefinite cotan Laplacian (degenerate faces): the robust one is PSD.
@@ -168,6 +172,7 @@ pub fn spectrum_cmd(args: &SpectrumArgs, out: &mut dyn Write) -> Result<()> {
         };
         anyhow!("{name}: {e}{hint}")
     })?;
+    progress.done();
     if let Some(o) = &args.output {
         let mut csv = String::from("vertex");
         (0..s.values.len()).for_each(|j| {

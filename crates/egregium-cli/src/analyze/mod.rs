@@ -15,7 +15,6 @@ mod encode;
 mod html;
 mod json;
 mod pictures;
-mod progress;
 mod viewer;
 
 use std::io::{self, Write};
@@ -32,6 +31,7 @@ use serde::Serialize;
 use crate::args::AnalyzeArgs;
 use crate::commands::{Input, InputSummary, diagnosis_report};
 use crate::geometry_cmds::CurvatureSummary;
+use crate::progress::Progress;
 use crate::report::{Section, format_value, write_sections};
 
 pub use viewer::MAX_VIEWER_TRIANGLES;
@@ -71,7 +71,7 @@ pub struct Failure {
 impl Analysis {
     /// Analyses a loaded mesh; returns the per-vertex curvatures too (for the pictures and
     /// the viewer) when they could be computed.
-    fn run(input: &Input, progress: &mut progress::Progress) -> (Self, Option<SoupCurvatures>) {
+    fn run(input: &Input, progress: &mut Progress) -> (Self, Option<SoupCurvatures>) {
         let soup = &input.loaded.soup;
         let mut failures = Vec::new();
         progress.step("diagnosis");
@@ -129,7 +129,7 @@ pub fn analyze(args: &AnalyzeArgs, out: &mut dyn Write) -> Result<()> {
             Input::default_mesh()?
         }
     };
-    let mut progress = progress::Progress::new();
+    let mut progress = Progress::new("analyze");
     let (analysis, curvatures) = Analysis::run(&input, &mut progress);
     match &args.output {
         Some(dir) => write_report(
@@ -213,7 +213,7 @@ fn write_report(
     input: &Input,
     mut analysis: Analysis,
     curvatures: Option<&SoupCurvatures>,
-    progress: &mut progress::Progress,
+    progress: &mut Progress,
     out: &mut dyn Write,
 ) -> Result<()> {
     std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create", dir.display()))?;

@@ -15,8 +15,8 @@ use egregium_render::{
 };
 use serde::Serialize;
 
-use super::progress::Progress;
 use super::viewer::{Field, map_name};
+use crate::progress::Progress;
 
 /// Size of every picture.
 const SIZE: (u32, u32) = (640, 480);

@@ -1,7 +1,8 @@
-//! Step line on stderr for the slow steps of `analyze`, only when stderr is a terminal:
-//! once a step has run for over a second, one line, rewritten in place five times a second
-//! by a ticker thread (`egregium: analyze: curvature … 2.4 s`), cleared at the end. Piped
-//! or redirected stderr gets nothing, so logs and tests see only warnings and errors.
+//! Step line on stderr for the slow steps of a command (`analyze`, `curvature`, `geodesic`,
+//! `spectrum`), only when stderr is a terminal: once a step has run for over a second, one
+//! line, rewritten in place five times a second by a ticker thread (`egregium: analyze:
+//! curvature … 2.4 s`), cleared at the end. Piped or redirected stderr gets nothing, so
+//! logs and tests see only warnings and errors.
 
 use std::io::{IsTerminal, Write};
 use std::sync::{Arc, Condvar, Mutex, PoisonError};
@@ -32,8 +33,8 @@ pub struct Progress {
 }
 
 impl Progress {
-    /// A step line on stderr if stderr is a terminal, else a silent one.
-    pub fn new() -> Self {
+    /// A step line for `command` on stderr if stderr is a terminal, else a silent one.
+    pub fn new(command: &'static str) -> Self {
         if !std::io::stderr().is_terminal() {
             return Self {
                 shared: None,
@@ -42,7 +43,7 @@ impl Progress {
         }
         let shared = Arc::new((Mutex::new(State::default()), Condvar::new()));
         let for_ticker = Arc::clone(&shared);
-        let ticker = std::thread::spawn(move || tick(&for_ticker));
+        let ticker = std::thread::spawn(move || tick(command, &for_ticker));
         Self {
             shared: Some(shared),
             ticker: Some(ticker),
@@ -96,12 +97,12 @@ impl Drop for Progress {
 }
 
 /// The ticker: redraws the line while the running step is slow, clears it at the end.
-fn tick(shared: &(Mutex<State>, Condvar)) {
+fn tick(command: &str, shared: &(Mutex<State>, Condvar)) {
     let mut s = shared.0.lock().unwrap_or_else(PoisonError::into_inner);
     loop {
         let line = match &s.current {
             Some((name, start)) if start.elapsed() >= SHOW_AFTER => Some(format!(
-                "egregium: analyze: {name} … {:.1} s",
+                "egregium: {command}: {name} … {:.1} s",
                 start.elapsed().as_secs_f64()
             )),
             _ => None,
