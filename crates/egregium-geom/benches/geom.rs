@@ -2,7 +2,7 @@
 //! 5 k, 82 k and 328 k faces) and on `../shared/meshes/igea_loop1.ply` (1.07 M faces) when
 //! present: the cotangent Laplacian + mixed Voronoi mass (the comparison with libigl's
 //! `cotmatrix` + `massmatrix`), vertex normals, all curvature scalars, principal curvatures,
-//! everything `soup_curvatures` computes, and the heat-method geodesic precomputation and
+//! everything `soup_curvatures` computes, gradient and divergence, and the heat-method geodesic precomputation and
 //! query (and Dijkstra on igea_loop1). Each iteration
 //! starts from a fresh `Geometry` (empty caches) over an already built half-edge mesh;
 //! `build_and_lm` adds the half-edge build from the soup.
@@ -13,7 +13,7 @@ use divan::Bencher;
 use egregium_core::{PolygonSoup, VertexId};
 use egregium_geom::{
     Geometry, HeatGeodesics, HeatOptions, MassKind, NormalWeighting, TriangleMesh, curvatures,
-    graph_distances, principal_curvatures, soup_curvatures,
+    divergence, face_gradients, graph_distances, principal_curvatures, soup_curvatures,
 };
 
 fn main() {
@@ -104,6 +104,20 @@ fn igea_loop1_curvatures(bencher: Bencher) {
     bencher.bench_local(|| {
         let g = Geometry::new(&tm.mesh, &tm.positions).unwrap();
         curvatures(&g).mean.len()
+    });
+}
+
+/// The gradient of a vertex function and the divergence of that field, from a fresh
+/// `Geometry` (face normals and areas included): the comparison with libigl's `grad(V, F)`
+/// and one product `G u`.
+#[divan::bench(sample_count = 10, sample_size = 1)]
+fn igea_loop1_gradient_divergence(bencher: Bencher) {
+    let Some((_, tm)) = igea() else { return };
+    let u: Vec<f64> = tm.positions.iter().map(|p| p[0] * p[1]).collect();
+    bencher.bench_local(|| {
+        let g = Geometry::new(&tm.mesh, &tm.positions).unwrap();
+        let grad = face_gradients(&g, &u).unwrap();
+        divergence(&g, &grad).unwrap().len()
     });
 }
 

@@ -91,6 +91,17 @@ pub enum Error {
         /// The size of the other.
         found: usize,
     },
+    /// A field has the wrong number of entries: one per vertex or per face was expected
+    /// (see [`face_gradients`](crate::gradient::face_gradients)).
+    #[error("{found} values for a field with one per {what}, and {expected} of them")]
+    FieldSize {
+        /// What the field is given per (`"vertex"` or `"face"`).
+        what: &'static str,
+        /// Entries given.
+        found: usize,
+        /// Entries expected.
+        expected: usize,
+    },
     /// A mass-matrix row is unusable for an eigenproblem: negative or non-finite diagonal,
     /// or zero mass on a row whose Laplacian row is not zero.
     #[error(

@@ -1,7 +1,8 @@
 //! Discrete differential geometry on egregium meshes (issue 3): the lazily filled
 //! [`Geometry`] cache, vertex normals, Laplace–Beltrami operators (cotangent, uniform and
 //! the robust intrinsic Delaunay Laplacian of Sharp and Crane), curvatures (mean, Gaussian,
-//! principal with directions and point classes), the sparse [`Cholesky`] factorization, the
+//! principal with directions and point classes), gradient and divergence of
+//! piecewise-linear fields, the sparse [`Cholesky`] factorization, the
 //! Laplace [`spectrum()`] and geodesic distances (the heat method and edge-graph Dijkstra).
 //!
 //! Conventions (pinned in DESIGN.md): `L` is the positive semi-definite cotangent matrix,
@@ -35,6 +36,7 @@ pub mod error;
 pub mod factor;
 pub mod geodesic;
 pub mod geometry;
+pub mod gradient;
 pub mod laplacian;
 pub mod normals;
 pub mod principal;
@@ -52,6 +54,7 @@ pub use geodesic::{
     graph_distances, heat_distances, soup_geodesic,
 };
 pub use geometry::{Geometry, TriangleMesh, mesh_positions};
+pub use gradient::{divergence, face_gradients};
 pub use laplacian::{MassKind, cotan_laplacian, mass_matrix, uniform_laplacian, vertex_areas};
 pub use normals::{NormalWeighting, VertexNormals, vertex_normals};
 pub use principal::{

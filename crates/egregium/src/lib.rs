@@ -1,8 +1,10 @@
 //! egregium: representing, storing, analysing and visualising 3D shapes.
 //!
 //! This facade re-exports the workspace crates: [`core`] (ids, polygon soups, half-edge
-//! meshes, topology diagnosis) and [`io`] (OBJ, PLY, STL, OFF). `use egregium::prelude::*`
-//! brings the everyday types into scope.
+//! meshes, topology diagnosis), [`io`] (OBJ, PLY, STL, OFF), [`geom`] (normals, Laplacians,
+//! curvatures, gradient and divergence, spectra, geodesics), [`shape`] (normalization,
+//! symmetry, alignment, deformation energies) and [`render`] (pictures).
+//! `use egregium::prelude::*` brings the everyday types into scope.
 //!
 //! ```
 //! use egregium::prelude::*;
@@ -38,7 +40,10 @@
 //! ```
 
 pub use egregium_core as core;
+pub use egregium_geom as geom;
 pub use egregium_io as io;
+pub use egregium_render as render;
+pub use egregium_shape as shape;
 
 /// The everyday types.
 pub mod prelude {

@@ -4,6 +4,7 @@
 mod analytic;
 mod bad;
 mod geodesic;
+mod gradient;
 mod identities;
 mod peers;
 mod principal;
