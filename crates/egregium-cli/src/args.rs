@@ -54,10 +54,11 @@ pub enum Command {
     /// `k1 ≥ k2` and the unit directions `d1`, `d2` come from Rusinkiewicz's tensor fit
     /// (+1/r on a sphere); `class` is elliptic, hyperbolic, parabolic, planar or umbilic.
     Curvature(crate::geometry_cmds::CurvatureArgs),
-    /// Compute vertex normals and write the mesh with them (e.g. as PLY `nx ny nz`).
+    /// Compute vertex normals (or per-corner normals with --crease) and write the mesh with
+    /// them (e.g. as PLY `nx ny nz`, OBJ `vn`).
     ///
     /// Vertices without a normal (unreferenced, or only zero-area faces) get 0 0 0, counted
-    /// on stderr.
+    /// on stderr; with --crease, corners without one are written without one.
     Normals(crate::geometry_cmds::NormalsArgs),
     /// Normalize a mesh for translation, scale and rotation and write it.
     ///

@@ -1,16 +1,17 @@
 //! `egregium curvature` and `egregium normals`: thin layers over egregium-geom.
 
+use std::collections::HashMap;
 use std::fmt::Write as _;
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result};
+use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
-use egregium::core::{Property, PropertyData, ScalarType};
+use egregium::core::{CornerAttribute, Property, PropertyData, ScalarType};
 use egregium::io::{Format, Loaded, ReadOptions, WriteOptions};
 use egregium_geom::{
     BoundaryOperator, NormalWeighting, PointClass, PrincipalOptions, SoupCurvatures, TriangleMesh,
-    Undefined, soup_curvatures_with,
+    Undefined, corner_normals, soup_curvatures_with,
 };
 use serde::Serialize;
 
@@ -62,6 +63,12 @@ pub struct NormalsArgs {
     /// How face normals are weighted.
     #[arg(long, value_enum, default_value_t = WeightingArg::Area)]
     pub weighting: WeightingArg,
+    /// Per-corner normals instead (OBJ output only, as `vn` and `f v//vn`): each polygon
+    /// corner averages the faces around its vertex whose normals deviate from its own
+    /// face's by at most DEG degrees (0–180; libigl's `per_corner_normals` uses 20), so
+    /// edges sharper than DEG stay sharp.
+    #[arg(long, value_name = "DEG")]
+    pub crease: Option<f64>,
     #[command(flatten)]
     pub read: ReadFormat,
 }
@@ -451,6 +458,9 @@ fn write_curvature_ply(
 
 /// `egregium normals`.
 pub fn normals(args: &NormalsArgs, out: &mut dyn Write) -> Result<()> {
+    if let Some(deg) = args.crease {
+        return crease_normals(args, deg, out);
+    }
     let name = args.file.display().to_string();
     let loaded = load(&args.file, args.read.format)?;
     let tm = TriangleMesh::from_soup(&loaded.soup).with_context(|| name.clone())?;
@@ -491,4 +501,78 @@ pub fn normals(args: &NormalsArgs, out: &mut dyn Write) -> Result<()> {
         args.weighting
     )?;
     Ok(())
+}
+
+/// `egregium normals --crease DEG`: per-corner normals, written as OBJ corners (identical
+/// normals at a vertex share one `vn` line).
+fn crease_normals(args: &NormalsArgs, deg: f64, out: &mut dyn Write) -> Result<()> {
+    let format = Format::from_path(&args.output).ok();
+    if format != Some(Format::Obj) {
+        bail!(
+            "{}: --crease writes per-corner normals, which only OBJ holds (name an .obj output)",
+            args.output.display()
+        );
+    }
+    if !(0.0..=180.0).contains(&deg) {
+        bail!("--crease {deg}: the crease angle must lie in 0..=180 degrees");
+    }
+    let name = args.file.display().to_string();
+    let loaded = load(&args.file, args.read.format)?;
+    let mut soup = loaded.soup;
+    let cn = corner_normals(&soup, args.weighting.into(), deg.to_radians())
+        .with_context(|| name.clone())?;
+    if !cn.undefined.is_empty() {
+        let _ = writeln!(
+            io::stderr().lock(),
+            "egregium: note: {name}: {} corners have no normal (their faces are degenerate): \
+             written without one",
+            cn.undefined.len()
+        );
+    }
+    let normals = shared_corner_values(&soup.indices, &cn.normals);
+    let n_values = normals.values.len();
+    soup.attributes.corner_normals = Some(normals);
+    // The computed normals replace any the file had per vertex.
+    soup.attributes.vertex_normals = None;
+    egregium::io::write(&args.output, &soup, &WriteOptions::default())?;
+    writeln!(
+        out,
+        "{name} -> {}: {} corner normals, {n_values} distinct ({:?} weighting, crease {deg}°)",
+        args.output.display(),
+        soup.indices.len(),
+        args.weighting
+    )?;
+    Ok(())
+}
+
+/// Per-corner values as an indexed corner attribute: the corners at one vertex with
+/// bit-identical values share an entry (in order of first appearance); NaN values are left
+/// without one.
+fn shared_corner_values(indices: &[u32], normals: &[[f64; 3]]) -> CornerAttribute<[f64; 3]> {
+    let mut values: Vec<[f64; 3]> = Vec::new();
+    // Per vertex, the entries made for it so far (a handful: one per smooth group).
+    let mut made: HashMap<u32, Vec<u32>> = HashMap::new();
+    let corners = indices
+        .iter()
+        .zip(normals)
+        .map(|(&v, n)| {
+            if n[0].is_nan() {
+                return CornerAttribute::<[f64; 3]>::NONE;
+            }
+            let list = made.entry(v).or_default();
+            let bits = n.map(f64::to_bits);
+            match list
+                .iter()
+                .find(|&&i| values[i as usize].map(f64::to_bits) == bits)
+            {
+                Some(&i) => i,
+                None => {
+                    values.push(*n);
+                    list.push(values.len() as u32 - 1);
+                    values.len() as u32 - 1
+                }
+            }
+        })
+        .collect();
+    CornerAttribute { values, corners }
 }

@@ -2,7 +2,7 @@
 //! 5 k, 82 k and 328 k faces) and on `../shared/meshes/igea_loop1.ply` (1.07 M faces) when
 //! present: the cotangent Laplacian + mixed Voronoi mass (the comparison with libigl's
 //! `cotmatrix` + `massmatrix`), vertex normals, all curvature scalars, principal curvatures,
-//! everything `soup_curvatures` computes, gradient and divergence, and the heat-method geodesic precomputation and
+//! everything `soup_curvatures` computes, corner normals, gradient and divergence, and the heat-method geodesic precomputation and
 //! query (and Dijkstra on igea_loop1). Each iteration
 //! starts from a fresh `Geometry` (empty caches) over an already built half-edge mesh;
 //! `build_and_lm` adds the half-edge build from the soup.
@@ -12,8 +12,8 @@ use std::sync::OnceLock;
 use divan::Bencher;
 use egregium_core::{PolygonSoup, VertexId};
 use egregium_geom::{
-    Geometry, HeatGeodesics, HeatOptions, MassKind, NormalWeighting, TriangleMesh, curvatures,
-    divergence, face_gradients, graph_distances, principal_curvatures, soup_curvatures,
+    Geometry, HeatGeodesics, HeatOptions, MassKind, NormalWeighting, TriangleMesh, corner_normals,
+    curvatures, divergence, face_gradients, graph_distances, principal_curvatures, soup_curvatures,
 };
 
 fn main() {
@@ -104,6 +104,19 @@ fn igea_loop1_curvatures(bencher: Bencher) {
     bencher.bench_local(|| {
         let g = Geometry::new(&tm.mesh, &tm.positions).unwrap();
         curvatures(&g).mean.len()
+    });
+}
+
+/// Area-weighted per-corner normals at libigl's default crease angle (20°), from the soup:
+/// the comparison with libigl's `per_corner_normals(V, F, 20)`.
+#[divan::bench(sample_count = 10, sample_size = 1)]
+fn igea_loop1_corner_normals(bencher: Bencher) {
+    let Some((soup, _)) = igea() else { return };
+    bencher.bench_local(|| {
+        corner_normals(soup, NormalWeighting::Area, 20f64.to_radians())
+            .unwrap()
+            .normals
+            .len()
     });
 }
 

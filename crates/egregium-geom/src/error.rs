@@ -91,6 +91,13 @@ pub enum Error {
         /// The size of the other.
         found: usize,
     },
+    /// A crease angle outside `[0, π]` radians, or NaN (see
+    /// [`corner_normals`](crate::corner_normals::corner_normals)).
+    #[error("crease angle {value} is not in [0, π] radians")]
+    CreaseAngle {
+        /// The angle given.
+        value: f64,
+    },
     /// A field has the wrong number of entries: one per vertex or per face was expected
     /// (see [`face_gradients`](crate::gradient::face_gradients)).
     #[error("{found} values for a field with one per {what}, and {expected} of them")]

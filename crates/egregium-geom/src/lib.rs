@@ -1,5 +1,5 @@
 //! Discrete differential geometry on egregium meshes (issue 3): the lazily filled
-//! [`Geometry`] cache, vertex normals, Laplace–Beltrami operators (cotangent, uniform and
+//! [`Geometry`] cache, vertex and corner normals, Laplace–Beltrami operators (cotangent, uniform and
 //! the robust intrinsic Delaunay Laplacian of Sharp and Crane), curvatures (mean, Gaussian,
 //! principal with directions and point classes), gradient and divergence of
 //! piecewise-linear fields, the sparse [`Cholesky`] factorization, the
@@ -31,6 +31,7 @@
 //! assert!(l.matvec(&[1.0; 6]).iter().all(|x| x.abs() < 1e-12));
 //! ```
 
+pub mod corner_normals;
 pub mod curvature;
 pub mod error;
 pub mod factor;
@@ -44,6 +45,7 @@ pub mod robust;
 pub mod sparse;
 pub mod spectrum;
 
+pub use corner_normals::{CornerNormals, corner_normals};
 pub use curvature::{
     Curvatures, SoupCurvatures, Undefined, curvatures, soup_curvatures, soup_curvatures_with,
 };

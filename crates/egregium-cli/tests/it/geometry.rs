@@ -188,6 +188,64 @@ fn normals_are_written_as_ply_properties() {
 }
 
 #[test]
+fn crease_normals_are_obj_corners() {
+    let t = TempDir::new("normals-crease");
+    t.write("cube.obj", CUBE_OBJ);
+    // Below 90° every corner keeps its face's axis: 3 distinct normals at each of the 8
+    // vertices; above, the 3 faces at a vertex average to its diagonal: 8 in all.
+    for (deg, distinct) in [("80", 24), ("100", 8)] {
+        let r = egregium(
+            t.dir(),
+            ["normals", "cube.obj", "-o", "c.obj", "--crease", deg],
+        )
+        .success();
+        assert!(
+            r.stdout
+                .contains(&format!("24 corner normals, {distinct} distinct")),
+            "{r:#?}"
+        );
+        let soup = egregium::io::read(t.path("c.obj")).unwrap().soup;
+        let cn = soup
+            .attributes
+            .corner_normals
+            .expect("corner normals written");
+        assert_eq!(cn.values.len(), distinct);
+        assert!(soup.attributes.vertex_normals.is_none());
+        for (c, &v) in soup.indices.iter().enumerate() {
+            let p = soup.positions[v as usize];
+            let n = cn.get(c).unwrap();
+            let out = [0, 1, 2].map(|k| (p[k] - 0.5).signum());
+            let sharp = (0..3).filter(|&k| n[k].abs() > 1e-12).count();
+            assert_eq!(sharp, if deg == "80" { 1 } else { 3 }, "{deg}: {n:?}");
+            assert!(
+                (0..3).all(|k| n[k] == 0.0 || n[k].signum() == out[k]),
+                "{n:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn crease_normals_need_obj_and_an_angle_in_range() {
+    let t = TempDir::new("normals-crease-bad");
+    t.write("cube.obj", CUBE_OBJ);
+    let r = egregium(
+        t.dir(),
+        ["normals", "cube.obj", "-o", "c.ply", "--crease", "20"],
+    )
+    .failure();
+    assert_eq!(r.stderr_lines().len(), 1, "{r:#?}");
+    assert!(r.stderr.contains("only OBJ holds"), "{r:#?}");
+    let r = egregium(
+        t.dir(),
+        ["normals", "cube.obj", "-o", "c.obj", "--crease", "181"],
+    )
+    .failure();
+    assert!(r.stderr.contains("0..=180 degrees"), "{r:#?}");
+    assert!(!t.path("c.obj").exists() && !t.path("c.ply").exists());
+}
+
+#[test]
 fn normals_of_a_stray_vertex_are_zero_and_noted() {
     let t = TempDir::new("normals-stray");
     t.write("sq.obj", SQUARE_WITH_STRAY_OBJ);

@@ -4,7 +4,7 @@ use egregium_core::PolygonSoup;
 use egregium_geom::{Error, TriangleMesh, divergence, face_gradients};
 use egregium_testkit::{icosphere, torus};
 
-use crate::{Rng, data_mesh, shared_mesh};
+use crate::{Rng, data_mesh, reference_rows, shared_mesh};
 
 /// Meshes of several kinds: closed, genus 5, quads (fan-triangulated), boundary and
 /// isolated vertices, needles (when `../shared/meshes` is there).
@@ -121,11 +121,8 @@ fn gradients_match_libigl() {
             .collect();
         let grad = face_gradients(&g, &u).unwrap();
         let stem = mesh.rsplit_once('.').unwrap().0;
-        let csv = egregium_testkit::data(&format!("reference/geom/gradient_{stem}.csv"));
-        let text = std::fs::read_to_string(&csv).unwrap();
         let (mut rows, mut worst) = (0, 0.0f64);
-        for line in text.lines().skip(1) {
-            let x: Vec<f64> = line.split(',').map(|s| s.parse().unwrap()).collect();
+        for x in reference_rows(&format!("gradient_{stem}.csv")) {
             let f = x[0] as usize;
             let scale = (x[1] * x[1] + x[2] * x[2] + x[3] * x[3])
                 .sqrt()

@@ -3,6 +3,7 @@
 
 mod analytic;
 mod bad;
+mod corner_normals;
 mod geodesic;
 mod gradient;
 mod identities;
@@ -33,6 +34,16 @@ pub fn shared_mesh(name: &str) -> Option<TriangleMesh> {
     let p = egregium_testkit::shared_meshes()?.join(name);
     p.is_file()
         .then(|| TriangleMesh::from_soup(&read(&p)).expect("mesh builds"))
+}
+
+/// The numeric rows of `tests/data/reference/geom/<name>` (a CSV with a header line).
+pub fn reference_rows(name: &str) -> Vec<Vec<f64>> {
+    let csv = egregium_testkit::data(&format!("reference/geom/{name}"));
+    let text = std::fs::read_to_string(&csv).unwrap_or_else(|e| panic!("{csv:?}: {e}"));
+    text.lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect()
 }
 
 /// A small deterministic generator (xorshift64*) for random vectors.

@@ -1,0 +1,186 @@
+//! Per-corner normals with a crease angle: libigl's `per_corner_normals`, the limits 0 and
+//! π, a cube, degenerate polygons, bad input.
+
+use std::f64::consts::PI;
+
+use egregium_core::PolygonSoup;
+use egregium_geom::{CornerNormals, Error, NormalWeighting, TriangleMesh, corner_normals};
+use egregium_testkit::cube_quads;
+
+use crate::{read, reference_rows};
+
+const WEIGHTINGS: [NormalWeighting; 3] = [
+    NormalWeighting::Uniform,
+    NormalWeighting::Area,
+    NormalWeighting::Angle,
+];
+
+fn data(name: &str) -> PolygonSoup {
+    read(&egregium_testkit::data(name))
+}
+
+fn dist(a: [f64; 3], b: [f64; 3]) -> f64 {
+    (0..3).map(|c| (a[c] - b[c]).abs()).fold(0.0, f64::max)
+}
+
+fn all_defined(name: &str, cn: &CornerNormals) {
+    assert!(cn.undefined.is_empty(), "{name}: {:?}", cn.undefined);
+    for n in &cn.normals {
+        let len = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+        assert!((len - 1.0).abs() < 1e-12, "{name}: |n| = {len}");
+    }
+}
+
+/// libigl's `per_corner_normals(V, F, 20)` and `(…, 60)` (area-weighted) on a sample of
+/// corners (`tests/data/reference/geom/corner_normals_<mesh>.csv`, from
+/// `make_corner_normals_reference.py`; on both meshes a third of the corners differ between
+/// the two angles).
+#[test]
+fn corner_normals_match_libigl() {
+    for mesh in ["spot.obj", "fertility.off"] {
+        let soup = data(mesh);
+        let by_angle = [20.0f64, 60.0]
+            .map(|deg| corner_normals(&soup, NormalWeighting::Area, deg.to_radians()).unwrap());
+        let stem = mesh.rsplit_once('.').unwrap().0;
+        let (mut rows, mut worst) = (0, 0.0f64);
+        for x in reference_rows(&format!("corner_normals_{stem}.csv")) {
+            let c = x[0] as usize;
+            for (k, cn) in by_angle.iter().enumerate() {
+                let want = [x[1 + 3 * k], x[2 + 3 * k], x[3 + 3 * k]];
+                let d = dist(cn.normals[c], want);
+                worst = worst.max(d);
+                assert!(
+                    d <= 1e-12,
+                    "{mesh}: corner {c}: {:?} vs libigl {want:?}",
+                    cn.normals[c]
+                );
+            }
+            rows += 1;
+        }
+        eprintln!("{mesh}: {rows} corners, worst difference {worst:.1e}");
+        assert!(rows >= 600, "{mesh}: {rows} rows");
+    }
+}
+
+/// At crease π every corner gets its vertex's normal: `vertex_normals` with the same
+/// weighting, on triangle meshes. At crease 0 each corner gets its own face's normal on a
+/// mesh without coplanar neighbours.
+#[test]
+fn the_limits_are_vertex_and_face_normals() {
+    let mut meshes = vec![
+        ("spot.obj", data("spot.obj")),
+        ("fertility.off", data("fertility.off")),
+    ];
+    if let Some(d) = egregium_testkit::shared_meshes() {
+        meshes.push(("bunny_ascii.ply", read(&d.join("bunny_ascii.ply"))));
+    }
+    for (name, soup) in &meshes {
+        let tm = TriangleMesh::from_soup(soup).unwrap();
+        let g = tm.geometry().unwrap();
+        for w in WEIGHTINGS {
+            let cn = corner_normals(soup, w, PI).unwrap();
+            let vn = tm.to_input_order(&g.vertex_normals(w).normals);
+            for (c, &v) in soup.indices.iter().enumerate() {
+                let d = dist(cn.normals[c], vn[v as usize]);
+                assert!(d <= 1e-12, "{name} {w:?}: corner {c}: {d:e}");
+            }
+        }
+        let cn = corner_normals(soup, NormalWeighting::Area, 0.0).unwrap();
+        all_defined(name, &cn);
+        let fnorm = g.face_normals();
+        for (c, n) in cn.normals.iter().enumerate() {
+            let d = dist(*n, fnorm[c / 3]);
+            assert!(d <= 1e-12, "{name}: crease 0, corner {c}: {d:e}");
+        }
+    }
+}
+
+/// A cube of quads: below 90° every corner is its face's axis; above, the three faces at a
+/// corner average to the diagonal, whatever the weighting (equal areas and angles).
+#[test]
+fn cube_corners_are_sharp_below_ninety_degrees() {
+    let soup = cube_quads();
+    let centre = [0.5; 3];
+    for w in WEIGHTINGS {
+        let sharp = corner_normals(&soup, w, 80f64.to_radians()).unwrap();
+        let smooth = corner_normals(&soup, w, 100f64.to_radians()).unwrap();
+        all_defined("cube", &sharp);
+        for (c, &v) in soup.indices.iter().enumerate() {
+            let p = soup.positions[v as usize];
+            let out = [0, 1, 2].map(|k| (p[k] - centre[k]).signum());
+            let diag = out.map(|x| x / 3f64.sqrt());
+            assert!(dist(smooth.normals[c], diag) < 1e-15, "{w:?} corner {c}");
+            // The sharp normal is one of the three axes pointing out of the cube.
+            let n = sharp.normals[c];
+            let k = (0..3).find(|&k| n[k].abs() > 0.5).unwrap();
+            let mut axis = [0.0; 3];
+            axis[k] = out[k];
+            assert!(dist(n, axis) < 1e-15, "{w:?} corner {c}: {n:?}");
+        }
+    }
+}
+
+/// A degenerate triangle takes its vertices' normals from the other faces and gives them
+/// nothing; a vertex whose faces are all degenerate has no normal.
+#[test]
+fn degenerate_polygons_borrow_their_vertex_normals() {
+    let p = vec![
+        [0.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [2.0, 0.0, 0.0],
+        [5.0, 5.0, 5.0],
+    ];
+    // Face 1 is collinear (0, 3, 1); face 2 a segment (two corners); face 3 repeats 4.
+    let soup = PolygonSoup::from_polygons(
+        p,
+        &[vec![0, 1, 2], vec![0, 3, 1], vec![1, 3], vec![4, 4, 4]],
+    );
+    let cn = corner_normals(&soup, NormalWeighting::Area, 0.1).unwrap();
+    let z = [0.0, 0.0, 1.0];
+    for c in 0..3 {
+        assert_eq!(cn.normals[c], z);
+    }
+    // Face 1: vertices 0 and 1 have face 0's normal; vertex 3 has none.
+    assert_eq!(cn.normals[3], z);
+    assert_eq!(cn.normals[5], z);
+    assert!(cn.normals[4].iter().all(|x| x.is_nan()));
+    assert_eq!(cn.normals[6], z);
+    assert_eq!(cn.undefined, vec![4, 7, 8, 9, 10]);
+}
+
+/// Non-manifold meshes need no half-edge structure: every corner with a non-degenerate
+/// polygon gets a unit normal.
+#[test]
+fn nonmanifold_meshes_have_corner_normals() {
+    for name in ["bowtie.off", "truck.obj", "suzanne.obj"] {
+        let soup = data(name);
+        let cn = corner_normals(&soup, NormalWeighting::Angle, 30f64.to_radians()).unwrap();
+        assert_eq!(cn.normals.len(), soup.indices.len());
+        for (c, n) in cn.normals.iter().enumerate() {
+            assert_eq!(
+                n[0].is_nan(),
+                cn.undefined.binary_search(&c).is_ok(),
+                "{name}"
+            );
+        }
+        assert!(
+            cn.undefined.len() * 100 <= soup.indices.len(),
+            "{name}: {}",
+            cn.undefined.len()
+        );
+    }
+}
+
+#[test]
+fn bad_angles_and_positions_are_errors() {
+    let soup = cube_quads();
+    for a in [-0.1, 3.2, f64::NAN] {
+        let e = corner_normals(&soup, NormalWeighting::Area, a).unwrap_err();
+        assert!(matches!(e, Error::CreaseAngle { .. }), "{a}: {e}");
+    }
+    let mut bad = soup.clone();
+    bad.positions[5][1] = f64::INFINITY;
+    let e = corner_normals(&bad, NormalWeighting::Area, 0.5).unwrap_err();
+    assert_eq!(e, Error::NonFinitePosition { vertex: 5 });
+}
