@@ -1,7 +1,7 @@
 //! Benchmarks of egregium-geom at three sizes (icospheres of 20·4^k triangles, k = 4, 6, 7:
 //! 5 k, 82 k and 328 k faces) and on `../shared/meshes/igea_loop1.ply` (1.07 M faces) when
 //! present: the cotangent Laplacian + mixed Voronoi mass (the comparison with libigl's
-//! `cotmatrix` + `massmatrix`), vertex normals, all curvature scalars, principal curvatures,
+//! `cotmatrix` + `massmatrix`), the full mass matrix, vertex normals, all curvature scalars, principal curvatures,
 //! everything `soup_curvatures` computes, corner normals, gradient and divergence, and the heat-method geodesic precomputation and
 //! query (and Dijkstra on igea_loop1). Each iteration
 //! starts from a fresh `Geometry` (empty caches) over an already built half-edge mesh;
@@ -13,7 +13,8 @@ use divan::Bencher;
 use egregium_core::{PolygonSoup, VertexId};
 use egregium_geom::{
     Geometry, HeatGeodesics, HeatOptions, MassKind, NormalWeighting, TriangleMesh, corner_normals,
-    curvatures, divergence, face_gradients, graph_distances, principal_curvatures, soup_curvatures,
+    curvatures, divergence, face_gradients, full_mass_matrix, graph_distances,
+    principal_curvatures, soup_curvatures,
 };
 
 fn main() {
@@ -81,6 +82,17 @@ fn principal(bencher: Bencher, level: u32) {
 fn igea_loop1_laplacian_and_mass(bencher: Bencher) {
     let Some((_, tm)) = igea() else { return };
     bencher.bench_local(|| lm(tm));
+}
+
+/// The full finite-element mass matrix from a fresh `Geometry`: the comparison with libigl's
+/// `massmatrix(V, F, MASSMATRIX_TYPE_FULL)`.
+#[divan::bench(sample_count = 10, sample_size = 1)]
+fn igea_loop1_full_mass(bencher: Bencher) {
+    let Some((_, tm)) = igea() else { return };
+    bencher.bench_local(|| {
+        let g = Geometry::new(&tm.mesh, &tm.positions).unwrap();
+        full_mass_matrix(&g).nnz()
+    });
 }
 
 #[divan::bench(sample_count = 5, sample_size = 1)]

@@ -1,5 +1,5 @@
-//! Laplace–Beltrami operators: the cotangent and uniform Laplacians as [`SparseMatrix`], and
-//! the lumped mass matrices (vertex areas).
+//! Laplace–Beltrami operators: the cotangent and uniform Laplacians as [`SparseMatrix`], the
+//! lumped mass matrices (vertex areas) and the full finite-element mass matrix.
 //!
 //! Sign convention (pinned in DESIGN.md): `L` is **positive** semi-definite,
 //! `L_ij = −½(cot α_ij + cot β_ij)` for an edge `ij`, `L_ii = −Σ_j L_ij`, and the
@@ -76,6 +76,37 @@ pub(crate) fn mixed_voronoi_corners(af: f64, c: [f64; 3], degenerate: bool) -> [
 /// The lumped mass matrix: the diagonal matrix of [`vertex_areas`].
 pub fn mass_matrix(geom: &Geometry<'_>, kind: MassKind) -> SparseMatrix {
     SparseMatrix::from_diagonal(geom.vertex_areas(kind))
+}
+
+/// The full (consistent) finite-element mass matrix of the piecewise-linear hat functions,
+/// `M_ij = ∫ φ_i φ_j`: `A_f / 12` from each face `f` holding the edge `ij`, `M_ii = Σ_f A_f / 6`
+/// over the faces at `i` (libigl `MASSMATRIX_TYPE_FULL`). Symmetric positive definite on the
+/// vertices in faces (isolated vertices get a zero row); its rows sum to the barycentric
+/// areas, its entries to the surface area, and `uᵀ M u = ∫ u²` exactly for a function
+/// linear on each face. Degenerate faces (see [`Geometry`]) keep their (tiny) area here, as
+/// in [`vertex_areas`]. Same pattern as the Laplacian: the diagonal and one entry per edge
+/// end.
+///
+/// Cost: one pass over the edges and the Laplacian's assembly.
+pub fn full_mass_matrix(geom: &Geometry<'_>) -> SparseMatrix {
+    let mesh = geom.mesh();
+    let area = geom.face_areas();
+    let face_area = |h: u32| mesh.face(HalfedgeId(h)).map_or(0.0, |f| area[f.idx()]);
+    // `assemble` writes −weight off the diagonal and −Σ(off-diagonal) on it; the mass wants
+    // +A/12 off and +Σ on it (each face gives its corner A/6 = twice A/12): negate the
+    // diagonal afterwards.
+    let m = assemble(mesh, |e| {
+        -(face_area(2 * e as u32) + face_area(2 * e as u32 + 1)) / 12.0
+    });
+    let (row_ptr, col, mut val) = m.into_csr();
+    for i in 0..row_ptr.len() - 1 {
+        for k in row_ptr[i]..row_ptr[i + 1] {
+            if col[k] as usize == i {
+                val[k] = -val[k];
+            }
+        }
+    }
+    SparseMatrix::from_parts_unchecked(row_ptr.len() - 1, row_ptr, col, val)
 }
 
 /// Assembles the Laplacian with off-diagonal entries `−weight(e)` for every edge `e = ij`

@@ -57,7 +57,9 @@ pub use geodesic::{
 };
 pub use geometry::{Geometry, TriangleMesh, mesh_positions};
 pub use gradient::{divergence, face_gradients};
-pub use laplacian::{MassKind, cotan_laplacian, mass_matrix, uniform_laplacian, vertex_areas};
+pub use laplacian::{
+    MassKind, cotan_laplacian, full_mass_matrix, mass_matrix, uniform_laplacian, vertex_areas,
+};
 pub use normals::{NormalWeighting, VertexNormals, vertex_normals};
 pub use principal::{
     BoundaryOperator, ClassifyOptions, PointClass, PrincipalCurvatures, PrincipalOptions, classify,

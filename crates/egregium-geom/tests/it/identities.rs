@@ -4,10 +4,10 @@
 use std::f64::consts::{PI, TAU};
 
 use egregium_geom::curvature::{self, euler_characteristic_of_faces, total_angle_defect};
-use egregium_geom::{MassKind, NormalWeighting, TriangleMesh, uniform_laplacian};
+use egregium_geom::{MassKind, NormalWeighting, TriangleMesh, full_mass_matrix, uniform_laplacian};
 use egregium_testkit::{cube_quads, grid, icosphere, octahedron, torus};
 
-use crate::{Rng, data_mesh};
+use crate::{Rng, data_mesh, reference_rows};
 
 /// The closed meshes of `tests/data` and the procedural ones, with their χ.
 fn closed_meshes() -> Vec<(&'static str, TriangleMesh, i64)> {
@@ -290,5 +290,71 @@ fn dihedral_angles_of_the_octahedron_and_grid() {
         if let Some(d) = d {
             assert_eq!(d, 0.0);
         }
+    }
+}
+
+/// The full mass matrix: symmetric, rows summing to the barycentric areas, positive
+/// definite on random vectors, and libigl's `massmatrix(V, F, FULL)` entry for entry on a
+/// sample of rows (`tests/data/reference/geom/full_mass_<mesh>.csv`).
+#[test]
+fn full_mass_matrix_identities_and_libigl() {
+    for (name, m, _) in closed_meshes() {
+        let g = m.geometry().unwrap();
+        let mm = full_mass_matrix(&g);
+        assert_eq!(mm.max_asymmetry(), 0.0, "{name}");
+        let rows = mm.matvec(&vec![1.0; mm.n()]);
+        for (r, a) in rows.iter().zip(g.vertex_areas(MassKind::Barycentric)) {
+            assert!((r - a).abs() <= 1e-14 * a.max(1e-300), "{name}: {r} vs {a}");
+        }
+        let mut rng = Rng(11);
+        for _ in 0..5 {
+            let u: Vec<f64> = (0..mm.n()).map(|_| rng.next_f64()).collect();
+            assert!(mm.quadratic_form(&u) > 0.0, "{name}");
+        }
+    }
+    for mesh in ["spot.obj", "fertility.off"] {
+        let g = data_mesh(mesh);
+        let mm = full_mass_matrix(&g.geometry().unwrap());
+        let stem = mesh.rsplit_once('.').unwrap().0;
+        let mut n = 0;
+        for x in reference_rows(&format!("full_mass_{stem}.csv")) {
+            let (i, j) = (x[0] as usize, x[1] as usize);
+            let ours = mm.get(i, j);
+            assert!(
+                (ours - x[2]).abs() <= 1e-15 * x[2].abs(),
+                "{mesh} ({i}, {j}): {ours} vs {}",
+                x[2]
+            );
+            n += 1;
+        }
+        // Same pattern: the sampled rows hold no entry libigl lacks.
+        let ref_rows: std::collections::BTreeSet<usize> =
+            reference_rows(&format!("full_mass_{stem}.csv"))
+                .iter()
+                .map(|x| x[0] as usize)
+                .collect();
+        let ours: usize = ref_rows.iter().map(|&i| mm.row(i).0.len()).sum();
+        assert_eq!(ours, n, "{mesh}");
+    }
+}
+
+/// `uᵀ M u = ∫ u²` is exact on the piecewise-linear interpolant, so on icospheres it
+/// converges to the sphere's `∫ x² dA = 4π r⁴ / 3` at second order in the edge length.
+#[test]
+fn full_mass_integrates_squares_at_second_order() {
+    let r = 1.5f64;
+    let exact = 4.0 * PI * r.powi(4) / 3.0;
+    let errors: Vec<f64> = (2..=5)
+        .map(|level| {
+            let m = tm(&icosphere(level, r));
+            let mm = full_mass_matrix(&m.geometry().unwrap());
+            let x: Vec<f64> = m.positions.iter().map(|p| p[0]).collect();
+            (mm.quadratic_form(&x) - exact).abs() / exact
+        })
+        .collect();
+    eprintln!("relative errors of ∫x²: {errors:?}");
+    for w in errors.windows(2) {
+        let rate = (w[0] / w[1]).log2();
+        assert!((1.9..2.1).contains(&rate), "{errors:?}: rate {rate}");
     }
 }
