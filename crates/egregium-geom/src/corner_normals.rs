@@ -113,7 +113,12 @@ pub fn corner_normals(
             .flat_map(|(f, w)| std::iter::repeat_n(f as u32, (w[1] - w[0]) as usize))
             .collect()
     };
-    let cos_crease = crease.cos();
+    // At π every face counts, even an exactly opposite one whose dot rounds below −1.
+    let cos_crease = if crease == std::f64::consts::PI {
+        f64::NEG_INFINITY
+    } else {
+        crease.cos()
+    };
     let mut normals = vec![[f64::NAN; 3]; soup.indices.len()];
     // Per corner at the current vertex: its face's unit normal (zero if degenerate) and
     // that normal times the corner's weight (zero if degenerate).

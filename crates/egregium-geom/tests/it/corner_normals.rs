@@ -184,3 +184,47 @@ fn bad_angles_and_positions_are_errors() {
     let e = corner_normals(&bad, NormalWeighting::Area, 0.5).unwrap_err();
     assert_eq!(e, Error::NonFinitePosition { vertex: 5 });
 }
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(128))]
+    /// Arbitrary polygon soups (polygons of 0–6 corners, repeated and shared vertices,
+    /// coincident and collinear points on a coarse lattice): no panic, one normal per
+    /// corner, unit length or NaN exactly on the listed corners, and at crease π every
+    /// corner of a vertex has the same normal.
+    #[test]
+    fn any_soup_gets_unit_or_listed_normals(
+        points in proptest::collection::vec([0i8..3, 0i8..3, 0i8..3], 1..12),
+        polys in proptest::collection::vec(proptest::collection::vec(0usize..12, 0..7), 0..12),
+        crease in 0.0f64..=PI,
+        w in 0usize..3,
+    ) {
+        let positions: Vec<[f64; 3]> =
+            points.iter().map(|p| p.map(|c| f64::from(c))).collect();
+        let n = positions.len();
+        let polys: Vec<Vec<u32>> =
+            polys.iter().map(|f| f.iter().map(|&v| (v % n) as u32).collect()).collect();
+        let soup = PolygonSoup::from_polygons(positions, &polys);
+        for c in [crease, PI] {
+            let cn = corner_normals(&soup, WEIGHTINGS[w], c).unwrap();
+            proptest::prop_assert_eq!(cn.normals.len(), soup.indices.len());
+            for (k, x) in cn.normals.iter().enumerate() {
+                let listed = cn.undefined.binary_search(&k).is_ok();
+                if listed {
+                    proptest::prop_assert!(x.iter().all(|c| c.is_nan()));
+                } else {
+                    let len = (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]).sqrt();
+                    proptest::prop_assert!((len - 1.0).abs() < 1e-12, "{:?}", x);
+                }
+            }
+            if c == PI {
+                for v in 0..n as u32 {
+                    let mut at = soup.indices.iter().zip(&cn.normals).filter(|(u, _)| **u == v);
+                    if let Some((_, first)) = at.next() {
+                        let bits = first.map(f64::to_bits);
+                        proptest::prop_assert!(at.all(|(_, x)| x.map(f64::to_bits) == bits));
+                    }
+                }
+            }
+        }
+    }
+}
