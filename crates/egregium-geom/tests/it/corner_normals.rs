@@ -199,7 +199,7 @@ proptest::proptest! {
         w in 0usize..3,
     ) {
         let positions: Vec<[f64; 3]> =
-            points.iter().map(|p| p.map(|c| f64::from(c))).collect();
+            points.iter().map(|p| p.map(f64::from)).collect();
         let n = positions.len();
         let polys: Vec<Vec<u32>> =
             polys.iter().map(|f| f.iter().map(|&v| (v % n) as u32).collect()).collect();
