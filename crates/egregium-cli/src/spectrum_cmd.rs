@@ -9,7 +9,7 @@ use clap::{Args, ValueEnum};
 use egregium_geom::robust::robust_laplacian_soup;
 use egregium_geom::{
     MassKind, RobustOptions, RobustReport, SparseMatrix, SpectrumOptions, TriangleMesh,
-    mass_matrix, spectrum,
+    full_mass_matrix, mass_matrix, spectrum,
 };
 use serde::Serialize;
 
@@ -61,6 +61,9 @@ pub enum MassArg {
     MixedVoronoi,
     /// A third of each face's area per corner.
     Barycentric,
+    /// The full (consistent) finite-element mass `∫ φ_i φ_j` (libigl's FULL): not
+    /// diagonal; eigenvalues converge from above, where the lumped ones tend to lie below.
+    Full,
 }
 
 /// What `spectrum --json` prints.
@@ -134,14 +137,15 @@ fn operator(
         LaplacianArg::Cotan => {
             let tm = TriangleMesh::from_soup(soup).map_err(named(name))?;
             let g = tm.geometry().map_err(named(name))?;
-            let kind = match args.mass {
-                MassArg::MixedVoronoi => MassKind::MixedVoronoi,
-                MassArg::Barycentric => MassKind::Barycentric,
+            let m = match args.mass {
+                MassArg::MixedVoronoi => mass_matrix(&g, MassKind::MixedVoronoi),
+                MassArg::Barycentric => mass_matrix(&g, MassKind::Barycentric),
+                MassArg::Full => full_mass_matrix(&g),
             };
             // Input vertex v is mesh vertex v (split fans get new ids after the input ones).
             Ok(Operator {
                 l: g.cotan_laplacian().clone(),
-                m: mass_matrix(&g, kind),
+                m,
                 row: (0..tm.n_input_vertices()).map(row).collect(),
                 robust: None,
             })
@@ -192,6 +196,7 @@ pub fn spectrum_cmd(args: &SpectrumArgs, out: &mut dyn Write) -> Result<()> {
         (LaplacianArg::Robust, _) => ("robust", "barycentric"),
         (LaplacianArg::Cotan, MassArg::MixedVoronoi) => ("cotan", "mixed_voronoi"),
         (LaplacianArg::Cotan, MassArg::Barycentric) => ("cotan", "barycentric"),
+        (LaplacianArg::Cotan, MassArg::Full) => ("cotan", "full"),
     };
     if args.json {
         let j = SpectrumJson {

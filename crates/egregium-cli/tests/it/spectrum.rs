@@ -52,6 +52,35 @@ fn spot_json_matches_scipy() {
 }
 
 #[test]
+fn full_mass_matches_scipy() {
+    let t = TempDir::new("spectrum-full");
+    let spot = test_data().join("spot.obj");
+    let r = egregium(
+        t.dir(),
+        [
+            "spectrum".as_ref(),
+            spot.as_os_str(),
+            "--k".as_ref(),
+            "4".as_ref(),
+            "--mass".as_ref(),
+            "full".as_ref(),
+            "--json".as_ref(),
+        ],
+    )
+    .success();
+    let j = r.json();
+    assert_eq!(j["mass"], "full");
+    let v = eigenvalues(&j);
+    // scipy eigsh on libigl's cotmatrix and FULL massmatrix
+    // (tests/data/reference/geom/full_mass_eigs_spot.csv).
+    let scipy = [1.592671072087315, 4.647476141672689, 6.753421539556347];
+    assert!(v[0].abs() < 1e-9);
+    for (a, b) in v[1..].iter().zip(scipy) {
+        assert!((a - b).abs() <= 1e-6 * b, "{a} vs {b}");
+    }
+}
+
+#[test]
 fn eigenvectors_csv_per_input_vertex_with_nan_for_strays() {
     let t = TempDir::new("spectrum-csv");
     t.write("sq.obj", SQUARE_WITH_STRAY_OBJ);

@@ -8,7 +8,7 @@ use egregium_core::PolygonSoup;
 use egregium_geom::robust::robust_laplacian_soup;
 use egregium_geom::{
     Error, MassKind, Multiplicities, RobustOptions, SparseMatrix, Spectrum, SpectrumOptions,
-    TriangleMesh, mass_matrix, spectrum,
+    TriangleMesh, full_mass_matrix, mass_matrix, spectrum,
 };
 use serde_json::Value;
 
@@ -237,6 +237,53 @@ fn every_component_has_its_zero_eigenvalue() {
     );
     // The unreferenced vertex is in no eigenvector.
     assert!(s.vectors.iter().all(|x| x[2 * n0 as usize] == 0.0));
+}
+
+/// With the full (consistent) mass matrix: scipy's `eigsh` on libigl's L and FULL mass
+/// (`tests/data/reference/geom/full_mass_eigs_<mesh>.csv`), eigenvectors M-orthonormal; on
+/// unit icospheres the eigenvalues lie above l(l+1) (the Rayleigh–Ritz bound of
+/// conforming elements, up to the polyhedron's own geometry error) and converge at second
+/// order.
+#[test]
+fn full_mass_spectra_match_scipy_and_converge() {
+    let full = |soup: &PolygonSoup| {
+        let tm = TriangleMesh::from_soup(soup).unwrap();
+        let g = tm.geometry().unwrap();
+        (g.cotan_laplacian().clone(), full_mass_matrix(&g))
+    };
+    for name in ["spot.obj", "fertility.off"] {
+        let soup = read(&egregium_testkit::data(name));
+        let (l, m) = full(&soup);
+        let s = spectrum(&l, &m, 10, &SpectrumOptions::default()).unwrap();
+        for (i, xi) in s.vectors.iter().enumerate() {
+            let mx = m.matvec(xi);
+            for (j, xj) in s.vectors.iter().enumerate() {
+                let g: f64 = xj.iter().zip(&mx).map(|(a, b)| a * b).sum();
+                let want = if i == j { 1.0 } else { 0.0 };
+                assert!((g - want).abs() < 1e-9, "{name}: Φᵀ M Φ [{i}][{j}] = {g}");
+            }
+        }
+        let stem = name.rsplit_once('.').unwrap().0;
+        let scipy: Vec<f64> = crate::reference_rows(&format!("full_mass_eigs_{stem}.csv"))
+            .iter()
+            .map(|r| r[0])
+            .collect();
+        assert_spectra_match(name, &s.values, &scipy);
+    }
+    let exact = [0.0, 2.0, 2.0, 2.0, 6.0, 6.0, 6.0, 6.0, 6.0];
+    let mut errors = Vec::new();
+    for level in 2..=4 {
+        let (l, m) = full(&egregium_testkit::icosphere(level, 1.0));
+        let s = spectrum(&l, &m, 9, &SpectrumOptions::default()).unwrap();
+        assert!(
+            s.values[1..].iter().zip(&exact[1..]).all(|(a, b)| a > b),
+            "{:?}",
+            s.values
+        );
+        errors.push(max_error(&s.values, &exact));
+    }
+    eprintln!("full mass, icosphere levels 2–4: max relative errors {errors:?}");
+    assert_second_order(&errors);
 }
 
 #[test]
