@@ -1,7 +1,7 @@
 //! Benchmarks of egregium-geom at three sizes (icospheres of 20·4^k triangles, k = 4, 6, 7:
 //! 5 k, 82 k and 328 k faces) and on `../shared/meshes/igea_loop1.ply` (1.07 M faces) when
 //! present: the cotangent Laplacian + mixed Voronoi mass (the comparison with libigl's
-//! `cotmatrix` + `massmatrix`), the full mass matrix, vertex normals, all curvature scalars, principal curvatures,
+//! `cotmatrix` + `massmatrix`), the full mass matrix, harmonic interpolation, vertex normals, all curvature scalars, principal curvatures,
 //! everything `soup_curvatures` computes, corner normals, gradient and divergence, and the heat-method geodesic precomputation and
 //! query (and Dijkstra on igea_loop1). Each iteration
 //! starts from a fresh `Geometry` (empty caches) over an already built half-edge mesh;
@@ -13,7 +13,7 @@ use divan::Bencher;
 use egregium_core::{PolygonSoup, VertexId};
 use egregium_geom::{
     Geometry, HeatGeodesics, HeatOptions, MassKind, NormalWeighting, TriangleMesh, corner_normals,
-    curvatures, divergence, face_gradients, full_mass_matrix, graph_distances,
+    curvatures, divergence, face_gradients, full_mass_matrix, graph_distances, harmonic,
     principal_curvatures, soup_curvatures,
 };
 
@@ -82,6 +82,23 @@ fn principal(bencher: Bencher, level: u32) {
 fn igea_loop1_laplacian_and_mass(bencher: Bencher) {
     let Some((_, tm)) = igea() else { return };
     bencher.bench_local(|| lm(tm));
+}
+
+/// Harmonic (k = 1) and biharmonic (k = 2) interpolation on igea_loop1 with every 97th
+/// vertex fixed (to its x coordinate), from a fresh `Geometry`: the comparison with libigl's
+/// `harmonic(V, F, b, bc, k)`.
+#[divan::bench(args = [1, 2], sample_count = 3, sample_size = 1)]
+fn igea_loop1_harmonic(bencher: Bencher, k: u32) {
+    let Some((_, tm)) = igea() else { return };
+    let fixed: Vec<VertexId> = (0..tm.positions.len() as u32)
+        .step_by(97)
+        .map(VertexId)
+        .collect();
+    let values: Vec<f64> = fixed.iter().map(|v| tm.positions[v.idx()][0]).collect();
+    bencher.bench_local(|| {
+        let g = Geometry::new(&tm.mesh, &tm.positions).unwrap();
+        harmonic(&g, &fixed, &values, k).unwrap().len()
+    });
 }
 
 /// The full finite-element mass matrix from a fresh `Geometry`: the comparison with libigl's

@@ -91,6 +91,13 @@ pub enum Error {
         /// The size of the other.
         found: usize,
     },
+    /// A k-harmonic problem that cannot be set up or solved (see
+    /// [`Harmonic`](crate::harmonic::Harmonic)).
+    #[error("harmonic: {reason}")]
+    HarmonicInput {
+        /// What is wrong, naming the vertex or the value.
+        reason: String,
+    },
     /// A crease angle outside `[0, π]` radians, or NaN (see
     /// [`corner_normals`](crate::corner_normals::corner_normals)).
     #[error("crease angle {value} is not in [0, π] radians")]

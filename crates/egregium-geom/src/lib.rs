@@ -2,7 +2,7 @@
 //! [`Geometry`] cache, vertex and corner normals, Laplace–Beltrami operators (cotangent, uniform and
 //! the robust intrinsic Delaunay Laplacian of Sharp and Crane), curvatures (mean, Gaussian,
 //! principal with directions and point classes), gradient and divergence of
-//! piecewise-linear fields, the sparse [`Cholesky`] factorization, the
+//! piecewise-linear fields, k-harmonic interpolation, the sparse [`Cholesky`] factorization, the
 //! Laplace [`spectrum()`] and geodesic distances (the heat method and edge-graph Dijkstra).
 //!
 //! Conventions (pinned in DESIGN.md): `L` is the positive semi-definite cotangent matrix,
@@ -38,6 +38,7 @@ pub mod factor;
 pub mod geodesic;
 pub mod geometry;
 pub mod gradient;
+pub mod harmonic;
 pub mod laplacian;
 pub mod normals;
 pub mod principal;
@@ -57,6 +58,7 @@ pub use geodesic::{
 };
 pub use geometry::{Geometry, TriangleMesh, mesh_positions};
 pub use gradient::{divergence, face_gradients};
+pub use harmonic::{Harmonic, MAX_HARMONIC_ORDER, harmonic};
 pub use laplacian::{
     MassKind, cotan_laplacian, full_mass_matrix, mass_matrix, uniform_laplacian, vertex_areas,
 };

@@ -306,11 +306,107 @@ impl SparseMatrix {
     pub fn into_csr(self) -> (Vec<usize>, Vec<u32>, Vec<f64>) {
         (self.row_ptr, self.col, self.val)
     }
+
+    /// This matrix with the rows and columns of the `fixed` vertices replaced by those of
+    /// the identity (their equations become `x_v = b_v`, decoupled from the rest; a
+    /// symmetric matrix stays symmetric). A fixed row holds only its diagonal 1; free rows
+    /// keep their pattern, with zeros in the fixed columns.
+    pub(crate) fn with_identity_rows(&self, fixed: &[bool]) -> SparseMatrix {
+        let n = self.n;
+        let mut row_ptr = Vec::with_capacity(n + 1);
+        let mut col = Vec::with_capacity(self.nnz() + 1);
+        let mut val = Vec::with_capacity(self.nnz() + 1);
+        row_ptr.push(0);
+        for i in 0..n {
+            let (c, v) = self.row(i);
+            if fixed[i] {
+                col.push(i as u32);
+                val.push(1.0);
+            } else {
+                for (&j, &x) in c.iter().zip(v) {
+                    col.push(j);
+                    val.push(if fixed[j as usize] { 0.0 } else { x });
+                }
+            }
+            row_ptr.push(col.len());
+        }
+        Self::from_parts_unchecked(n, row_ptr, col, val)
+    }
+
+    /// `self · diag(d) · other`, each entry summed in ascending inner index as `d_k (a_ik
+    /// b_kj)`, so that `L D L` of a symmetric `L` is exactly symmetric. Gustavson's row by
+    /// row product with a dense accumulator; the pattern is the two-step neighbourhood.
+    pub(crate) fn scaled_product(&self, d: &[f64], other: &SparseMatrix) -> SparseMatrix {
+        let n = self.n;
+        let mut acc = vec![0.0; n];
+        let mut seen = vec![u32::MAX; n];
+        let mut cols: Vec<u32> = Vec::new();
+        let mut row_ptr = Vec::with_capacity(n + 1);
+        let (mut col, mut val) = (Vec::new(), Vec::new());
+        row_ptr.push(0);
+        for i in 0..n {
+            cols.clear();
+            let (ci, vi) = self.row(i);
+            for (&k, &a) in ci.iter().zip(vi) {
+                let (ck, vk) = other.row(k as usize);
+                for (&j, &b) in ck.iter().zip(vk) {
+                    if seen[j as usize] != i as u32 {
+                        seen[j as usize] = i as u32;
+                        acc[j as usize] = 0.0;
+                        cols.push(j);
+                    }
+                    acc[j as usize] += d[k as usize] * (a * b);
+                }
+            }
+            cols.sort_unstable();
+            for &j in &cols {
+                col.push(j);
+                val.push(acc[j as usize]);
+            }
+            row_ptr.push(col.len());
+        }
+        Self::from_parts_unchecked(n, row_ptr, col, val)
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn identity_rows_decouple_fixed_vertices() {
+        let a = SparseMatrix::from_csr(
+            2,
+            vec![0, 2, 4],
+            vec![0, 1, 0, 1],
+            vec![1.0, -1.0, -1.0, 1.0],
+        )
+        .unwrap();
+        let b = a.with_identity_rows(&[true, false]);
+        assert_eq!(b.to_triplets(), [(0, 0, 1.0), (1, 0, 0.0), (1, 1, 1.0)]);
+    }
+
+    #[test]
+    fn scaled_product_of_a_path_laplacian() {
+        // L = [[1, -1, 0], [-1, 2, -1], [0, -1, 1]], D = diag(1, 2, 4):
+        // L D L = [[3, -5, 2], [-5, 13, -8], [2, -8, 6]].
+        let l = SparseMatrix::from_csr(
+            3,
+            vec![0, 2, 5, 7],
+            vec![0, 1, 0, 1, 2, 1, 2],
+            vec![1.0, -1.0, -1.0, 2.0, -1.0, -1.0, 1.0],
+        )
+        .unwrap();
+        let q = l.scaled_product(&[1.0, 2.0, 4.0], &l);
+        let want = [[3.0, -5.0, 2.0], [-5.0, 13.0, -8.0], [2.0, -8.0, 6.0]];
+        for (i, row) in want.iter().enumerate() {
+            for (j, &w) in row.iter().enumerate() {
+                assert_eq!(q.get(i, j), w, "({i}, {j})");
+            }
+        }
+        assert_eq!(q.nnz(), 9);
+        assert_eq!(q.max_asymmetry(), 0.0);
+    }
 
     #[test]
     fn checked_construction_and_products() {

@@ -240,7 +240,7 @@ impl HeatGeodesics {
             .map(|v| ops.mass[v] > 0.0 || ops.laplacian.row(v).1.iter().any(|&x| x != 0.0))
             .collect();
         let free_rows: Vec<bool> = in_face.iter().map(|&f| !f).collect();
-        let heat = Cholesky::new(&identity_rows(&heat_op, &free_rows))?;
+        let heat = Cholesky::new(&heat_op.with_identity_rows(&free_rows))?;
         let has_boundary = ops.boundary.iter().any(|&b| b);
         let boundary_mode = if has_boundary {
             opts.boundary
@@ -250,11 +250,16 @@ impl HeatGeodesics {
         let dirichlet_fixed: Vec<bool> = (0..n).map(|v| free_rows[v] || ops.boundary[v]).collect();
         let heat_dirichlet = match boundary_mode {
             HeatBoundary::Neumann => None,
-            _ => Some(Cholesky::new(&identity_rows(&heat_op, &dirichlet_fixed))?),
+            _ => Some(Cholesky::new(
+                &heat_op.with_identity_rows(&dirichlet_fixed),
+            )?),
         };
         let poisson = if opts.poisson_shift > 0.0 {
             let shift = SparseMatrix::from_diagonal(&vec![opts.poisson_shift; n]);
-            let shifted = identity_rows(&ops.laplacian.add_scaled(1.0, &shift), &free_rows);
+            let shifted = ops
+                .laplacian
+                .add_scaled(1.0, &shift)
+                .with_identity_rows(&free_rows);
             Cholesky::new(&shifted).map_err(|_| Error::HeatInput {
                 reason: format!(
                     "Poisson shift {} is too small for this mesh: L + s I is not definite in \
@@ -267,7 +272,7 @@ impl HeatGeodesics {
             for &p in &pins {
                 pinned[p as usize] = true;
             }
-            Cholesky::new(&identity_rows(ops.laplacian, &pinned))?
+            Cholesky::new(&ops.laplacian.with_identity_rows(&pinned))?
         };
         Ok(Self {
             grads: ops.lengths.iter().map(hat_gradients).collect(),
@@ -507,31 +512,6 @@ fn hat_gradients(l: &[f64; 3]) -> [[f64; 2]; 3] {
     g
 }
 
-/// `a` with the rows and columns of the `fixed` vertices replaced by those of the identity
-/// (their equations become `x_v = b_v`, decoupled from the rest); the pattern is kept, a
-/// missing diagonal entry of a fixed row is inserted.
-fn identity_rows(a: &SparseMatrix, fixed: &[bool]) -> SparseMatrix {
-    let n = a.n();
-    let mut row_ptr = Vec::with_capacity(n + 1);
-    let mut col = Vec::with_capacity(a.nnz() + 1);
-    let mut val = Vec::with_capacity(a.nnz() + 1);
-    row_ptr.push(0);
-    for i in 0..n {
-        let (c, v) = a.row(i);
-        if fixed[i] {
-            col.push(i as u32);
-            val.push(1.0);
-        } else {
-            for (&j, &x) in c.iter().zip(v) {
-                col.push(j);
-                val.push(if fixed[j as usize] { 0.0 } else { x });
-            }
-        }
-        row_ptr.push(col.len());
-    }
-    SparseMatrix::from_parts_unchecked(n, row_ptr, col, val)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -550,18 +530,5 @@ mod tests {
         assert_eq!(hat_gradients(&[1.0, 5.0, 1.0]), [[0.0; 2]; 3]);
         assert_eq!(hat_gradients(&[0.0, 0.0, 0.0]), [[0.0; 2]; 3]);
         assert!((heron(3.0, 4.0, 5.0) - 6.0).abs() < 1e-14);
-    }
-
-    #[test]
-    fn identity_rows_decouple_fixed_vertices() {
-        let a = SparseMatrix::from_csr(
-            2,
-            vec![0, 2, 4],
-            vec![0, 1, 0, 1],
-            vec![1.0, -1.0, -1.0, 1.0],
-        )
-        .unwrap();
-        let b = identity_rows(&a, &[true, false]);
-        assert_eq!(b.to_triplets(), [(0, 0, 1.0), (1, 0, 0.0), (1, 1, 1.0)]);
     }
 }

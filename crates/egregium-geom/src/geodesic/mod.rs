@@ -9,6 +9,7 @@
 //! more than once.
 
 mod components;
+pub(crate) use components::matrix_components;
 mod graph;
 mod heat;
 mod soup;

@@ -6,6 +6,7 @@ mod bad;
 mod corner_normals;
 mod geodesic;
 mod gradient;
+mod harmonic;
 mod identities;
 mod peers;
 mod principal;
