@@ -46,13 +46,26 @@ fn polygon_normal(p: &[[f64; 3]], poly: &[u32]) -> Option<([f64; 3], f64)> {
     Some(([s[0] / n, s[1] / n, s[2] / n], 0.5 * n))
 }
 
-/// The interior angle of polygon `poly` at its corner `k`.
-fn corner_angle(p: &[[f64; 3]], poly: &[u32], k: usize) -> f64 {
+/// The interior angle of polygon `poly` at its corner `k`, in `[0, 2π)`: for a polygon of
+/// more than three corners, measured counter-clockwise about its unit normal `n` (so a
+/// reflex corner of a non-convex polygon gets its angle above π, not the `2π −` that angle
+/// between the edge vectors); for a triangle the angle between the edges (`≤ π`, the value
+/// [`Geometry::corner_angles`](crate::Geometry::corner_angles) gives).
+fn corner_angle(p: &[[f64; 3]], poly: &[u32], k: usize, n: [f64; 3]) -> f64 {
     let d = poly.len();
     let v = p[poly[k] as usize];
     let a = sub(p[poly[(k + d - 1) % d] as usize], v);
     let b = sub(p[poly[(k + 1) % d] as usize], v);
-    norm(cross(a, b)).atan2(dot(a, b))
+    if d == 3 {
+        return norm(cross(a, b)).atan2(dot(a, b));
+    }
+    // Counter-clockwise about n, the turn from the next edge to the previous one.
+    let t = dot(cross(b, a), n).atan2(dot(a, b));
+    if t < 0.0 {
+        t + std::f64::consts::TAU
+    } else {
+        t
+    }
 }
 
 /// Per-corner normals with the crease angle `crease` (radians, in `[0, π]`): corner `c` of
@@ -71,7 +84,9 @@ fn corner_angle(p: &[[f64; 3]], poly: &[u32], k: usize) -> f64 {
 /// sum. Polygons with fewer than three corners are degenerate.
 ///
 /// Cost: one pass over the polygons, a counting sort of the corners by vertex, and for each
-/// corner a pass over the corners at its vertex (`O(Σ_v deg(v)²)`).
+/// corner a pass over the corners at its vertex; at a vertex of more than 48 corners, a
+/// k-d tree of its normals instead (about `deg log deg`, where the pass would be `deg²`: a
+/// cone of 80 000 sides took 12 s), whose sums equal the pass's up to rounding.
 ///
 /// # Errors
 /// [`Error::Mesh`] for a structurally invalid soup, [`Error::NonFinitePosition`] or
@@ -123,6 +138,7 @@ pub fn corner_normals(
     // Per corner at the current vertex: its face's unit normal (zero if degenerate) and
     // that normal times the corner's weight (zero if degenerate).
     let mut fan: Vec<([f64; 3], [f64; 3])> = Vec::new();
+    let mut tree = CapTree::default();
     for v in 0..soup.n_vertices() {
         let cs = &around[start[v] as usize..start[v + 1] as usize];
         fan.clear();
@@ -139,22 +155,45 @@ pub fn corner_normals(
                 NormalWeighting::Area => area,
                 NormalWeighting::Angle => {
                     let first = soup.offsets[f];
-                    corner_angle(p, soup.polygon(f), (c - first) as usize)
+                    corner_angle(p, soup.polygon(f), (c - first) as usize, n)
                 }
             };
             (n, [w * n[0], w * n[1], w * n[2]])
         }));
+        // A high-valence vertex (a cone's apex, a fan-triangulated disc) would cost
+        // `deg²`: sum over a tree of its normals instead (the same faces counted, summed in
+        // another order, so equal up to rounding).
+        if fan.len() > CapTree::MIN_FAN {
+            tree.build(&fan);
+        }
         for (i, &c) in cs.iter().enumerate() {
             let own = fan[i].0;
             // A degenerate face (zero normal) takes every face at the vertex; the corner's
             // own face always counts (dot(N, N) may round below 1).
             let smooth = own == [0.0; 3];
-            let mut s = [0.0; 3];
-            for (j, (n, wn)) in fan.iter().enumerate() {
-                if j == i || smooth || dot(own, *n) >= cos_crease {
-                    s = [s[0] + wn[0], s[1] + wn[1], s[2] + wn[2]];
+            let s = if fan.len() > CapTree::MIN_FAN {
+                let mut s = tree.cap_sum(
+                    &fan,
+                    own,
+                    if smooth {
+                        f64::NEG_INFINITY
+                    } else {
+                        cos_crease
+                    },
+                );
+                if !smooth && dot(own, own) < cos_crease {
+                    s = add(s, fan[i].1);
                 }
-            }
+                s
+            } else {
+                let mut s = [0.0; 3];
+                for (j, (n, wn)) in fan.iter().enumerate() {
+                    if j == i || smooth || dot(own, *n) >= cos_crease {
+                        s = add(s, *wn);
+                    }
+                }
+                s
+            };
             let len = norm(s);
             if len > 0.0 && len.is_finite() {
                 normals[c as usize] = [s[0] / len, s[1] / len, s[2] / len];
@@ -184,4 +223,122 @@ fn corners_by_vertex(soup: &PolygonSoup) -> (Vec<u32>, Vec<u32>) {
         fill[v as usize] += 1;
     }
     (start, around)
+}
+
+fn add(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+
+/// A k-d tree over the unit normals of one vertex's fan, each node holding the bounding box
+/// of its normals and the sum of their weighted normals, for the sums over a spherical cap
+/// `{n : c · n ≥ cos}` in about `O(log deg)` nodes instead of `deg` terms. A node whose box
+/// lies inside the cap adds its sum; one outside is skipped; the others are opened. The box
+/// bounds are computed with the same operations as `dot(c, n)` (products then sums, in the
+/// same order; rounding is monotone), so a box is inside (outside) only if every normal's
+/// own test says so: the faces counted are exactly those of the direct loop.
+#[derive(Default)]
+struct CapTree {
+    /// Fan entries, permuted so that every node's are contiguous.
+    order: Vec<u32>,
+    nodes: Vec<CapNode>,
+    /// The nodes still to visit in [`cap_sum`](Self::cap_sum), kept between calls.
+    stack: Vec<u32>,
+}
+
+struct CapNode {
+    /// `order[lo..hi]` are this node's entries.
+    lo: u32,
+    hi: u32,
+    min: [f64; 3],
+    max: [f64; 3],
+    /// Σ of the entries' weighted normals.
+    sum: [f64; 3],
+    /// Index of the first child (the second follows its subtree); 0 for a leaf.
+    left: u32,
+    right: u32,
+}
+
+impl CapTree {
+    /// Fans up to this size are summed directly (they are most vertices of most meshes,
+    /// and their sums are then bit-identical to libigl's).
+    const MIN_FAN: usize = 48;
+    const LEAF: usize = 8;
+
+    fn build(&mut self, fan: &[([f64; 3], [f64; 3])]) {
+        self.order.clear();
+        self.order.extend(0..fan.len() as u32);
+        self.nodes.clear();
+        self.node(fan, 0, fan.len());
+    }
+
+    /// Builds the node over `order[lo..hi]` and its subtree; returns its index.
+    fn node(&mut self, fan: &[([f64; 3], [f64; 3])], lo: usize, hi: usize) -> u32 {
+        let (mut min, mut max, mut sum) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3], [0.0; 3]);
+        for &j in &self.order[lo..hi] {
+            let (n, wn) = fan[j as usize];
+            for k in 0..3 {
+                min[k] = min[k].min(n[k]);
+                max[k] = max[k].max(n[k]);
+            }
+            sum = add(sum, wn);
+        }
+        let id = self.nodes.len() as u32;
+        self.nodes.push(CapNode {
+            lo: lo as u32,
+            hi: hi as u32,
+            min,
+            max,
+            sum,
+            left: 0,
+            right: 0,
+        });
+        if hi - lo > Self::LEAF {
+            let axis = (0..3)
+                .max_by(|&a, &b| (max[a] - min[a]).total_cmp(&(max[b] - min[b])))
+                .unwrap_or(0);
+            let mid = lo + (hi - lo) / 2;
+            self.order[lo..hi].select_nth_unstable_by(mid - lo, |&a, &b| {
+                fan[a as usize].0[axis].total_cmp(&fan[b as usize].0[axis])
+            });
+            let left = self.node(fan, lo, mid);
+            let right = self.node(fan, mid, hi);
+            let node = &mut self.nodes[id as usize];
+            (node.left, node.right) = (left, right);
+        }
+        id
+    }
+
+    /// `Σ wn` over the fan entries with `dot(c, n) ≥ cos`.
+    fn cap_sum(&mut self, fan: &[([f64; 3], [f64; 3])], c: [f64; 3], cos: f64) -> [f64; 3] {
+        let mut s = [0.0; 3];
+        self.stack.clear();
+        self.stack.push(0);
+        while let Some(id) = self.stack.pop() {
+            let node = &self.nodes[id as usize];
+            let (mut lo, mut hi) = (0.0, 0.0);
+            for (k, ck) in c.iter().enumerate() {
+                let (a, b) = (ck * node.min[k], ck * node.max[k]);
+                lo += a.min(b);
+                hi += a.max(b);
+            }
+            if hi < cos {
+                continue;
+            }
+            if lo >= cos {
+                s = add(s, node.sum);
+            } else if node.left == 0 {
+                for &j in &self.order[node.lo as usize..node.hi as usize] {
+                    let (n, wn) = fan[j as usize];
+                    if dot(c, n) >= cos {
+                        s = add(s, wn);
+                    }
+                }
+            } else {
+                let (l, r) = (node.left, node.right);
+                self.stack.push(r);
+                self.stack.push(l);
+            }
+        }
+        s
+    }
 }

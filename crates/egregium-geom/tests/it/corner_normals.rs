@@ -49,8 +49,9 @@ fn corner_normals_match_libigl() {
                 let want = [x[1 + 3 * k], x[2 + 3 * k], x[3 + 3 * k]];
                 let d = dist(cn.normals[c], want);
                 worst = worst.max(d);
+                // Bit-identical (measured; the README says so): same sums in the same order.
                 assert!(
-                    d <= 1e-12,
+                    d == 0.0,
                     "{mesh}: corner {c}: {:?} vs libigl {want:?}",
                     cn.normals[c]
                 );
@@ -170,6 +171,118 @@ fn nonmanifold_meshes_have_corner_normals() {
             cn.undefined.len()
         );
     }
+}
+
+/// A cone of `n` sides: apex 0 at height `h`, rim vertices 1..=n on the unit circle.
+fn cone(n: usize, h: f64) -> PolygonSoup {
+    let mut p = vec![[0.0, 0.0, h]];
+    for k in 0..n {
+        let a = k as f64 / n as f64 * std::f64::consts::TAU;
+        p.push([a.cos(), a.sin(), 0.0]);
+    }
+    let t: Vec<[u32; 3]> = (0..n)
+        .map(|k| [0, 1 + k as u32, 1 + ((k + 1) % n) as u32])
+        .collect();
+    PolygonSoup::from_triangles(p, &t)
+}
+
+/// The apex of a many-sided cone (every face at it, with distinct normals): each apex corner
+/// sums the faces within the crease angle, as the direct definition does, and the whole
+/// takes milliseconds (the direct pass over the fan for every corner took 12 s at 80 000
+/// sides: `deg²`).
+#[test]
+fn a_high_valence_vertex_is_summed_in_a_tree() {
+    for (n, crease) in [(49, 0.5), (500, 0.3), (4000, 0.05), (4000, PI), (4000, 0.0)] {
+        let soup = cone(n, 0.7);
+        for w in WEIGHTINGS {
+            let cn = corner_normals(&soup, w, crease).unwrap();
+            all_defined("cone", &cn);
+            // The direct definition at the apex (corner 3f of face f).
+            let fnorm: Vec<([f64; 3], f64)> = soup
+                .polygons()
+                .map(|f| {
+                    let q = f
+                        .iter()
+                        .map(|&v| soup.positions[v as usize])
+                        .collect::<Vec<_>>();
+                    let (a, b) = (
+                        [0, 1, 2].map(|k| q[1][k] - q[0][k]),
+                        [0, 1, 2].map(|k| q[2][k] - q[0][k]),
+                    );
+                    let x = [
+                        a[1] * b[2] - a[2] * b[1],
+                        a[2] * b[0] - a[0] * b[2],
+                        a[0] * b[1] - a[1] * b[0],
+                    ];
+                    let len = (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]).sqrt();
+                    let angle = len.atan2(a[0] * b[0] + a[1] * b[1] + a[2] * b[2]);
+                    let weight = match w {
+                        NormalWeighting::Uniform => 1.0,
+                        NormalWeighting::Area => 0.5 * len,
+                        NormalWeighting::Angle => angle,
+                    };
+                    (x.map(|c| c / len), weight)
+                })
+                .collect();
+            let cos = if crease == PI {
+                f64::NEG_INFINITY
+            } else {
+                crease.cos()
+            };
+            for (f, &(nf, _)) in fnorm.iter().enumerate().step_by(7) {
+                let mut s = [0.0; 3];
+                for (g, &(ng, wg)) in fnorm.iter().enumerate() {
+                    let d = nf[0] * ng[0] + nf[1] * ng[1] + nf[2] * ng[2];
+                    if f == g || d >= cos {
+                        (0..3).for_each(|k| s[k] += wg * ng[k]);
+                    }
+                }
+                let len = (s[0] * s[0] + s[1] * s[1] + s[2] * s[2]).sqrt();
+                let want = s.map(|c| c / len);
+                // Summed in another order: a few rounding errors of a unit vector.
+                let d = dist(cn.normals[3 * f], want);
+                assert!(
+                    d <= 1e-14,
+                    "{n} sides, crease {crease}, {w:?}, face {f}: {d:e}"
+                );
+            }
+        }
+    }
+    let soup = cone(200_000, 0.7);
+    let t = std::time::Instant::now();
+    let cn = corner_normals(&soup, NormalWeighting::Area, 0.3).unwrap();
+    all_defined("cone", &cn);
+    // Measured ≈ 0.1 s; the direct pass would take minutes.
+    assert!(t.elapsed().as_secs_f64() < 10.0, "{:?}", t.elapsed());
+}
+
+/// Angle weighting on a non-convex polygon: the reflex corner of an L-shaped hexagon weighs
+/// its interior angle 3π/2, not the π/2 between its edge vectors.
+#[test]
+fn reflex_corners_weigh_their_interior_angle() {
+    let p = vec![
+        [0.0, 0.0, 0.0],
+        [2.0, 0.0, 0.0],
+        [2.0, 1.0, 0.0],
+        [1.0, 1.0, 0.0],
+        [1.0, 2.0, 0.0],
+        [0.0, 2.0, 0.0],
+        [1.0, 1.0, -1.0],
+    ];
+    // The L (normal +z) and a vertical triangle at its reflex corner 3 (normal +x).
+    let soup = PolygonSoup::from_polygons(p, &[vec![0, 1, 2, 3, 4, 5], vec![3, 6, 4]]);
+    let cn = corner_normals(&soup, NormalWeighting::Angle, PI).unwrap();
+    // At vertex 3: 3π/2 · z + (π/2) · x (the triangle is right-angled at 3); the angle
+    // between the edge vectors would give π/2 · z, the normal (x + z)/√2.
+    let (a, b) = (PI / 2.0, 1.5 * PI);
+    let len = (a * a + b * b).sqrt();
+    let want = [a / len, 0.0, b / len];
+    assert!(
+        dist(cn.normals[3], want) < 1e-15,
+        "{:?} vs {want:?}",
+        cn.normals[3]
+    );
+    assert!(dist(cn.normals[6], want) < 1e-15, "{:?}", cn.normals[6]);
 }
 
 #[test]
