@@ -68,6 +68,11 @@ fn scaled_hat_gradients<'g>(
 ///
 /// Cost: one pass over the faces (and the face normals, computed once per [`Geometry`]).
 ///
+/// `u` is indexed by mesh vertex: on a mesh whose non-manifold vertices were split, the
+/// copies come after the input vertices ([`TriangleMesh::n_input_vertices`](crate::TriangleMesh::n_input_vertices)),
+/// so a field per input vertex must be extended to them
+/// ([`SurfaceMesh::vertex_origin`](egregium_core::SurfaceMesh::vertex_origin)).
+///
 /// # Errors
 /// [`Error::FieldSize`] if `u` does not hold one value per mesh vertex.
 pub fn face_gradients(geom: &Geometry<'_>, u: &[f64]) -> Result<Vec<[f64; 3]>, Error> {
@@ -90,7 +95,7 @@ pub fn face_gradients(geom: &Geometry<'_>, u: &[f64]) -> Result<Vec<[f64; 3]>, E
 /// face of [`Geometry::triangles`]: `(div X)_i = −Σ_{f ∋ i} A_f ∇φ_i · X_f` (see the module
 /// docs). `divergence(geom, &face_gradients(geom, u)?)` equals `−L u` for the cotangent
 /// Laplacian `L` to rounding; the values sum to zero. Only the component of `X_f` in the
-/// face's plane matters; degenerate faces and isolated vertices contribute and get 0. Divide
+/// face's plane matters; degenerate faces contribute nothing and isolated vertices get 0. Divide
 /// by a vertex area ([`Geometry::vertex_areas`]) for a pointwise divergence.
 ///
 /// Cost: one pass over the faces.

@@ -57,8 +57,9 @@ fn gradient_of_a_linear_function_is_its_tangential_part() {
             "{name}: worst |∇u − a_t| = {:.1e} |a|",
             worst / dot(a, a).sqrt()
         );
-        // Measured: at most 7.8e-13 (bunny), 5.8e-13 on adis16480's needles.
-        assert!(worst <= 1e-11 * dot(a, a).sqrt(), "{name}: {worst:e}");
+        // Measured: at most 5.1e-14 on tests/data, 7.8e-13 (bunny), 5.8e-13 on adis16480's
+        // needles: 2.5× the worst.
+        assert!(worst <= 2e-12 * dot(a, a).sqrt(), "{name}: {worst:e}");
     }
 }
 
@@ -129,8 +130,9 @@ fn gradients_match_libigl() {
                 .max(1.0 / d);
             for c in 0..3 {
                 worst = worst.max((grad[f][c] - x[1 + c]).abs() / scale);
+                // Measured: 4.4e-14 (fertility), 1.7e-14 (spot).
                 assert!(
-                    (grad[f][c] - x[1 + c]).abs() <= 1e-12 * scale,
+                    (grad[f][c] - x[1 + c]).abs() <= 2e-13 * scale,
                     "{mesh}: face {f}: {:?} vs libigl {:?}",
                     grad[f],
                     &x[1..]
