@@ -306,10 +306,33 @@ fn full_mass_matrix_identities_and_libigl() {
         for (r, a) in rows.iter().zip(g.vertex_areas(MassKind::Barycentric)) {
             assert!((r - a).abs() <= 1e-14 * a.max(1e-300), "{name}: {r} vs {a}");
         }
+        // Positive definite, with the bound of the element matrices: each face's is
+        // A/12 [[2,1,1],[1,2,1],[1,1,2]] with eigenvalues A/12 · (4, 1, 1), so
+        // uᵀ M u ≥ Σ_f A_f/12 Σ_{i∈f} u_i² = ¼ Σ_i a_i u_i² (a_i the barycentric area); a
+        // mass with a wrong split between diagonal and off-diagonal fails it on some `u`
+        // (the alternating vectors below).
+        let bary = g.vertex_areas(MassKind::Barycentric);
         let mut rng = Rng(11);
-        for _ in 0..5 {
-            let u: Vec<f64> = (0..mm.n()).map(|_| rng.next_f64()).collect();
-            assert!(mm.quadratic_form(&u) > 0.0, "{name}");
+        for t in 0..6 {
+            let u: Vec<f64> = (0..mm.n())
+                .map(|i| match t {
+                    0 => 1.0,
+                    1 => {
+                        if i % 2 == 0 {
+                            1.0
+                        } else {
+                            -1.0
+                        }
+                    }
+                    _ => rng.next_f64(),
+                })
+                .collect();
+            let bound: f64 = u.iter().zip(bary).map(|(x, a)| 0.25 * a * x * x).sum();
+            let q = mm.quadratic_form(&u);
+            assert!(
+                q >= bound * (1.0 - 1e-12) && q > 0.0,
+                "{name}: {q} < {bound}"
+            );
         }
     }
     for mesh in ["spot.obj", "fertility.off"] {
