@@ -1,6 +1,5 @@
 //! `egregium curvature` and `egregium normals`: thin layers over egregium-geom.
 
-use std::collections::HashMap;
 use std::fmt::Write as _;
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
@@ -524,12 +523,12 @@ fn crease_normals(args: &NormalsArgs, deg: f64, out: &mut dyn Write) -> Result<(
     if !cn.undefined.is_empty() {
         let _ = writeln!(
             io::stderr().lock(),
-            "egregium: note: {name}: {} corners have no normal (their faces are degenerate): \
-             written without one",
+            "egregium: note: {name}: {} corners have no normal (only degenerate faces at \
+             their vertex, or normals cancelling): written without one",
             cn.undefined.len()
         );
     }
-    let normals = shared_corner_values(&soup.indices, &cn.normals);
+    let normals = shared_corner_values(&soup.indices, soup.n_vertices(), &cn.normals);
     let n_values = normals.values.len();
     soup.attributes.corner_normals = Some(normals);
     // The computed normals replace any the file had per vertex.
@@ -547,31 +546,39 @@ fn crease_normals(args: &NormalsArgs, deg: f64, out: &mut dyn Write) -> Result<(
 
 /// Per-corner values as an indexed corner attribute: the corners at one vertex with
 /// bit-identical values share an entry (in order of first appearance); NaN values are left
-/// without one.
-fn shared_corner_values(indices: &[u32], normals: &[[f64; 3]]) -> CornerAttribute<[f64; 3]> {
+/// without one. `n_vertices` bounds the indices.
+fn shared_corner_values(
+    indices: &[u32],
+    n_vertices: usize,
+    normals: &[[f64; 3]],
+) -> CornerAttribute<[f64; 3]> {
+    const NONE: u32 = CornerAttribute::<[f64; 3]>::NONE;
     let mut values: Vec<[f64; 3]> = Vec::new();
-    // Per vertex, the entries made for it so far (a handful: one per smooth group).
-    let mut made: HashMap<u32, Vec<u32>> = HashMap::new();
+    // The entries made for each vertex so far (a handful: one per smooth group), as linked
+    // lists: the newest at `head[v]`, each pointing at the one before in `next`. No
+    // allocation per vertex.
+    let mut head = vec![NONE; n_vertices];
+    let mut next: Vec<u32> = Vec::new();
     let corners = indices
         .iter()
         .zip(normals)
         .map(|(&v, n)| {
             if n[0].is_nan() {
-                return CornerAttribute::<[f64; 3]>::NONE;
+                return NONE;
             }
-            let list = made.entry(v).or_default();
             let bits = n.map(f64::to_bits);
-            match list
-                .iter()
-                .find(|&&i| values[i as usize].map(f64::to_bits) == bits)
-            {
-                Some(&i) => i,
-                None => {
-                    values.push(*n);
-                    list.push(values.len() as u32 - 1);
-                    values.len() as u32 - 1
+            let mut i = head[v as usize];
+            while i != NONE {
+                if values[i as usize].map(f64::to_bits) == bits {
+                    return i;
                 }
+                i = next[i as usize];
             }
+            let new = values.len() as u32;
+            values.push(*n);
+            next.push(head[v as usize]);
+            head[v as usize] = new;
+            new
         })
         .collect();
     CornerAttribute { values, corners }

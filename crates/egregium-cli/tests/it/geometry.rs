@@ -225,6 +225,35 @@ fn crease_normals_are_obj_corners() {
     }
 }
 
+/// Corners without a normal (a collinear face alone at its vertices) are counted on stderr
+/// and written without a `vn`; the others keep theirs.
+#[test]
+fn crease_normals_of_a_degenerate_face_are_noted_and_left_out() {
+    let t = TempDir::new("normals-crease-degenerate");
+    t.write(
+        "d.obj",
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 5 5 5\nv 6 6 6\nv 7 7 7\nf 1 2 3\nf 4 5 6\n",
+    );
+    let r = egregium(
+        t.dir(),
+        ["normals", "d.obj", "-o", "c.obj", "--crease", "30"],
+    )
+    .success();
+    assert!(r.stdout.contains("6 corner normals, 3 distinct"), "{r:#?}");
+    assert!(r.stderr.contains("3 corners have no normal"), "{r:#?}");
+    let soup = egregium::io::read(t.path("c.obj")).unwrap().soup;
+    let cn = soup
+        .attributes
+        .corner_normals
+        .expect("corner normals written");
+    for c in 0..3 {
+        assert_eq!(cn.get(c).copied(), Some([0.0, 0.0, 1.0]), "corner {c}");
+    }
+    for c in 3..6 {
+        assert_eq!(cn.get(c), None, "corner {c}");
+    }
+}
+
 #[test]
 fn crease_normals_need_obj_and_an_angle_in_range() {
     let t = TempDir::new("normals-crease-bad");

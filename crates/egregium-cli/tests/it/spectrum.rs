@@ -71,12 +71,20 @@ fn full_mass_matches_scipy() {
     let j = r.json();
     assert_eq!(j["mass"], "full");
     let v = eigenvalues(&j);
-    // scipy eigsh on libigl's cotmatrix and FULL massmatrix
-    // (tests/data/reference/geom/full_mass_eigs_spot.csv).
-    let scipy = [1.592671072087315, 4.647476141672689, 6.753421539556347];
+    // scipy eigsh on libigl's cotmatrix and FULL massmatrix (the reference the geom tests
+    // read, made by make_full_mass_reference.py).
+    let csv = test_data().join("reference/geom/full_mass_eigs_spot.csv");
+    let scipy: Vec<f64> = std::fs::read_to_string(&csv)
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(|l| l.parse().unwrap())
+        .collect();
     assert!(v[0].abs() < 1e-9);
-    for (a, b) in v[1..].iter().zip(scipy) {
-        assert!((a - b).abs() <= 1e-6 * b, "{a} vs {b}");
+    assert_eq!(v.len(), 4);
+    for (a, b) in v[1..].iter().zip(&scipy[1..]) {
+        // Measured: at most 2.5e-14 relative.
+        assert!((a - b).abs() <= 1e-12 * b, "{a} vs {b}");
     }
 }
 
