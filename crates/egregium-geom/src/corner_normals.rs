@@ -71,17 +71,19 @@ fn corner_angle(p: &[[f64; 3]], poly: &[u32], k: usize, n: [f64; 3]) -> f64 {
 /// Per-corner normals with the crease angle `crease` (radians, in `[0, π]`): corner `c` of
 /// polygon `f` at vertex `v` gets the normalized sum, over the corners `c'` at `v` (of any
 /// polygon `g`, `f` included) with `N_g · N_f ≥ cos(crease)`, of `w(c') N_g`, with `w` the
-/// polygon's area, 1, or its angle at `c'` (`weighting`). `crease = π` gives every corner
-/// its vertex's normal (for a triangle mesh, [`vertex_normals`](crate::vertex_normals)
+/// polygon's area, 1, or its interior angle at `c'` (`weighting`; above π at the reflex
+/// corner of a non-convex polygon). `crease = π` gives every corner its vertex's normal (for a triangle mesh, [`vertex_normals`](crate::vertex_normals)
 /// with the same weighting); `crease = 0` gives each corner its polygon's normal (and the
 /// normals of coplanar neighbours, averaged: the same up to rounding). Polygon normals come
-/// from the fan triangles (the Newell normal of a planar polygon). Libigl's
-/// `per_corner_normals(V, F, degrees)` is `weighting = Area` (tested to 1e-12).
+/// from the fan triangles' summed area vector, which is the Newell normal of any polygon;
+/// for a non-planar one the "area" weighed is that vector's half length (the area of the
+/// polygon projected along its normal). Libigl's `per_corner_normals(V, F, degrees)` is
+/// `weighting = Area` (bit-identical on the tests' samples).
 ///
 /// A degenerate polygon (fewer than three corners, or an area vector within rounding of
-/// zero, the test [`Geometry`](crate::Geometry) applies to triangles) has no normal to compare with: its corners
-/// get their vertex's normal over all non-degenerate polygons, and it adds nothing to any
-/// sum. Polygons with fewer than three corners are degenerate.
+/// zero, the test [`Geometry`](crate::Geometry) applies to triangles) has no normal to
+/// compare with: its corners get their vertex's normal over all non-degenerate polygons,
+/// and it adds nothing to any sum.
 ///
 /// Cost: one pass over the polygons, a counting sort of the corners by vertex, and for each
 /// corner a pass over the corners at its vertex; at a vertex of more than 48 corners, a

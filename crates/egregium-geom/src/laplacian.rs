@@ -80,8 +80,10 @@ pub fn mass_matrix(geom: &Geometry<'_>, kind: MassKind) -> SparseMatrix {
 
 /// The full (consistent) finite-element mass matrix of the piecewise-linear hat functions,
 /// `M_ij = ∫ φ_i φ_j`: `A_f / 12` from each face `f` holding the edge `ij`, `M_ii = Σ_f A_f / 6`
-/// over the faces at `i` (libigl `MASSMATRIX_TYPE_FULL`). Symmetric positive definite on the
-/// vertices in faces (isolated vertices get a zero row); its rows sum to the barycentric
+/// over the faces at `i` (libigl `MASSMATRIX_TYPE_FULL`), one row per mesh vertex (split
+/// copies of non-manifold vertices included, as in the Laplacian). Symmetric positive
+/// definite on the vertices in faces of positive area (isolated vertices, and vertices
+/// whose faces all have zero area, get a zero row); its rows sum to the barycentric
 /// areas, its entries to the surface area, and `uᵀ M u = ∫ u²` exactly for a function
 /// linear on each face. Degenerate faces (see [`Geometry`]) keep their (tiny) area here, as
 /// in [`vertex_areas`]. Same pattern as the Laplacian: the diagonal and one entry per edge

@@ -75,6 +75,7 @@ fn divergence_of_the_gradient_is_minus_the_laplacian() {
         let l = g.cotan_laplacian();
         let lu = l.matvec(&u);
         // Terms of (Lu)_i are |L_ij| |u_j| ≤ |L_ij|: compare with the row's absolute sum.
+        let mut worst = 0.0f64;
         for (i, (d, x)) in div.iter().zip(&lu).enumerate() {
             let (_, vals) = l.row(i);
             let scale = vals
@@ -82,19 +83,24 @@ fn divergence_of_the_gradient_is_minus_the_laplacian() {
                 .map(|v| v.abs())
                 .sum::<f64>()
                 .max(f64::MIN_POSITIVE);
+            worst = worst.max((d + x).abs() / scale);
+            // Measured: at most 4.5e-16 (spot_quad); 4× that.
             assert!(
-                (d + x).abs() <= 1e-12 * scale,
+                (d + x).abs() <= 2e-15 * scale,
                 "{name}: vertex {i}: div ∇u = {d}, −Lu = {}",
                 -x
             );
         }
+        eprintln!("{name}: worst |div ∇u + Lu| = {worst:.1e} of the row's Σ|L_ij|");
         let x: Vec<[f64; 3]> = (0..g.triangles().len())
             .map(|_| [rng.next_f64(), rng.next_f64(), rng.next_f64()])
             .collect();
         let d = divergence(&g, &x).unwrap();
         let total: f64 = d.iter().sum();
         let size: f64 = d.iter().map(|v| v.abs()).sum();
-        assert!(total.abs() <= 1e-12 * size, "{name}: Σ div = {total}");
+        eprintln!("{name}: |Σ div| = {:.1e} of Σ|div|", total.abs() / size);
+        // Measured: at most 2.4e-17 (icosphere); 40× that, the sum's rounding growing with n.
+        assert!(total.abs() <= 1e-15 * size, "{name}: Σ div = {total}");
     }
 }
 
