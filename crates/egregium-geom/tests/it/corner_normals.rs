@@ -78,12 +78,15 @@ fn the_limits_are_vertex_and_face_normals() {
     for (name, soup) in &meshes {
         let tm = TriangleMesh::from_soup(soup).unwrap();
         let g = tm.geometry().unwrap();
+        let mut worst = [0.0f64; 2];
         for w in WEIGHTINGS {
             let cn = corner_normals(soup, w, PI).unwrap();
             let vn = tm.to_input_order(&g.vertex_normals(w).normals);
             for (c, &v) in soup.indices.iter().enumerate() {
                 let d = dist(cn.normals[c], vn[v as usize]);
-                assert!(d <= 1e-12, "{name} {w:?}: corner {c}: {d:e}");
+                worst[0] = worst[0].max(d);
+                // Measured: 3.3e-16 (1.5 ulp of a unit vector's component); 3× that.
+                assert!(d <= 1e-15, "{name} {w:?}: corner {c}: {d:e}");
             }
         }
         let cn = corner_normals(soup, NormalWeighting::Area, 0.0).unwrap();
@@ -91,8 +94,11 @@ fn the_limits_are_vertex_and_face_normals() {
         let fnorm = g.face_normals();
         for (c, n) in cn.normals.iter().enumerate() {
             let d = dist(*n, fnorm[c / 3]);
-            assert!(d <= 1e-12, "{name}: crease 0, corner {c}: {d:e}");
+            worst[1] = worst[1].max(d);
+            // Measured: 3.3e-16, as at π.
+            assert!(d <= 1e-15, "{name}: crease 0, corner {c}: {d:e}");
         }
+        eprintln!("{name}: worst at π {:.1e}, at 0 {:.1e}", worst[0], worst[1]);
     }
 }
 
@@ -192,6 +198,7 @@ fn cone(n: usize, h: f64) -> PolygonSoup {
 /// sides: `deg²`).
 #[test]
 fn a_high_valence_vertex_is_summed_in_a_tree() {
+    let mut worst = 0.0f64;
     for (n, crease) in [(49, 0.5), (500, 0.3), (4000, 0.05), (4000, PI), (4000, 0.0)] {
         let soup = cone(n, 0.7);
         for w in WEIGHTINGS {
@@ -239,15 +246,18 @@ fn a_high_valence_vertex_is_summed_in_a_tree() {
                 }
                 let len = (s[0] * s[0] + s[1] * s[1] + s[2] * s[2]).sqrt();
                 let want = s.map(|c| c / len);
-                // Summed in another order: a few rounding errors of a unit vector.
+                // Summed in another order: a few rounding errors of a unit vector (measured
+                // 1.1e-15 at 4000 sides).
                 let d = dist(cn.normals[3 * f], want);
+                worst = worst.max(d);
                 assert!(
-                    d <= 1e-14,
+                    d <= 5e-15,
                     "{n} sides, crease {crease}, {w:?}, face {f}: {d:e}"
                 );
             }
         }
     }
+    eprintln!("cone apexes: worst difference from the direct sums {worst:.1e}");
     let soup = cone(200_000, 0.7);
     let t = std::time::Instant::now();
     let cn = corner_normals(&soup, NormalWeighting::Area, 0.3).unwrap();
