@@ -60,8 +60,8 @@ fn scaled_hat_gradients<'g>(
 /// The gradient of the piecewise-linear interpolant of `u` on every face of `geom`, in face
 /// order (the faces of [`Geometry::triangles`]). Constant per face, tangent to it; `[0, 0,
 /// 0]` on degenerate faces. Equal to libigl's `grad(V, F) * u` (its rows `f`, `F + f`,
-/// `2F + f`); exact for a linear function `u = a · p`: the projection of `a` onto each
-/// face's plane.
+/// `2F + f`) on the other faces (libigl's is NaN on a degenerate one); for a linear
+/// function `u = a · p`, the projection of `a` onto each face's plane, to rounding.
 ///
 /// Values at isolated vertices are not read. A NaN or infinite value at a vertex gives
 /// non-finite gradients on its faces.
@@ -96,7 +96,8 @@ pub fn face_gradients(geom: &Geometry<'_>, u: &[f64]) -> Result<Vec<[f64; 3]>, E
 /// docs). `divergence(geom, &face_gradients(geom, u)?)` equals `−L u` for the cotangent
 /// Laplacian `L` to rounding; the values sum to zero. Only the component of `X_f` in the
 /// face's plane matters; degenerate faces contribute nothing and isolated vertices get 0. Divide
-/// by a vertex area ([`Geometry::vertex_areas`]) for a pointwise divergence.
+/// by a vertex area ([`Geometry::vertex_areas`]) for a pointwise divergence. A NaN or
+/// infinite vector on a non-degenerate face gives non-finite values at its corners.
 ///
 /// Cost: one pass over the faces.
 ///
