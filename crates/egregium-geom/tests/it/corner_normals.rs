@@ -258,6 +258,25 @@ fn a_high_valence_vertex_is_summed_in_a_tree() {
         }
     }
     eprintln!("cone apexes: worst difference from the direct sums {worst:.1e}");
+    // Degenerate triangles at a high-valence apex take the apex's normal over all faces
+    // (the one every apex corner has at π), and change no other corner's beyond rounding.
+    let plain = cone(300, 0.7);
+    let mut polys: Vec<Vec<u32>> = plain.polygons().map(<[u32]>::to_vec).collect();
+    polys.extend((1..=20).map(|k| vec![0, k, k]));
+    let soup = PolygonSoup::from_polygons(plain.positions.clone(), &polys);
+    for w in WEIGHTINGS {
+        let at_pi = corner_normals(&soup, w, PI).unwrap().normals[0];
+        let cn = corner_normals(&soup, w, 0.2).unwrap();
+        let before = corner_normals(&plain, w, 0.2).unwrap();
+        // The apex's tree is built over more entries (zero ones): other sums, in another
+        // order, so equal to rounding.
+        for (c, (a, b)) in cn.normals.iter().zip(&before.normals).enumerate() {
+            assert!(dist(*a, *b) <= 5e-15, "{w:?} corner {c}: {a:?} vs {b:?}");
+        }
+        for f in 300..320 {
+            assert_eq!(cn.normals[3 * f], at_pi, "{w:?} face {f}");
+        }
+    }
     let soup = cone(200_000, 0.7);
     let t = std::time::Instant::now();
     let cn = corner_normals(&soup, NormalWeighting::Area, 0.3).unwrap();
