@@ -88,7 +88,7 @@ fn corner_angle(p: &[[f64; 3]], poly: &[u32], k: usize, n: [f64; 3]) -> f64 {
 /// Cost: one pass over the polygons, a counting sort of the corners by vertex, and for each
 /// corner a pass over the corners at its vertex; at a vertex of more than 48 corners, a
 /// k-d tree of its normals instead (about `deg log deg`, where the pass would be `deg²`: a
-/// cone of 80 000 sides took 12 s), whose sums equal the pass's up to rounding.
+/// cone of 80 000 sides took 12 s, now 0.07 s), whose sums equal the pass's up to rounding.
 ///
 /// # Errors
 /// [`Error::Mesh`] for a structurally invalid soup, [`Error::NonFinitePosition`] or
