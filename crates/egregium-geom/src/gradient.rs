@@ -60,13 +60,18 @@ fn scaled_hat_gradients<'g>(
 /// The gradient of the piecewise-linear interpolant of `u` on every face of `geom`, in face
 /// order (the faces of [`Geometry::triangles`]). Constant per face, tangent to it; `[0, 0,
 /// 0]` on degenerate faces. Equal to libigl's `grad(V, F) * u` (its rows `f`, `F + f`,
-/// `2F + f`); exact for a linear function `u = a · p`: the projection of `a` onto each
-/// face's plane.
+/// `2F + f`) on the other faces (libigl's is NaN on a degenerate one); for a linear
+/// function `u = a · p`, the projection of `a` onto each face's plane, to rounding.
 ///
 /// Values at isolated vertices are not read. A NaN or infinite value at a vertex gives
 /// non-finite gradients on its faces.
 ///
 /// Cost: one pass over the faces (and the face normals, computed once per [`Geometry`]).
+///
+/// `u` is indexed by mesh vertex: on a mesh whose non-manifold vertices were split, the
+/// copies come after the input vertices ([`TriangleMesh::n_input_vertices`](crate::TriangleMesh::n_input_vertices)),
+/// so a field per input vertex must be extended to them
+/// ([`SurfaceMesh::vertex_origin`](egregium_core::SurfaceMesh::vertex_origin)).
 ///
 /// # Errors
 /// [`Error::FieldSize`] if `u` does not hold one value per mesh vertex.
@@ -90,8 +95,9 @@ pub fn face_gradients(geom: &Geometry<'_>, u: &[f64]) -> Result<Vec<[f64; 3]>, E
 /// face of [`Geometry::triangles`]: `(div X)_i = −Σ_{f ∋ i} A_f ∇φ_i · X_f` (see the module
 /// docs). `divergence(geom, &face_gradients(geom, u)?)` equals `−L u` for the cotangent
 /// Laplacian `L` to rounding; the values sum to zero. Only the component of `X_f` in the
-/// face's plane matters; degenerate faces and isolated vertices contribute and get 0. Divide
-/// by a vertex area ([`Geometry::vertex_areas`]) for a pointwise divergence.
+/// face's plane matters; degenerate faces contribute nothing and isolated vertices get 0. Divide
+/// by a vertex area ([`Geometry::vertex_areas`]) for a pointwise divergence. A NaN or
+/// infinite vector on a non-degenerate face gives non-finite values at its corners.
 ///
 /// Cost: one pass over the faces.
 ///

@@ -57,8 +57,9 @@ fn gradient_of_a_linear_function_is_its_tangential_part() {
             "{name}: worst |∇u − a_t| = {:.1e} |a|",
             worst / dot(a, a).sqrt()
         );
-        // Measured: at most 7.8e-13 (bunny), 5.8e-13 on adis16480's needles.
-        assert!(worst <= 1e-11 * dot(a, a).sqrt(), "{name}: {worst:e}");
+        // Measured: at most 5.1e-14 on tests/data, 7.8e-13 (bunny), 5.8e-13 on adis16480's
+        // needles: 2.5× the worst.
+        assert!(worst <= 2e-12 * dot(a, a).sqrt(), "{name}: {worst:e}");
     }
 }
 
@@ -74,6 +75,7 @@ fn divergence_of_the_gradient_is_minus_the_laplacian() {
         let l = g.cotan_laplacian();
         let lu = l.matvec(&u);
         // Terms of (Lu)_i are |L_ij| |u_j| ≤ |L_ij|: compare with the row's absolute sum.
+        let mut worst = 0.0f64;
         for (i, (d, x)) in div.iter().zip(&lu).enumerate() {
             let (_, vals) = l.row(i);
             let scale = vals
@@ -81,19 +83,24 @@ fn divergence_of_the_gradient_is_minus_the_laplacian() {
                 .map(|v| v.abs())
                 .sum::<f64>()
                 .max(f64::MIN_POSITIVE);
+            worst = worst.max((d + x).abs() / scale);
+            // Measured: at most 4.5e-16 (spot_quad); 4× that.
             assert!(
-                (d + x).abs() <= 1e-12 * scale,
+                (d + x).abs() <= 2e-15 * scale,
                 "{name}: vertex {i}: div ∇u = {d}, −Lu = {}",
                 -x
             );
         }
+        eprintln!("{name}: worst |div ∇u + Lu| = {worst:.1e} of the row's Σ|L_ij|");
         let x: Vec<[f64; 3]> = (0..g.triangles().len())
             .map(|_| [rng.next_f64(), rng.next_f64(), rng.next_f64()])
             .collect();
         let d = divergence(&g, &x).unwrap();
         let total: f64 = d.iter().sum();
         let size: f64 = d.iter().map(|v| v.abs()).sum();
-        assert!(total.abs() <= 1e-12 * size, "{name}: Σ div = {total}");
+        eprintln!("{name}: |Σ div| = {:.1e} of Σ|div|", total.abs() / size);
+        // Measured: at most 2.4e-17 (icosphere); 40× that, the sum's rounding growing with n.
+        assert!(total.abs() <= 1e-15 * size, "{name}: Σ div = {total}");
     }
 }
 
@@ -129,8 +136,9 @@ fn gradients_match_libigl() {
                 .max(1.0 / d);
             for c in 0..3 {
                 worst = worst.max((grad[f][c] - x[1 + c]).abs() / scale);
+                // Measured: 4.4e-14 (fertility), 1.7e-14 (spot).
                 assert!(
-                    (grad[f][c] - x[1 + c]).abs() <= 1e-12 * scale,
+                    (grad[f][c] - x[1 + c]).abs() <= 2e-13 * scale,
                     "{mesh}: face {f}: {:?} vs libigl {:?}",
                     grad[f],
                     &x[1..]
