@@ -14,6 +14,7 @@
 
 use std::borrow::Cow;
 
+use super::prefetch::prefetch;
 use super::report::{BuildReport, NonManifoldEdge, SkipReason, SkippedFace, WindingConflict};
 use crate::error::Error;
 use crate::ids::{FaceId, VertexId};
@@ -625,15 +626,37 @@ fn bucket_corners(idx: &[u32], pos: &mut [u32], bucket: &mut [u32]) {
         acc += *p;
         *p = acc;
     }
-    for (f, t) in idx.chunks_exact(3).enumerate().rev() {
+    let tris = idx.as_chunks::<3>().0;
+    let scatter = |pos: &mut [u32], bucket: &mut [u32], f: usize| {
         let x = 4 * f as u32;
         for k in (0..3).rev() {
-            let p = &mut pos[t[k] as usize];
+            let p = &mut pos[tris[f][k] as usize];
             *p -= 1;
             bucket[*p as usize] = x + k as u32;
         }
+    };
+    let split = tris.len().min(SCATTER_AHEAD);
+    for f in (split..tris.len()).rev() {
+        // The scattered write of each corner misses the cache (vertex order is not face
+        // order): start loading the slots of a face some way ahead. Its vertices' cursors
+        // then point at most a few entries past their slots, in the same line or the next.
+        for &w in &tris[f - SCATTER_AHEAD] {
+            prefetch(bucket, (pos[w as usize] as usize).wrapping_sub(1));
+        }
+        scatter(pos, bucket, f);
+    }
+    for f in (0..split).rev() {
+        scatter(pos, bucket, f);
     }
 }
+
+/// How many faces ahead [`bucket_corners`] prefetches its scattered writes (chosen by
+/// measurement on igea_loop1: the scatter ran ~20 % faster at 16 to 48).
+const SCATTER_AHEAD: usize = 32;
+
+/// How many bucket entries ahead [`match_fans`] prefetches the faces of an entry (about 12
+/// vertices; chosen by measurement on igea_loop1: the pass ran ~40 % faster at 8 to 24).
+const FAN_AHEAD: usize = 72;
 
 /// [`match_manifold_triangles`] on the triangles `idx`, with the vertex degrees in `pos`
 /// (whose allocation becomes the fan); `partner` and the bucket get capacity for `room`
@@ -694,6 +717,15 @@ fn match_fans(
             NONE
         } else {
             let b = &bucket[s..e];
+            // A bucket's faces are scattered over `tris` and `partner` (face order is not
+            // vertex order), and `fan` reads the one and writes the other: start loading
+            // those of as many entries a few buckets on (near the end, the last ones again).
+            let p = (s + FAN_AHEAD).min(n_c - b.len());
+            for &y in &bucket[p..p + b.len()] {
+                let g = (y >> 2) as usize;
+                prefetch(tris, g);
+                prefetch(partner, 3 * g);
+            }
             let (fan, start) = scratch.fan(b, tris, partner, open_at_start)?;
             if start != NONE {
                 n_boundary += 1;

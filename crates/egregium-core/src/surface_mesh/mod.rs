@@ -31,6 +31,7 @@
 
 mod build;
 mod manifold;
+mod prefetch;
 mod report;
 #[cfg(test)]
 mod tests;

@@ -1,0 +1,22 @@
+//! A software prefetch hint for the build's scattered reads, whose addresses are known a few
+//! iterations before they are needed.
+
+/// Asks the CPU to start loading the cache line of `s[i]` (into all cache levels), so that a
+/// later read finds it there. A hint only: it changes no value, and `i` may be out of bounds
+/// (nothing is read then). A no-op off x86_64.
+#[inline(always)]
+pub(super) fn prefetch<T>(s: &[T], i: usize) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_MM_HINT_T0, _mm_prefetch};
+        let p = s.as_ptr().wrapping_add(i).cast::<i8>();
+        // SAFETY: `prefetch` has no architectural effect: it never faults, whatever the
+        // address, and writes nothing; `sse` is part of the x86_64 baseline.
+        #[allow(unsafe_code)]
+        unsafe {
+            _mm_prefetch::<_MM_HINT_T0>(p)
+        };
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = (s, i);
+}
