@@ -11,6 +11,8 @@
 //! Fast path ([`match_manifold_triangles`]): for a triangle soup without edge or vertex
 //! defects (the common case), one bucket of corners per vertex gives twins and fans at once;
 //! any defect sends the build to the general path above, so results never depend on the path.
+//! Its two scattered passes (the bucket scatter and the per-vertex pass, whose faces lie far
+//! apart in face order on most meshes) prefetch what they touch a few iterations ahead.
 
 use std::borrow::Cow;
 
@@ -650,12 +652,13 @@ fn bucket_corners(idx: &[u32], pos: &mut [u32], bucket: &mut [u32]) {
     }
 }
 
-/// How many faces ahead [`bucket_corners`] prefetches its scattered writes (chosen by
-/// measurement on igea_loop1: the scatter ran ~20 % faster at 16 to 48).
+/// How many faces ahead [`bucket_corners`] prefetches its scattered writes (chosen on
+/// igea_loop1, where the scatter then took 15–20 % fewer perf samples; 16 to 48 did alike).
 const SCATTER_AHEAD: usize = 32;
 
 /// How many bucket entries ahead [`match_fans`] prefetches the faces of an entry (about 12
-/// vertices; chosen by measurement on igea_loop1: the pass ran ~40 % faster at 8 to 24).
+/// vertices; chosen on igea_loop1, where the pass then took 30–40 % fewer perf samples; 8 to
+/// 24 vertices did alike).
 const FAN_AHEAD: usize = 72;
 
 /// [`match_manifold_triangles`] on the triangles `idx`, with the vertex degrees in `pos`

@@ -20,3 +20,18 @@ pub(super) fn prefetch<T>(s: &[T], i: usize) {
     #[cfg(not(target_arch = "x86_64"))]
     let _ = (s, i);
 }
+
+#[cfg(test)]
+mod tests {
+    use super::prefetch;
+
+    #[test]
+    fn any_index_is_only_a_hint() {
+        let v = vec![7u32; 1000];
+        for i in [0, 999, 1000, 1 << 40, usize::MAX] {
+            prefetch(&v, i);
+        }
+        prefetch::<u64>(&[], 3);
+        assert!(v.iter().all(|&x| x == 7));
+    }
+}
