@@ -1,9 +1,9 @@
-//! A software prefetch hint for the build's scattered reads, whose addresses are known a few
-//! iterations before they are needed.
+//! A software prefetch hint for the build's scattered reads and writes, whose addresses are
+//! known a few iterations before they are needed.
 
 /// Asks the CPU to start loading the cache line of `s[i]` (into all cache levels), so that a
-/// later read finds it there. A hint only: it changes no value, and `i` may be out of bounds
-/// (nothing is read then). A no-op off x86_64.
+/// later read or write finds it there. A hint only: it changes no value, and `i` may be out
+/// of bounds (nothing is read then). A no-op off x86_64.
 #[inline(always)]
 pub(super) fn prefetch<T>(s: &[T], i: usize) {
     #[cfg(target_arch = "x86_64")]
