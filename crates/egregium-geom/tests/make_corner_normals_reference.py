@@ -8,23 +8,18 @@ crates/egregium-geom/tests/it/corner_normals.rs.
 MESH is a triangle mesh of tests/data loaded with the peers' convention
 (../shared/peers/peerlib.py: vertices in file order).
 """
-import os
 import sys
-from importlib.metadata import version
 
 import numpy as np
 
-root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
-sys.path.insert(0, os.path.join(os.path.dirname(root), "shared", "peers"))
-import igl  # noqa: E402
-import peerlib  # noqa: E402
+from libigl_reference import igl, load, output, versions
 
 mesh = sys.argv[1]
-V, F, _ = peerlib.load_mesh(os.path.join(root, "tests", "data", mesh))
+V, F = load(mesh)
 step = int(sys.argv[2]) if len(sys.argv) > 2 else max(1, 3 * len(F) // 600)
 cn = {deg: igl.per_corner_normals(V, F, float(deg)) for deg in (20, 60)}
 stem = mesh.rsplit(".", 1)[0]
-out = os.path.join(root, "tests", "data", "reference", "geom", f"corner_normals_{stem}.csv")
+out = output(f"corner_normals_{stem}.csv")
 rows = range(0, 3 * len(F), step)
 with open(out, "w") as f:
     f.write("corner,x20,y20,z20,x60,y60,z60\n")
@@ -32,4 +27,4 @@ with open(out, "w") as f:
         v = [f"{x:.17g}" for deg in (20, 60) for x in cn[deg][c]]
         f.write(f"{c}," + ",".join(v) + "\n")
 n_sharp = int((np.abs(cn[20] - cn[60]).max(axis=1) > 1e-6).sum())
-print(f"{out}: {len(rows)} corners of {3 * len(F)} ({n_sharp} differ between 20 and 60 degrees), libigl {version('libigl')}")
+print(f"{out}: {len(rows)} corners of {3 * len(F)} ({n_sharp} differ between 20 and 60 degrees), {versions()}")

@@ -10,23 +10,19 @@ crates/egregium-geom/tests/it/spectral.rs.
 MESH is a triangle mesh of tests/data loaded with the peers' convention
 (../shared/peers/peerlib.py: vertices in file order).
 """
-import os
 import sys
-from importlib.metadata import version
 
-root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
-sys.path.insert(0, os.path.join(os.path.dirname(root), "shared", "peers"))
-import igl  # noqa: E402
-import numpy as np  # noqa: E402
-import peerlib  # noqa: E402
-import scipy.sparse.linalg as sla  # noqa: E402
+import numpy as np
+import scipy.sparse.linalg as sla
+
+from libigl_reference import igl, load, output, versions
 
 mesh = sys.argv[1]
-V, F, _ = peerlib.load_mesh(os.path.join(root, "tests", "data", mesh))
+V, F = load(mesh)
 step = int(sys.argv[2]) if len(sys.argv) > 2 else max(1, len(V) // 150)
 M = igl.massmatrix(V, F, igl.MASSMATRIX_TYPE_FULL).tocsr()
 stem = mesh.rsplit(".", 1)[0]
-out = os.path.join(root, "tests", "data", "reference", "geom", f"full_mass_{stem}.csv")
+out = output(f"full_mass_{stem}.csv")
 n = 0
 with open(out, "w") as f:
     f.write("row,col,value\n")
@@ -34,13 +30,13 @@ with open(out, "w") as f:
         for k in range(M.indptr[r], M.indptr[r + 1]):
             f.write(f"{r},{M.indices[k]},{M.data[k]:.17g}\n")
             n += 1
-print(f"{out}: {n} entries of rows 0, {step}, ... of {len(V)}, libigl {version('libigl')}")
+print(f"{out}: {n} entries of rows 0, {step}, ... of {len(V)}, {versions()}")
 
 L = -igl.cotmatrix(V, F)
 w = np.sort(sla.eigsh(L.tocsc(), k=10, M=M.tocsc(), sigma=-1e-8, which="LM")[0])
-eigs = os.path.join(root, "tests", "data", "reference", "geom", f"full_mass_eigs_{stem}.csv")
+eigs = output(f"full_mass_eigs_{stem}.csv")
 with open(eigs, "w") as f:
     f.write("eigenvalue\n")
     for x in w:
         f.write(f"{x:.17g}\n")
-print(f"{eigs}: {len(w)} eigenvalues, scipy {version('scipy')}")
+print(f"{eigs}: {len(w)} eigenvalues, {versions()}")

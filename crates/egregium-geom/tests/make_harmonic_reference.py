@@ -11,24 +11,17 @@ the mesh has a boundary, else every 97th vertex. libigl fails on unreferenced ve
 MESH is a triangle mesh of tests/data loaded with the peers' convention
 (../shared/peers/peerlib.py: vertices in file order).
 """
-import os
 import sys
-from importlib.metadata import version
 
 import numpy as np
 
-root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
-sys.path.insert(0, os.path.join(os.path.dirname(root), "shared", "peers"))
-import igl  # noqa: E402
-import peerlib  # noqa: E402
+from libigl_reference import igl, load, output, test_field, versions
 
 mesh = sys.argv[1]
-V0, F0, _ = peerlib.load_mesh(os.path.join(root, "tests", "data", mesh))
+V0, F0 = load(mesh)
 V, F, I, J = igl.remove_unreferenced(V0, F0)
 J = np.asarray(J).ravel()  # new vertex -> old vertex
-d = np.linalg.norm(V.max(axis=0) - V.min(axis=0))
-x, y, z = (V / d).T
-u = np.sin(3 * x) + y * y * z
+u = test_field(V)
 E = igl.boundary_facets(F)
 E = E[0] if isinstance(E, tuple) else E
 b = np.unique(np.asarray(E).ravel()) if len(E) else np.arange(0, len(V), 97)
@@ -43,11 +36,11 @@ fixed[J[b]] = True
 u0 = np.full(len(V0), np.nan)
 u0[J] = u
 stem = mesh.rsplit(".", 1)[0]
-out = os.path.join(root, "tests", "data", "reference", "geom", f"harmonic_{stem}.csv")
+out = output(f"harmonic_{stem}.csv")
 step = 5 if len(V0) > 1000 else 1
 with open(out, "w") as f:
     f.write("vertex,fixed,u,k1,k2,k3\n")
     for v in range(len(V0)):
         if fixed[v] or v % step == 0:
             f.write(f"{v},{int(fixed[v])},{u0[v]:.17g}," + ",".join(f"{c[v]:.17g}" for c in cols) + "\n")
-print(f"{out}: {len(V0)} vertices ({len(V)} referenced), {len(b)} fixed, libigl {version('libigl')}")
+print(f"{out}: {len(V0)} vertices ({len(V)} referenced), {len(b)} fixed, {versions()}")

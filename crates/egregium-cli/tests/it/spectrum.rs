@@ -13,22 +13,20 @@ fn eigenvalues(j: &Value) -> Vec<f64> {
         .collect()
 }
 
+/// `egregium spectrum spot.obj --k 4 --json` with `extra` options, parsed.
+fn spot_json(test: &str, extra: &[&str]) -> Value {
+    let t = TempDir::new(test);
+    let spot = test_data().join("spot.obj");
+    let mut args: Vec<&std::ffi::OsStr> = vec!["spectrum".as_ref(), spot.as_os_str()];
+    for a in ["--k", "4", "--json"].iter().chain(extra) {
+        args.push(a.as_ref());
+    }
+    egregium(t.dir(), args).success().json()
+}
+
 #[test]
 fn spot_json_matches_scipy() {
-    let t = TempDir::new("spectrum-spot");
-    let spot = test_data().join("spot.obj");
-    let r = egregium(
-        t.dir(),
-        [
-            "spectrum".as_ref(),
-            spot.as_os_str(),
-            "--k".as_ref(),
-            "4".as_ref(),
-            "--json".as_ref(),
-        ],
-    )
-    .success();
-    let j = r.json();
+    let j = spot_json("spectrum-spot", &[]);
     for key in [
         "input",
         "laplacian",
@@ -53,22 +51,7 @@ fn spot_json_matches_scipy() {
 
 #[test]
 fn full_mass_matches_scipy() {
-    let t = TempDir::new("spectrum-full");
-    let spot = test_data().join("spot.obj");
-    let r = egregium(
-        t.dir(),
-        [
-            "spectrum".as_ref(),
-            spot.as_os_str(),
-            "--k".as_ref(),
-            "4".as_ref(),
-            "--mass".as_ref(),
-            "full".as_ref(),
-            "--json".as_ref(),
-        ],
-    )
-    .success();
-    let j = r.json();
+    let j = spot_json("spectrum-full", &["--mass", "full"]);
     assert_eq!(j["mass"], "full");
     let v = eigenvalues(&j);
     // scipy eigsh on libigl's cotmatrix and FULL massmatrix (the reference the geom tests
