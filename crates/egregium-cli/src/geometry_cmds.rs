@@ -1,5 +1,6 @@
 //! `egregium curvature` and `egregium normals`: thin layers over egregium-geom.
 
+use std::collections::HashMap;
 use std::fmt::Write as _;
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
@@ -528,7 +529,7 @@ fn crease_normals(args: &NormalsArgs, deg: f64, out: &mut dyn Write) -> Result<(
             cn.undefined.len()
         );
     }
-    let normals = shared_corner_values(&soup.indices, soup.n_vertices(), &cn.normals);
+    let normals = shared_corner_values(&soup.indices, &cn.normals);
     let n_values = normals.values.len();
     soup.attributes.corner_normals = Some(normals);
     // The computed normals replace any the file had per vertex.
@@ -546,19 +547,13 @@ fn crease_normals(args: &NormalsArgs, deg: f64, out: &mut dyn Write) -> Result<(
 
 /// Per-corner values as an indexed corner attribute: the corners at one vertex with
 /// bit-identical values share an entry (in order of first appearance); NaN values are left
-/// without one. `n_vertices` bounds the indices.
-fn shared_corner_values(
-    indices: &[u32],
-    n_vertices: usize,
-    normals: &[[f64; 3]],
-) -> CornerAttribute<[f64; 3]> {
+/// without one.
+fn shared_corner_values(indices: &[u32], normals: &[[f64; 3]]) -> CornerAttribute<[f64; 3]> {
     const NONE: u32 = CornerAttribute::<[f64; 3]>::NONE;
     let mut values: Vec<[f64; 3]> = Vec::new();
-    // The entries made for each vertex so far (a handful: one per smooth group), as linked
-    // lists: the newest at `head[v]`, each pointing at the one before in `next`. No
-    // allocation per vertex.
-    let mut head = vec![NONE; n_vertices];
-    let mut next: Vec<u32> = Vec::new();
+    // (vertex, normal bits) → entry: constant time per corner whatever the vertex's
+    // valence (a list per vertex would be quadratic at a cone's apex).
+    let mut made: HashMap<(u32, [u64; 3]), u32> = HashMap::new();
     let corners = indices
         .iter()
         .zip(normals)
@@ -566,19 +561,10 @@ fn shared_corner_values(
             if n[0].is_nan() {
                 return NONE;
             }
-            let bits = n.map(f64::to_bits);
-            let mut i = head[v as usize];
-            while i != NONE {
-                if values[i as usize].map(f64::to_bits) == bits {
-                    return i;
-                }
-                i = next[i as usize];
-            }
-            let new = values.len() as u32;
-            values.push(*n);
-            next.push(head[v as usize]);
-            head[v as usize] = new;
-            new
+            *made.entry((v, n.map(f64::to_bits))).or_insert_with(|| {
+                values.push(*n);
+                values.len() as u32 - 1
+            })
         })
         .collect();
     CornerAttribute { values, corners }
