@@ -150,3 +150,47 @@ fn bad_requests_are_errors() {
     let u = harmonic(&g2, &[VertexId(1), VertexId(4)], &[2.0, 5.0], 1).unwrap();
     assert_eq!(u, vec![2.0, 2.0, 2.0, 5.0, 5.0, 5.0]);
 }
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(48))]
+    /// Random fixed sets on a perturbed torus and on patch_holes (boundary, unreferenced
+    /// vertices), any order: either an error naming the problem, or finite values
+    /// everywhere but the vertices in no face, the given values at the fixed ones, and
+    /// (k = 1) a maximum principle: free values between the fixed extremes on a Delaunay
+    /// grid.
+    #[test]
+    fn any_fixed_set_gives_an_error_or_finite_values(
+        picks in proptest::collection::vec(0usize..400, 1..12),
+        k in 1u32..=3,
+        seed in 1u64..,
+    ) {
+        let mut rng = Rng(seed);
+        for m in [TriangleMesh::from_soup(&egregium_testkit::torus(14, 9)).unwrap(), data_mesh("patch_holes.ply")] {
+            let g = m.geometry().unwrap();
+            let n = m.positions.len();
+            let mut fixed: Vec<VertexId> = picks.iter().map(|&p| VertexId((p % n) as u32)).collect();
+            fixed.sort();
+            fixed.dedup();
+            let values: Vec<f64> = fixed.iter().map(|_| rng.next_f64()).collect();
+            match harmonic(&g, &fixed, &values, k) {
+                Err(Error::HarmonicInput { reason }) => {
+                    proptest::prop_assert!(reason.contains("no fixed vertex"), "{}", reason);
+                }
+                Err(e) => proptest::prop_assert!(false, "{}", e),
+                Ok(u) => {
+                    let (lo, hi) = values.iter().fold((f64::MAX, f64::MIN), |(a, b), &x| (a.min(x), b.max(x)));
+                    for (v, x) in u.iter().enumerate() {
+                        let isolated = g.cotan_laplacian().row(v).1.iter().all(|&w| w == 0.0);
+                        proptest::prop_assert_eq!(x.is_nan(), isolated && !fixed.contains(&VertexId(v as u32)));
+                        if k == 1 && n > 100 && !x.is_nan() {
+                            proptest::prop_assert!(*x >= lo - 1e-9 && *x <= hi + 1e-9, "{} not in [{}, {}]", x, lo, hi);
+                        }
+                    }
+                    for (v, x) in fixed.iter().zip(&values) {
+                        proptest::prop_assert_eq!(u[v.idx()], *x);
+                    }
+                }
+            }
+        }
+    }
+}
