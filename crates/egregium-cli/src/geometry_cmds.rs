@@ -569,3 +569,36 @@ fn shared_corner_values(indices: &[u32], normals: &[[f64; 3]]) -> CornerAttribut
         .collect();
     CornerAttribute { values, corners }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shared_corner_values_share_per_vertex_and_skip_nan() {
+        const NONE: u32 = CornerAttribute::<[f64; 3]>::NONE;
+        let (a, b) = ([0.0, 0.0, 1.0], [1.0, 0.0, 0.0]);
+        let nan = [f64::NAN; 3];
+        // Corners at vertices 0, 1, 0, 1, 0, 2: vertex 0 has the normals a, b, a; vertex 1
+        // a twice; vertex 2 none. Equal normals at different vertices stay apart, -0 and +0
+        // differ in bits.
+        let indices = [0, 1, 0, 1, 0, 2, 2];
+        let normals = [a, a, b, a, a, nan, [-0.0, 0.0, 1.0]];
+        let s = shared_corner_values(&indices, &normals);
+        assert_eq!(s.values, vec![a, a, b, [-0.0, 0.0, 1.0]]);
+        assert_eq!(s.corners, vec![0, 1, 2, 1, 0, NONE, 3]);
+        assert_eq!(s.values[3][0].to_bits(), (-0.0f64).to_bits());
+        // A vertex with many distinct normals (a cone's apex): one entry each, in order.
+        let k = 50_000u32;
+        let idx = vec![7; 2 * k as usize];
+        let ns: Vec<[f64; 3]> = (0..2 * k).map(|i| [(i % k) as f64, 1.0, 0.0]).collect();
+        let s = shared_corner_values(&idx, &ns);
+        assert_eq!(s.values.len(), k as usize);
+        assert!(
+            s.corners
+                .iter()
+                .enumerate()
+                .all(|(c, &e)| e == c as u32 % k)
+        );
+    }
+}
