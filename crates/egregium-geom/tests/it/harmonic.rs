@@ -27,6 +27,7 @@ fn harmonic_matches_libigl() {
         let scale = values.iter().fold(0.0f64, |a, v| a.max(v.abs()));
         for k in 1..=3u32 {
             let u = harmonic(&g, &fixed, &values, k).unwrap();
+            assert_eq!(u.len(), m.positions.len());
             let mut worst = 0.0f64;
             for r in &rows {
                 let (v, want) = (r[0] as usize, r[2 + k as usize]);
@@ -34,6 +35,8 @@ fn harmonic_matches_libigl() {
                     assert!(u[v].is_nan(), "{mesh} k={k}: vertex {v} is unreferenced");
                     continue;
                 }
+                // `f64::max` drops a NaN argument: a NaN of ours must fail here.
+                assert!(u[v].is_finite(), "{mesh} k={k}: vertex {v}: {}", u[v]);
                 worst = worst.max((u[v] - want).abs());
             }
             eprintln!(
@@ -41,8 +44,9 @@ fn harmonic_matches_libigl() {
                 worst / scale
             );
             // Both sides round at ε·cond(Q), and cond(Q) grows like cond(L)^k. Measured
-            // worst (spot): 4.1e-15, 3.7e-13, 2.2e-10 for k = 1, 2, 3.
-            let tol = [2e-13, 2e-11, 1e-8][k as usize - 1];
+            // worst (spot): 4.1e-15, 3.7e-13, 2.2e-10 for k = 1, 2, 3 (patch_holes ≤ 1.4e-15);
+            // 5× that.
+            let tol = [2e-14, 2e-12, 1.1e-9][k as usize - 1];
             assert!(worst <= tol * scale, "{mesh} k={k}: {worst:e}");
         }
     }
@@ -76,37 +80,59 @@ fn harmonic_reproduces_linear_functions_on_planar_meshes() {
     let values: Vec<f64> = fixed.iter().map(|v| f(tm.positions[v.idx()])).collect();
     let u = harmonic(&g, &fixed, &values, 1).unwrap();
     for (v, x) in u.iter().enumerate() {
-        assert!((x - f(tm.positions[v])).abs() < 1e-12, "vertex {v}: {x}");
+        // |f| ≤ 28 on the grid; measured worst 3.9e-14 (1.4e-15 of |f|): 5× that.
+        assert!((x - f(tm.positions[v])).abs() < 2e-13, "vertex {v}: {x}");
     }
 }
 
 /// The solution minimizes the energy among functions with the same fixed values: any
-/// perturbation of the free values raises `uᵀ Q u` (tested for k = 1 through the Laplacian).
+/// perturbation of the free values raises `uᵀ Q u`, for `Q = L`, `L M⁻¹ L` and
+/// `(L M⁻¹)² L` (evaluated as `uᵀ L u`, `|L u|²_M⁻¹` and `wᵀ L w` with `w = M⁻¹ L u`).
 #[test]
 fn harmonic_minimizes_the_dirichlet_energy() {
     let m = data_mesh("patch_holes.ply");
     let g = m.geometry().unwrap();
-    let h = Harmonic::new(&g, &[VertexId(1), VertexId(2), VertexId(30)], 1).unwrap();
-    let u = h.solve(&[0.0, 1.0, -2.0]).unwrap();
     let l = g.cotan_laplacian();
-    let clean = |x: &[f64]| -> Vec<f64> {
-        x.iter()
+    let mass = g.vertex_areas(egregium_geom::MassKind::MixedVoronoi);
+    // Vertices in no face have no energy (L row and mass 0): they are NaN in `u`.
+    let energy = |x: &[f64], k: u32| -> f64 {
+        let x: Vec<f64> = x
+            .iter()
             .map(|v| if v.is_nan() { 0.0 } else { *v })
-            .collect()
-    };
-    let e0 = l.quadratic_form(&clean(&u));
-    let mut rng = Rng(5);
-    for _ in 0..10 {
-        let mut w = clean(&u);
-        for (v, x) in w.iter_mut().enumerate() {
-            if ![1, 2, 30].contains(&v) {
-                *x += 1e-3 * rng.next_f64();
-            }
+            .collect();
+        if k == 1 {
+            return l.quadratic_form(&x);
         }
-        assert!(l.quadratic_form(&w) > e0);
+        let w: Vec<f64> = l
+            .matvec(&x)
+            .iter()
+            .zip(mass.iter())
+            .map(|(y, a)| if *a > 0.0 { y / a } else { 0.0 })
+            .collect();
+        if k == 2 {
+            w.iter().zip(mass.iter()).map(|(y, a)| y * y * a).sum()
+        } else {
+            l.quadratic_form(&w)
+        }
+    };
+    let fixed = [1usize, 2, 30];
+    for k in 1..=3 {
+        let h = Harmonic::new(&g, &fixed.map(|v| VertexId(v as u32)), k).unwrap();
+        let u = h.solve(&[0.0, 1.0, -2.0]).unwrap();
+        let e0 = energy(&u, k);
+        let mut rng = Rng(5);
+        for _ in 0..10 {
+            let mut w = u.clone();
+            for (v, x) in w.iter_mut().enumerate() {
+                if !fixed.contains(&v) {
+                    *x += 1e-3 * rng.next_f64();
+                }
+            }
+            assert!(energy(&w, k) > e0, "k={k}");
+        }
+        // Fixed values come back exactly.
+        assert_eq!((u[1], u[2], u[30]), (0.0, 1.0, -2.0));
     }
-    // Fixed values come back exactly.
-    assert_eq!((u[1], u[2], u[30]), (0.0, 1.0, -2.0));
 }
 
 #[test]
@@ -151,13 +177,56 @@ fn bad_requests_are_errors() {
     assert_eq!(u, vec![2.0, 2.0, 2.0, 5.0, 5.0, 5.0]);
 }
 
+/// A non-manifold vertex split by the half-edge build is one mesh vertex per fan: fixing
+/// the input vertex fixes its first fan only (as documented on `Harmonic::new`).
+#[test]
+fn split_fans_are_vertices_of_their_own() {
+    // Two triangles touching at vertex 0 (a bowtie): its second fan becomes vertex 5.
+    let p = vec![
+        [0.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [1.0, 1.0, 0.0],
+        [-1.0, 0.0, 0.0],
+        [-1.0, -1.0, 0.0],
+    ];
+    let m =
+        TriangleMesh::from_soup(&PolygonSoup::from_triangles(p, &[[0, 1, 2], [0, 3, 4]])).unwrap();
+    assert_eq!((m.n_input_vertices(), m.positions.len()), (5, 6));
+    let g = m.geometry().unwrap();
+    let e = harmonic(&g, &[VertexId(0), VertexId(1)], &[0.0, 1.0], 1).unwrap_err();
+    assert!(matches!(e, Error::HarmonicInput { ref reason } if reason.contains("vertex 3")));
+    // Fixing vertex 3 anchors the second fan, whose copy of vertex 0 takes its value.
+    let u = harmonic(
+        &g,
+        &[VertexId(0), VertexId(1), VertexId(3)],
+        &[0.0, 1.0, 2.0],
+        1,
+    )
+    .unwrap();
+    assert_eq!(u.len(), 6);
+    assert_eq!((u[0], u[1], u[3]), (0.0, 1.0, 2.0));
+    for v in [2, 4, 5] {
+        let want = if v == 2 { 1.0 } else { 2.0 };
+        assert!((u[v] - want).abs() < 1e-15, "vertex {v}: {}", u[v]);
+    }
+    // Fixing both fans of vertex 0 gives it one value.
+    let u = harmonic(
+        &g,
+        &[VertexId(0), VertexId(5), VertexId(3)],
+        &[0.0, 0.0, 2.0],
+        1,
+    )
+    .unwrap();
+    assert_eq!((u[0], u[5]), (0.0, 0.0));
+}
+
 proptest::proptest! {
     #![proptest_config(proptest::prelude::ProptestConfig::with_cases(48))]
-    /// Random fixed sets on a perturbed torus and on patch_holes (boundary, unreferenced
+    /// Random fixed sets on a torus and on patch_holes (boundary, unreferenced
     /// vertices), any order: either an error naming the problem, or finite values
     /// everywhere but the vertices in no face, the given values at the fixed ones, and
-    /// (k = 1) a maximum principle: free values between the fixed extremes on a Delaunay
-    /// grid.
+    /// (k = 1) a maximum principle: free values between the fixed extremes on the torus,
+    /// whose cotangent weights are all ≥ 0 (to rounding: the most negative is −2.6e-16).
     #[test]
     fn any_fixed_set_gives_an_error_or_finite_values(
         picks in proptest::collection::vec(0usize..400, 1..12),
@@ -172,18 +241,24 @@ proptest::proptest! {
             fixed.sort();
             fixed.dedup();
             let values: Vec<f64> = fixed.iter().map(|_| rng.next_f64()).collect();
-            match harmonic(&g, &fixed, &values, k) {
+            let result = harmonic(&g, &fixed, &values, k);
+            if let Ok(u) = &result {
+                proptest::prop_assert_eq!(u.len(), n);
+            }
+            match result {
                 Err(Error::HarmonicInput { reason }) => {
                     proptest::prop_assert!(reason.contains("no fixed vertex"), "{}", reason);
                 }
                 Err(e) => proptest::prop_assert!(false, "{}", e),
                 Ok(u) => {
                     let (lo, hi) = values.iter().fold((f64::MAX, f64::MIN), |(a, b), &x| (a.min(x), b.max(x)));
+                    // Values in [−1, 1); the overshoot measured over several runs is at
+                    // most 1.1e-14 (rounding, and weights of −2.6e-16): 100× that.
                     for (v, x) in u.iter().enumerate() {
                         let isolated = g.cotan_laplacian().row(v).1.iter().all(|&w| w == 0.0);
                         proptest::prop_assert_eq!(x.is_nan(), isolated && !fixed.contains(&VertexId(v as u32)));
                         if k == 1 && n > 100 && !x.is_nan() {
-                            proptest::prop_assert!(*x >= lo - 1e-9 && *x <= hi + 1e-9, "{} not in [{}, {}]", x, lo, hi);
+                            proptest::prop_assert!(*x >= lo - 1e-12 && *x <= hi + 1e-12, "{} not in [{}, {}]", x, lo, hi);
                         }
                     }
                     for (v, x) in fixed.iter().zip(&values) {
