@@ -28,19 +28,27 @@ pub const MAX_HARMONIC_ORDER: u32 = 3;
 /// coordinates of a deformation).
 #[derive(Debug, Clone)]
 pub struct Harmonic {
-    /// The energy matrix `Q` (rows of free vertices read the fixed columns).
-    q: SparseMatrix,
+    /// The entries of the energy matrix `Q` in the free rows and fixed columns, as (free
+    /// vertex, index into `fixed`, `Q_ij`): all of `Q` that a solve reads besides the
+    /// factor (keeping the whole `Q` would double the memory for k ≥ 2).
+    coupling: Vec<(u32, u32, f64)>,
     /// `Q` with the fixed (and isolated) rows and columns replaced by the identity, factored.
     factor: Cholesky,
     fixed: Vec<VertexId>,
-    is_fixed: Vec<bool>,
-    /// Vertices in no face: no energy, no value (NaN) unless fixed.
-    isolated: Vec<bool>,
+    /// Free vertices in no face (no Laplacian entry): no energy, no value (NaN).
+    undetermined: Vec<u32>,
 }
 
 impl Harmonic {
     /// Sets up and factors the order-`order` problem on `geom` with the values of `fixed`
     /// given later.
+    ///
+    /// `fixed` holds mesh vertices: a non-manifold vertex that the half-edge build split
+    /// has one mesh vertex per fan (the copies after the input vertices,
+    /// [`SurfaceMesh::vertex_origin`](egregium_core::SurfaceMesh::vertex_origin) maps them
+    /// back), so fixing the input vertex fixes its first fan only; fix the copies too for
+    /// the value to hold in every fan (a fan with no other fixed vertex is an unanchored
+    /// component, an error).
     ///
     /// Cost: the Laplacian and mass (cached in `geom`), for k ≥ 2 the sparse products (the
     /// pattern grows to the k-ring), and one sparse Cholesky factorization.
@@ -51,9 +59,11 @@ impl Harmonic {
     /// fixed vertex, whose values would be undetermined; [`Error::SourceOutOfRange`] for a
     /// fixed vertex that is not a vertex; [`Error::InvalidMass`] for k ≥ 2 when a vertex in
     /// a face has no mixed Voronoi area (all its faces degenerate); [`Error::Factorization`]
-    /// if the factorization fails (the cotangent Laplacian of a mesh with many obtuse
-    /// angles may be indefinite: the robust Laplacian is not offered here, since the
-    /// harmonic energy is that of the mesh itself).
+    /// if the factorization fails. The cotangent Laplacian is positive semi-definite on
+    /// every triangle mesh, obtuse angles included (it is the finite-element stiffness
+    /// matrix), with only the constants of each component in its kernel, so once every
+    /// component holds a fixed vertex the eliminated matrix is definite: only rounding
+    /// (cotangents of nearly degenerate triangles dwarfing the rest) can make it fail.
     pub fn new(geom: &Geometry<'_>, fixed: &[VertexId], order: u32) -> Result<Self, Error> {
         let n = geom.n_vertices();
         let bad = |reason: String| Err(Error::HarmonicInput { reason });
@@ -63,18 +73,21 @@ impl Harmonic {
         if fixed.is_empty() {
             return bad("no fixed vertex given".into());
         }
-        let mut is_fixed = vec![false; n];
-        for &v in fixed {
+        // The index of each fixed vertex in `fixed`, NONE for the free ones.
+        const NONE: u32 = u32::MAX;
+        let mut slot = vec![NONE; n];
+        for (i, &v) in fixed.iter().enumerate() {
             if v.idx() >= n {
                 return Err(Error::SourceOutOfRange {
                     vertex: v.0,
                     n_vertices: n,
                 });
             }
-            if std::mem::replace(&mut is_fixed[v.idx()], true) {
+            if std::mem::replace(&mut slot[v.idx()], i as u32) != NONE {
                 return bad(format!("vertex {v} is fixed twice"));
             }
         }
+        let is_fixed: Vec<bool> = slot.iter().map(|&s| s != NONE).collect();
         let l = geom.cotan_laplacian();
         let isolated: Vec<bool> = (0..n)
             .map(|v| l.row(v).1.iter().all(|&x| x == 0.0))
@@ -83,19 +96,31 @@ impl Harmonic {
         let q = energy_matrix(geom, order)?;
         let eliminated: Vec<bool> = (0..n).map(|v| is_fixed[v] || isolated[v]).collect();
         let factor = Cholesky::new(&q.with_identity_rows(&eliminated))?;
+        let mut coupling = Vec::new();
+        for i in (0..n).filter(|&i| !eliminated[i]) {
+            let (c, v) = q.row(i);
+            for (&j, &x) in c.iter().zip(v) {
+                if slot[j as usize] != NONE && x != 0.0 {
+                    coupling.push((i as u32, slot[j as usize], x));
+                }
+            }
+        }
+        let undetermined = (0..n as u32)
+            .filter(|&v| isolated[v as usize] && !is_fixed[v as usize])
+            .collect();
         Ok(Self {
-            q,
+            coupling,
             factor,
             fixed: fixed.to_vec(),
-            is_fixed,
-            isolated,
+            undetermined,
         })
     }
 
     /// The interpolant with `values[i]` at `fixed[i]` (in the order given to
-    /// [`new`](Self::new)): one value per mesh vertex, the given ones at the fixed vertices,
-    /// NaN at free vertices without a Laplacian entry (in no face, or only in degenerate
-    /// ones: no energy decides their value).
+    /// [`new`](Self::new)): one value per mesh vertex ([`Geometry::n_vertices`], split
+    /// non-manifold fans included), the given ones at the fixed vertices (exactly), NaN at
+    /// free vertices without a Laplacian entry (in no face, or only in degenerate ones: no
+    /// energy decides their value).
     ///
     /// # Errors
     /// [`Error::FieldSize`] if `values` does not hold one value per fixed vertex;
@@ -116,31 +141,17 @@ impl Harmonic {
                 ),
             });
         }
-        let n = self.is_fixed.len();
-        let mut given = vec![0.0; n];
-        for (v, &x) in self.fixed.iter().zip(values) {
-            given[v.idx()] = x;
-        }
         // Free rows: Q_ff u_f = −Q_fb u_b; fixed rows: u_b = values; isolated rows: 0.
-        let mut rhs = vec![0.0; n];
-        for (i, r) in rhs.iter_mut().enumerate() {
-            if self.is_fixed[i] {
-                *r = given[i];
-            } else if !self.isolated[i] {
-                let (c, v) = self.q.row(i);
-                *r = -c
-                    .iter()
-                    .zip(v)
-                    .filter(|(j, _)| self.is_fixed[**j as usize])
-                    .map(|(j, x)| x * given[*j as usize])
-                    .sum::<f64>();
-            }
+        let mut rhs = vec![0.0; self.factor.n()];
+        for (v, &x) in self.fixed.iter().zip(values) {
+            rhs[v.idx()] = x;
+        }
+        for &(i, s, q) in &self.coupling {
+            rhs[i as usize] -= q * values[s as usize];
         }
         self.factor.solve_in_place(&mut rhs);
-        for (i, r) in rhs.iter_mut().enumerate() {
-            if self.isolated[i] && !self.is_fixed[i] {
-                *r = f64::NAN;
-            }
+        for &v in &self.undetermined {
+            rhs[v as usize] = f64::NAN;
         }
         Ok(rhs)
     }
@@ -159,7 +170,10 @@ pub fn harmonic(
     Harmonic::new(geom, fixed, order)?.solve(values)
 }
 
-/// `L`, `L M⁻¹ L` or `L M⁻¹ L M⁻¹ L`.
+/// `L`, `L M⁻¹ L` or `L M⁻¹ L M⁻¹ L` (as libigl: `(L M⁻¹ L) M⁻¹ L`). The k = 2 product is
+/// exactly symmetric ([`SparseMatrix::scaled_product`]); the k = 3 one only to rounding,
+/// which is below the ε·cond(Q) the solve rounds at anyway (the factorization reads its
+/// lower triangle, the right-hand side its free rows).
 fn energy_matrix(geom: &Geometry<'_>, order: u32) -> Result<SparseMatrix, Error> {
     let l = geom.cotan_laplacian();
     if order == 1 {
