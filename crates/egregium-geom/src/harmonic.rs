@@ -212,3 +212,77 @@ fn check_components(l: &SparseMatrix, is_fixed: &[bool], isolated: &[bool]) -> R
         None => Ok(()),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::TriangleMesh;
+
+    /// The symmetry `energy_matrix` documents: exact for k = 2 (`scaled_product` of `L`
+    /// with itself), to rounding for k = 3 (a product of two different matrices).
+    #[test]
+    fn energy_matrices_are_symmetric() {
+        let mut soup = egregium_testkit::icosphere(3, 1.0);
+        // Uneven triangles, so that no cancellation hides an asymmetry.
+        for (i, p) in soup.positions.iter_mut().enumerate() {
+            p[0] *= 1.0 + 0.3 * ((i * 7919 % 13) as f64 / 13.0);
+        }
+        let tm = TriangleMesh::from_soup(&soup).unwrap();
+        let g = tm.geometry().unwrap();
+        let q2 = energy_matrix(&g, 2).unwrap();
+        assert_eq!(q2.max_asymmetry(), 0.0);
+        let q3 = energy_matrix(&g, 3).unwrap();
+        let big = q3.val().iter().fold(0.0f64, |a, x| a.max(x.abs()));
+        let asym = q3.max_asymmetry();
+        eprintln!(
+            "k=3: asymmetry {:.1e} of max |Q|; nnz L {}, Q2 {}, Q3 {}",
+            asym / big,
+            g.cotan_laplacian().nnz(),
+            q2.nnz(),
+            q3.nnz()
+        );
+        // Rounding of sums of a few dozen products: measured 1.4e-16 of max |Q|, 7× that.
+        assert!(asym <= 1e-15 * big, "{asym:e}");
+    }
+
+    /// Invariance under scaling by 1e±8 and 1e±70 (`Q` scales by s^(2−2k), the minimizer
+    /// not; near ±1e75 the geometry itself stops resolving the mesh).
+    #[test]
+    fn the_interpolant_is_scale_invariant() {
+        let soup = egregium_testkit::icosphere(2, 1.0);
+        let fixed: Vec<VertexId> = (0..soup.positions.len() as u32)
+            .step_by(7)
+            .map(VertexId)
+            .collect();
+        let values: Vec<f64> = fixed.iter().map(|v| soup.positions[v.idx()][0]).collect();
+        let solve = |s: f64, k: u32| {
+            let mut t = soup.clone();
+            for p in t.positions.iter_mut() {
+                *p = p.map(|c| c * s);
+            }
+            let tm = TriangleMesh::from_soup(&t).unwrap();
+            let g = tm.geometry().unwrap();
+            Harmonic::new(&g, &fixed, k)
+                .unwrap()
+                .solve(&values)
+                .unwrap()
+        };
+        for k in 1..=3 {
+            let u = solve(1.0, k);
+            for s in [1e-70, 1e-8, 1e8, 1e70] {
+                let w = solve(s, k);
+                let worst = u
+                    .iter()
+                    .zip(&w)
+                    .fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
+                // The geometry rounds differently at each scale, amplified by cond(Q) ~
+                // cond(L)^k; |u| ≤ 1. Measured worst 6.1e-16, 1.0e-14, 4.7e-14: 5× that.
+                let tol = [3e-15, 5e-14, 2.5e-13][k as usize - 1];
+                assert!(
+                    w.iter().all(|x| x.is_finite()) && worst < tol,
+                    "k={k} s={s:e}: {worst:e}"
+                );
+            }
+        }
+    }
+}
