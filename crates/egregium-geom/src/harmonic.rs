@@ -57,8 +57,10 @@ impl Harmonic {
     /// [`Error::HarmonicInput`] for an order outside `1..=`[`MAX_HARMONIC_ORDER`], an empty
     /// or repeated fixed vertex, or a connected component (of the Laplacian's graph) with no
     /// fixed vertex, whose values would be undetermined; [`Error::SourceOutOfRange`] for a
-    /// fixed vertex that is not a vertex; [`Error::InvalidMass`] for k ≥ 2 when a vertex in
-    /// a face has no mixed Voronoi area (all its faces degenerate); [`Error::Factorization`]
+    /// fixed vertex that is not a vertex; [`Error::InvalidMass`] for k ≥ 2 when a vertex
+    /// with Laplacian entries has a zero or non-finite mixed Voronoi area (not expected: a
+    /// vertex in a non-degenerate face has a positive one, and a vertex only in degenerate
+    /// faces has no Laplacian entry, so it is NaN, not an error); [`Error::Factorization`]
     /// if the factorization fails. The cotangent Laplacian is positive semi-definite on
     /// every triangle mesh, obtuse angles included (it is the finite-element stiffness
     /// matrix), with only the constants of each component in its kernel, so once every

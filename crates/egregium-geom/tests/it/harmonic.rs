@@ -177,6 +177,26 @@ fn bad_requests_are_errors() {
     assert_eq!(u, vec![2.0, 2.0, 2.0, 5.0, 5.0, 5.0]);
 }
 
+/// A vertex only in degenerate faces (collinear, or with a repeated point) has no
+/// Laplacian entry and, for k ≥ 2, no mass: NaN for every order, not an error.
+#[test]
+fn vertices_only_in_degenerate_faces_are_nan() {
+    for far in [[2.0, 0.0, 0.0], [1.0, 0.0, 0.0]] {
+        let p = vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], far];
+        let m = TriangleMesh::from_soup(&PolygonSoup::from_triangles(p, &[[0, 1, 2], [0, 3, 1]]))
+            .unwrap();
+        let g = m.geometry().unwrap();
+        for k in 1..=3 {
+            let u = harmonic(&g, &[VertexId(0), VertexId(2)], &[0.0, 1.0], k).unwrap();
+            assert!(u[3].is_nan() && u[1].is_finite(), "k={k}: {u:?}");
+            if k == 1 {
+                // The right angle at vertex 0 gives edge 1–2 no weight: u1 = u0.
+                assert!(u[1].abs() < 1e-15, "{}", u[1]);
+            }
+        }
+    }
+}
+
 /// A non-manifold vertex split by the half-edge build is one mesh vertex per fan: fixing
 /// the input vertex fixes its first fan only (as documented on `Harmonic::new`).
 #[test]
