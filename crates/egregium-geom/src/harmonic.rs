@@ -11,6 +11,8 @@
 //! function on a planar mesh whose boundary is fixed; for k ≥ 2 the free boundary vertices
 //! get the natural (energy-minimizing) condition.
 
+use std::borrow::Cow;
+
 use egregium_core::VertexId;
 
 use crate::factor::Cholesky;
@@ -175,11 +177,11 @@ pub fn harmonic(
 /// `L`, `L M⁻¹ L` or `L M⁻¹ L M⁻¹ L` (as libigl: `(L M⁻¹ L) M⁻¹ L`). The k = 2 product is
 /// exactly symmetric ([`SparseMatrix::scaled_product`]); the k = 3 one only to rounding,
 /// which is below the ε·cond(Q) the solve rounds at anyway (the factorization reads its
-/// lower triangle, the right-hand side its free rows).
-fn energy_matrix(geom: &Geometry<'_>, order: u32) -> Result<SparseMatrix, Error> {
+/// lower triangle, the right-hand side its free rows). k = 1 borrows the cached Laplacian.
+fn energy_matrix<'g>(geom: &'g Geometry<'_>, order: u32) -> Result<Cow<'g, SparseMatrix>, Error> {
     let l = geom.cotan_laplacian();
     if order == 1 {
-        return Ok(l.clone());
+        return Ok(Cow::Borrowed(l));
     }
     let mass = geom.vertex_areas(MassKind::MixedVoronoi);
     let mut inv = vec![0.0; mass.len()];
@@ -194,7 +196,7 @@ fn energy_matrix(geom: &Geometry<'_>, order: u32) -> Result<SparseMatrix, Error>
     for _ in 2..order {
         q = q.scaled_product(&inv, l);
     }
-    Ok(q)
+    Ok(Cow::Owned(q))
 }
 
 /// Every component of `l`'s graph that holds a vertex in a face holds a fixed vertex.
