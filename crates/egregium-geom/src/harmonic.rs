@@ -32,7 +32,8 @@ pub const MAX_HARMONIC_ORDER: u32 = 3;
 pub struct Harmonic {
     /// The entries of the energy matrix `Q` in the free rows and fixed columns, as (free
     /// vertex, index into `fixed`, `Q_ij`): all of `Q` that a solve reads besides the
-    /// factor (keeping the whole `Q` would double the memory for k ≥ 2).
+    /// factor (the whole `Q` has 2.7× (k = 2) and 5.2× (k = 3) the Laplacian's entries on
+    /// an icosphere, test `energy_matrices_are_symmetric`).
     coupling: Vec<(u32, u32, f64)>,
     /// `Q` with the fixed (and isolated) rows and columns replaced by the identity, factored.
     factor: Cholesky,
