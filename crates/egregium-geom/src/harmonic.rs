@@ -57,10 +57,10 @@ impl Harmonic {
     /// pattern grows to the k-ring), and one sparse Cholesky factorization.
     ///
     /// # Errors
-    /// [`Error::HarmonicInput`] for an order outside `1..=`[`MAX_HARMONIC_ORDER`], an empty
-    /// or repeated fixed vertex, or a connected component (of the Laplacian's graph) with no
-    /// fixed vertex, whose values would be undetermined; [`Error::SourceOutOfRange`] for a
-    /// fixed vertex that is not a vertex; [`Error::InvalidMass`] for k ≥ 2 when a vertex
+    /// [`Error::HarmonicInput`] for an order outside `1..=`[`MAX_HARMONIC_ORDER`], no fixed
+    /// vertex, a fixed vertex that is out of range or repeated, or a connected component (of
+    /// the Laplacian's graph) with no fixed vertex, whose values would be undetermined;
+    /// [`Error::InvalidMass`] for k ≥ 2 when a vertex
     /// with Laplacian entries has a zero or non-finite mixed Voronoi area (not expected: a
     /// vertex in a non-degenerate face has a positive one, and a vertex only in degenerate
     /// faces has no Laplacian entry, so it is NaN, not an error); [`Error::Factorization`]
@@ -83,10 +83,9 @@ impl Harmonic {
         let mut slot = vec![NONE; n];
         for (i, &v) in fixed.iter().enumerate() {
             if v.idx() >= n {
-                return Err(Error::SourceOutOfRange {
-                    vertex: v.0,
-                    n_vertices: n,
-                });
+                return bad(format!(
+                    "fixed vertex {v} is out of range: the mesh has {n} vertices"
+                ));
             }
             if std::mem::replace(&mut slot[v.idx()], i as u32) != NONE {
                 return bad(format!("vertex {v} is fixed twice"));

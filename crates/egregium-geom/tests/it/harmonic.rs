@@ -150,11 +150,8 @@ fn bad_requests_are_errors() {
         reason(Harmonic::new(&g, &[VertexId(3), VertexId(3)], 1).unwrap_err()).contains("twice")
     );
     assert_eq!(
-        Harmonic::new(&g, &[VertexId(9999)], 1).unwrap_err(),
-        Error::SourceOutOfRange {
-            vertex: 9999,
-            n_vertices: 2930
-        }
+        reason(Harmonic::new(&g, &[VertexId(9999)], 1).unwrap_err()),
+        "fixed vertex 9999 is out of range: the mesh has 2930 vertices"
     );
     let h = Harmonic::new(&g, &[VertexId(0), VertexId(7)], 2).unwrap();
     assert!(matches!(h.solve(&[1.0]), Err(Error::FieldSize { .. })));
