@@ -174,3 +174,17 @@ pub(crate) fn check_position(v: u32, p: &[f64; 3]) -> Result<(), Error> {
         None => Ok(()),
     }
 }
+
+/// [`Error::FieldSize`] unless a field of `found` entries, one per `what`, has the `expected`
+/// number.
+pub(crate) fn check_size(what: &'static str, found: usize, expected: usize) -> Result<(), Error> {
+    if found == expected {
+        Ok(())
+    } else {
+        Err(Error::FieldSize {
+            what,
+            found,
+            expected,
+        })
+    }
+}

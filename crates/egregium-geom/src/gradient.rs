@@ -34,6 +34,7 @@
 //! ```
 
 use crate::Error;
+use crate::error::check_size;
 use crate::geometry::{Geometry, cross, dot, sub};
 
 /// `A ∇φ_k` of the three corners of every non-degenerate face (`None` for degenerate ones):
@@ -114,16 +115,4 @@ pub fn divergence(geom: &Geometry<'_>, x: &[[f64; 3]]) -> Result<Vec<f64>, Error
         }
     }
     Ok(div)
-}
-
-fn check_size(what: &'static str, found: usize, expected: usize) -> Result<(), Error> {
-    if found == expected {
-        Ok(())
-    } else {
-        Err(Error::FieldSize {
-            what,
-            found,
-            expected,
-        })
-    }
 }

@@ -15,6 +15,7 @@ use std::borrow::Cow;
 
 use egregium_core::VertexId;
 
+use crate::error::check_size;
 use crate::factor::Cholesky;
 use crate::geodesic::matrix_components;
 use crate::laplacian::MassKind;
@@ -130,13 +131,7 @@ impl Harmonic {
     /// [`Error::FieldSize`] if `values` does not hold one value per fixed vertex;
     /// [`Error::HarmonicInput`] for a NaN or infinite value.
     pub fn solve(&self, values: &[f64]) -> Result<Vec<f64>, Error> {
-        if values.len() != self.fixed.len() {
-            return Err(Error::FieldSize {
-                what: "fixed vertex",
-                found: values.len(),
-                expected: self.fixed.len(),
-            });
-        }
+        check_size("fixed vertex", values.len(), self.fixed.len())?;
         if let Some(i) = values.iter().position(|x| !x.is_finite()) {
             return Err(Error::HarmonicInput {
                 reason: format!(
