@@ -21,6 +21,7 @@
 
 use crate::error::Error;
 use crate::ids::{FaceId, HalfedgeId, VertexId};
+use crate::pages::{advise_huge_pages, zeroed_u32};
 use crate::soup::PolygonSoup;
 use crate::surface_mesh::{
     BuildReport, FanGraph, FastTarget, NONE, OPEN, Prepared, match_edges, match_manifold_triangles,
@@ -92,6 +93,15 @@ impl FanGraph for DeFans<'_> {
     }
 }
 
+/// The corners `idx` as triangles, in an allocation advised for huge pages.
+fn triangles(idx: &[u32]) -> Vec<[u32; 3]> {
+    let (tris, _) = idx.as_chunks::<3>();
+    let mut v = Vec::with_capacity(tris.len());
+    advise_huge_pages(&mut v);
+    v.extend_from_slice(tris);
+    v
+}
+
 impl DirectedEdgeMesh {
     /// Builds the directed-edge mesh of a triangle soup and reports what it had to repair.
     ///
@@ -117,11 +127,7 @@ impl DirectedEdgeMesh {
                 *x &= !OPEN;
             }
             let mesh = DirectedEdgeMesh {
-                tris: prep
-                    .indices
-                    .chunks_exact(3)
-                    .map(|t| [t[0], t[1], t[2]])
-                    .collect(),
+                tris: triangles(&prep.indices),
                 n_edges: (m.partner.len() as u32 + m.n_boundary) / 2,
                 twin: m.partner,
                 v_out,
@@ -146,7 +152,7 @@ impl DirectedEdgeMesh {
     fn from_prepared(mut prep: Prepared<'_>) -> (DirectedEdgeMesh, BuildReport) {
         let n = prep.indices.len();
         // `match_edges` emits every corner exactly once: zeroed memory (no memset) will do.
-        let mut twin = vec![0; n];
+        let mut twin = zeroed_u32(n);
         let mut n_edges = 0u32;
         match_edges(&mut prep, |c, p| {
             twin[c as usize] = p;
@@ -155,11 +161,7 @@ impl DirectedEdgeMesh {
             }
             n_edges += 1;
         });
-        let mut tris: Vec<[u32; 3]> = prep
-            .indices
-            .chunks_exact(3)
-            .map(|t| [t[0], t[1], t[2]])
-            .collect();
+        let mut tris = triangles(&prep.indices);
         let mut out = vec![NONE; prep.n_vertices as usize];
         let split_origin = {
             let mut g = DeFans {

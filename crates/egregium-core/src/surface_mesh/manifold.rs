@@ -1,8 +1,9 @@
 //! The half-edge assembly of the manifold fast path: from the twins and fans of
 //! [`match_manifold_triangles`](super::match_manifold_triangles) to the mesh arrays.
 //!
-//! Memory: fresh pages cost a fault each (about a third of the build on 1 M faces), so the
-//! fast path touches little beyond the result: the corner buckets' allocation becomes
+//! Memory: fresh pages cost a fault each (with 4 KiB pages, about a third of the build on
+//! 1 M faces; the large arrays ask for huge pages, see [`crate::pages`]), so the fast path
+//! touches little beyond the result: the corner buckets' allocation becomes
 //! `he_next`, the partner array becomes the corner → halfedge map (numbered in place) and
 //! then `he_prev` (the inverse of `next`, one extra pass that costs less than the ~2 100
 //! faults of another per-corner array on 1 M faces), and the fan (in the degree array)
@@ -11,6 +12,7 @@
 use std::hint::select_unpredictable;
 
 use super::{ManifoldTriangles, NONE, OPEN, Prepared, SurfaceMesh};
+use crate::pages::{advise_huge_pages, zeroed_u32};
 use crate::surface_mesh::BuildReport;
 
 impl SurfaceMesh {
@@ -32,8 +34,8 @@ impl SurfaceMesh {
         let mut next = m.scratch;
         next.reserve_exact(m.n_boundary as usize);
         next.resize(n_he, 0);
-        let mut head = vec![0u32; n_he];
-        let mut face = vec![0u32; n_he];
+        let mut head = zeroed_u32(n_he);
+        let mut face = zeroed_u32(n_he);
         // The corner → halfedge map takes the partners' place.
         let mut corner_he = m.partner;
         let f_he = face_pass(idx, &mut corner_he, (&mut next, &mut head, &mut face));
@@ -94,6 +96,7 @@ fn face_pass(
     let n_he = next.len().min(head.len()).min(face.len());
     let (next, head, face) = (&mut next[..n_he], &mut head[..n_he], &mut face[..n_he]);
     let mut f_he = Vec::with_capacity(idx.len() / 3);
+    advise_huge_pages(&mut f_he);
     let mut e = 0u32;
     for (f, t) in idx.chunks_exact(3).enumerate() {
         let mut hs = [0u32; 3];
