@@ -13,7 +13,7 @@ pub mod diagnosis;
 pub mod directed_edge;
 pub mod error;
 pub mod ids;
-mod pages;
+pub mod pages;
 pub mod soup;
 pub mod surface_mesh;
 pub mod vec3;

@@ -1,4 +1,5 @@
-//! Huge pages for the builds' large arrays.
+//! Huge pages for large arrays that are written once, front to back or scattered: the
+//! builds' per-corner arrays here, and the readers' file buffer and soup arrays.
 //!
 //! A build writes each of its per-corner arrays once into fresh memory, which Linux hands
 //! out one 4 KiB page per fault. On this project's VM a fault costs 1.4–5 µs, and the
@@ -17,7 +18,7 @@
 /// with transparent huge pages. Call it before the memory is first written: pages already
 /// faulted in stay 4 KiB until `khugepaged` merges them. Allocations under 4 MiB may hold no
 /// aligned huge page and are left alone; off Linux this does nothing.
-pub(crate) fn advise_huge_pages<T>(v: &mut Vec<T>) {
+pub fn advise_huge_pages<T>(v: &mut Vec<T>) {
     #[cfg(target_os = "linux")]
     {
         const HUGE: usize = 2 << 20;

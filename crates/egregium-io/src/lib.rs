@@ -18,7 +18,7 @@ pub mod ply;
 pub mod stl;
 mod text;
 
-use std::io::Write;
+use std::io::{Read, Write};
 use std::path::Path;
 
 pub use dropped::dropped_by;
@@ -161,11 +161,26 @@ pub fn read_with(path: impl AsRef<Path>, opts: &ReadOptions) -> Result<Loaded, E
         Some(f) => f,
         None => Format::from_path(path)?,
     };
-    let bytes = std::fs::read(path).map_err(|source| Error::Io {
+    let bytes = read_file(path).map_err(|source| Error::Io {
         path: path.to_path_buf(),
         source,
     })?;
     read_bytes(&bytes, format, opts).map_err(|e| e.with_path(path))
+}
+
+/// The bytes of the file at `path`, as `std::fs::read` gives them, in a buffer sized from
+/// the file's length (`OutOfMemory` if that cannot be had) and advised for huge pages.
+fn read_file(path: &Path) -> std::io::Result<Vec<u8>> {
+    let mut file = std::fs::File::open(path)?;
+    let len = file.metadata().map_or(0, |m| m.len());
+    let mut bytes = Vec::new();
+    usize::try_from(len)
+        .ok()
+        .and_then(|n| bytes.try_reserve_exact(n.saturating_add(1)).ok())
+        .ok_or(std::io::ErrorKind::OutOfMemory)?;
+    egregium_core::pages::advise_huge_pages(&mut bytes);
+    file.read_to_end(&mut bytes)?;
+    Ok(bytes)
 }
 
 /// Reads a mesh from bytes in memory (`opts.format` is ignored: `format` says what it is).

@@ -6,6 +6,7 @@
 //! at a time). Everything else goes through a generic row reader over a [`Source`], which
 //! is the same code for ASCII and binary.
 
+use egregium_core::pages::advise_huge_pages;
 use egregium_core::{
     Attributes, Element, Layout, PolygonSoup, Property, PropertyData, ScalarType, ScalarTypes,
 };
@@ -1015,6 +1016,7 @@ fn reserve(
     match plan.role {
         Role::Vertex => {
             sink.positions.reserve_exact(n);
+            advise_huge_pages(&mut sink.positions);
             if plan.normals.is_some() {
                 sink.normals.reserve_exact(n);
             }
@@ -1028,6 +1030,8 @@ fn reserve(
         Role::Face => {
             sink.offsets.reserve_exact(n);
             sink.indices.reserve(n.saturating_mul(3).min(max_corners));
+            advise_huge_pages(&mut sink.offsets);
+            advise_huge_pages(&mut sink.indices);
             if plan.colors.is_some() {
                 sink.face_colors.reserve_exact(n);
             }
