@@ -162,8 +162,9 @@ impl SurfaceMesh {
     /// arrays (about 1 byte per vertex and 4 per boundary corner beyond the result, plus room
     /// for 8√V + 64 boundary halfedges, reserved untouched and given back); the general
     /// path's temporaries are about 16 bytes per corner. The result's arrays hold no spare
-    /// capacity. On Linux, arrays over 4 MiB ask for transparent huge pages (a hint; see the
-    /// crate's `pages` module): on 1 M faces that saves ~10 k of the build's page faults.
+    /// capacity. On Linux, arrays over 4 MiB ask for transparent huge pages (a hint, see
+    /// [`pages`](crate::pages)): on 1 M faces that saves ~10 k of the build's ~14 k page
+    /// faults.
     ///
     /// # Errors
     ///
