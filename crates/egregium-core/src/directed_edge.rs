@@ -21,7 +21,7 @@
 
 use crate::error::Error;
 use crate::ids::{FaceId, HalfedgeId, VertexId};
-use crate::pages::{advise_huge_pages, zeroed_u32};
+use crate::pages::{with_huge_capacity, zeroed_u32};
 use crate::soup::PolygonSoup;
 use crate::surface_mesh::{
     BuildReport, FanGraph, FastTarget, NONE, OPEN, Prepared, match_edges, match_manifold_triangles,
@@ -96,8 +96,7 @@ impl FanGraph for DeFans<'_> {
 /// The corners `idx` as triangles, in an allocation advised for huge pages.
 fn triangles(idx: &[u32]) -> Vec<[u32; 3]> {
     let (tris, _) = idx.as_chunks::<3>();
-    let mut v = Vec::with_capacity(tris.len());
-    advise_huge_pages(&mut v);
+    let mut v = with_huge_capacity(tris.len());
     v.extend_from_slice(tris);
     v
 }

@@ -44,6 +44,14 @@ pub fn advise_huge_pages<T>(v: &mut Vec<T>) {
     let _ = v;
 }
 
+/// An empty vector with room for `n` elements, that room advised with [`advise_huge_pages`]
+/// (for arrays filled by pushes, whose length is known or estimated up front).
+pub fn with_huge_capacity<T>(n: usize) -> Vec<T> {
+    let mut v = Vec::with_capacity(n);
+    advise_huge_pages(&mut v);
+    v
+}
+
 /// `n` zeroed `u32`s, with [`advise_huge_pages`] applied: a fresh allocation (`calloc`) is
 /// advised before its first write; memory the allocator reuses is zeroed first and merely
 /// marked.
@@ -55,7 +63,7 @@ pub(crate) fn zeroed_u32(n: usize) -> Vec<u32> {
 
 #[cfg(test)]
 mod tests {
-    use super::{advise_huge_pages, zeroed_u32};
+    use super::{advise_huge_pages, with_huge_capacity, zeroed_u32};
 
     #[test]
     fn advice_changes_no_value() {
@@ -67,6 +75,10 @@ mod tests {
         let mut w: Vec<u64> = (0..(1u64 << 20)).collect();
         advise_huge_pages(&mut w);
         assert!(w.iter().enumerate().all(|(i, &x)| x == i as u64));
+        let mut pushed = with_huge_capacity::<[f64; 3]>(1 << 18);
+        assert!(pushed.is_empty() && pushed.capacity() >= 1 << 18);
+        pushed.extend((0..1 << 18).map(|i| [f64::from(i); 3]));
+        assert_eq!(pushed[12345], [12345.0; 3]);
         let mut empty: Vec<u8> = Vec::new();
         advise_huge_pages(&mut empty);
         let mut zst = vec![(); 1 << 30];

@@ -98,6 +98,7 @@
 use std::collections::HashMap;
 use std::io::Write;
 
+use egregium_core::pages::with_huge_capacity;
 use egregium_core::{Attributes, CornerAttribute, FaceLabels};
 
 use crate::error::{Location, Warning, WarningKind};
@@ -278,14 +279,14 @@ impl<'a> Parser<'a> {
             stmt: 1,
             non_finite,
             in_header: true,
-            positions: Vec::with_capacity(n / 64),
+            positions: with_huge_capacity(n / 64),
             weights: None,
             colors: None,
             texcoords: None,
             normals: None,
-            indices: Vec::with_capacity(n / 12),
+            indices: with_huge_capacity(n / 12),
             offsets: {
-                let mut o = Vec::with_capacity(n / 32 + 1);
+                let mut o = with_huge_capacity(n / 32 + 1);
                 o.push(0);
                 o
             },
