@@ -4,5 +4,6 @@ mod corpus;
 mod obj;
 mod off;
 mod ply;
+mod read_file;
 mod roundtrip;
 mod stl;
