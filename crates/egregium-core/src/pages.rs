@@ -4,20 +4,33 @@
 //! A build writes each of its per-corner arrays once into fresh memory, which Linux hands
 //! out one 4 KiB page per fault. On this project's VM a fault costs 1.4–5 µs, and the
 //! half-edge mesh of 1 M triangles is ~14 k pages: 20–70 ms, as much as the build's own
-//! work. Backed by 2 MiB transparent huge pages, the same memory takes ~30 faults.
+//! work. Backed by 2 MiB transparent huge pages, that memory is ~30 pages (the build as a
+//! whole still faults ~3.4 k times: the arrays' unaligned ends and its smaller arrays).
 //!
 //! [`advise_huge_pages`] asks for them with `madvise(MADV_HUGEPAGE)` on the 2 MiB-aligned
 //! part of an allocation, before its pages are touched. It is a hint, as with THP set to
 //! `always` (the kernel's default in several distributions): with THP `never` it does
 //! nothing, with `madvise` (the Debian and Ubuntu default) it makes these arrays behave as
-//! under `always`. Only memory the build fills completely is advised, so no huge page is
-//! wasted on untouched room; a kernel short of free 2 MiB blocks falls back to 4 KiB pages
-//! (after compacting memory, if `defrag` says so).
+//! under `always`, except that with `defrag` at its default (`madvise`) a fault in them may
+//! stall to compact memory rather than fall back to 4 KiB pages at once.
+//!
+//! Only the first touch of a 2 MiB block faults it in, so capacity never written costs no
+//! memory; a block the data ends in is backed whole, up to 2 MiB − 4 KiB more than 4 KiB
+//! pages would take per array (the OBJ reader's estimated capacities, the room a build
+//! reserves for boundary halfedges). An advised vector that outgrows its capacity should
+//! grow through [`push_huge`]: `Vec`'s own growth cannot `mremap` the advised block and
+//! copies it into unadvised memory (in a C test here, growing 16 MiB to 32 took 15 ms
+//! instead of 0.1 ms). The advice belongs to the address range, not the vector: memory the allocator keeps after the vector is freed (glibc's heap, below its
+//! mmap threshold) stays advised for whatever it holds next; memory it unmaps loses it.
+//! The aligned blocks are 2 MiB, the huge page of x86-64 and of 4 KiB-page arm64 and
+//! riscv64; kernels with larger base pages (16 or 64 KiB on arm64, ppc64) have larger huge
+//! pages, which these ranges rarely cover: there the hint is harmless and mostly idle.
 
 /// Asks Linux to back the whole 2 MiB-aligned pages within `v`'s allocation (its capacity)
 /// with transparent huge pages. Call it before the memory is first written: pages already
-/// faulted in stay 4 KiB until `khugepaged` merges them. Allocations under 4 MiB may hold no
-/// aligned huge page and are left alone; off Linux this does nothing.
+/// faulted in stay 4 KiB until `khugepaged` merges them. An allocation under 2 MiB holds no
+/// aligned huge page, one under 4 MiB may hold none: those are left alone (no system call). Pages outside the allocation are never advised; the advice outlives `v` (see the
+/// [module](self) docs). Off Linux this does nothing.
 pub fn advise_huge_pages<T>(v: &mut Vec<T>) {
     #[cfg(target_os = "linux")]
     {
@@ -45,11 +58,38 @@ pub fn advise_huge_pages<T>(v: &mut Vec<T>) {
 }
 
 /// An empty vector with room for `n` elements, that room advised with [`advise_huge_pages`]
-/// (for arrays filled by pushes, whose length is known or estimated up front).
+/// (for arrays filled by pushes, whose length is known or estimated up front; an estimate
+/// that may fall short wants [`push_huge`]). Its capacity is `n`, as `Vec::with_capacity`.
 pub fn with_huge_capacity<T>(n: usize) -> Vec<T> {
     let mut v = Vec::with_capacity(n);
     advise_huge_pages(&mut v);
     v
+}
+
+/// `v.push(x)`, except that a full `v` moves to a fresh allocation (twice the capacity)
+/// advised with [`advise_huge_pages`], for arrays whose capacity was only estimated. Plain
+/// growth would lose the advice and, worse, be slow: glibc's `realloc` of a large block
+/// is an `mremap`, which the advice defeats (it split the block's mapping in three), so it
+/// falls back to a fresh 4 KiB-page block and a copy anyway.
+///
+/// # Panics
+///
+/// As `Vec::push`, if the new capacity exceeds `isize::MAX` bytes.
+#[inline]
+pub fn push_huge<T>(v: &mut Vec<T>, x: T) {
+    if v.len() == v.capacity() {
+        grow_huge(v);
+    }
+    v.push(x);
+}
+
+/// Moves `v` to an advised allocation of twice its capacity (at least 4 elements).
+#[cold]
+#[inline(never)]
+fn grow_huge<T>(v: &mut Vec<T>) {
+    let mut w = with_huge_capacity(v.capacity().saturating_mul(2).max(4));
+    w.append(v);
+    *v = w;
 }
 
 /// `n` zeroed `u32`s, with [`advise_huge_pages`] applied: a fresh allocation (`calloc`) is
@@ -63,7 +103,7 @@ pub(crate) fn zeroed_u32(n: usize) -> Vec<u32> {
 
 #[cfg(test)]
 mod tests {
-    use super::{advise_huge_pages, with_huge_capacity, zeroed_u32};
+    use super::{advise_huge_pages, push_huge, with_huge_capacity, zeroed_u32};
 
     #[test]
     fn advice_changes_no_value() {
@@ -83,5 +123,82 @@ mod tests {
         advise_huge_pages(&mut empty);
         let mut zst = vec![(); 1 << 30];
         advise_huge_pages(&mut zst);
+    }
+
+    #[test]
+    fn push_huge_keeps_values_and_grows_by_doubling() {
+        let mut v = Vec::new();
+        let mut caps = Vec::new();
+        for i in 0..100_000u32 {
+            push_huge(&mut v, i);
+            if caps.last() != Some(&v.capacity()) {
+                caps.push(v.capacity());
+            }
+        }
+        assert!(v.iter().enumerate().all(|(i, &x)| x as usize == i));
+        assert_eq!(caps[0], 4);
+        assert!(caps.windows(2).all(|w| w[1] == 2 * w[0]), "{caps:?}");
+        let mut zst = Vec::new();
+        for _ in 0..10 {
+            push_huge(&mut zst, ());
+        }
+        assert_eq!(zst.len(), 10);
+    }
+
+    /// The `[start, end)` ranges of this process's mappings that carry `MADV_HUGEPAGE`
+    /// (`hg` in `/proc/self/smaps`), or `None` where the kernel has no THP to advise.
+    #[cfg(target_os = "linux")]
+    fn advised_ranges() -> Option<Vec<(usize, usize)>> {
+        if !std::path::Path::new("/sys/kernel/mm/transparent_hugepage/enabled").exists() {
+            return None;
+        }
+        let smaps = std::fs::read_to_string("/proc/self/smaps").ok()?;
+        let mut ranges = Vec::new();
+        let mut current = None;
+        for line in smaps.lines() {
+            if let Some(flags) = line.strip_prefix("VmFlags:") {
+                if flags.split_whitespace().any(|f| f == "hg") {
+                    ranges.extend(current);
+                }
+            } else if let Some((range, _)) = line.split_once(' ')
+                && let Some((a, b)) = range.split_once('-')
+                && let (Ok(a), Ok(b)) = (usize::from_str_radix(a, 16), usize::from_str_radix(b, 16))
+            {
+                current = Some((a, b));
+            }
+        }
+        Some(ranges)
+    }
+
+    #[cfg(target_os = "linux")]
+    #[test]
+    fn advice_covers_exactly_the_aligned_part() {
+        const HUGE: usize = 2 << 20;
+        // Over glibc's largest mmap threshold (32 MiB), so a mapping of its own, never memory
+        // another test advised; not a multiple of 2 MiB, so its ends are rarely aligned, and
+        // their pages, the allocation's own and unadvised, part the advised mapping from any
+        // neighbour's.
+        let v = with_huge_capacity::<u8>(20 * HUGE + 12345);
+        let start = v.as_ptr() as usize;
+        let end = start + v.capacity();
+        let (first, last) = (start.next_multiple_of(HUGE), end & !(HUGE - 1));
+        let Some(ranges) = advised_ranges() else {
+            return;
+        };
+        let hit: Vec<_> = ranges
+            .iter()
+            .filter(|&&(a, b)| a < end && b > start)
+            .collect();
+        assert_eq!(hit.len(), 1, "{start:#x}..{end:#x}: {hit:x?}");
+        let (a, b) = *hit[0];
+        // Never a page outside the allocation; all of its aligned part.
+        assert!(
+            a == first || (start.is_multiple_of(HUGE) && a < first),
+            "{a:#x} vs {first:#x}"
+        );
+        assert!(
+            b == last || (end.is_multiple_of(HUGE) && b > last),
+            "{b:#x} vs {last:#x}"
+        );
     }
 }

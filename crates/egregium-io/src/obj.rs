@@ -98,7 +98,7 @@
 use std::collections::HashMap;
 use std::io::Write;
 
-use egregium_core::pages::with_huge_capacity;
+use egregium_core::pages::{push_huge, with_huge_capacity};
 use egregium_core::{Attributes, CornerAttribute, FaceLabels};
 
 use crate::error::{Location, Warning, WarningKind};
@@ -549,7 +549,7 @@ impl<'a> Parser<'a> {
         if (p < b.len() && b[p] != b'\n') || !xyz.iter().all(|x| x.is_finite()) {
             return false;
         }
-        self.positions.push(xyz);
+        push_huge(&mut self.positions, xyz);
         self.finish_line_at(p);
         true
     }
@@ -592,7 +592,7 @@ impl<'a> Parser<'a> {
                 return false;
             }
             max = max.max(v);
-            self.indices.push((v - 1) as u32);
+            push_huge(&mut self.indices, (v - 1) as u32);
         }
         let n = self.indices.len() - start;
         let Ok(end) = u32::try_from(self.indices.len()) else {
@@ -624,7 +624,7 @@ impl<'a> Parser<'a> {
             self.groups.assign(n_faces);
             self.materials.assign(n_faces);
         }
-        self.offsets.push(end);
+        push_huge(&mut self.offsets, end);
         self.finish_line_at(p);
         true
     }
@@ -673,7 +673,7 @@ impl<'a> Parser<'a> {
                 )));
             }
         }
-        self.positions.push([v[0], v[1], v[2]]);
+        push_huge(&mut self.positions, [v[0], v[1], v[2]]);
         if n != 4
             && let Some(w) = &mut self.weights
         {
@@ -837,7 +837,7 @@ impl<'a> Parser<'a> {
             )));
         }
         let before = self.indices.len();
-        self.indices.push(v);
+        push_huge(&mut self.indices, v);
         push_corner(&mut self.tex_corners, t, before);
         push_corner(&mut self.normal_corners, n, before);
         Ok(())
@@ -867,7 +867,7 @@ impl<'a> Parser<'a> {
             self.groups.assign(n_faces);
             self.materials.assign(n_faces);
         }
-        self.offsets.push(end);
+        push_huge(&mut self.offsets, end);
         self.next_line();
         Ok(())
     }

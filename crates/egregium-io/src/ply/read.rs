@@ -6,7 +6,7 @@
 //! at a time). Everything else goes through a generic row reader over a [`Source`], which
 //! is the same code for ASCII and binary.
 
-use egregium_core::pages::advise_huge_pages;
+use egregium_core::pages::{advise_huge_pages, push_huge};
 use egregium_core::{
     Attributes, Element, Layout, PolygonSoup, Property, PropertyData, ScalarType, ScalarTypes,
 };
@@ -773,7 +773,7 @@ fn read_rows<S: Source>(
                             if !(0..limit).contains(&v) {
                                 return Err(sink.bad_index(r, k, v, loc));
                             }
-                            sink.indices.push(v as u32);
+                            push_huge(&mut sink.indices, v as u32);
                         }
                         sink.end_polygon(r, row_loc)?;
                     } else if let Dest::Extra(j) = d
@@ -949,7 +949,7 @@ fn read_faces_u8<const BE: bool>(
                 };
                 return Err(sink.bad_index(f, k, v, src.at(q)));
             }
-            sink.indices.push(v);
+            push_huge(&mut sink.indices, v);
         }
         sink.end_polygon(f, src.at(p))?;
         p += need;
