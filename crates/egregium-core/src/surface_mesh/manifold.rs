@@ -30,7 +30,8 @@ impl SurfaceMesh {
         // Every slot of these is written below (a face halfedge in the face pass, a boundary
         // one from its fan); fresh zeroed pages need no memset, and the reused ones are only
         // extended by the boundary's count, within the room reserved for it (a longer boundary
-        // is reserved exactly: `resize` alone would double the capacity).
+        // is reserved exactly: `resize` alone would double the capacity; the blocks being
+        // advised for huge pages, that growth is a copy, not an `mremap`, see `pages`).
         let mut next = m.scratch;
         next.reserve_exact(m.n_boundary as usize);
         next.resize(n_he, 0);
