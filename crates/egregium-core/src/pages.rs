@@ -20,8 +20,9 @@
 //! reserves for boundary halfedges). An advised vector that outgrows its capacity should
 //! grow through [`push_huge`]: `Vec`'s own growth cannot `mremap` the advised block and
 //! copies it into unadvised memory (in a C test here, growing 16 MiB to 32 took 15 ms
-//! instead of 0.1 ms). The advice belongs to the address range, not the vector: memory the allocator keeps after the vector is freed (glibc's heap, below its
-//! mmap threshold) stays advised for whatever it holds next; memory it unmaps loses it.
+//! instead of 0.1 ms). The advice belongs to the address range, not the vector: memory the
+//! allocator keeps after the vector is freed (glibc's heap, below its mmap threshold) stays
+//! advised for whatever it holds next; memory it unmaps loses it.
 //! The aligned blocks are 2 MiB, the huge page of x86-64 and of 4 KiB-page arm64 and
 //! riscv64; kernels with larger base pages (16 or 64 KiB on arm64, ppc64) have larger huge
 //! pages, which these ranges rarely cover: there the hint is harmless and mostly idle.
@@ -29,7 +30,8 @@
 /// Asks Linux to back the whole 2 MiB-aligned pages within `v`'s allocation (its capacity)
 /// with transparent huge pages. Call it before the memory is first written: pages already
 /// faulted in stay 4 KiB until `khugepaged` merges them. An allocation under 2 MiB holds no
-/// aligned huge page, one under 4 MiB may hold none: those are left alone (no system call). Pages outside the allocation are never advised; the advice outlives `v` (see the
+/// aligned huge page, one under 4 MiB may hold none: those are left alone (no system call).
+/// Pages outside the allocation are never advised; the advice outlives `v` (see the
 /// [module](self) docs). Off Linux this does nothing.
 pub fn advise_huge_pages<T>(v: &mut Vec<T>) {
     #[cfg(target_os = "linux")]
