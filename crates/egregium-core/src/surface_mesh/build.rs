@@ -609,7 +609,8 @@ pub(crate) fn match_manifold_triangles(
 /// vertices (a square grid has 4√V). So `8√V + 64`, at most `v_ref`: a grown array would be
 /// copied into fresh pages (or its capacity doubled), while an untouched tail costs no page
 /// faults, and only this much of it is wasted (and given back) on a closed mesh. A longer
-/// boundary is reserved exactly once counted.
+/// boundary gets fresh arrays of the exact length once counted (their old entries are no
+/// longer needed then, so nothing is copied).
 pub(super) fn boundary_room(v_ref: usize) -> usize {
     (8 * v_ref.isqrt() + 64).min(v_ref)
 }

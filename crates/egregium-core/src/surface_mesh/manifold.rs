@@ -28,13 +28,9 @@ impl SurfaceMesh {
         let idx = &prep.indices[..];
         let n_he = idx.len() + m.n_boundary as usize;
         // Every slot of these is written below (a face halfedge in the face pass, a boundary
-        // one from its fan); fresh zeroed pages need no memset, and the reused ones are only
-        // extended by the boundary's count, within the room reserved for it (a longer boundary
-        // is reserved exactly: `resize` alone would double the capacity; the blocks being
-        // advised for huge pages, that growth is a copy, not an `mremap`, see `pages`).
-        let mut next = m.scratch;
-        next.reserve_exact(m.n_boundary as usize);
-        next.resize(n_he, 0);
+        // one from its fan); fresh zeroed pages need no memset. The buckets' allocation
+        // becomes `next` (its entries are no longer needed).
+        let mut next = overwritable(m.scratch, n_he);
         let mut head = zeroed_u32(n_he);
         let mut face = zeroed_u32(n_he);
         // The corner → halfedge map takes the partners' place.
@@ -56,9 +52,7 @@ impl SurfaceMesh {
             face[b] = NONE;
         }
         // `next` is a permutation of all halfedges: `prev` is its inverse.
-        let mut prev = corner_he;
-        prev.reserve_exact(m.n_boundary as usize);
-        prev.resize(n_he, 0);
+        let mut prev = overwritable(corner_he, n_he);
         let prev_s = &mut prev[..n_he];
         for (h, &n) in next.iter().enumerate() {
             prev_s[n as usize] = h as u32;
@@ -79,6 +73,21 @@ impl SurfaceMesh {
             face_origin: std::mem::take(&mut prep.face_origin),
         };
         (mesh, prep.report)
+    }
+}
+
+/// A vector of `n` entries for the caller to overwrite (`v`'s values are not kept): `v`'s
+/// allocation when it holds them (within the room reserved for the boundary; only the
+/// extension is zeroed), else a fresh zeroed one of exactly `n`. So a boundary longer than
+/// the room costs no copy: growing `v` would copy it, as its block is advised for huge pages
+/// and cannot be `mremap`ped (see [`crate::pages`]).
+fn overwritable(mut v: Vec<u32>, n: usize) -> Vec<u32> {
+    if n <= v.capacity() {
+        v.resize(n, 0);
+        v
+    } else {
+        drop(v);
+        zeroed_u32(n)
     }
 }
 

@@ -1035,9 +1035,9 @@ fn shared_meshes_fast_path_equals_general() {
 }
 
 /// A boundary longer than the room the fast path reserves for it before counting it (a
-/// 400 × 1 strip: all 802 vertices on the boundary, room for 288) is reserved exactly once
-/// counted: the same mesh as the general path, and no spare capacity (both checked by
-/// `build`).
+/// 400 × 1 strip: all 802 vertices on the boundary, room for 288) gets fresh arrays of the
+/// exact length once counted: the same mesh as the general path, and no spare capacity
+/// (both checked by `build`).
 #[test]
 fn boundary_longer_than_the_reserved_room() {
     let s = tk!(egregium_testkit::grid(400, 1));
