@@ -166,7 +166,7 @@ pub struct CurvatureSummary {
     n_vertices: usize,
     n_unreferenced_vertices: usize,
     n_zero_area_vertices: usize,
-    n_vertices_without_normal: usize,
+    n_normal_fallbacks: usize,
     n_split_vertices: usize,
     gaussian: Stats,
     mean: Stats,
@@ -231,7 +231,7 @@ impl CurvatureSummary {
             n_vertices: c.mean.len(),
             n_unreferenced_vertices: count(Undefined::Isolated),
             n_zero_area_vertices: count(Undefined::ZeroArea),
-            n_vertices_without_normal: count(Undefined::NoNormal),
+            n_normal_fallbacks: c.normal_fallbacks.len(),
             n_split_vertices: sc.n_split_vertices,
             gaussian: Stats::of(&c.gaussian),
             mean: Stats::of(&c.mean),
@@ -277,10 +277,15 @@ impl CurvatureSummary {
             .line(
                 "vertices without a value",
                 format!(
-                    "{} unreferenced, {} zero-area, {} without a normal",
-                    self.n_unreferenced_vertices,
-                    self.n_zero_area_vertices,
-                    self.n_vertices_without_normal
+                    "{} unreferenced, {} zero-area",
+                    self.n_unreferenced_vertices, self.n_zero_area_vertices,
+                ),
+            )
+            .line(
+                "fallback normals",
+                format!(
+                    "{} vertices (area-weighted normal cancels)",
+                    self.n_normal_fallbacks
                 ),
             )
     }
@@ -302,23 +307,36 @@ pub fn curvature(args: &CurvatureArgs, out: &mut dyn Write) -> Result<()> {
     let c = &sc.curvatures;
     // Rows per input vertex in loading order; unreferenced ones are all `nan`.
     let n = loaded.soup.n_vertices();
-    let count = |w: Undefined| c.undefined.iter().filter(|(_, x)| *x == w).count();
-    let (n_zero, n_nonormal) = (count(Undefined::ZeroArea), count(Undefined::NoNormal));
+    let n_zero = c
+        .undefined
+        .iter()
+        .filter(|(_, x)| *x == Undefined::ZeroArea)
+        .count();
     let n_split = sc.n_split_vertices;
     {
         let mut err = io::stderr().lock();
-        if n_zero + n_nonormal > 0 {
+        if n_zero > 0 {
             let _ = writeln!(
                 err,
                 "egregium: note: {name}: {n_zero} vertices with zero area (no pointwise \
-                 curvature), {n_nonormal} without a normal (no mean curvature): written as nan"
+                 curvature): written as nan"
+            );
+        }
+        if let Some((v, why)) = c.normal_fallbacks.first() {
+            let _ = writeln!(
+                err,
+                "egregium: note: {name}: {} vertices have no area-weighted normal (it \
+                 cancels); their mean curvature uses a fallback (first: vertex {}, {})",
+                c.normal_fallbacks.len(),
+                v.0,
+                why.name()
             );
         }
         if n_split > 0 {
             let _ = writeln!(
                 err,
                 "egregium: note: {name}: {n_split} non-manifold vertex fans split off; each \
-                 such vertex's row holds the values of its first fan"
+                 such vertex's row combines its fans (areas and integrated curvatures summed)"
             );
         }
     }
@@ -466,7 +484,7 @@ pub fn normals(args: &NormalsArgs, out: &mut dyn Write) -> Result<()> {
     let tm = TriangleMesh::from_soup(&loaded.soup).with_context(|| name.clone())?;
     let geom = tm.geometry().with_context(|| name.clone())?;
     let vn = geom.vertex_normals(args.weighting.into());
-    let mut normals = tm.to_input_order(&vn.normals);
+    let mut normals = vn.normals.clone();
     let mut missing = 0usize;
     for n in normals.iter_mut() {
         if !n.iter().all(|x| x.is_finite()) {

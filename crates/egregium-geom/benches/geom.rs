@@ -12,7 +12,7 @@ use std::sync::OnceLock;
 use divan::Bencher;
 use egregium_core::{PolygonSoup, VertexId};
 use egregium_geom::{
-    Geometry, HeatGeodesics, HeatOptions, MassKind, NormalWeighting, TriangleMesh, corner_normals,
+    HeatGeodesics, HeatOptions, MassKind, NormalWeighting, TriangleMesh, corner_normals,
     curvatures, divergence, face_gradients, full_mass_matrix, graph_distances, harmonic,
     principal_curvatures, soup_curvatures,
 };
@@ -39,7 +39,7 @@ fn igea() -> Option<&'static (PolygonSoup, TriangleMesh)> {
 }
 
 fn lm(tm: &TriangleMesh) -> usize {
-    let g = Geometry::new(&tm.mesh, &tm.positions).unwrap();
+    let g = tm.geometry().unwrap();
     let l = g.cotan_laplacian();
     let m = g.vertex_areas(MassKind::MixedVoronoi);
     l.nnz() + m.len()
@@ -55,7 +55,7 @@ fn laplacian_and_mass(bencher: Bencher, level: u32) {
 fn normals_area(bencher: Bencher, level: u32) {
     let tm = sphere(level);
     bencher.bench_local(|| {
-        let g = Geometry::new(&tm.mesh, &tm.positions).unwrap();
+        let g = tm.geometry().unwrap();
         g.vertex_normals(NormalWeighting::Area).normals.len()
     });
 }
@@ -64,7 +64,7 @@ fn normals_area(bencher: Bencher, level: u32) {
 fn curvature_scalars(bencher: Bencher, level: u32) {
     let tm = sphere(level);
     bencher.bench_local(|| {
-        let g = Geometry::new(&tm.mesh, &tm.positions).unwrap();
+        let g = tm.geometry().unwrap();
         curvatures(&g).mean.len()
     });
 }
@@ -73,7 +73,7 @@ fn curvature_scalars(bencher: Bencher, level: u32) {
 fn principal(bencher: Bencher, level: u32) {
     let tm = sphere(level);
     bencher.bench_local(|| {
-        let g = Geometry::new(&tm.mesh, &tm.positions).unwrap();
+        let g = tm.geometry().unwrap();
         principal_curvatures(&g).k1.len()
     });
 }
@@ -96,7 +96,7 @@ fn igea_loop1_harmonic(bencher: Bencher, k: u32) {
         .collect();
     let values: Vec<f64> = fixed.iter().map(|v| tm.positions[v.idx()][0]).collect();
     bencher.bench_local(|| {
-        let g = Geometry::new(&tm.mesh, &tm.positions).unwrap();
+        let g = tm.geometry().unwrap();
         harmonic(&g, &fixed, &values, k).unwrap().len()
     });
 }
@@ -107,7 +107,7 @@ fn igea_loop1_harmonic(bencher: Bencher, k: u32) {
 fn igea_loop1_full_mass(bencher: Bencher) {
     let Some((_, tm)) = igea() else { return };
     bencher.bench_local(|| {
-        let g = Geometry::new(&tm.mesh, &tm.positions).unwrap();
+        let g = tm.geometry().unwrap();
         full_mass_matrix(&g).nnz()
     });
 }
@@ -122,7 +122,7 @@ fn igea_loop1_build_and_lm(bencher: Bencher) {
 fn igea_loop1_normals(bencher: Bencher) {
     let Some((_, tm)) = igea() else { return };
     bencher.bench_local(|| {
-        let g = Geometry::new(&tm.mesh, &tm.positions).unwrap();
+        let g = tm.geometry().unwrap();
         g.vertex_normals(NormalWeighting::Area).normals.len()
     });
 }
@@ -131,7 +131,7 @@ fn igea_loop1_normals(bencher: Bencher) {
 fn igea_loop1_curvatures(bencher: Bencher) {
     let Some((_, tm)) = igea() else { return };
     bencher.bench_local(|| {
-        let g = Geometry::new(&tm.mesh, &tm.positions).unwrap();
+        let g = tm.geometry().unwrap();
         curvatures(&g).mean.len()
     });
 }
@@ -157,7 +157,7 @@ fn igea_loop1_gradient_divergence(bencher: Bencher) {
     let Some((_, tm)) = igea() else { return };
     let u: Vec<f64> = tm.positions.iter().map(|p| p[0] * p[1]).collect();
     bencher.bench_local(|| {
-        let g = Geometry::new(&tm.mesh, &tm.positions).unwrap();
+        let g = tm.geometry().unwrap();
         let grad = face_gradients(&g, &u).unwrap();
         divergence(&g, &grad).unwrap().len()
     });
@@ -174,7 +174,7 @@ fn igea_loop1_all_curvatures(bencher: Bencher) {
 /// Heat-method precomputation (L, M and both factorizations) from a fresh `Geometry`:
 /// the comparison with potpourri3d's `MeshHeatMethodDistanceSolver(V, F)`.
 fn heat_precompute(tm: &TriangleMesh) -> HeatGeodesics {
-    let g = Geometry::new(&tm.mesh, &tm.positions).unwrap();
+    let g = tm.geometry().unwrap();
     HeatGeodesics::new(&g, &HeatOptions::default()).unwrap()
 }
 
@@ -207,6 +207,6 @@ fn igea_loop1_geodesic_heat_query(bencher: Bencher) {
 #[divan::bench(sample_count = 5, sample_size = 1)]
 fn igea_loop1_geodesic_graph(bencher: Bencher) {
     let Some((_, tm)) = igea() else { return };
-    let g = Geometry::new(&tm.mesh, &tm.positions).unwrap();
+    let g = tm.geometry().unwrap();
     bencher.bench_local(|| graph_distances(&g, &[VertexId(0)]).unwrap().len());
 }

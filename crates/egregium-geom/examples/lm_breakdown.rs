@@ -4,7 +4,7 @@
 
 use std::time::Instant;
 
-use egregium_geom::{Geometry, MassKind, TriangleMesh};
+use egregium_geom::{MassKind, TriangleMesh};
 
 fn main() {
     let mut args = std::env::args().skip(1);
@@ -22,7 +22,7 @@ fn main() {
     let mut best = [f64::INFINITY; 6];
     for _ in 0..runs {
         let t0 = Instant::now();
-        let g = Geometry::new(&tm.mesh, &tm.positions).unwrap();
+        let g = tm.geometry().unwrap();
         let t1 = Instant::now();
         let _ = g.face_areas();
         let t2 = Instant::now();

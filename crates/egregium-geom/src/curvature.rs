@@ -5,12 +5,36 @@
 //! K = 1/r². The angle defect at an interior vertex is `2π − Σθ`, at a boundary vertex
 //! `π − Σθ` (the boundary's turning angle), so that `Σ_v defect = 2πχ` holds on every mesh,
 //! with or without boundary (libigl uses `2π − Σθ` everywhere: equal on interior vertices).
+//!
+//! # Fans, and vertices of the file
+//!
+//! Curvature is a property of a fan (a disk or half-disk of faces around a vertex). Every
+//! value is first computed per fan, on the half-edge mesh ([`Geometry::split`]), where a
+//! non-manifold vertex of the file is one vertex per fan. In the file's vertex space
+//! ([`VertexSpace::File`](crate::VertexSpace::File), the default) a vertex's fans are then
+//! combined by one rule: **integrated quantities add up, pointwise ones are the sums over
+//! the summed area**. So the angle defect is the sum of the fans' defects (Gauss–Bonnet
+//! still holds over the file's vertices), the area is the sum of the fans' areas (the file
+//! Laplacian's mass), `gaussian` = summed defect / summed area, and `mean` is the
+//! area-weighted mean of the fans' `H` (the integrated mean curvatures `A·H` add up). A
+//! vertex with one fan, every vertex of a manifold mesh, keeps its fan's values.
+//!
+//! # A normal at every vertex with area
+//!
+//! `H` is the projection of the mean-curvature normal on the fan's normal. Where the
+//! area-weighted normal cancels (faces back to back, a fold), the fan takes the first that
+//! exists of: the **angle-weighted** normal, the normal of its **largest non-degenerate
+//! face** (the first of equal ones in face order). A fan with no non-degenerate face has no
+//! normal but neither any cotangent: its Laplacian row is zero, so its mean-curvature
+//! normal is exactly zero and `H = 0` whatever the normal. The vertices that took a
+//! fallback are listed in [`Curvatures::normal_fallbacks`]. So every vertex with positive
+//! mixed Voronoi area gets finite `gaussian` and `mean`.
 
 use std::f64::consts::{PI, TAU};
 
 use egregium_core::VertexId;
 
-use crate::geometry::Geometry;
+use crate::geometry::{Geometry, dot};
 use crate::laplacian::MassKind;
 use crate::normals::NormalWeighting;
 use crate::principal::{self, ClassifyOptions, PointClass, PrincipalCurvatures, PrincipalOptions};
@@ -23,54 +47,84 @@ pub enum Undefined {
     /// Its mixed Voronoi area is 0 (all its faces have zero area): the pointwise values are
     /// NaN, the angle defect is defined.
     ZeroArea,
-    /// It has no area-weighted normal (see
-    /// [`VertexNormals::undefined`](crate::VertexNormals::undefined)): the mean curvature is
-    /// NaN.
-    NoNormal,
 }
 
-/// The curvature scalars of every mesh vertex.
+/// Where the normal of a vertex's mean curvature came from, when not from the
+/// area-weighted normal (see the module documentation; later variants are later
+/// fallbacks).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum NormalFallback {
+    /// The angle-weighted normal: the area-weighted one cancels.
+    AngleWeighted,
+    /// The normal of the fan's largest non-degenerate face: both weighted normals cancel.
+    LargestFace,
+    /// No non-degenerate face: no normal, and `H = 0` (the Laplacian row is zero).
+    NoFace,
+}
+
+impl NormalFallback {
+    /// A short name for reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::AngleWeighted => "angle-weighted normal",
+            Self::LargestFace => "largest face's normal",
+            Self::NoFace => "no face with a normal",
+        }
+    }
+}
+
+/// The curvature scalars of every vertex of the geometry's space.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Curvatures {
-    /// Integrated Gaussian curvature: `2π − Σθ` (interior), `π − Σθ` (boundary).
+    /// Integrated Gaussian curvature: `2π − Σθ` (interior fan), `π − Σθ` (boundary fan),
+    /// summed over a file vertex's fans.
     pub angle_defect: Vec<f64>,
     /// Pointwise Gaussian curvature: angle defect / mixed Voronoi area.
     pub gaussian: Vec<f64>,
-    /// Pointwise mean curvature `H = ½ ⟨(M⁻¹ L x)_v, n_v⟩` (mixed Voronoi mass, area-weighted
-    /// normal): +1/r on a sphere with outward normals.
+    /// Pointwise mean curvature `H = ½ ⟨(M⁻¹ L x)_v, n_v⟩` per fan (mixed Voronoi mass,
+    /// area-weighted normal or its fallback), area-weighted over a file vertex's fans: +1/r
+    /// on a sphere with outward normals.
     pub mean: Vec<f64>,
-    /// The mixed Voronoi vertex area used above.
+    /// The mixed Voronoi vertex area used above (a file vertex's: all its fans').
     pub area: Vec<f64>,
     /// The vertices where some value is NaN, ascending, each with the first reason that
     /// applies (in the order of [`Undefined`]'s variants). No value outside this list is NaN.
     pub undefined: Vec<(VertexId, Undefined)>,
+    /// The vertices with area whose mean curvature used a fallback normal, ascending, with
+    /// the last fallback any of its fans needed.
+    pub normal_fallbacks: Vec<(VertexId, NormalFallback)>,
 }
 
-/// The angle defect of every vertex: `2π − Σθ` at an interior vertex, `π − Σθ` at a
-/// boundary vertex, the sum over the angles `θ` of its corners (see
-/// [`Geometry::corner_angles`]). NaN for an isolated vertex (it bounds no surface).
+/// The angle defect of every vertex of the geometry's space: `2π − Σθ` for an interior fan,
+/// `π − Σθ` for a boundary fan, the sum over the angles `θ` of its corners (see
+/// [`Geometry::corner_angles`]); a file vertex gets the sum over its fans. NaN for an
+/// isolated vertex (it bounds no surface).
 ///
 /// The angles of degenerate faces count (0 or π at collinear corners), so that Gauss–Bonnet
 /// still holds exactly.
 pub fn angle_defects(geom: &Geometry<'_>) -> Vec<f64> {
     let mesh = geom.mesh();
-    let mut sum = vec![0.0; geom.n_vertices()];
-    for (t, a) in geom.triangles().iter().zip(geom.corner_angles()) {
+    // Per fan (mesh vertex): the corner angles' sum, then the defect.
+    let mut fan = vec![0.0; mesh.n_vertices()];
+    for (he, a) in geom.triangle_halfedges().iter().zip(geom.corner_angles()) {
         for k in 0..3 {
-            sum[t[k] as usize] += a[k];
+            fan[mesh.tail(egregium_core::HalfedgeId(he[k])).idx()] += a[k];
         }
     }
-    for (v, s) in sum.iter_mut().enumerate() {
+    let mut out = vec![0.0; geom.n_vertices()];
+    for (v, s) in fan.iter().enumerate() {
         let v = VertexId(v as u32);
-        *s = if mesh.is_isolated(v) {
+        let d = if mesh.is_isolated(v) {
             f64::NAN
         } else if mesh.is_boundary_vertex(v) {
-            PI - *s
+            PI - s
         } else {
-            TAU - *s
+            TAU - s
         };
+        // Only input vertices can be isolated (split fans have faces): no NaN is mixed in.
+        out[geom.vertex_of(v).idx()] += d;
     }
-    sum
+    out
 }
 
 /// The total angle defect over the non-isolated vertices. Discrete Gauss–Bonnet: it equals
@@ -80,18 +134,19 @@ pub fn total_angle_defect(geom: &Geometry<'_>) -> f64 {
     angle_defects(geom).iter().filter(|d| !d.is_nan()).sum()
 }
 
-/// The Euler characteristic `V − E + F` of the mesh without its isolated vertices (the
-/// surface the angle defects live on).
+/// The Euler characteristic `V − E + F` of the half-edge mesh without its isolated vertices
+/// (the surface the angle defects live on; split fans count as vertices).
 pub fn euler_characteristic_of_faces(geom: &Geometry<'_>) -> i64 {
     let mesh = geom.mesh();
     let isolated = mesh.vertices().filter(|&v| mesh.is_isolated(v)).count();
     mesh.euler_characteristic() - isolated as i64
 }
 
-/// The mean-curvature normal `Hn = ½ M⁻¹ L x` of every vertex (mixed Voronoi mass, the
-/// positive semi-definite cotangent `L`): it points outward on a sphere with outward normals,
-/// with length H. NaN (all components) where the vertex area is 0 (isolated vertices and
-/// vertices with only zero-area faces).
+/// The mean-curvature normal `Hn = ½ M⁻¹ L x` of every vertex of the geometry's space
+/// (mixed Voronoi mass, the positive semi-definite cotangent `L`): it points outward on a
+/// sphere with outward normals, with length H. In the file space, where `L` and `M` sum the
+/// fans, this is the area-weighted mean of the fans' vectors. NaN (all components) where the
+/// vertex area is 0 (isolated vertices and vertices with only zero-area faces).
 pub fn mean_curvature_normals(geom: &Geometry<'_>) -> Vec<[f64; 3]> {
     let lx = geom.cotan_laplacian().matvec3(geom.positions());
     let area = geom.vertex_areas(MassKind::MixedVoronoi);
@@ -108,40 +163,84 @@ pub fn mean_curvature_normals(geom: &Geometry<'_>) -> Vec<[f64; 3]> {
         .collect()
 }
 
-/// Every curvature scalar of every vertex (see [`Curvatures`]); NaN values are listed with
-/// their reason in [`Curvatures::undefined`].
-///
-/// These are libigl's definitions: `angle_defect` equals `gaussian_curvature` on interior
-/// vertices, `gaussian` equals it divided by `massmatrix(VORONOI)`, and `mean` equals
-/// `−½⟨M⁻¹ L_igl x, n⟩` with libigl's area-weighted normal.
-pub fn curvatures(geom: &Geometry<'_>) -> Curvatures {
+/// A unit normal for every vertex of `geom` (of a space where each vertex is one fan): the
+/// area-weighted normal, else the fallbacks of the module documentation. NaN where the
+/// vertex has no non-degenerate face; the fallbacks taken, by vertex.
+pub(crate) fn fan_normals(geom: &Geometry<'_>) -> (Vec<[f64; 3]>, Vec<(VertexId, NormalFallback)>) {
+    let mut normals = geom.vertex_normals(NormalWeighting::Area).normals.clone();
+    let mut used = Vec::new();
+    let missing = &geom.vertex_normals(NormalWeighting::Area).undefined;
+    if missing.is_empty() {
+        return (normals, used);
+    }
+    let angle = &geom.vertex_normals(NormalWeighting::Angle).normals;
+    let area = geom.vertex_areas(MassKind::MixedVoronoi);
+    let largest = largest_face_normals(geom);
+    for &v in missing {
+        let (n, why) = if !angle[v.idx()][0].is_nan() {
+            (angle[v.idx()], NormalFallback::AngleWeighted)
+        } else if let Some(n) = largest[v.idx()] {
+            (n, NormalFallback::LargestFace)
+        } else {
+            ([f64::NAN; 3], NormalFallback::NoFace)
+        };
+        normals[v.idx()] = n;
+        if area[v.idx()] > 0.0 {
+            used.push((v, why));
+        }
+    }
+    (normals, used)
+}
+
+/// The unit normal of each vertex's largest non-degenerate face (the first of equal ones in
+/// face order), `None` without one.
+fn largest_face_normals(geom: &Geometry<'_>) -> Vec<Option<[f64; 3]>> {
+    let area = geom.face_areas();
+    let normal = geom.face_normals();
+    let mut best: Vec<Option<(f64, usize)>> = vec![None; geom.n_vertices()];
+    for (f, t) in geom.triangles().iter().enumerate() {
+        if normal[f] == [0.0; 3] {
+            continue; // degenerate
+        }
+        for &v in t {
+            let b = &mut best[v as usize];
+            if b.is_none_or(|(a, _)| area[f] > a) {
+                *b = Some((area[f], f));
+            }
+        }
+    }
+    best.into_iter()
+        .map(|b| b.map(|(_, f)| normal[f]))
+        .collect()
+}
+
+/// The curvatures of every vertex of `geom`, whose vertices are single fans (the split
+/// space, or a file space that split nothing).
+fn fan_curvatures(geom: &Geometry<'_>) -> Curvatures {
     let mesh = geom.mesh();
     let angle_defect = angle_defects(geom);
     let area = geom.vertex_areas(MassKind::MixedVoronoi).to_vec();
     let hn = mean_curvature_normals(geom);
-    let normals = &geom.vertex_normals(NormalWeighting::Area).normals;
+    let (normals, normal_fallbacks) = fan_normals(geom);
     let n = geom.n_vertices();
     let mut gaussian = Vec::with_capacity(n);
     let mut mean = Vec::with_capacity(n);
     let mut undefined = Vec::new();
     for v in 0..n {
         let (d, a, h, nv) = (angle_defect[v], area[v], hn[v], normals[v]);
-        let k = if a > 0.0 { d / a } else { f64::NAN };
-        let hm = h[0] * nv[0] + h[1] * nv[1] + h[2] * nv[2];
+        let (k, hm) = if a > 0.0 {
+            // Without a normal the fan has no cotangent: Hn = 0 exactly (module docs).
+            (d / a, if nv[0].is_nan() { 0.0 } else { dot(h, nv) })
+        } else {
+            (f64::NAN, f64::NAN)
+        };
         gaussian.push(k);
         mean.push(hm);
         let id = VertexId(v as u32);
-        let why = if mesh.is_isolated(id) {
-            Some(Undefined::Isolated)
-        } else if !k.is_finite() {
-            Some(Undefined::ZeroArea)
-        } else if !hm.is_finite() {
-            Some(Undefined::NoNormal)
-        } else {
-            None
-        };
-        if let Some(w) = why {
-            undefined.push((id, w));
+        if mesh.is_isolated(id) {
+            undefined.push((id, Undefined::Isolated));
+        } else if a.is_nan() || a <= 0.0 {
+            undefined.push((id, Undefined::ZeroArea));
         }
     }
     Curvatures {
@@ -150,20 +249,86 @@ pub fn curvatures(geom: &Geometry<'_>) -> Curvatures {
         mean,
         area,
         undefined,
+        normal_fallbacks,
     }
+}
+
+/// Every curvature scalar of every vertex of the geometry's space (see [`Curvatures`] and
+/// the module documentation for how a file vertex's fans combine); NaN values are listed
+/// with their reason in [`Curvatures::undefined`].
+///
+/// At every vertex with a single fan these are libigl's definitions: `angle_defect` equals
+/// `gaussian_curvature` on interior vertices, `gaussian` equals it divided by
+/// `massmatrix(VORONOI)`, and `mean` equals `−½⟨M⁻¹ L_igl x, n⟩` with libigl's area-weighted
+/// normal, where that normal exists (libigl gives NaN where it cancels).
+pub fn curvatures(geom: &Geometry<'_>) -> Curvatures {
+    let split = geom.split();
+    let fans = fan_curvatures(split);
+    if std::ptr::eq(split, geom) {
+        return fans;
+    }
+    // File space over a mesh that split vertices: combine each file vertex's fans.
+    let mesh = geom.mesh();
+    let n = geom.n_vertices();
+    let area = geom.vertex_areas(MassKind::MixedVoronoi).to_vec();
+    let angle_defect = angle_defects(geom);
+    let mut integrated_mean = vec![0.0; n];
+    let mut fan_area = vec![0.0; n];
+    let mut fallback: Vec<Option<NormalFallback>> = vec![None; n];
+    for (v, why) in &fans.normal_fallbacks {
+        let o = geom.vertex_of(*v).idx();
+        fallback[o] = fallback[o].max(Some(*why));
+    }
+    for v in mesh.vertices() {
+        let (a, h) = (fans.area[v.idx()], fans.mean[v.idx()]);
+        if a > 0.0 {
+            let o = geom.vertex_of(v).idx();
+            integrated_mean[o] += a * h;
+            fan_area[o] += a;
+        }
+    }
+    let mut out = Curvatures {
+        gaussian: Vec::with_capacity(n),
+        mean: Vec::with_capacity(n),
+        undefined: Vec::new(),
+        normal_fallbacks: Vec::new(),
+        angle_defect,
+        area,
+    };
+    for v in 0..n {
+        let (a, id) = (out.area[v], VertexId(v as u32));
+        if a > 0.0 {
+            out.gaussian.push(out.angle_defect[v] / a);
+            out.mean.push(integrated_mean[v] / fan_area[v]);
+            if let Some(why) = fallback[v] {
+                out.normal_fallbacks.push((id, why));
+            }
+        } else {
+            out.gaussian.push(f64::NAN);
+            out.mean.push(f64::NAN);
+            let why = if mesh.is_isolated(id) {
+                Undefined::Isolated
+            } else {
+                Undefined::ZeroArea
+            };
+            out.undefined.push((id, why));
+        }
+    }
+    out
 }
 
 /// The curvatures of a polygon soup, one value per *input* vertex in loading order (the
 /// convention of per-vertex results and of `../shared/peers`), with the Gauss–Bonnet terms.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SoupCurvatures {
-    /// Per input vertex; every value of an unreferenced vertex is NaN, its area included
+    /// Per input vertex (a non-manifold vertex's fans combined, see the module
+    /// documentation); every value of an unreferenced vertex is NaN, its area included
     /// (listed as [`Undefined::Isolated`]).
-    /// A non-manifold vertex split into several fans holds the values of its first fan.
     pub curvatures: Curvatures,
-    /// Σ of the angle defects over the mesh (split fans included).
+    /// Σ of the angle defects over the mesh.
     pub total_angle_defect: f64,
-    /// Euler characteristic of the faces' mesh (isolated vertices not counted).
+    /// Euler characteristic of the faces' half-edge mesh (isolated vertices not counted,
+    /// split fans counted as vertices): `2π χ` is what the total defect equals.
     pub euler_characteristic: i64,
     /// How many vertex fans the half-edge build split off non-manifold vertices.
     pub n_split_vertices: usize,
@@ -200,26 +365,14 @@ pub fn soup_curvatures_with(
 ) -> Result<SoupCurvatures, crate::Error> {
     let tm = crate::TriangleMesh::from_soup(soup)?;
     let geom = tm.geometry()?;
-    let all = curvatures(&geom);
-    let n = tm.n_input_vertices();
-    let mut curvatures = Curvatures {
-        angle_defect: tm.to_input_order(&all.angle_defect),
-        gaussian: tm.to_input_order(&all.gaussian),
-        mean: tm.to_input_order(&all.mean),
-        area: tm.to_input_order(&all.area),
-        undefined: all
-            .undefined
-            .into_iter()
-            .filter(|(v, _)| v.idx() < n)
-            .collect(),
-    };
+    let mut curvatures = curvatures(&geom);
     // An unreferenced vertex has no value at all, its (zero) area included.
     for &(v, why) in &curvatures.undefined {
         if why == Undefined::Isolated {
             curvatures.area[v.idx()] = f64::NAN;
         }
     }
-    let principal = principal::principal_curvatures_with(&geom, opts).prefix(n);
+    let principal = principal::principal_curvatures_with(&geom, opts);
     let class = principal::point_classes(
         &principal,
         principal::length_scale(&geom),

@@ -1,7 +1,21 @@
 //! The [`Geometry`] cache: a triangle mesh's connectivity and positions, borrowed, with the
 //! elementary quantities filled in lazily; and [`TriangleMesh`], an owned triangle mesh built
 //! from a polygon soup.
+//!
+//! # Two vertex spaces
+//!
+//! A soup's vertex may be non-manifold: the half-edge build then splits it into one mesh
+//! vertex per fan ([`SurfaceMesh::from_soup`]). Every per-vertex quantity of a [`Geometry`]
+//! lives in one of two [`VertexSpace`]s:
+//!
+//! - [`VertexSpace::File`] (what [`Geometry::new`] gives): one row per vertex of the file, in
+//!   loading order. Operators are sums of element matrices over the triangles, as libigl's
+//!   `cotmatrix` and `massmatrix` on the same file, so a pinched vertex is one vertex.
+//! - [`VertexSpace::Split`] ([`Geometry::split`]): one row per half-edge mesh vertex, each fan
+//!   of a split vertex a vertex of its own (ids after the file's), for algorithms that need a
+//!   manifold. On a mesh where nothing was split the two coincide.
 
+use std::borrow::Cow;
 use std::cell::OnceCell;
 
 use egregium_core::{BuildReport, FaceId, HalfedgeId, PolygonSoup, SurfaceMesh, VertexId};
@@ -32,17 +46,32 @@ pub(crate) struct FaceData {
     pub degenerate: Vec<bool>,
 }
 
+/// Which vertices the per-vertex quantities of a [`Geometry`] are indexed by (see the
+/// module documentation).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum VertexSpace {
+    /// The file's vertices, in loading order (the default).
+    #[default]
+    File,
+    /// The half-edge mesh's vertices: split non-manifold fans are vertices of their own.
+    Split,
+}
+
 /// Derived geometry of a triangle mesh: the mesh and its positions are borrowed, every
 /// quantity is computed on first use and cached (`OnceCell`). Because the borrow lasts as long
 /// as the `Geometry`, the positions cannot change under a filled cache; to edit, drop it.
 ///
 /// # Conventions
 ///
-/// - Positions are indexed by **mesh** vertex (`positions.len() == mesh.n_vertices()`; split
-///   non-manifold vertices have their own entries, see [`mesh_positions`]).
-/// - Corner `k ∈ {0,1,2}` of face `f` is the tail of its `k`-th halfedge, starting at
-///   [`SurfaceMesh::face_halfedge`] (for a manifold soup: the soup triangle's `k`-th corner).
-///   The halfedge opposite corner `k` is the face's `(k+1) % 3`-th halfedge.
+/// - Positions are the file's: one per input vertex of the [`TriangleMesh`], in loading
+///   order (`soup.positions`). Per-vertex results are indexed the same way
+///   ([`VertexSpace::File`]); [`split`](Self::split) gives the same geometry over the
+///   half-edge mesh's vertices.
+/// - Faces are the half-edge mesh's faces (the soup's fan triangles, without the skipped
+///   ones: [`SurfaceMesh::face_origin`]). Corner `k ∈ {0,1,2}` of face `f` is the tail of its
+///   `k`-th halfedge, starting at [`SurfaceMesh::face_halfedge`] (for a manifold soup: the
+///   soup triangle's `k`-th corner). The halfedge opposite corner `k` is the face's
+///   `(k+1) % 3`-th halfedge. Edges are the mesh's ([`egregium_core::EdgeId`]).
 /// - Face normals follow the winding (right-hand rule); outward for an outward-oriented mesh.
 /// - A face is *degenerate* when the sine of its angle between two edges is within a few
 ///   rounding errors of zero (`|e1 × e2| ≤ 8ε |e1||e2|`, invariant under scaling). Degenerate
@@ -52,8 +81,10 @@ pub(crate) struct FaceData {
 #[derive(Debug)]
 pub struct Geometry<'m> {
     mesh: &'m SurfaceMesh,
-    positions: &'m [[f64; 3]],
-    /// Vertices of each face, corners in the order above.
+    /// Positions of this space's vertices: the file's (borrowed), or per mesh vertex.
+    positions: Cow<'m, [[f64; 3]]>,
+    space: VertexSpace,
+    /// Vertices of each face in this space, corners in the order above.
     tri: Vec<[u32; 3]>,
     /// Halfedges of each face, `tri_he[f][k]` leaving corner `k`.
     tri_he: Vec<[u32; 3]>,
@@ -64,50 +95,60 @@ pub struct Geometry<'m> {
     vertex_normals: [OnceCell<VertexNormals>; 3],
     vertex_areas: [OnceCell<Vec<f64>>; 2],
     cotan_laplacian: OnceCell<SparseMatrix>,
+    boundary: OnceCell<Vec<bool>>,
+    /// The split-space geometry of a file-space one whose mesh split vertices.
+    split: OnceCell<Box<Geometry<'m>>>,
 }
 
 impl<'m> Geometry<'m> {
-    /// The geometry of `mesh` with `positions` (one per mesh vertex).
+    /// The geometry of `mesh` with the file's `positions` (one per input vertex, in loading
+    /// order: the soup's), in [`VertexSpace::File`].
     ///
     /// Cost: one pass over the faces (their corner and halfedge ids are gathered once).
     ///
     /// # Errors
-    /// [`Error::PositionCount`] if the lengths differ, [`Error::NotTriangle`] naming the
-    /// first face with more than three corners, [`Error::NonFinitePosition`] naming the first
-    /// non-isolated vertex with a NaN or infinite coordinate, [`Error::CoordinateTooLarge`]
-    /// for one beyond ±[`MAX_COORDINATE`](crate::MAX_COORDINATE) (isolated vertices may hold
-    /// anything: no quantity reads them).
-    pub fn new(mesh: &'m SurfaceMesh, positions: &'m [[f64; 3]]) -> Result<Self, Error> {
-        if positions.len() != mesh.n_vertices() {
+    /// [`Error::PositionCount`] if `positions` does not have one entry per input vertex,
+    /// [`Error::NonFinitePosition`] naming the first vertex of a face with a NaN or infinite
+    /// coordinate, [`Error::CoordinateTooLarge`] for one beyond
+    /// ±[`MAX_COORDINATE`](crate::MAX_COORDINATE) (vertices in no face may hold anything: no
+    /// quantity reads them).
+    pub fn new(mesh: &'m TriangleMesh, positions: &'m [[f64; 3]]) -> Result<Self, Error> {
+        let m = &mesh.mesh;
+        if positions.len() != m.n_input_vertices() {
             return Err(Error::PositionCount {
-                expected: mesh.n_vertices(),
+                expected: m.n_input_vertices(),
                 found: positions.len(),
             });
         }
-        let mut tri = Vec::with_capacity(mesh.n_faces());
-        let mut tri_he = Vec::with_capacity(mesh.n_faces());
-        for f in mesh.faces() {
-            let h0 = mesh.face_halfedge(f);
-            let h1 = mesh.next(h0);
-            let h2 = mesh.next(h1);
-            if mesh.next(h2) != h0 {
-                return Err(Error::NotTriangle {
-                    face: f.0,
-                    corners: mesh.face_degree(f),
-                });
-            }
-            // tail(h_k) = head(h_{k-1}) inside a triangle: no load from the twins.
-            tri.push([mesh.head(h2).0, mesh.head(h0).0, mesh.head(h1).0]);
-            tri_he.push([h0.0, h1.0, h2.0]);
-        }
-        for v in mesh.vertices() {
-            if !mesh.is_isolated(v) {
-                check_position(v.0, &positions[v.idx()])?;
+        let (tri, tri_he) = gather_triangles(m, |v| m.vertex_origin(v).0)?;
+        let mut seen = vec![false; positions.len()];
+        for t in &tri {
+            for &v in t {
+                if !std::mem::replace(&mut seen[v as usize], true) {
+                    check_position(v, &positions[v as usize])?;
+                }
             }
         }
-        Ok(Self {
+        Ok(Self::from_parts(
+            m,
+            Cow::Borrowed(positions),
+            VertexSpace::File,
+            tri,
+            tri_he,
+        ))
+    }
+
+    fn from_parts(
+        mesh: &'m SurfaceMesh,
+        positions: Cow<'m, [[f64; 3]]>,
+        space: VertexSpace,
+        tri: Vec<[u32; 3]>,
+        tri_he: Vec<[u32; 3]>,
+    ) -> Self {
+        Self {
             mesh,
             positions,
+            space,
             tri,
             tri_he,
             face_data: OnceCell::new(),
@@ -117,28 +158,117 @@ impl<'m> Geometry<'m> {
             vertex_normals: Default::default(),
             vertex_areas: Default::default(),
             cotan_laplacian: OnceCell::new(),
+            boundary: OnceCell::new(),
+            split: OnceCell::new(),
+        }
+    }
+
+    /// The same geometry over the half-edge mesh's vertices ([`VertexSpace::Split`]): each
+    /// fan of a split non-manifold vertex is a vertex of its own, with the mesh's ids (the
+    /// file's vertices first, split fans after them, see [`SurfaceMesh::vertex_origin`]).
+    /// For algorithms that need a manifold neighbourhood at every vertex. `self` when this
+    /// already is the split space or the mesh split nothing (then the spaces coincide).
+    ///
+    /// Cost, when the spaces differ: a copy of the positions per mesh vertex and, on first
+    /// use of each, the split geometry's own caches (face quantities are computed again).
+    pub fn split(&self) -> &Geometry<'m> {
+        if self.space == VertexSpace::Split || !self.has_split_vertices() {
+            return self;
+        }
+        self.split.get_or_init(|| {
+            let m = self.mesh;
+            let n_in = m.n_input_vertices();
+            let mut p = self.positions[..n_in].to_vec();
+            p.extend(
+                (n_in..m.n_vertices())
+                    .map(|v| self.positions[m.vertex_origin(VertexId(v as u32)).idx()]),
+            );
+            let tri = self
+                .tri_he
+                .iter()
+                .map(|he| he.map(|h| m.tail(HalfedgeId(h)).0))
+                .collect();
+            Box::new(Self::from_parts(
+                m,
+                Cow::Owned(p),
+                VertexSpace::Split,
+                tri,
+                self.tri_he.clone(),
+            ))
         })
     }
 
-    /// The borrowed mesh.
+    /// Which vertices the per-vertex quantities are indexed by.
+    #[inline]
+    pub fn vertex_space(&self) -> VertexSpace {
+        self.space
+    }
+
+    /// Whether the half-edge build split some non-manifold vertex into fans (then the
+    /// [`VertexSpace`]s differ).
+    #[inline]
+    pub fn has_split_vertices(&self) -> bool {
+        self.mesh.n_vertices() != self.mesh.n_input_vertices()
+    }
+
+    /// The vertex of this space that mesh vertex `v` belongs to: `v` itself in the split
+    /// space, its input vertex in the file space.
+    #[inline]
+    pub fn vertex_of(&self, v: VertexId) -> VertexId {
+        match self.space {
+            VertexSpace::File => self.mesh.vertex_origin(v),
+            VertexSpace::Split => v,
+        }
+    }
+
+    /// Whether each vertex of this space lies on the boundary: a mesh vertex whose fan is
+    /// open; a file vertex of which some fan is open.
+    pub fn boundary_vertices(&self) -> &[bool] {
+        self.boundary.get_or_init(|| {
+            let m = self.mesh;
+            let mut b = vec![false; self.n_vertices()];
+            for v in m.vertices() {
+                if m.is_boundary_vertex(v) {
+                    b[self.vertex_of(v).idx()] = true;
+                }
+            }
+            b
+        })
+    }
+
+    /// Whether each vertex of this space has a face (isolated: referenced by no face the
+    /// mesh kept).
+    pub fn vertex_in_face(&self) -> Vec<bool> {
+        let mut r = vec![false; self.n_vertices()];
+        for t in &self.tri {
+            for &v in t {
+                r[v as usize] = true;
+            }
+        }
+        r
+    }
+
+    /// The borrowed half-edge mesh (its vertex ids are the split space's; map them with
+    /// [`vertex_of`](Self::vertex_of)).
     #[inline]
     pub fn mesh(&self) -> &'m SurfaceMesh {
         self.mesh
     }
 
-    /// The borrowed positions (one per mesh vertex).
+    /// The positions of this space's vertices (the file's in [`VertexSpace::File`]).
     #[inline]
-    pub fn positions(&self) -> &'m [[f64; 3]] {
-        self.positions
+    pub fn positions(&self) -> &[[f64; 3]] {
+        &self.positions
     }
 
-    /// Number of mesh vertices.
+    /// Number of vertices of this space.
     #[inline]
     pub fn n_vertices(&self) -> usize {
         self.positions.len()
     }
 
-    /// The three corner vertices of every face (see the type's corner convention).
+    /// The three corner vertices (ids of this space) of every face (see the type's corner
+    /// convention).
     #[inline]
     pub fn triangles(&self) -> &[[u32; 3]] {
         &self.tri
@@ -159,7 +289,7 @@ impl<'m> Geometry<'m> {
                 cot: Vec::with_capacity(n),
                 degenerate: Vec::with_capacity(n),
             };
-            let p = self.positions;
+            let p = &*self.positions;
             for t in &self.tri {
                 let (a, b, c) = (p[t[0] as usize], p[t[1] as usize], p[t[2] as usize]);
                 let (ab, bc, ca) = (sub(b, a), sub(c, b), sub(a, c));
@@ -224,8 +354,8 @@ impl<'m> Geometry<'m> {
             let m = self.mesh;
             m.edges()
                 .map(|e| {
-                    let [a, b] = m.edge_vertices(e);
-                    norm(sub(self.positions[b.idx()], self.positions[a.idx()]))
+                    let [a, b] = m.edge_vertices(e).map(|v| self.vertex_of(v).idx());
+                    norm(sub(self.positions[b], self.positions[a]))
                 })
                 .collect()
         })
@@ -240,7 +370,7 @@ impl<'m> Geometry<'m> {
     pub fn corner_angles(&self) -> &[[f64; 3]] {
         self.corner_angles.get_or_init(|| {
             use std::f64::consts::{FRAC_PI_2, FRAC_PI_3};
-            let p = self.positions;
+            let p = &*self.positions;
             self.tri
                 .iter()
                 .map(|t| {
@@ -282,8 +412,8 @@ impl<'m> Geometry<'m> {
                 }
                 let (n1, n2) = (fnorm[f1.idx()], fnorm[f2.idx()]);
                 let d = sub(
-                    self.positions[m.head(h).idx()],
-                    self.positions[m.tail(h).idx()],
+                    self.positions[self.vertex_of(m.head(h)).idx()],
+                    self.positions[self.vertex_of(m.tail(h)).idx()],
                 );
                 let l = norm(d);
                 let s = dot(cross(n1, n2), d) / l;
@@ -317,21 +447,21 @@ impl<'m> Geometry<'m> {
         self.edge_cotan_weights()[self.mesh.edge(h).idx()]
     }
 
-    /// Unit vertex normals with the given weighting, cached per weighting (see
+    /// Unit normals of this space's vertices with the given weighting, cached per weighting (see
     /// [`normals::vertex_normals`]).
     pub fn vertex_normals(&self, weighting: NormalWeighting) -> &VertexNormals {
         let i = weighting as usize;
         self.vertex_normals[i].get_or_init(|| normals::vertex_normals(self, weighting))
     }
 
-    /// Vertex areas (the lumped mass matrix's diagonal), cached per kind (see
+    /// Vertex areas of this space (the lumped mass matrix's diagonal), cached per kind (see
     /// [`laplacian::vertex_areas`]).
     pub fn vertex_areas(&self, kind: MassKind) -> &[f64] {
         let i = kind as usize;
         self.vertex_areas[i].get_or_init(|| laplacian::vertex_areas(self, kind))
     }
 
-    /// The positive semi-definite cotangent Laplacian, cached (see
+    /// The positive semi-definite cotangent Laplacian of this space's vertices, cached (see
     /// [`laplacian::cotan_laplacian`]).
     pub fn cotan_laplacian(&self) -> &SparseMatrix {
         self.cotan_laplacian
@@ -339,33 +469,66 @@ impl<'m> Geometry<'m> {
     }
 }
 
-/// Positions per mesh vertex from positions per input vertex: split non-manifold vertices
-/// get their input vertex's position ([`SurfaceMesh::vertex_origin`]).
+/// Three ids per face: its corner vertices, and its halfedges.
+type Corners = (Vec<[u32; 3]>, Vec<[u32; 3]>);
+
+/// The corner vertices (through `vertex`) and halfedges of every face of `mesh`.
 ///
-/// # Panics
-/// If `input_positions` has fewer than `mesh.n_input_vertices()` entries.
-pub fn mesh_positions(mesh: &SurfaceMesh, input_positions: &[[f64; 3]]) -> Vec<[f64; 3]> {
-    let n_in = mesh.n_input_vertices();
-    let mut p = input_positions[..n_in].to_vec();
-    p.extend(
-        (n_in..mesh.n_vertices())
-            .map(|v| input_positions[mesh.vertex_origin(VertexId(v as u32)).idx()]),
-    );
-    p
+/// # Errors
+/// [`Error::NotTriangle`] naming the first face with more than three corners.
+fn gather_triangles(
+    mesh: &SurfaceMesh,
+    vertex: impl Fn(VertexId) -> u32,
+) -> Result<Corners, Error> {
+    let mut tri = Vec::with_capacity(mesh.n_faces());
+    let mut tri_he = Vec::with_capacity(mesh.n_faces());
+    for f in mesh.faces() {
+        let h0 = mesh.face_halfedge(f);
+        let h1 = mesh.next(h0);
+        let h2 = mesh.next(h1);
+        if mesh.next(h2) != h0 {
+            return Err(Error::NotTriangle {
+                face: f.0,
+                corners: mesh.face_degree(f),
+            });
+        }
+        // tail(h_k) = head(h_{k-1}) inside a triangle: no load from the twins.
+        tri.push([mesh.head(h2), mesh.head(h0), mesh.head(h1)].map(&vertex));
+        tri_he.push([h0.0, h1.0, h2.0]);
+    }
+    Ok((tri, tri_he))
 }
 
 /// An owned triangle mesh made from a polygon soup: the half-edge mesh of the soup's fan
-/// triangulation, its positions per mesh vertex, and what the build repaired.
+/// triangulation, the soup's positions, and what the build repaired.
 ///
 /// Polygons with more than three corners are fan-triangulated from their first corner,
 /// `(c0,c1,c2), (c0,c2,c3), …` (the project's and the peers' convention, so that values per
 /// vertex compare with libigl's row by row). The fan diagonals are ordinary edges of the
 /// triangle mesh (they get cotangent weights in the Laplacian).
+///
+/// This is the one way from a file to a [`Geometry`]:
+///
+/// ```
+/// use egregium_core::PolygonSoup;
+/// use egregium_geom::{Geometry, TriangleMesh};
+///
+/// // Two quads sharing an edge (any soup a reader returns will do).
+/// let p = vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [2.0, 0.0, 0.0],
+///              [0.0, 1.0, 0.0], [1.0, 1.0, 0.0], [2.0, 1.0, 0.0]];
+/// let soup = PolygonSoup::from_polygons(p, &[[0u32, 1, 4, 3], [1, 2, 5, 4]]);
+/// let tm = TriangleMesh::from_soup(&soup)?;
+/// let geom = tm.geometry()?; // or Geometry::new(&tm, &other_positions) for another embedding
+/// assert_eq!(geom.n_vertices(), 6); // one row per file vertex
+/// assert!((geom.surface_area() - 2.0).abs() < 1e-15);
+/// # Ok::<(), egregium_geom::Error>(())
+/// ```
 #[derive(Clone, Debug)]
 pub struct TriangleMesh {
-    /// The triangle mesh (mesh vertex `v < n_input_vertices()` is input vertex `v`).
+    /// The half-edge mesh of the triangles (mesh vertex `v < n_input_vertices()` is input
+    /// vertex `v`; split fans of non-manifold vertices come after them).
     pub mesh: SurfaceMesh,
-    /// Positions per mesh vertex (split non-manifold vertices included).
+    /// The soup's positions, one per input vertex, in loading order.
     pub positions: Vec<[f64; 3]>,
     /// What [`SurfaceMesh::from_soup`] found and repaired (face ids are those of the
     /// triangulated soup, see [`triangle_polygon`](Self::triangle_polygon)).
@@ -390,22 +553,22 @@ impl TriangleMesh {
             (SurfaceMesh::from_soup(&t)?, origin)
         };
         let (mesh, report) = built;
-        let positions = mesh_positions(&mesh, &soup.positions);
         Ok(Self {
             mesh,
-            positions,
+            positions: soup.positions.clone(),
             report,
             triangle_polygon,
         })
     }
 
-    /// The geometry cache over this mesh.
+    /// The geometry cache over this mesh and its own positions, in [`VertexSpace::File`].
     ///
     /// # Errors
-    /// [`Error::NonFinitePosition`] if a vertex of a face has a NaN or infinite coordinate,
-    /// [`Error::CoordinateTooLarge`] if one is beyond ±[`MAX_COORDINATE`](crate::MAX_COORDINATE).
+    /// As [`Geometry::new`]: [`Error::NonFinitePosition`] if a vertex of a face has a NaN or
+    /// infinite coordinate, [`Error::CoordinateTooLarge`] if one is beyond
+    /// ±[`MAX_COORDINATE`](crate::MAX_COORDINATE).
     pub fn geometry(&self) -> Result<Geometry<'_>, Error> {
-        Geometry::new(&self.mesh, &self.positions)
+        Geometry::new(self, &self.positions)
     }
 
     /// Number of input (soup) vertices.
@@ -413,13 +576,12 @@ impl TriangleMesh {
         self.mesh.n_input_vertices()
     }
 
-    /// Per-input-vertex values from per-mesh-vertex ones: input vertex `v` gets the value of
-    /// mesh vertex `v` (for a split non-manifold vertex: its first fan's, the one that kept
-    /// the input id; [`BuildReport::non_manifold_vertices`] lists them).
+    /// The soup polygon of mesh face `f` (fan triangles of one polygon share it).
     ///
     /// # Panics
-    /// If `values` has fewer than `n_input_vertices()` entries.
-    pub fn to_input_order<T: Clone>(&self, values: &[T]) -> Vec<T> {
-        values[..self.n_input_vertices()].to_vec()
+    /// If `f` is not a face of the mesh.
+    pub fn polygon_of(&self, f: FaceId) -> usize {
+        let t = self.mesh.face_origin(f).idx();
+        self.triangle_polygon.get(t).map_or(t, |&p| p as usize)
     }
 }

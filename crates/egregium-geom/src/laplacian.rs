@@ -9,10 +9,15 @@
 //! Triangle meshes only; polygon meshes are fan-triangulated by
 //! [`TriangleMesh::from_soup`](crate::TriangleMesh::from_soup) (the diagonals become edges
 //! with their own weights, as in libigl on the same triangles).
+//!
+//! Every operator has one row per vertex of the geometry's [`VertexSpace`]: by default the
+//! file's vertices, where each matrix is the sum of its triangles' element matrices (libigl's
+//! `cotmatrix` and `massmatrix` on the same file, entry for entry, pinched and non-manifold
+//! vertices included); on [`Geometry::split`] one row per fan of a split vertex.
 
-use egregium_core::{HalfedgeId, SurfaceMesh};
+use egregium_core::{HalfedgeId, SurfaceMesh, VertexId};
 
-use crate::geometry::Geometry;
+use crate::geometry::{Geometry, VertexSpace};
 use crate::sparse::SparseMatrix;
 
 /// Which lumped mass matrix (vertex area).
@@ -27,7 +32,8 @@ pub enum MassKind {
     MixedVoronoi = 1,
 }
 
-/// The area of every mesh vertex, `Σ_v A_v = surface area` (to rounding). Isolated vertices
+/// The area of every vertex (of the geometry's space), `Σ_v A_v = surface area` (to rounding):
+/// a file vertex gets the area of all its fans. Isolated vertices
 /// get 0. Degenerate faces (see [`Geometry`]) give a third of their area to each corner
 /// under either kind.
 ///
@@ -80,8 +86,8 @@ pub fn mass_matrix(geom: &Geometry<'_>, kind: MassKind) -> SparseMatrix {
 
 /// The full (consistent) finite-element mass matrix of the piecewise-linear hat functions,
 /// `M_ij = ∫ φ_i φ_j`: `A_f / 12` from each face `f` holding the edge `ij`, `M_ii = Σ_f A_f / 6`
-/// over the faces at `i` (libigl `MASSMATRIX_TYPE_FULL`), one row per mesh vertex (split
-/// copies of non-manifold vertices included, as in the Laplacian). Symmetric positive
+/// over the faces at `i` (libigl `MASSMATRIX_TYPE_FULL`), one row per vertex of the
+/// geometry's space (as the Laplacian). Symmetric positive
 /// definite on the vertices in faces of positive area (isolated vertices, and vertices
 /// whose faces all have zero area, get a zero row); its rows sum to the barycentric
 /// areas, its entries to the surface area, and `uᵀ M u = ∫ u²` exactly for a function
@@ -97,7 +103,7 @@ pub fn full_mass_matrix(geom: &Geometry<'_>) -> SparseMatrix {
     // `assemble` writes −weight off the diagonal and −Σ(off-diagonal) on it; the mass wants
     // +A/12 off and +Σ on it (each face gives its corner A/6 = twice A/12): negate the
     // diagonal afterwards.
-    let m = assemble(mesh, |e| {
+    let m = assemble_edges(geom, |e| {
         -(face_area(2 * e as u32) + face_area(2 * e as u32 + 1)) / 12.0
     });
     let (row_ptr, col, mut val) = m.into_csr();
@@ -111,20 +117,33 @@ pub fn full_mass_matrix(geom: &Geometry<'_>) -> SparseMatrix {
     SparseMatrix::from_parts_unchecked(row_ptr.len() - 1, row_ptr, col, val)
 }
 
+/// [`assemble`] over the mesh's edges in the geometry's vertex space.
+fn assemble_edges(geom: &Geometry<'_>, weight: impl Fn(usize) -> f64) -> SparseMatrix {
+    let mesh = geom.mesh();
+    assemble(mesh, geom.n_vertices(), |v| geom.vertex_of(v).idx(), weight)
+}
+
 /// Assembles the Laplacian with off-diagonal entries `−weight(e)` for every edge `e = ij`
-/// (in both rows; the edges of a multi-edge summed) and the diagonal `−Σ` of each row.
+/// (in both rows) and the diagonal `−Σ` of each row, over `n` vertices: mesh vertex `v` is
+/// row `row(v)`. Edges that land on the same pair of rows (a multi-edge left by the cut
+/// policy, or the edges of several fans of one file vertex to the same neighbour) are
+/// summed, so with `row` = the input vertex this is the sum of the element matrices.
 ///
 /// The pattern comes straight from the half-edge structure: row `i` holds `i` and the
 /// endpoints of the edges at `i`, so the row lengths are 1 + valence. One sequential pass
 /// over the edges counts them, a second scatters each edge into its two rows (independent
 /// writes, no pointer chasing around the one-rings, no triplets, no global sort); then each
 /// row's few entries are sorted by column and its diagonal set, in one sequential pass.
-fn assemble(mesh: &SurfaceMesh, weight: impl Fn(usize) -> f64) -> SparseMatrix {
-    let n = mesh.n_vertices();
+fn assemble(
+    mesh: &SurfaceMesh,
+    n: usize,
+    row: impl Fn(VertexId) -> usize,
+    weight: impl Fn(usize) -> f64,
+) -> SparseMatrix {
     let ne = mesh.n_edges();
     let ends = |e: usize| {
         let h = HalfedgeId(2 * e as u32);
-        (mesh.tail(h).idx(), mesh.head(h).idx())
+        (row(mesh.tail(h)), row(mesh.head(h)))
     };
     // Row lengths: the diagonal plus one entry per edge end.
     let mut row_ptr = vec![1usize; n + 1];
@@ -187,7 +206,7 @@ fn assemble(mesh: &SurfaceMesh, weight: impl Fn(usize) -> f64) -> SparseMatrix {
         x[at] = diag;
     }
     if duplicates {
-        // Multi-edges (left by the cut policy): merge equal columns, compacting in place.
+        // Multi-edges and fans meeting again: merge equal columns, compacting in place.
         let mut w = 0;
         let mut start = 0;
         for v in 0..n {
@@ -211,12 +230,14 @@ fn assemble(mesh: &SurfaceMesh, weight: impl Fn(usize) -> f64) -> SparseMatrix {
     SparseMatrix::from_parts_unchecked(n, row_ptr, col, val)
 }
 
-/// The cotangent Laplacian, positive semi-definite: `L_ij = −½(cot α_ij + cot β_ij)` for
-/// every edge `ij` (one cotangent on a boundary edge; the two edges of a multi-edge summed),
-/// `L_ii = −Σ_j L_ij`, so `L·1 = 0` exactly up to rounding of each row's sum. Equal to
-/// `−cotmatrix` of libigl. Every diagonal entry is stored (0 for an isolated vertex). On a
-/// mesh with obtuse angles some off-diagonal entries are positive; `L` stays PSD on a
-/// Delaunay mesh.
+/// The cotangent Laplacian, positive semi-definite: `L_ij = −½ Σ cot θ` over the corners
+/// opposite the edge `ij` in every triangle holding it (two on an interior manifold edge,
+/// one on a boundary edge, more on a non-manifold one), `L_ii = −Σ_j L_ij`, so `L·1 = 0`
+/// exactly up to rounding of each row's sum. One row per vertex of the geometry's space;
+/// in the file space it equals `−cotmatrix` of libigl on the same file (the sum of the
+/// triangles' element matrices). Every diagonal entry is stored (0 for an isolated vertex).
+/// On a mesh with obtuse angles some off-diagonal entries are positive; `L` is PSD on every
+/// mesh (a sum of PSD element matrices).
 ///
 /// Degenerate faces (see [`Geometry`]) contribute nothing.
 ///
@@ -224,12 +245,35 @@ fn assemble(mesh: &SurfaceMesh, weight: impl Fn(usize) -> f64) -> SparseMatrix {
 /// sequential passes of the assembly (see the module source).
 pub fn cotan_laplacian(geom: &Geometry<'_>) -> SparseMatrix {
     let w = geom.edge_cotan_weights();
-    assemble(geom.mesh(), |e| w[e])
+    assemble_edges(geom, |e| w[e])
 }
 
-/// The uniform (umbrella, graph) Laplacian, positive semi-definite: `L_ij = −1` per edge `ij`
-/// (a multi-edge counts once per edge), `L_ii` = the number of edges at `i`. Needs only the
-/// connectivity (works on polygon meshes too: the polygons' edges, no diagonals).
-pub fn uniform_laplacian(mesh: &SurfaceMesh) -> SparseMatrix {
-    assemble(mesh, |_| 1.0)
+/// The uniform (umbrella, graph) Laplacian, positive semi-definite: `L_ij = −1` where the
+/// vertices `i` and `j` share an edge (however many edges join them), `L_ii` = the number of
+/// neighbours of `i`. Rows: the input vertices ([`VertexSpace::File`]) or the mesh's
+/// ([`VertexSpace::Split`]). Needs only the connectivity (works on polygon meshes too: the
+/// polygons' edges, no diagonals).
+pub fn uniform_laplacian(mesh: &SurfaceMesh, space: VertexSpace) -> SparseMatrix {
+    let (n, file) = match space {
+        VertexSpace::File => (mesh.n_input_vertices(), true),
+        VertexSpace::Split => (mesh.n_vertices(), false),
+    };
+    let row = |v: VertexId| {
+        if file {
+            mesh.vertex_origin(v).idx()
+        } else {
+            v.idx()
+        }
+    };
+    let m = assemble(mesh, n, row, |_| 1.0);
+    // Merged edges summed their weights: every neighbour counts once.
+    let (row_ptr, col, mut val) = m.into_csr();
+    for i in 0..n {
+        let r = row_ptr[i]..row_ptr[i + 1];
+        let degree = (r.len() - 1) as f64;
+        for k in r {
+            val[k] = if col[k] as usize == i { degree } else { -1.0 };
+        }
+    }
+    SparseMatrix::from_parts_unchecked(n, row_ptr, col, val)
 }

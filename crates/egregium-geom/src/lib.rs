@@ -48,7 +48,8 @@ pub mod spectrum;
 
 pub use corner_normals::{CornerNormals, corner_normals};
 pub use curvature::{
-    Curvatures, SoupCurvatures, Undefined, curvatures, soup_curvatures, soup_curvatures_with,
+    Curvatures, NormalFallback, SoupCurvatures, Undefined, curvatures, soup_curvatures,
+    soup_curvatures_with,
 };
 pub use error::{Error, MAX_COORDINATE};
 pub use factor::Cholesky;
@@ -56,7 +57,7 @@ pub use geodesic::{
     GeodesicMethod, HeatBoundary, HeatGeodesics, HeatLaplacian, HeatOperators, HeatOptions,
     graph_distances, heat_distances, soup_geodesic,
 };
-pub use geometry::{Geometry, TriangleMesh, mesh_positions};
+pub use geometry::{Geometry, TriangleMesh, VertexSpace};
 pub use gradient::{divergence, face_gradients};
 pub use harmonic::{Harmonic, MAX_HARMONIC_ORDER, harmonic};
 pub use laplacian::{

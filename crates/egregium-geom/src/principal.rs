@@ -27,8 +27,16 @@
 //!   angle); `d1` is the direction of `k1`. A direction is defined up to sign; at an umbilic
 //!   (`k1 = k2`) any tangent frame is principal and the one returned is arbitrary (but
 //!   deterministic).
-//! - Where a value cannot be defined every component is NaN and the vertex is listed in
-//!   [`PrincipalCurvatures::undefined`] with its [`Undefined`] reason.
+//! - Where Max's normal cancels (faces back to back) the vertex takes the normal of the
+//!   curvature module's fallback chain (area-weighted, angle-weighted, largest face; see
+//!   [`crate::curvature`]). A vertex with area but no non-degenerate face has no tensor:
+//!   its `k1, k2 = H ± √max(H² − K, 0)` with `H = 0` (its Laplacian row is zero) and `K`
+//!   its pointwise Gaussian curvature, and no directions ([`PrincipalCurvatures::no_direction`]).
+//!   Where nothing can be defined (no face, or zero area) every component is NaN and the
+//!   vertex is listed in [`PrincipalCurvatures::undefined`] with its [`Undefined`] reason.
+//! - Values are computed per fan on [`Geometry::split`]; in the file's vertex space a
+//!   non-manifold vertex's fans are combined: `k1` and `k2` are the means over its fans
+//!   weighted by their mixed Voronoi areas, `d1` and `d2` those of its fan with the most area.
 //!
 //! # Boundary vertices: jet normals
 //!
@@ -92,28 +100,12 @@ pub struct PrincipalCurvatures {
     /// Unit direction of `k2`: `n × d1`.
     pub d2: Vec<[f64; 3]>,
     /// The vertices whose values are NaN, ascending, with the reason: `Isolated` (no face),
-    /// `ZeroArea` (every face has zero area), `NoNormal` (no vertex normal, e.g. only
-    /// degenerate faces or faces back to back). No value outside this list is NaN.
+    /// `ZeroArea` (every face has zero area). No value outside this list and
+    /// [`no_direction`](Self::no_direction) is NaN.
     pub undefined: Vec<(VertexId, Undefined)>,
-}
-
-impl PrincipalCurvatures {
-    /// The values of the first `n` vertices (the input vertices of a
-    /// [`TriangleMesh`](crate::TriangleMesh), whose split fans come after them).
-    pub(crate) fn prefix(&self, n: usize) -> Self {
-        Self {
-            k1: self.k1[..n].to_vec(),
-            k2: self.k2[..n].to_vec(),
-            d1: self.d1[..n].to_vec(),
-            d2: self.d2[..n].to_vec(),
-            undefined: self
-                .undefined
-                .iter()
-                .copied()
-                .filter(|(v, _)| v.idx() < n)
-                .collect(),
-        }
-    }
+    /// The vertices with area but no non-degenerate face, ascending: `k1`, `k2` from
+    /// `H ± √max(H² − K, 0)`, `d1`, `d2` NaN.
+    pub no_direction: Vec<VertexId>,
 }
 
 /// Per-vertex accumulator: the weighted shape operator in the vertex frame and the weight.
@@ -221,9 +213,91 @@ pub fn principal_curvatures_with(
     geom: &Geometry<'_>,
     opts: &PrincipalOptions,
 ) -> PrincipalCurvatures {
+    let split = geom.split();
+    let fans = fan_principal(split, opts);
+    if std::ptr::eq(split, geom) {
+        fans
+    } else {
+        combine_fans(geom, split, &fans)
+    }
+}
+
+/// The file-space values from the fans' (see the module conventions).
+fn combine_fans(
+    geom: &Geometry<'_>,
+    split: &Geometry<'_>,
+    fans: &PrincipalCurvatures,
+) -> PrincipalCurvatures {
+    let n = geom.n_vertices();
+    let fan_area = split.vertex_areas(MassKind::MixedVoronoi);
+    let mut sum = vec![[0.0f64; 3]; n]; // Σ A k1, Σ A k2, Σ A
+    let mut best: Vec<Option<(f64, usize)>> = vec![None; n];
+    for (v, &a) in fan_area.iter().enumerate() {
+        if !(a > 0.0 && fans.k1[v].is_finite()) {
+            continue;
+        }
+        let o = geom.vertex_of(VertexId(v as u32)).idx();
+        sum[o][0] += a * fans.k1[v];
+        sum[o][1] += a * fans.k2[v];
+        sum[o][2] += a;
+        if !fans.d1[v][0].is_nan() && best[o].is_none_or(|(b, _)| a > b) {
+            best[o] = Some((a, v));
+        }
+    }
+    let mesh = geom.mesh();
+    let mut out = PrincipalCurvatures {
+        k1: Vec::with_capacity(n),
+        k2: Vec::with_capacity(n),
+        d1: Vec::with_capacity(n),
+        d2: Vec::with_capacity(n),
+        undefined: Vec::new(),
+        no_direction: Vec::new(),
+    };
+    for (v, s) in sum.iter().enumerate() {
+        let id = VertexId(v as u32);
+        if s[2] > 0.0 {
+            out.k1.push(s[0] / s[2]);
+            out.k2.push(s[1] / s[2]);
+        } else {
+            out.k1.push(f64::NAN);
+            out.k2.push(f64::NAN);
+            let why = if mesh.is_isolated(id) {
+                Undefined::Isolated
+            } else {
+                Undefined::ZeroArea
+            };
+            out.undefined.push((id, why));
+        }
+        match best[v] {
+            Some((_, f)) => {
+                out.d1.push(fans.d1[f]);
+                out.d2.push(fans.d2[f]);
+            }
+            None => {
+                out.d1.push([f64::NAN; 3]);
+                out.d2.push([f64::NAN; 3]);
+                if s[2] > 0.0 {
+                    out.no_direction.push(id);
+                }
+            }
+        }
+    }
+    out
+}
+
+/// The values of every vertex of `geom`, whose vertices are single fans.
+fn fan_principal(geom: &Geometry<'_>, opts: &PrincipalOptions) -> PrincipalCurvatures {
     let n = geom.n_vertices();
     let fd = geom.face_data();
     let mut normals = max_normals(geom, &fd.degenerate);
+    if normals.iter().any(|m| m[0].is_nan()) {
+        let (fallback, _) = crate::curvature::fan_normals(geom);
+        for (m, f) in normals.iter_mut().zip(fallback) {
+            if m[0].is_nan() {
+                *m = f;
+            }
+        }
+    }
     let jets = boundary_jets(geom, &mut normals);
     let normals = &normals;
     let p = geom.positions();
@@ -348,7 +422,8 @@ fn max_normals(geom: &Geometry<'_>, degenerate: &[bool]) -> Vec<[f64; 3]> {
     acc
 }
 
-/// Eigen-decomposes every vertex's averaged tensor and lists the undefined vertices.
+/// Eigen-decomposes every vertex's averaged tensor; a vertex without one takes the
+/// fallback of the module conventions or is listed as undefined.
 fn finish(geom: &Geometry<'_>, normals: &[[f64; 3]], acc: &[Acc]) -> PrincipalCurvatures {
     let n = acc.len();
     let mut out = PrincipalCurvatures {
@@ -357,35 +432,37 @@ fn finish(geom: &Geometry<'_>, normals: &[[f64; 3]], acc: &[Acc]) -> PrincipalCu
         d1: Vec::with_capacity(n),
         d2: Vec::with_capacity(n),
         undefined: Vec::new(),
+        no_direction: Vec::new(),
     };
+    let mut defects = None;
+    let mesh = geom.mesh();
+    let area = geom.vertex_areas(MassKind::MixedVoronoi);
     for (v, (s, &nk)) in acc.iter().zip(normals).enumerate() {
-        match eigen(s, nk) {
-            Some((k1, k2, d1, d2)) => {
-                out.k1.push(k1);
-                out.k2.push(k2);
-                out.d1.push(d1);
-                out.d2.push(d2);
-            }
-            None => {
-                out.k1.push(f64::NAN);
-                out.k2.push(f64::NAN);
-                out.d1.push([f64::NAN; 3]);
-                out.d2.push([f64::NAN; 3]);
-                out.undefined
-                    .push((VertexId(v as u32), Undefined::NoNormal));
-            }
+        if let Some((k1, k2, d1, d2)) = eigen(s, nk) {
+            out.k1.push(k1);
+            out.k2.push(k2);
+            out.d1.push(d1);
+            out.d2.push(d2);
+            continue;
         }
-    }
-    if !out.undefined.is_empty() {
-        let mesh = geom.mesh();
-        let area = geom.vertex_areas(MassKind::MixedVoronoi);
-        for (v, why) in out.undefined.iter_mut() {
-            if mesh.is_isolated(*v) {
-                *why = Undefined::Isolated;
-            } else if area[v.idx()] == 0.0 {
-                *why = Undefined::ZeroArea;
-            }
-        }
+        let id = VertexId(v as u32);
+        let (k1, k2) = if mesh.is_isolated(id) {
+            out.undefined.push((id, Undefined::Isolated));
+            (f64::NAN, f64::NAN)
+        } else if area[v] > 0.0 {
+            // No non-degenerate face: H = 0 (a zero Laplacian row), k = ±√max(−K, 0).
+            let d = defects.get_or_insert_with(|| crate::curvature::angle_defects(geom));
+            let r = (-d[v] / area[v]).max(0.0).sqrt();
+            out.no_direction.push(id);
+            (r, -r)
+        } else {
+            out.undefined.push((id, Undefined::ZeroArea));
+            (f64::NAN, f64::NAN)
+        };
+        out.k1.push(k1);
+        out.k2.push(k2);
+        out.d1.push([f64::NAN; 3]);
+        out.d2.push([f64::NAN; 3]);
     }
     out
 }

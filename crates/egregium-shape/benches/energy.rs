@@ -6,7 +6,7 @@
 
 use divan::Bencher;
 use egregium_core::PolygonSoup;
-use egregium_geom::{Geometry, TriangleMesh, mesh_positions};
+use egregium_geom::{Geometry, TriangleMesh};
 use egregium_shape::{EnergyOptions, energies, mesh_energies};
 
 fn main() {
@@ -42,10 +42,10 @@ fn soup_energies(b: Bencher, n: u32) {
 fn mesh_energies_only(b: Bencher, n: u32) {
     let (r, d) = pair(n);
     let tm = TriangleMesh::from_soup(&r).unwrap();
-    let dp = mesh_positions(&tm.mesh, &d.positions);
+    let dp = d.positions.clone();
     b.bench(|| {
         let gr = tm.geometry().unwrap();
-        let gd = Geometry::new(&tm.mesh, &dp).unwrap();
+        let gd = Geometry::new(&tm, &dp).unwrap();
         mesh_energies(&gr, &gd, &EnergyOptions::default()).unwrap()
     });
 }

@@ -8,7 +8,7 @@
 
 use std::time::Instant;
 
-use egregium_geom::{Geometry, TriangleMesh, mesh_positions};
+use egregium_geom::{Geometry, TriangleMesh};
 use egregium_shape::{EnergyOptions, mesh_energies};
 
 fn main() {
@@ -22,13 +22,13 @@ fn main() {
         .iter()
         .map(|p| [1.2 * p[0], p[1], 0.9 * p[2]])
         .collect();
-    let dp = mesh_positions(&tm.mesh, &scaled);
+    let dp = scaled.clone();
     let mut times = Vec::with_capacity(n.max(1));
     let mut last = None;
     for _ in 0..n.max(1) {
         // fresh caches each run: the energies pay for the normals and Laplacians they use
         let gr = tm.geometry().expect("reference geometry");
-        let gd = Geometry::new(&tm.mesh, &dp).expect("deformed geometry");
+        let gd = Geometry::new(&tm, &dp).expect("deformed geometry");
         let t = Instant::now();
         let e = mesh_energies(&gr, &gd, &EnergyOptions::default()).expect("energies");
         times.push(t.elapsed().as_secs_f64());

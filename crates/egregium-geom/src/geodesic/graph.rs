@@ -27,11 +27,13 @@ impl Ord for Key {
     }
 }
 
-/// The length of the shortest path along mesh edges from the nearest source to every mesh
-/// vertex: Dijkstra with a binary heap, `O((V + E) log V)`, exact up to rounding of the
-/// sums. Sources are at 0; vertices no edge path reaches (other components, isolated
-/// vertices) are `+∞`. On a mesh this is an upper bound of the geodesic distance (paths are
-/// restricted to edges); it is the minimum over sources by construction.
+/// The length of the shortest path along mesh edges from the nearest source to every vertex
+/// of the geometry's space: Dijkstra with a binary heap, `O((V + E) log V)`, exact up to
+/// rounding of the sums. Sources are at 0; vertices no edge path reaches (other components,
+/// isolated vertices) are `+∞`. On a mesh this is an upper bound of the geodesic distance
+/// (paths are restricted to edges); it is the minimum over sources by construction. In the
+/// file space a non-manifold vertex is one node (paths pass from one of its fans to
+/// another); on [`Geometry::split`] each fan is a node of its own.
 ///
 /// Edge lengths are [`Geometry::edge_lengths`] (Euclidean, so every one is finite and ≥ 0).
 ///
@@ -43,6 +45,7 @@ pub fn graph_distances(geom: &Geometry<'_>, sources: &[VertexId]) -> Result<Vec<
     let n = geom.n_vertices();
     check_sources(sources, n)?;
     let len = geom.edge_lengths();
+    let fans = Fans::of(geom);
     let mut dist = vec![f64::INFINITY; n];
     let mut heap = BinaryHeap::with_capacity(sources.len());
     for s in sources {
@@ -56,16 +59,65 @@ pub fn graph_distances(geom: &Geometry<'_>, sources: &[VertexId]) -> Result<Vec<
         if d > dist[v.idx()] {
             continue; // A stale entry: v was settled through a shorter path.
         }
-        for h in mesh.outgoing_halfedges(v) {
-            let w = mesh.head(h);
-            let nd = d + len[mesh.edge(h).idx()];
-            if nd < dist[w.idx()] {
-                dist[w.idx()] = nd;
-                heap.push(Reverse((Key(nd), w.0)));
+        for f in fans.of_vertex(v) {
+            for h in mesh.outgoing_halfedges(f) {
+                let w = geom.vertex_of(mesh.head(h));
+                let nd = d + len[mesh.edge(h).idx()];
+                if nd < dist[w.idx()] {
+                    dist[w.idx()] = nd;
+                    heap.push(Reverse((Key(nd), w.0)));
+                }
             }
         }
     }
     Ok(dist)
+}
+
+/// The mesh vertices (fans) of every vertex of a geometry's space: the vertex itself, and in
+/// the file space the fans split off it.
+struct Fans {
+    /// `extra[start[v]..start[v + 1]]`: the split fans of file vertex `v` (empty in the split
+    /// space or without splits).
+    start: Vec<u32>,
+    extra: Vec<u32>,
+}
+
+impl Fans {
+    fn of(geom: &Geometry<'_>) -> Self {
+        let mesh = geom.mesh();
+        let n_in = mesh.n_input_vertices();
+        if geom.n_vertices() != n_in || !geom.has_split_vertices() {
+            return Self {
+                start: Vec::new(),
+                extra: Vec::new(),
+            };
+        }
+        let copies = || (n_in..mesh.n_vertices()).map(|v| VertexId(v as u32));
+        let mut start = vec![0u32; n_in + 1];
+        for c in copies() {
+            start[mesh.vertex_origin(c).idx() + 1] += 1;
+        }
+        for v in 0..n_in {
+            start[v + 1] += start[v];
+        }
+        let mut fill = start.clone();
+        let mut extra = vec![0u32; mesh.n_vertices() - n_in];
+        for c in copies() {
+            let o = mesh.vertex_origin(c).idx();
+            extra[fill[o] as usize] = c.0;
+            fill[o] += 1;
+        }
+        Self { start, extra }
+    }
+
+    fn of_vertex(&self, v: VertexId) -> impl Iterator<Item = VertexId> + '_ {
+        let more = if self.start.is_empty() {
+            &[][..]
+        } else {
+            &self.extra[self.start[v.idx()] as usize..self.start[v.idx() + 1] as usize]
+        };
+        std::iter::once(v).chain(more.iter().map(|&c| VertexId(c)))
+    }
 }
 
 #[cfg(test)]

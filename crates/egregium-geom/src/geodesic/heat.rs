@@ -188,17 +188,13 @@ impl HeatGeodesics {
 
     /// [`new`](Self::new) with [`HeatLaplacian::Cotan`].
     fn new_cotan(geom: &Geometry<'_>, opts: &HeatOptions) -> Result<Self, Error> {
-        let mesh = geom.mesh();
         let len = geom.edge_lengths();
         let lengths: Vec<[f64; 3]> = geom
             .triangle_halfedges()
             .iter()
             .map(|he| he.map(|h| len[(h >> 1) as usize]))
             .collect();
-        let boundary: Vec<bool> = mesh
-            .vertices()
-            .map(|v| mesh.is_boundary_vertex(v))
-            .collect();
+        let boundary = geom.boundary_vertices();
         let mean_edge_length = if len.is_empty() {
             0.0
         } else {
@@ -210,7 +206,7 @@ impl HeatGeodesics {
                 lengths: &lengths,
                 laplacian: geom.cotan_laplacian(),
                 mass: geom.vertex_areas(opts.mass),
-                boundary: &boundary,
+                boundary,
                 mean_edge_length,
             },
             opts,

@@ -28,10 +28,10 @@ impl Default for GeodesicMethod {
 /// With [`HeatLaplacian::Robust`] (the default) the heat method runs on the robust
 /// intrinsic triangulation of these triangles over the input vertices
 /// ([`robust_intrinsic`]), so distances pass through non-manifold edges and vertices, as
-/// potpourri3d's. Otherwise (cotan heat, graph) the triangles are built into a half-edge
-/// mesh ([`TriangleMesh::from_soup`]), so distances do not pass through a non-manifold
-/// vertex from one of its fans to another (each fan is a vertex of its own; a source that
-/// is such a vertex starts from all its fans, and its value is its first fan's).
+/// potpourri3d's. Otherwise (cotan heat, graph) they run on the file's vertices of the
+/// triangle mesh ([`TriangleMesh::from_soup`]): the cotangent Laplacian and mass sum the
+/// triangles' element matrices as libigl's do, so distances pass through non-manifold
+/// vertices too.
 ///
 /// Values: 0 at the sources, `+∞` where no source reaches (other components), **NaN for
 /// unreferenced input vertices** (in no face; also when one of them is a source, which then
@@ -56,23 +56,12 @@ pub fn soup_geodesic(
     }
     let tm = TriangleMesh::from_soup(soup)?;
     let geom = tm.geometry()?;
-    let mesh = &tm.mesh;
-    // Every fan of a split source vertex is a source.
-    let mut is_source = vec![false; soup.n_vertices()];
-    for s in sources {
-        is_source[*s as usize] = true;
-    }
-    let mesh_sources: Vec<VertexId> = mesh
-        .vertices()
-        .filter(|&v| is_source[mesh.vertex_origin(v).idx()])
-        .collect();
-    let d = match method {
-        GeodesicMethod::Heat(opts) => HeatGeodesics::new(&geom, opts)?.distance(&mesh_sources)?,
-        GeodesicMethod::Graph => graph_distances(&geom, &mesh_sources)?,
+    let mut out = match method {
+        GeodesicMethod::Heat(opts) => HeatGeodesics::new(&geom, opts)?.distance(&input)?,
+        GeodesicMethod::Graph => graph_distances(&geom, &input)?,
     };
-    let mut out = tm.to_input_order(&d);
-    for (v, x) in out.iter_mut().enumerate() {
-        if mesh.is_isolated(VertexId(v as u32)) {
+    for (x, in_face) in out.iter_mut().zip(geom.vertex_in_face()) {
+        if !in_face {
             *x = f64::NAN;
         }
     }

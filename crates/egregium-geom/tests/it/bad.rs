@@ -68,18 +68,21 @@ fn zero_area_faces_contribute_nothing() {
     );
     let c = curvatures(&g);
     check_reported("degenerate", &g, &c);
-    // Vertex 2 touches the square and the sliver [2, 5, 6] through a vertex only: it is
-    // split, and its copy 7 keeps the sliver. Vertices 4, 5, 6 and 7 have only zero-area
-    // faces: no normal, zero area.
+    // Vertex 2 touches the square and the sliver [2, 5, 6] through a vertex only: the
+    // half-edge mesh splits it, and its fan 7 keeps the sliver. Vertices 4, 5, 6 (and the
+    // fan 7) have only zero-area faces: no normal, zero area. In the file's vertices,
+    // vertex 2 is one vertex with the square's normal.
     assert_eq!(m.mesh.n_vertices(), 8);
     let n = g.vertex_normals(NormalWeighting::Area);
-    assert_eq!(
-        n.undefined,
-        vec![VertexId(4), VertexId(5), VertexId(6), VertexId(7)]
-    );
+    assert_eq!(n.undefined, vec![VertexId(4), VertexId(5), VertexId(6)]);
     for v in 0..4 {
         assert_eq!(n.normals[v], [0.0, 0.0, 1.0]);
     }
+    let split = g.split().vertex_normals(NormalWeighting::Area);
+    assert_eq!(
+        split.undefined,
+        vec![VertexId(4), VertexId(5), VertexId(6), VertexId(7)]
+    );
     assert!(c.undefined.contains(&(VertexId(5), Undefined::ZeroArea)));
     // The square's Laplacian is unchanged by the degenerate faces.
     let sq = TriangleMesh::from_soup(&PolygonSoup::from_triangles(
@@ -175,7 +178,7 @@ fn non_finite_positions_are_an_error() {
     );
     let p = vec![[0.0; 3]; 2];
     assert!(matches!(
-        Geometry::new(&m.mesh, &p),
+        Geometry::new(&m, &p),
         Err(Error::PositionCount {
             expected: 6,
             found: 2
@@ -197,7 +200,7 @@ fn non_manifold_meshes_give_finite_values() {
             "{name}"
         );
         // Per input vertex in loading order, as the CLI writes them.
-        assert_eq!(m.to_input_order(&c.mean).len(), m.n_input_vertices());
+        assert_eq!(c.mean.len(), m.n_input_vertices());
     }
 }
 

@@ -81,7 +81,7 @@ fn the_limits_are_vertex_and_face_normals() {
         let mut worst = [0.0f64; 2];
         for w in WEIGHTINGS {
             let cn = corner_normals(soup, w, PI).unwrap();
-            let vn = tm.to_input_order(&g.vertex_normals(w).normals);
+            let vn = &g.vertex_normals(w).normals;
             for (c, &v) in soup.indices.iter().enumerate() {
                 let d = dist(cn.normals[c], vn[v as usize]);
                 worst[0] = worst[0].max(d);

@@ -269,8 +269,18 @@ fn robust_heat_passes_through_a_nonmanifold_vertex() {
         "{}",
         robust[far]
     );
+    // The cotangent Laplacian of the file's vertices joins the pinch too (libigl's
+    // operator); on the split mesh the second square is a component of its own.
     let cotan = soup_heat(&soup, HeatLaplacian::Cotan);
-    assert_eq!(cotan[far], f64::INFINITY);
+    assert!((cotan[far] - exact).abs() < 0.05 * exact, "{}", cotan[far]);
+    let tm = TriangleMesh::from_soup(&soup).unwrap();
+    let g = tm.geometry().unwrap();
+    let opts = HeatOptions {
+        laplacian: HeatLaplacian::Cotan,
+        ..HeatOptions::default()
+    };
+    let split = heat_distances(g.split(), &[VertexId(0)], &opts).unwrap();
+    assert_eq!(split[far], f64::INFINITY);
     for v in 0..n as usize {
         assert!(
             (robust[v] - cotan[v]).abs() < 0.05,
@@ -298,7 +308,8 @@ fn boundary_sources_and_degenerate_faces_give_no_nan() {
         assert!(mean_err < 0.1, "{b:?}: {mean_err}");
     }
     // A zero-area triangle hanging on a boundary edge: its midpoint vertex is in no
-    // non-degenerate face (+∞, documented), everything else is finite.
+    // non-degenerate face: +∞ with the cotangent Laplacian (documented); the robust one
+    // (the default) mollifies the face and reaches it. Everything else is finite.
     let mut s = grid(3, 3);
     s.positions.push([0.5, 0.0, 0.0]);
     let mut f: Vec<[u32; 3]> = (0..s.n_faces())
@@ -310,10 +321,15 @@ fn boundary_sources_and_degenerate_faces_give_no_nan() {
     f.push([1, 16, 0]);
     let tm = TriangleMesh::from_soup(&PolygonSoup::from_triangles(s.positions, &f)).unwrap();
     let d = heat(&tm, &[5], HeatBoundary::Average);
-    assert!(d.iter().all(|x| !x.is_nan()));
+    assert!(d.iter().all(|x| x.is_finite()), "{d:?}");
+    let g = tm.geometry().unwrap();
+    let cotan = HeatOptions {
+        laplacian: HeatLaplacian::Cotan,
+        ..HeatOptions::default()
+    };
+    let d = heat_distances(&g, &[VertexId(5)], &cotan).unwrap();
     assert!(d[..16].iter().all(|x| x.is_finite()));
     assert_eq!(d[16], f64::INFINITY);
-    let g = tm.geometry().unwrap();
     let bad = HeatOptions {
         time_factor: 0.0,
         ..HeatOptions::default()

@@ -194,10 +194,11 @@ fn vertices_only_in_degenerate_faces_are_nan() {
     }
 }
 
-/// A non-manifold vertex split by the half-edge build is one mesh vertex per fan: fixing
-/// the input vertex fixes its first fan only (as documented on `Harmonic::new`).
+/// A non-manifold vertex is one vertex of the file (its fans are joined, as in libigl);
+/// in the split space (`Geometry::split`) it is one vertex per fan, and fixing the input
+/// vertex fixes its first fan only (as documented on `Harmonic::new`).
 #[test]
-fn split_fans_are_vertices_of_their_own() {
+fn split_fans_are_vertices_of_their_own_only_when_split() {
     // Two triangles touching at vertex 0 (a bowtie): its second fan becomes vertex 5.
     let p = vec![
         [0.0, 0.0, 0.0],
@@ -208,13 +209,20 @@ fn split_fans_are_vertices_of_their_own() {
     ];
     let m =
         TriangleMesh::from_soup(&PolygonSoup::from_triangles(p, &[[0, 1, 2], [0, 3, 4]])).unwrap();
-    assert_eq!((m.n_input_vertices(), m.positions.len()), (5, 6));
-    let g = m.geometry().unwrap();
-    let e = harmonic(&g, &[VertexId(0), VertexId(1)], &[0.0, 1.0], 1).unwrap_err();
+    assert_eq!((m.n_input_vertices(), m.mesh.n_vertices()), (5, 6));
+    let file = m.geometry().unwrap();
+    // File vertices: vertex 0 anchors both triangles.
+    let u = harmonic(&file, &[VertexId(0), VertexId(1)], &[0.0, 1.0], 1).unwrap();
+    assert_eq!(u.len(), 5);
+    for v in [3, 4] {
+        assert!(u[v].abs() < 1e-15, "vertex {v}: {}", u[v]);
+    }
+    let g = file.split();
+    let e = harmonic(g, &[VertexId(0), VertexId(1)], &[0.0, 1.0], 1).unwrap_err();
     assert!(matches!(e, Error::HarmonicInput { ref reason } if reason.contains("vertex 3")));
     // Fixing vertex 3 anchors the second fan, whose copy of vertex 0 takes its value.
     let u = harmonic(
-        &g,
+        g,
         &[VertexId(0), VertexId(1), VertexId(3)],
         &[0.0, 1.0, 2.0],
         1,
@@ -228,7 +236,7 @@ fn split_fans_are_vertices_of_their_own() {
     }
     // Fixing both fans of vertex 0 gives it one value.
     let u = harmonic(
-        &g,
+        g,
         &[VertexId(0), VertexId(5), VertexId(3)],
         &[0.0, 0.0, 2.0],
         1,

@@ -4,7 +4,9 @@
 use std::f64::consts::{PI, TAU};
 
 use egregium_geom::curvature::{self, euler_characteristic_of_faces, total_angle_defect};
-use egregium_geom::{MassKind, NormalWeighting, TriangleMesh, full_mass_matrix, uniform_laplacian};
+use egregium_geom::{
+    MassKind, NormalWeighting, TriangleMesh, VertexSpace, full_mass_matrix, uniform_laplacian,
+};
 use egregium_testkit::{cube_quads, grid, icosphere, octahedron, torus};
 
 use crate::{Rng, data_mesh, reference_rows};
@@ -42,7 +44,7 @@ fn laplacian_kills_constants_and_is_symmetric() {
         );
         // Both entries of an edge come from the same weight: exactly symmetric.
         assert_eq!(l.max_asymmetry(), 0.0, "{name}");
-        let u = uniform_laplacian(&m.mesh);
+        let u = uniform_laplacian(&m.mesh, VertexSpace::Split);
         assert!(u.matvec(&vec![1.0; u.n()]).iter().all(|&x| x == 0.0));
         assert_eq!(u.max_asymmetry(), 0.0);
     }
@@ -200,7 +202,7 @@ fn cotangent_values_on_the_octahedron_and_cube() {
 #[test]
 fn uniform_laplacian_is_the_graph_laplacian() {
     let m = TriangleMesh::from_soup(&torus(6, 5)).unwrap();
-    let u = uniform_laplacian(&m.mesh);
+    let u = uniform_laplacian(&m.mesh, VertexSpace::Split);
     for v in m.mesh.vertices() {
         assert_eq!(u.get(v.idx(), v.idx()), m.mesh.valence(v) as f64);
         for w in m.mesh.vertex_vertices(v) {

@@ -614,13 +614,13 @@ fn zero_area_faces_give_reasons_not_silent_nans() {
     let soup = crate::bad::square_with_slivers();
     let (_, pc) = principal_of(&soup);
     check_principal("slivers", &pc);
+    // File vertices: vertex 2's zero-area fan (7 in the split mesh) does not count.
     assert_eq!(
         pc.undefined,
         vec![
             (VertexId(4), Undefined::ZeroArea),
             (VertexId(5), Undefined::ZeroArea),
             (VertexId(6), Undefined::ZeroArea),
-            (VertexId(7), Undefined::ZeroArea),
         ]
     );
     for v in 0..4 {
@@ -643,6 +643,11 @@ fn check_principal(name: &str, pc: &PrincipalCurvatures) {
         ];
         if listed.contains(&(v as u32)) {
             assert!(vals.iter().all(|x| x.is_nan()), "{name} v{v}");
+            continue;
+        }
+        if pc.no_direction.contains(&VertexId(v as u32)) {
+            assert!(pc.k1[v].is_finite() && pc.k2[v].is_finite() && pc.k1[v] >= pc.k2[v]);
+            assert!(pc.d1[v][0].is_nan() && pc.d2[v][0].is_nan(), "{name} v{v}");
             continue;
         }
         assert!(vals.iter().all(|x| x.is_finite()), "{name} v{v}: {vals:?}");

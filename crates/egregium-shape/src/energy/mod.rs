@@ -51,7 +51,7 @@ use crate::error::Error;
 pub use crate::error::Which;
 
 use egregium_core::PolygonSoup;
-use egregium_geom::{Geometry, NormalWeighting, TriangleMesh, mesh_positions};
+use egregium_geom::{Geometry, NormalWeighting, TriangleMesh};
 
 use frame::{Frame, edges};
 
@@ -252,14 +252,10 @@ pub fn energies(
     check_correspondence(reference, deformed)?;
     let geom_err = |which| move |source| Error::Geometry { which, source };
     let tm = TriangleMesh::from_soup(reference).map_err(geom_err(Which::Reference))?;
-    let def_positions = mesh_positions(&tm.mesh, &deformed.positions);
     let g_ref = tm.geometry().map_err(geom_err(Which::Reference))?;
-    let g_def = Geometry::new(&tm.mesh, &def_positions).map_err(geom_err(Which::Deformed))?;
+    let g_def = Geometry::new(&tm, &deformed.positions).map_err(geom_err(Which::Deformed))?;
     let m = mesh_energies(&g_ref, &g_def, opts)?;
-    let polygon_of = |f: usize| {
-        let t = tm.mesh.face_origin(egregium_core::FaceId(f as u32)).idx();
-        tm.triangle_polygon.get(t).map_or(t, |&p| p as usize)
-    };
+    let polygon_of = |f: usize| tm.polygon_of(egregium_core::FaceId(f as u32));
     let mut acc = vec![Acc::default(); reference.n_faces()];
     for (f, e) in m.faces.iter().enumerate() {
         acc[polygon_of(f)].add(e);
