@@ -24,10 +24,16 @@ pub struct VertexNormals {
     /// [`undefined`](Self::undefined), and only for those.
     pub normals: Vec<[f64; 3]>,
     /// Vertices without a normal, ascending: isolated vertices, vertices whose faces are all
-    /// degenerate, and vertices where the weighted sum cancels to zero (e.g. two faces back
-    /// to back).
+    /// degenerate, and vertices where the weighted sum cancels (e.g. two faces back to
+    /// back): its length is at most [`CANCELLED`] times the largest term's, so its
+    /// direction would be rounding noise.
     pub undefined: Vec<VertexId>,
 }
+
+/// A weighted normal sum shorter than this fraction of its largest term has cancelled: a
+/// fan of k faces sums with an error of about k·ε of that term, so below 1e-12 nothing of
+/// the direction is left but rounding (a genuine fold that sharp, ~1e-12 rad, is one too).
+pub const CANCELLED: f64 = 1e-12;
 
 /// Unit vertex normals: the normalized weighted sum of the unit normals of the incident
 /// non-degenerate faces (degenerate faces, see [`Geometry`], contribute nothing). Equal to
@@ -39,6 +45,8 @@ pub struct VertexNormals {
 pub fn vertex_normals(geom: &Geometry<'_>, weighting: NormalWeighting) -> VertexNormals {
     let n = geom.n_vertices();
     let mut acc = vec![[0.0f64; 3]; n];
+    // The largest squared term at each vertex, for the cancellation test.
+    let mut big = vec![0.0f64; n];
     if weighting == NormalWeighting::Area {
         // Area × unit normal = ½ (e1 × e2): one pass over the faces straight from the
         // positions, no square root or division per face, and the face cache is neither
@@ -60,9 +68,11 @@ pub fn vertex_normals(geom: &Geometry<'_>, weighting: NormalWeighting) -> Vertex
                 x[0] += nv[0];
                 x[1] += nv[1];
                 x[2] += nv[2];
+                let b = &mut big[v as usize];
+                *b = b.max(d2);
             }
         }
-        return normalize(acc);
+        return normalize(acc, &big);
     }
     let fnorm = geom.face_normals();
     let area = geom.face_areas();
@@ -82,17 +92,22 @@ pub fn vertex_normals(geom: &Geometry<'_>, weighting: NormalWeighting) -> Vertex
             a[0] += w * nf[0];
             a[1] += w * nf[1];
             a[2] += w * nf[2];
+            if nf != &[0.0; 3] {
+                let b = &mut big[t[k] as usize];
+                *b = b.max(w * w);
+            }
         }
     }
-    normalize(acc)
+    normalize(acc, &big)
 }
 
-/// Normalizes the weighted sums; NaN and listed where a sum is zero.
-fn normalize(mut acc: Vec<[f64; 3]>) -> VertexNormals {
+/// Normalizes the weighted sums; NaN and listed where a sum is zero or has cancelled
+/// (`big`: the largest squared term at each vertex).
+fn normalize(mut acc: Vec<[f64; 3]>, big: &[f64]) -> VertexNormals {
     let mut undefined = Vec::new();
     for (v, a) in acc.iter_mut().enumerate() {
         let l = norm(*a);
-        if l > 0.0 && l.is_finite() {
+        if l > 0.0 && l.is_finite() && l * l > CANCELLED * CANCELLED * big[v] {
             let inv = 1.0 / l;
             *a = [a[0] * inv, a[1] * inv, a[2] * inv];
         } else {

@@ -85,6 +85,7 @@ use egregium_core::vec3::{cross, dot, norm, sub};
 use crate::curvature::Undefined;
 use crate::geometry::Geometry;
 use crate::laplacian::{MassKind, mixed_voronoi_corners};
+use crate::normals::CANCELLED;
 
 mod jet;
 
@@ -389,10 +390,12 @@ fn boundary_jets(geom: &Geometry<'_>, normals: &mut [[f64; 3]]) -> Vec<(u32, jet
 }
 
 /// Max's vertex normals (see the module documentation): unit, NaN where the weighted sum
-/// vanishes (no non-degenerate face, or faces that cancel).
+/// vanishes or cancels (no non-degenerate face, or faces that cancel; the test of
+/// [`VertexNormals::undefined`](crate::VertexNormals::undefined)).
 fn max_normals(geom: &Geometry<'_>, degenerate: &[bool]) -> Vec<[f64; 3]> {
     let p = geom.positions();
     let mut acc = vec![[0.0f64; 3]; geom.n_vertices()];
+    let mut big = vec![0.0f64; geom.n_vertices()];
     for (t, &deg) in geom.triangles().iter().zip(degenerate) {
         if deg {
             continue;
@@ -403,17 +406,20 @@ fn max_normals(geom: &Geometry<'_>, degenerate: &[bool]) -> Vec<[f64; 3]> {
         // Corner k lies between edge k (outgoing) and edge k+2 (incoming), and
         // e_k × (−e_{k+2}) = e_{k+2} × e_k is the face's (doubled) area normal at every corner.
         let c = cross(e[2], e[0]);
+        let c2 = dot(c, c);
         for k in 0..3 {
             let w = 1.0 / (l2[k] * l2[(k + 2) % 3]);
             let a = &mut acc[t[k] as usize];
             a[0] += w * c[0];
             a[1] += w * c[1];
             a[2] += w * c[2];
+            let b = &mut big[t[k] as usize];
+            *b = b.max(w * w * c2);
         }
     }
-    for a in acc.iter_mut() {
+    for (a, b) in acc.iter_mut().zip(big) {
         let l = norm(*a);
-        *a = if l > 0.0 && l.is_finite() {
+        *a = if l > 0.0 && l.is_finite() && l * l > CANCELLED * CANCELLED * b {
             [a[0] / l, a[1] / l, a[2] / l]
         } else {
             [f64::NAN; 3]

@@ -4,6 +4,7 @@
 mod analytic;
 mod bad;
 mod corner_normals;
+mod fans;
 mod geodesic;
 mod gradient;
 mod harmonic;
