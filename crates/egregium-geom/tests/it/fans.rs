@@ -121,14 +121,13 @@ fn check_finite_where_area(name: &str, tm: &TriangleMesh) {
     let pc = principal_curvatures(&g);
     let area = g.vertex_areas(MassKind::MixedVoronoi);
     let mut n_checked = 0;
-    for v in 0..g.n_vertices() {
+    for (v, &a) in area.iter().enumerate() {
         let vals = [c.gaussian[v], c.mean[v], pc.k1[v], pc.k2[v]];
-        if area[v] > 0.0 {
+        if a > 0.0 {
             n_checked += 1;
             assert!(
                 vals.iter().all(|x| x.is_finite()),
-                "{name}: vertex {v} (area {:e}): K, H, k1, k2 = {vals:?}",
-                area[v]
+                "{name}: vertex {v} (area {a:e}): K, H, k1, k2 = {vals:?}"
             );
             assert!(pc.k1[v] >= pc.k2[v], "{name}: vertex {v}");
         } else {
