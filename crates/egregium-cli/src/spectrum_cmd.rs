@@ -6,6 +6,7 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result, anyhow};
 use clap::{Args, ValueEnum};
+use egregium::core::VertexId;
 use egregium_geom::robust::robust_laplacian_soup;
 use egregium_geom::{
     MassKind, RobustOptions, RobustReport, SparseMatrix, SpectrumOptions, TriangleMesh,
@@ -36,6 +37,12 @@ pub struct SpectrumArgs {
     /// in loading order, `nan` for unreferenced vertices). Replaced if it exists.
     #[arg(short = 'o', long = "output", value_name = "OUT.csv")]
     pub output: Option<PathBuf>,
+    /// The cotangent operator of the half-edge mesh instead of the file's vertices: each fan
+    /// of a non-manifold vertex is a vertex of its own (the fans are not coupled). The
+    /// eigenvector CSV then has a row per fan after the input vertices, its `vertex` column
+    /// naming the input vertex.
+    #[arg(long)]
+    pub split_non_manifold: bool,
     /// Print JSON on stdout (keys: input, laplacian, mass, n_vertices,
     /// n_unreferenced_vertices, n_components, k, eigenvalues, restarts, robust).
     #[arg(long)]
@@ -109,8 +116,9 @@ impl From<&RobustReport> for RobustJson {
 struct Operator {
     l: SparseMatrix,
     m: SparseMatrix,
-    /// Row of each input vertex (`None` when it is in no face).
-    row: Vec<Option<usize>>,
+    /// Per CSV row: the input vertex it names and the operator's row (`None` when the
+    /// vertex is in no face).
+    row: Vec<(usize, Option<usize>)>,
     robust: Option<RobustReport>,
 }
 
@@ -123,7 +131,7 @@ fn operator(
     soup.polygons()
         .flatten()
         .for_each(|&v| used[v as usize] = true);
-    let row = |i: usize| used[i].then_some(i);
+    let row = |i: usize| (i, used[i].then_some(i));
     match args.laplacian {
         LaplacianArg::Robust => {
             let r = robust_laplacian_soup(soup, &RobustOptions::default()).map_err(named(name))?;
@@ -136,17 +144,28 @@ fn operator(
         }
         LaplacianArg::Cotan => {
             let tm = TriangleMesh::from_soup(soup).map_err(named(name))?;
-            let g = tm.geometry().map_err(named(name))?;
-            let m = match args.mass {
-                MassArg::MixedVoronoi => mass_matrix(&g, MassKind::MixedVoronoi),
-                MassArg::Barycentric => mass_matrix(&g, MassKind::Barycentric),
-                MassArg::Full => full_mass_matrix(&g),
+            let file = tm.geometry().map_err(named(name))?;
+            // The file's vertices by default; the half-edge mesh's (input vertices first,
+            // split fans after them) on request.
+            let g = if args.split_non_manifold {
+                file.split()
+            } else {
+                &file
             };
-            // Input vertex v is mesh vertex v (split fans get new ids after the input ones).
+            let m = match args.mass {
+                MassArg::MixedVoronoi => mass_matrix(g, MassKind::MixedVoronoi),
+                MassArg::Barycentric => mass_matrix(g, MassKind::Barycentric),
+                MassArg::Full => full_mass_matrix(g),
+            };
+            let mut rows: Vec<_> = (0..tm.n_input_vertices()).map(row).collect();
+            rows.extend(
+                (tm.n_input_vertices()..g.n_vertices())
+                    .map(|v| (tm.mesh.vertex_origin(VertexId(v as u32)).idx(), Some(v))),
+            );
             Ok(Operator {
                 l: g.cotan_laplacian().clone(),
                 m,
-                row: (0..tm.n_input_vertices()).map(row).collect(),
+                row: rows,
                 robust: None,
             })
         }
@@ -183,7 +202,7 @@ pub fn spectrum_cmd(args: &SpectrumArgs, out: &mut dyn Write) -> Result<()> {
             let _ = write!(csv, ",phi{j}");
         });
         csv.push('\n');
-        for (v, r) in op.row.iter().enumerate() {
+        for (v, r) in &op.row {
             let _ = write!(csv, "{v}");
             for x in &s.vectors {
                 let _ = write!(csv, ",{}", num(r.map_or(f64::NAN, |r| x[r])));
@@ -204,7 +223,7 @@ pub fn spectrum_cmd(args: &SpectrumArgs, out: &mut dyn Write) -> Result<()> {
             laplacian,
             mass,
             n_vertices: op.row.len(),
-            n_unreferenced_vertices: op.row.iter().filter(|r| r.is_none()).count(),
+            n_unreferenced_vertices: op.row.iter().filter(|r| r.1.is_none()).count(),
             n_components: s.n_components,
             k: args.k,
             eigenvalues: s.values,

@@ -5,10 +5,10 @@
 #[derive(Debug, thiserror::Error, Clone, PartialEq)]
 #[non_exhaustive]
 pub enum Error {
-    /// The positions slice does not have one entry per mesh vertex.
+    /// The positions slice does not have one entry per input (file) vertex.
     #[error("{found} positions for a mesh of {expected} vertices")]
     PositionCount {
-        /// `mesh.n_vertices()`.
+        /// The mesh's number of input vertices.
         expected: usize,
         /// The length of the positions slice.
         found: usize,
@@ -26,7 +26,7 @@ pub enum Error {
     /// A vertex that belongs to a face has a NaN or infinite coordinate.
     #[error("vertex {vertex} has a non-finite coordinate")]
     NonFinitePosition {
-        /// The mesh vertex.
+        /// The (input) vertex.
         vertex: u32,
     },
     /// A vertex that belongs to a face has a coordinate beyond ±[`MAX_COORDINATE`], where
@@ -37,7 +37,7 @@ pub enum Error {
         MAX_COORDINATE
     )]
     CoordinateTooLarge {
-        /// The mesh vertex.
+        /// The (input) vertex.
         vertex: u32,
         /// The offending coordinate.
         value: f64,

@@ -69,13 +69,11 @@ fn scaled_hat_gradients<'g>(
 ///
 /// Cost: one pass over the faces (and the face normals, computed once per [`Geometry`]).
 ///
-/// `u` is indexed by mesh vertex: on a mesh whose non-manifold vertices were split, the
-/// copies come after the input vertices ([`TriangleMesh::n_input_vertices`](crate::TriangleMesh::n_input_vertices)),
-/// so a field per input vertex must be extended to them
-/// ([`SurfaceMesh::vertex_origin`](egregium_core::SurfaceMesh::vertex_origin)).
+/// `u` holds one value per vertex of the geometry's space (the file's by default; on
+/// [`Geometry::split`] split fans come after the input vertices).
 ///
 /// # Errors
-/// [`Error::FieldSize`] if `u` does not hold one value per mesh vertex.
+/// [`Error::FieldSize`] if `u` does not hold one value per vertex.
 pub fn face_gradients(geom: &Geometry<'_>, u: &[f64]) -> Result<Vec<[f64; 3]>, Error> {
     check_size("vertex", u.len(), geom.n_vertices())?;
     let areas = geom.face_areas();
@@ -92,7 +90,7 @@ pub fn face_gradients(geom: &Geometry<'_>, u: &[f64]) -> Result<Vec<[f64; 3]>, E
         .collect())
 }
 
-/// The integrated divergence at every mesh vertex of the vector field `x`, one vector per
+/// The integrated divergence at every vertex of the geometry's space of the vector field `x`, one vector per
 /// face of [`Geometry::triangles`]: `(div X)_i = −Σ_{f ∋ i} A_f ∇φ_i · X_f` (see the module
 /// docs). `divergence(geom, &face_gradients(geom, u)?)` equals `−L u` for the cotangent
 /// Laplacian `L` to rounding; the values sum to zero. Only the component of `X_f` in the

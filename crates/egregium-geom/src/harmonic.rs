@@ -47,12 +47,13 @@ impl Harmonic {
     /// Sets up and factors the order-`order` problem on `geom` with the values of `fixed`
     /// given later.
     ///
-    /// `fixed` holds mesh vertices: a non-manifold vertex that the half-edge build split
-    /// has one mesh vertex per fan (the copies after the input vertices,
+    /// `fixed` holds vertices of the geometry's space: the file's by default, where a
+    /// non-manifold vertex is one vertex (its fans are coupled, as in libigl). On
+    /// [`Geometry::split`] each fan of a split vertex is a vertex of its own (the copies
+    /// after the input vertices,
     /// [`SurfaceMesh::vertex_origin`](egregium_core::SurfaceMesh::vertex_origin) maps them
-    /// back), so fixing the input vertex fixes its first fan only; fix the copies too for
-    /// the value to hold in every fan (a fan with no other fixed vertex is an unanchored
-    /// component, an error).
+    /// back): fixing the input vertex fixes its first fan only, and a fan with no other
+    /// fixed vertex is an unanchored component, an error.
     ///
     /// Cost: the Laplacian and mass (cached in `geom`), for k ≥ 2 the sparse products (the
     /// pattern grows to the k-ring), and one sparse Cholesky factorization.
@@ -122,8 +123,8 @@ impl Harmonic {
     }
 
     /// The interpolant with `values[i]` at `fixed[i]` (in the order given to
-    /// [`new`](Self::new)): one value per mesh vertex ([`Geometry::n_vertices`], split
-    /// non-manifold fans included), the given ones at the fixed vertices (exactly), NaN at
+    /// [`new`](Self::new)): one value per vertex of the geometry's space
+    /// ([`Geometry::n_vertices`]), the given ones at the fixed vertices (exactly), NaN at
     /// free vertices without a Laplacian entry (in no face, or only in degenerate ones: no
     /// energy decides their value).
     ///

@@ -10,6 +10,9 @@
 //! Voronoi by default); `Δ ≈ −M⁻¹L`. With outward normals a sphere of radius r has
 //! H = +1/r and K = 1/r². Every algorithm here needs triangles: polygon soups are
 //! fan-triangulated from each polygon's first corner by [`TriangleMesh::from_soup`].
+//! Per-vertex results are per vertex of the file, in loading order (see [`VertexSpace`]:
+//! a non-manifold vertex is one row, its fans combined; [`Geometry::split`] gives one row
+//! per fan).
 //!
 //! ```
 //! use egregium_core::PolygonSoup;

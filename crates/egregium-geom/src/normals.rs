@@ -20,7 +20,7 @@ pub enum NormalWeighting {
 /// Unit vertex normals and the vertices that have none.
 #[derive(Clone, Debug, PartialEq)]
 pub struct VertexNormals {
-    /// One unit normal per mesh vertex; **NaN** (all three components) for every vertex in
+    /// One unit normal per vertex of the geometry's space; **NaN** (all three components) for every vertex in
     /// [`undefined`](Self::undefined), and only for those.
     pub normals: Vec<[f64; 3]>,
     /// Vertices without a normal, ascending: isolated vertices, vertices whose faces are all

@@ -89,7 +89,8 @@ use crate::normals::CANCELLED;
 
 mod jet;
 
-/// Principal curvatures and directions of every mesh vertex (see the module's conventions).
+/// Principal curvatures and directions of every vertex of the geometry's space (see the
+/// module's conventions).
 #[derive(Clone, Debug, PartialEq)]
 pub struct PrincipalCurvatures {
     /// The larger principal curvature.
@@ -172,7 +173,7 @@ fn fit_face(
     ]
 }
 
-/// Principal curvatures and directions of every mesh vertex (Rusinkiewicz 2004, see the
+/// Principal curvatures and directions of every vertex (Rusinkiewicz 2004, see the
 /// module documentation for the estimator, its conventions and why it was chosen), with the
 /// default [`PrincipalOptions`].
 ///

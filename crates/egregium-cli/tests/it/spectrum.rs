@@ -124,3 +124,38 @@ fn robust_laplacian_on_a_cube_and_bad_requests() {
         "{bad:#?}"
     );
 }
+
+/// cow.obj's pinched vertex: the default operator is that of the file's vertices (scipy's
+/// eigsh on libigl's matrices, `operators_cow_eigs.csv`); `--split-non-manifold` takes the
+/// half-edge mesh's, where the two fans are separate vertices (3 % lower λ₁) and the
+/// eigenvector CSV has one more row (the second fan).
+#[test]
+fn cow_uses_the_file_operator_unless_split() {
+    let t = TempDir::new("spectrum-cow");
+    let cow = test_data().join("cow.obj");
+    let csv = test_data().join("reference/geom/operators_cow_eigs.csv");
+    let scipy: Vec<f64> = std::fs::read_to_string(&csv)
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(|l| l.parse().unwrap())
+        .collect();
+    let run = |extra: &[&str]| {
+        let mut args: Vec<&std::ffi::OsStr> = vec!["spectrum".as_ref(), cow.as_os_str()];
+        for a in ["--k", "4", "--json", "-o", "phi.csv"].iter().chain(extra) {
+            args.push(a.as_ref());
+        }
+        let j = egregium(t.dir(), args).success().json();
+        let rows = std::fs::read_to_string(t.dir().join("phi.csv")).unwrap();
+        (eigenvalues(&j), rows.lines().count() - 1)
+    };
+    let (file, n_file) = run(&[]);
+    for (a, b) in file[1..].iter().zip(&scipy[1..4]) {
+        assert!((a - b).abs() <= 1e-9 * b, "{a} vs {b}");
+    }
+    assert_eq!(n_file, 2903);
+    let (split, n_split) = run(&["--split-non-manifold"]);
+    assert_eq!(n_split, 2904);
+    // Measured: 0.0655111 against 0.0673157.
+    assert!(split[1] < 0.98 * file[1], "{} vs {}", split[1], file[1]);
+}

@@ -9,6 +9,7 @@ mod geodesic;
 mod gradient;
 mod harmonic;
 mod identities;
+mod operators;
 mod peers;
 mod principal;
 mod robust;

@@ -296,6 +296,26 @@ fn cotan_spectra_match_scipy() {
         check_pairs(&l, &m, &s);
         assert_spectra_match(name, &s.values, &values(&r[name]["laplace_eigenvalues"]));
     }
+    // Pinched and non-manifold meshes: the operator of the file's vertices is libigl's, so
+    // the spectrum is scipy's on libigl's matrices (cow.obj's λ₁ 0.067316, not the split
+    // mesh's 0.065511). References: make_operator_reference.py.
+    for name in [
+        "cow.obj",
+        "suzanne.obj",
+        "truck.obj",
+        "bowtie.off",
+        "patch_holes.ply",
+    ] {
+        let stem = name.rsplit_once('.').unwrap().0;
+        let want: Vec<f64> = crate::reference_rows(&format!("operators_{stem}_eigs.csv"))
+            .into_iter()
+            .map(|r| r[0])
+            .collect();
+        let (l, m) = cotan(&read(&egregium_testkit::data(name)), MassKind::MixedVoronoi);
+        let s = spectrum(&l, &m, want.len(), &SpectrumOptions::default()).unwrap();
+        check_pairs(&l, &m, &s);
+        assert_spectra_match(name, &s.values, &want);
+    }
 }
 
 #[test]
