@@ -158,6 +158,148 @@ impl FaceLabels {
     }
 }
 
+/// Subdivision tags in file order: OpenSubdiv's OBJ extension
+/// `t NAME nint/nfloat/nstring ARGS…` (`t crease 2/1/0 V0 V1 SHARPNESS`,
+/// `t corner 1/1/0 V SHARPNESS`, `t interpolateboundary 1/0/0 MODE`, `t hole 1/0/0 F`,
+/// `t creasemethod 0/0/1 chaikin` …), each with its integer, float and string arguments.
+///
+/// Kept as data, not interpreted: a subdivision algorithm gives the names their meaning.
+/// Vertex and face ids in tags are 0-based (OpenSubdiv's convention) in the soup's numbering,
+/// which is file order; nothing here checks them against the soup.
+///
+/// Stored flat, like the soup's polygons, so that a file of many short tags costs a few
+/// bytes per argument rather than several allocations per tag; [`get`](Self::get) and
+/// [`iter`](Self::iter) give each tag as a [`SubdivisionTag`] view.
+#[derive(Clone, PartialEq, Default)]
+pub struct SubdivisionTags {
+    /// Per tag: where its name, integers, floats and strings end.
+    ends: Vec<TagEnds>,
+    names: String,
+    ints: Vec<i64>,
+    floats: Vec<f64>,
+    strings: String,
+    /// End of each string argument in `strings`.
+    string_ends: Vec<usize>,
+}
+
+/// Ends of one tag's parts in the flat arrays of [`SubdivisionTags`].
+#[derive(Clone, Copy, PartialEq, Eq, Debug, Default)]
+struct TagEnds {
+    name: usize,
+    ints: usize,
+    floats: usize,
+    strings: usize,
+}
+
+/// One subdivision tag, borrowed from [`SubdivisionTags`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SubdivisionTag<'a> {
+    /// The tag's name (`crease`, `corner`, `interpolateboundary` …).
+    pub name: &'a str,
+    /// Its integer arguments, in order.
+    pub ints: &'a [i64],
+    /// Its float arguments, in order.
+    pub floats: &'a [f64],
+    strings: &'a str,
+    string_ends: &'a [usize],
+    /// Offset of the first string in `strings`.
+    string_start: usize,
+}
+
+impl<'a> SubdivisionTag<'a> {
+    /// Its string arguments, in order.
+    pub fn strings(&self) -> impl ExactSizeIterator<Item = &'a str> + 'a {
+        let (text, mut start) = (self.strings, self.string_start);
+        self.string_ends.iter().map(move |&end| {
+            let s = &text[start..end];
+            start = end;
+            s
+        })
+    }
+}
+
+impl SubdivisionTags {
+    /// Number of tags.
+    pub fn len(&self) -> usize {
+        self.ends.len()
+    }
+
+    /// Whether there is no tag.
+    pub fn is_empty(&self) -> bool {
+        self.ends.is_empty()
+    }
+
+    /// Appends a tag.
+    pub fn push(&mut self, name: &str, ints: &[i64], floats: &[f64], strings: &[&str]) {
+        self.push_from(name, ints, floats, strings);
+    }
+
+    /// Appends a tag whose strings come from an iterator (a reader's tokens), so that no
+    /// list of them need be built first.
+    pub fn push_from<S: AsRef<str>>(
+        &mut self,
+        name: &str,
+        ints: &[i64],
+        floats: &[f64],
+        strings: impl IntoIterator<Item = S>,
+    ) {
+        self.names.push_str(name);
+        self.ints.extend_from_slice(ints);
+        self.floats.extend_from_slice(floats);
+        for s in strings {
+            self.strings.push_str(s.as_ref());
+            self.string_ends.push(self.strings.len());
+        }
+        self.ends.push(TagEnds {
+            name: self.names.len(),
+            ints: self.ints.len(),
+            floats: self.floats.len(),
+            strings: self.string_ends.len(),
+        });
+    }
+
+    /// Tag `i`, in file order.
+    ///
+    /// # Panics
+    /// If `i >= len()`.
+    pub fn get(&self, i: usize) -> SubdivisionTag<'_> {
+        let start = if i == 0 {
+            TagEnds::default()
+        } else {
+            self.ends[i - 1]
+        };
+        let end = self.ends[i];
+        let first_string = start.strings;
+        SubdivisionTag {
+            name: &self.names[start.name..end.name],
+            ints: &self.ints[start.ints..end.ints],
+            floats: &self.floats[start.floats..end.floats],
+            strings: &self.strings,
+            string_ends: &self.string_ends[first_string..end.strings],
+            string_start: match first_string {
+                0 => 0,
+                k => self.string_ends[k - 1],
+            },
+        }
+    }
+
+    /// The tags in file order.
+    pub fn iter(&self) -> impl ExactSizeIterator<Item = SubdivisionTag<'_>> + '_ {
+        (0..self.len()).map(|i| self.get(i))
+    }
+}
+
+impl std::fmt::Debug for SubdivisionTags {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_list()
+            .entries(
+                self.iter()
+                    .map(|t| (t.name, t.ints, t.floats, t.strings().collect::<Vec<_>>())),
+            )
+            .finish()
+    }
+}
+
 /// The attributes a file carried beside positions and polygons. Every field is optional or
 /// empty when absent; lengths match the soup (checked by [`Attributes::validate`]).
 #[derive(Clone, Debug, PartialEq, Default)]
@@ -203,6 +345,8 @@ pub struct Attributes {
     /// Declaration order of elements and properties in the file, so that writers can
     /// reproduce the layout (PLY). Empty when the file did not say (other formats).
     pub layout: Layout,
+    /// Subdivision tags (OBJ `t` statements, OpenSubdiv's form), in file order.
+    pub subdivision_tags: SubdivisionTags,
 }
 
 /// The order in which a file (PLY) declared its elements and the vertex and face
@@ -364,4 +508,50 @@ fn corner_check<T>(c: &CornerAttribute<T>) -> (usize, bool) {
         .iter()
         .any(|&i| i != CornerAttribute::<T>::NONE && i as usize >= n);
     (c.corners.len(), bad)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn subdivision_tags_keep_order_and_arguments() {
+        let mut t = SubdivisionTags::default();
+        assert!(t.is_empty());
+        t.push("crease", &[0, 1], &[2.5], &[]);
+        t.push("creasemethod", &[], &[], &["chaikin"]);
+        t.push("", &[-3], &[], &["a", "", "bc"]);
+        t.push("hole", &[], &[], &[]);
+        assert_eq!(t.len(), 4);
+        let all: Vec<_> = t
+            .iter()
+            .map(|g| {
+                let s: Vec<&str> = g.strings().collect();
+                (g.name, g.ints.to_vec(), g.floats.to_vec(), s)
+            })
+            .collect();
+        assert_eq!(
+            all,
+            vec![
+                ("crease", vec![0, 1], vec![2.5], vec![]),
+                ("creasemethod", vec![], vec![], vec!["chaikin"]),
+                ("", vec![-3], vec![], vec!["a", "", "bc"]),
+                ("hole", vec![], vec![], vec![]),
+            ]
+        );
+        assert_eq!(t.get(2).strings().len(), 3);
+        // Equal tag lists compare equal, different ones do not (the derived comparison of
+        // the flat layout is the comparison of the tags).
+        let mut u = SubdivisionTags::default();
+        u.push("crease", &[0, 1], &[2.5], &[]);
+        assert_ne!(t, u);
+        u.push("creasemethod", &[], &[], &["chaikin"]);
+        u.push("", &[-3], &[], &["a", "", "bc"]);
+        u.push("hole", &[], &[], &[]);
+        assert_eq!(t, u);
+        assert_eq!(
+            format!("{t:?}"),
+            r#"[("crease", [0, 1], [2.5], []), ("creasemethod", [], [], ["chaikin"]), ("", [-3], [], ["a", "", "bc"]), ("hole", [], [], [])]"#
+        );
+    }
 }

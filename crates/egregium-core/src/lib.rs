@@ -20,7 +20,7 @@ pub mod vec3;
 
 pub use attributes::{
     Attributes, CornerAttribute, Element, FaceLabels, Layout, Property, PropertyData, ScalarType,
-    ScalarTypes,
+    ScalarTypes, SubdivisionTag, SubdivisionTags,
 };
 pub use diagnosis::{Diagnosis, diagnose};
 pub use directed_edge::DirectedEdgeMesh;
