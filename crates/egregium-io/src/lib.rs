@@ -12,6 +12,7 @@
 
 mod dropped;
 pub mod error;
+mod finite;
 pub mod obj;
 pub mod off;
 pub mod ply;

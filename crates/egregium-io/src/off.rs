@@ -66,10 +66,11 @@ use std::io::Write;
 
 use egregium_core::ScalarType;
 
+use crate::finite::FiniteCheck;
 use crate::text::{Cursor, parse_f64, parse_i64, parse_u64, push_f64, push_u64, show};
 use crate::{
-    Encoding, Error, Format, Loaded, Location, NonFinite, ParseError, PolygonSoup, ReadOptions,
-    Warning, WarningKind, WriteOptions,
+    Encoding, Error, Format, Loaded, Location, ParseError, PolygonSoup, ReadOptions, Warning,
+    WarningKind, WriteOptions,
 };
 
 /// Lines of a text buffer with `#` comments removed.
@@ -203,7 +204,7 @@ fn tokens<'a, const N: usize>(c: &mut Cursor<'a>, out: &mut [&'a [u8]; N]) -> Re
 /// # Errors
 /// A [`ParseError`] naming the line: a missing or unsupported header, bad or missing counts,
 /// a malformed vertex or face line, an index out of range, a file that ends before the
-/// declared vertices and faces, or a non-finite position under [`NonFinite::Reject`].
+/// declared vertices and faces, or a non-finite position under [`NonFinite::Reject`](crate::NonFinite::Reject).
 pub fn read(bytes: &[u8], opts: &ReadOptions) -> Result<Loaded, ParseError> {
     let mut warnings = Vec::new();
     let text = crate::text::strip_bom(bytes, &mut warnings)?;
@@ -289,9 +290,7 @@ pub fn read(bytes: &[u8], opts: &ReadOptions) -> Result<Loaded, ParseError> {
     let mut vertex_colors_int = true;
     let n_values = 3 + if kind.normal { 3 } else { 0 };
     let n_extra = if kind.st { 2 } else { 0 };
-    let reject = opts.non_finite == NonFinite::Reject;
-    let mut n_non_finite = 0usize;
-    let mut first_non_finite = 0u64;
+    let mut finite = FiniteCheck::new(opts.non_finite);
 
     for i in 0..nv {
         let (line, data) = lines.next_data(None).ok_or_else(|| {
@@ -333,24 +332,7 @@ pub fn read(bytes: &[u8], opts: &ReadOptions) -> Result<Loaded, ParseError> {
             num(1, "y coordinate")?,
             num(2, "z coordinate")?,
         ];
-        if !(p[0].is_finite() && p[1].is_finite() && p[2].is_finite()) {
-            if reject {
-                return Err(ParseError::line(
-                    line,
-                    format!(
-                        "non-finite coordinate ({} {} {}){}",
-                        p[0],
-                        p[1],
-                        p[2],
-                        crate::error::KEEP_HINT
-                    ),
-                ));
-            }
-            if n_non_finite == 0 {
-                first_non_finite = line;
-            }
-            n_non_finite += 1;
-        }
+        finite.check(p, Location::Line(line), String::new)?;
         soup.positions.push(p);
         if kind.normal {
             normals.push([num(3, "normal")?, num(4, "normal")?, num(5, "normal")?]);
@@ -483,13 +465,7 @@ pub fn read(bytes: &[u8], opts: &ReadOptions) -> Result<Loaded, ParseError> {
             message: format!("data after the {nf} declared faces ignored"),
         });
     }
-    if n_non_finite > 0 {
-        warnings.push(Warning {
-            location: Location::Line(first_non_finite),
-            kind: WarningKind::NonFinite,
-            message: format!("{n_non_finite} vertices with NaN or infinite coordinates kept"),
-        });
-    }
+    warnings.extend(finite.warning("vertices", ""));
     if n_degenerate > 0 {
         warnings.push(Warning {
             location: Location::Line(first_degenerate),

@@ -17,7 +17,7 @@
 //!   numbering vertices in order of first appearance and keeping the facets in file order.
 //!   This is the convention of the reference values in `../shared/peers`
 //!   (`bunny_binary.stl` welds to 34834 vertices). NaN equals nothing, not even itself, so
-//!   under [`NonFinite::Keep`] every corner with a NaN coordinate becomes a vertex of its
+//!   under [`NonFinite::Keep`](crate::NonFinite::Keep) every corner with a NaN coordinate becomes a vertex of its
 //!   own; infinities weld like any other number. A [`WarningKind::Welded`] warning reports
 //!   corners → vertices.
 //! - **Binary coordinates** are `f32` and are converted to `f64` exactly. **ASCII
@@ -66,10 +66,11 @@ use std::io::Write;
 
 use egregium_core::FaceLabels;
 
+use crate::finite::FiniteCheck;
 use crate::text::{Cursor, parse_f64, push_f64, show};
 use crate::{
-    Encoding, Error, Format, Loaded, Location, NonFinite, ParseError, PolygonSoup, ReadOptions,
-    Warning, WarningKind, WriteOptions,
+    Encoding, Error, Format, Loaded, Location, ParseError, PolygonSoup, ReadOptions, Warning,
+    WarningKind, WriteOptions,
 };
 
 /// Size of the binary header plus the facet count.
@@ -87,7 +88,7 @@ const MAX_FACETS: u64 = u32::MAX as u64 / 3;
 /// # Errors
 /// A [`ParseError`] naming the byte offset (binary) or line (ASCII): a file too short or of
 /// the wrong size for binary STL that does not start with `solid`; malformed ASCII; a
-/// non-finite coordinate under [`NonFinite::Reject`]; more than `u32::MAX` corners.
+/// non-finite coordinate under [`NonFinite::Reject`](crate::NonFinite::Reject); more than `u32::MAX` corners.
 pub fn read(bytes: &[u8], opts: &ReadOptions) -> Result<Loaded, ParseError> {
     let len = bytes.len() as u64;
     let declared = (bytes.len() >= HEADER)
@@ -291,14 +292,9 @@ fn welded_warning(corners: usize, facets: usize, vertices: usize) -> Warning {
     }
 }
 
-fn non_finite_warning(n: usize, first: Location) -> Warning {
-    Warning {
-        location: first,
-        kind: WarningKind::NonFinite,
-        message: format!(
-            "{n} corners with NaN or infinite coordinates kept (NaN corners are not welded)"
-        ),
-    }
+/// The warning about kept non-finite corners.
+fn non_finite_warning(finite: &FiniteCheck) -> Option<Warning> {
+    finite.warning("corners", " (NaN corners are not welded)")
 }
 
 fn too_many_facets(n: u64) -> String {
@@ -319,9 +315,7 @@ fn read_binary(bytes: &[u8], n: u64, opts: &ReadOptions) -> Result<Loaded, Parse
     // with boundaries.
     let mut welder = Welder::new(n / 2 + n / 16 + 16);
     let mut indices = Vec::with_capacity(3 * n);
-    let reject = opts.non_finite == NonFinite::Reject;
-    let mut n_non_finite = 0usize;
-    let mut first_non_finite = Location::File;
+    let mut finite = FiniteCheck::new(opts.non_finite);
     let corner = |rec: &[u8], o: usize| {
         [
             f32_at(rec, o) as f64,
@@ -333,22 +327,8 @@ fn read_binary(bytes: &[u8], n: u64, opts: &ReadOptions) -> Result<Loaded, Parse
         for k in 0..3 {
             let o = 12 + 12 * k;
             let p = corner(rec, o);
-            if !(p[0].is_finite() && p[1].is_finite() && p[2].is_finite()) {
-                let at = (HEADER + FACET * f + o) as u64;
-                if reject {
-                    return Err(ParseError::byte(
-                        at,
-                        format!(
-                            "non-finite coordinate ({} {} {}) in corner {k} of facet {f} (rejected by default; NonFinite::Keep, or --keep-non-finite, keeps it)",
-                            p[0], p[1], p[2]
-                        ),
-                    ));
-                }
-                if n_non_finite == 0 {
-                    first_non_finite = Location::Byte(at);
-                }
-                n_non_finite += 1;
-            }
+            let at = Location::Byte((HEADER + FACET * f + o) as u64);
+            finite.check(p, at, || format!(" in corner {k} of facet {f}"))?;
             indices.push(welder.insert(p));
         }
     }
@@ -363,9 +343,7 @@ fn read_binary(bytes: &[u8], n: u64, opts: &ReadOptions) -> Result<Loaded, Parse
         .comments
         .extend(header_comment(&bytes[..80]));
     let mut warnings = vec![welded_warning(3 * n, n, soup.positions.len())];
-    if n_non_finite > 0 {
-        warnings.push(non_finite_warning(n_non_finite, first_non_finite));
-    }
+    warnings.extend(non_finite_warning(&finite));
     Ok(Loaded {
         soup,
         format: Format::Stl,
@@ -417,9 +395,7 @@ fn read_ascii(bytes: &[u8], opts: &ReadOptions) -> Result<Loaded, ParseError> {
     soup.offsets.reserve(expected);
     let mut solid_names: Vec<String> = Vec::new();
     let mut solid_of_face: Vec<u32> = Vec::new();
-    let reject = opts.non_finite == NonFinite::Reject;
-    let mut n_non_finite = 0usize;
-    let mut first_non_finite = Location::File;
+    let mut finite = FiniteCheck::new(opts.non_finite);
 
     expect(&mut c, "solid", "at the start of an ASCII STL file")?;
     'solids: loop {
@@ -483,24 +459,7 @@ fn read_ascii(bytes: &[u8], opts: &ReadOptions) -> Result<Loaded, ParseError> {
                     number(&mut c, "vertex coordinate")?,
                     number(&mut c, "vertex coordinate")?,
                 ];
-                if !(p[0].is_finite() && p[1].is_finite() && p[2].is_finite()) {
-                    if reject {
-                        return Err(ParseError::line(
-                            line,
-                            format!(
-                                "non-finite coordinate ({} {} {}){}",
-                                p[0],
-                                p[1],
-                                p[2],
-                                crate::error::KEEP_HINT
-                            ),
-                        ));
-                    }
-                    if n_non_finite == 0 {
-                        first_non_finite = Location::Line(line);
-                    }
-                    n_non_finite += 1;
-                }
+                finite.check(p, Location::Line(line), String::new)?;
                 if soup.indices.len() >= u32::MAX as usize {
                     return Err(ParseError::line(line, "more than u32::MAX corners"));
                 }
@@ -532,9 +491,7 @@ fn read_ascii(bytes: &[u8], opts: &ReadOptions) -> Result<Loaded, ParseError> {
     let n_corners = soup.indices.len();
     soup.positions = welder.points;
     warnings.push(welded_warning(n_corners, n_faces, soup.positions.len()));
-    if n_non_finite > 0 {
-        warnings.push(non_finite_warning(n_non_finite, first_non_finite));
-    }
+    warnings.extend(non_finite_warning(&finite));
     if !solid_names[0].is_empty() {
         soup.attributes.comments.push(solid_names[0].clone());
     }
