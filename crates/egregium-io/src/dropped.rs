@@ -9,8 +9,8 @@ use crate::Format;
 /// of data (empty when the format holds everything the soup has).
 ///
 /// Per format: OBJ has no face colours, PLY `obj_info` lines or extra PLY properties and
-/// elements; PLY has no per-corner attributes, `w` weights, groups or material libraries;
-/// OFF has neither of those; STL holds only the triangles' positions (polygons are
+/// elements; PLY has no per-corner attributes, `w` weights, groups, material libraries or
+/// subdivision tags; OFF has neither of those; STL holds only the triangles' positions (polygons are
 /// fan-triangulated, unreferenced vertices and every attribute are dropped, and binary STL
 /// rounds positions to `f32`).
 pub fn dropped_by(format: Format, soup: &PolygonSoup) -> Vec<String> {
@@ -45,6 +45,11 @@ pub fn dropped_by(format: Format, soup: &PolygonSoup) -> Vec<String> {
     note(
         !obj && !a.material_libraries.is_empty(),
         "material libraries",
+    );
+    let tags = a.subdivision_tags.len();
+    note(
+        !obj && tags > 0,
+        &format!("{tags} subdivision tags (OBJ `t`)"),
     );
     note(obj && a.face_colors.is_some(), "face colours");
     if stl {
@@ -84,5 +89,25 @@ mod tests {
             ["OBJ cannot hold face colours; not written"]
         );
         assert!(dropped_by(Format::Off, &s).is_empty());
+        s.attributes
+            .subdivision_tags
+            .push("crease", &[0, 1], &[2.0], &[]);
+        s.attributes
+            .subdivision_tags
+            .push("corner", &[2], &[1.0], &[]);
+        for f in [Format::Ply, Format::Off, Format::Stl] {
+            let d = dropped_by(f, &s);
+            assert!(
+                d.contains(&format!(
+                    "{f} cannot hold 2 subdivision tags (OBJ `t`); not written"
+                )),
+                "{f}: {d:?}"
+            );
+        }
+        assert!(
+            dropped_by(Format::Obj, &s)
+                .iter()
+                .all(|d| !d.contains("subdivision"))
+        );
     }
 }

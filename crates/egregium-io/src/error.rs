@@ -9,6 +9,10 @@ use crate::Format;
 pub(crate) const KEEP_HINT: &str =
     " (rejected by default; NonFinite::Keep, or --keep-non-finite, keeps it)";
 
+/// Appended to the readers' warnings about what [`Strictness::Lenient`](crate::Strictness)
+/// repaired.
+pub(crate) const STRICT_HINT: &str = " (Strictness::Strict, or --strict, refuses the file)";
+
 /// Where in a file something was found.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Location {
@@ -185,6 +189,9 @@ pub enum WarningKind {
     Welded,
     /// The data and the declared header disagree in a harmless way (e.g. trailing bytes).
     Inconsistent,
+    /// Elements refer to data the file does not hold (OBJ corners whose `vt` / `vn` index
+    /// points past the last `vt` / `vn`); the reference was dropped.
+    MissingReference,
 }
 
 impl fmt::Display for Warning {

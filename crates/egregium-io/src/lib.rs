@@ -111,6 +111,30 @@ pub enum NonFinite {
     Keep,
 }
 
+/// What to do with the departures from a format that real files have and other loaders
+/// accept (tinyobjloader, MeshLab, Open3D): read them by a documented repair with one
+/// warning, or refuse them.
+///
+/// The departures, each reported with the line of its first occurrence:
+/// - OBJ corners whose `vt` or `vn` index points past the file's last `vt` / `vn` line
+///   (OpenSubdiv's shapes as tinyobjloader ships them, files whose `vn` lines were
+///   commented out): the geometry is read and those corners lose that attribute
+///   ([`WarningKind::MissingReference`], one warning per attribute with the count).
+/// - PLY header lines whose first word is no PLY keyword (Blender 2.47 wrote
+///   `Created by Blender3D 247 …` without `comment`): skipped ([`WarningKind::Ignored`],
+///   one warning per line).
+///
+/// Everything else that is malformed is an error whatever the setting.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Strictness {
+    /// Repair them and warn (default): nothing the file holds is lost except what it
+    /// refers to and does not hold, or text that is no statement of the format.
+    #[default]
+    Lenient,
+    /// Fail with a parse error naming the line.
+    Strict,
+}
+
 /// Options of the readers.
 #[derive(Clone, Debug, Default)]
 pub struct ReadOptions {
@@ -118,6 +142,8 @@ pub struct ReadOptions {
     pub format: Option<Format>,
     /// Policy for NaN and infinite coordinates.
     pub non_finite: NonFinite,
+    /// Policy for the departures from the format that other loaders accept.
+    pub strictness: Strictness,
 }
 
 /// Options of the writers.

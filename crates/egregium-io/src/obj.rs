@@ -14,6 +14,7 @@
 //! | `o`, `g`, `usemtl` | [`face_objects`](egregium_core::Attributes::face_objects), [`face_groups`](egregium_core::Attributes::face_groups), [`face_materials`](egregium_core::Attributes::face_materials) |
 //! | `mtllib a.mtl b.mtl` | [`material_libraries`](egregium_core::Attributes::material_libraries), one entry per file name |
 //! | `#` lines before the first statement | [`comments`](egregium_core::Attributes::comments) |
+//! | `t NAME nint/nfloat/nstring ARGS…` | [`subdivision_tags`](egregium_core::Attributes::subdivision_tags), in file order (OpenSubdiv's `t crease 2/1/0 V0 V1 S`, `t corner 1/1/0 V S`, `t interpolateboundary 1/0/0 MODE`, any other name) |
 //! | `l`, `p`, `s`, `vp`, `cstype`, … any other statement | skipped, one [`WarningKind::Ignored`] warning per keyword (32 keywords, then one for the rest) |
 //!
 //! A line whose first token does not look like a keyword (an ASCII letter or `_`, then
@@ -32,8 +33,21 @@
 //!   kind read *so far* (so `-1` is the last `v` above the face, also in files that
 //!   interleave vertex and face blocks). Index 0, a relative index that reaches before the
 //!   first element, an index ≥ `u32::MAX`, or (checked at the end of the file, so that
-//!   faces may precede their vertices) an index past the last element are errors naming a
+//!   faces may precede their vertices) a vertex index past the last `v` are errors naming a
 //!   line with the bad index.
+//! - **`vt` / `vn` indices past the last `vt` / `vn`** (OpenSubdiv's shapes as
+//!   tinyobjloader ships them write `f 1/1/1` without `vn` lines; files whose `vn` lines were
+//!   commented out): under [`Strictness::Lenient`] (default) those corners are read without
+//!   that attribute ([`CornerAttribute::NONE`]) and one [`WarningKind::MissingReference`]
+//!   warning per attribute gives the number of corners and the first line; under
+//!   [`Strictness::Strict`] they are an error naming the line where the largest such index
+//!   first appears.
+//! - **Subdivision tags.** `t NAME nint/nfloat/nstring` followed by exactly that many
+//!   integers, then floats, then strings (OpenSubdiv's form; ids in them are 0-based and
+//!   not checked against the soup). A `t` without name or header, a header that is not three
+//!   counts, an argument that is not an integer or number where one is declared, or more
+//!   or fewer arguments than declared are errors naming the line. Float arguments follow
+//!   the non-finite policy below.
 //! - **Polygons** of any size are kept as given. Faces with 1 or 2 corners are kept and
 //!   reported with one [`WarningKind::DegenerateFace`] warning (count and first line); a
 //!   face with no corner is an error. A corner may omit `vt`/`vn` while others have them
@@ -57,8 +71,8 @@
 //!   CRLF line ends read like LF. A backslash immediately before a line end joins the next
 //!   line (comments excepted); error line numbers are those of the line where the statement
 //!   starts. Names and comments that are not UTF-8 are decoded lossily.
-//! - **Non-finite numbers** (`nan`, `inf`, or a literal that overflows) in `v`, `vt` or `vn`
-//!   follow [`ReadOptions::non_finite`]: an error naming the line, or kept with one
+//! - **Non-finite numbers** (`nan`, `inf`, or a literal that overflows) in `v`, `vt`, `vn`
+//!   or `t` follow [`ReadOptions::non_finite`]: an error naming the line, or kept with one
 //!   [`WarningKind::NonFinite`] warning.
 //! - **Memory.** Nothing is reserved beyond a fixed fraction of the input size; lines of any
 //!   length and polygons of any size are handled without fixed buffers.
@@ -69,8 +83,9 @@
 //! decimal that reads back as the same `f64`, so read → write → read gives a soup equal
 //! (`==`) to the first for every file the reader accepts. It writes, in this order:
 //! header comments as `#` lines, one `mtllib` line per library, the `v` lines (with `w`
-//! and/or colours as above), the `vt` lines, the `vn` lines, then the faces, each preceded
-//! by `o`/`g`/`usemtl` statements where its label differs from the previous face's.
+//! and/or colours as above), the `vt` lines, the `vn` lines, the faces, each preceded
+//! by `o`/`g`/`usemtl` statements where its label differs from the previous face's, then the
+//! subdivision tags in order (as OpenSubdiv places them: at the end).
 //!
 //! - Corner attributes are written as they are: every value in order, every corner with its
 //!   own `vt`/`vn` index. Per-vertex normals / texture coordinates (from PLY, OFF) are
@@ -81,8 +96,8 @@
 //!   per-vertex and per-corner normals (or texture coordinates), with a face that has no
 //!   label after a face that has one, or with names or file names the reader would read
 //!   differently (leading, trailing or repeated white space, a token starting with `#`,
-//!   white space in an `mtllib` file name) are refused with [`Error::Unsupported`]:
-//!   OBJ cannot say that.
+//!   white space in an `mtllib` file name, a tag name or string argument that is not one
+//!   token) are refused with [`Error::Unsupported`]: OBJ cannot say that.
 //! - Not stored (OBJ has no place for them) and silently dropped: face colours, extra PLY
 //!   properties and elements, PLY `obj_info` lines and layout, and the declared scalar
 //!   types (PLY `float` comes back as `f64`; values are unchanged).
@@ -99,12 +114,13 @@ use std::collections::HashMap;
 use std::io::Write;
 
 use egregium_core::pages::{push_huge, with_huge_capacity};
-use egregium_core::{Attributes, CornerAttribute, FaceLabels};
+use egregium_core::{Attributes, CornerAttribute, FaceLabels, SubdivisionTags};
 
-use crate::error::{Location, Warning, WarningKind};
+use crate::error::{Location, STRICT_HINT, Warning, WarningKind};
 use crate::text::{is_space, push_f64, push_u64, show, strip_bom};
 use crate::{
-    Encoding, Error, Format, Loaded, NonFinite, ParseError, PolygonSoup, ReadOptions, WriteOptions,
+    Encoding, Error, Format, Loaded, NonFinite, ParseError, PolygonSoup, ReadOptions, Strictness,
+    WriteOptions,
 };
 
 /// Sentinel of corner attributes and face labels.
@@ -123,12 +139,13 @@ const MAX_IGNORED_KINDS: usize = 32;
 /// # Errors
 /// A [`ParseError`] at the 1-based line of the offending statement: malformed numbers or
 /// index tokens, a wrong number of values on `v`/`vt`/`vn`, an index that is 0, out of range
-/// or ≥ `u32::MAX`, a face without corners, a line that is not an OBJ statement, non-finite
+/// (`vt`/`vn` past the end: under [`Strictness::Strict`] only) or ≥ `u32::MAX`, a face
+/// without corners, a malformed `t` tag, a line that is not an OBJ statement, non-finite
 /// numbers under [`NonFinite::Reject`]. UTF-16/32 text is an error at byte 0.
 pub fn read(bytes: &[u8], opts: &ReadOptions) -> Result<Loaded, ParseError> {
     let mut warnings = Vec::new();
     let body = strip_bom(bytes, &mut warnings)?;
-    let mut p = Parser::new(body, opts.non_finite);
+    let mut p = Parser::new(body, opts.non_finite, opts.strictness);
     p.run()?;
     p.finish(warnings)
 }
@@ -165,6 +182,34 @@ impl Kind {
 struct MaxRef {
     index: u64,
     line: u64,
+}
+
+/// Forward references of one attribute kind (`vt` or `vn`): each corner index that was past
+/// the elements read so far and larger than every earlier such index, with its line.
+///
+/// Only these can point past the end of the file, and the first of them above the final
+/// count is the first corner that does (every earlier forward reference is smaller), so the
+/// lenient reader finds the line to report without keeping a line per corner. The list is
+/// empty in files that define `vt` / `vn` before their faces, as writers do.
+#[derive(Default)]
+struct ForwardRefs(Vec<(u64, u64)>);
+
+impl ForwardRefs {
+    /// Records a positive `index` on `line`, `count` elements having been read.
+    #[inline]
+    fn note(&mut self, index: u64, count: usize, line: u64) {
+        if index > count as u64 && self.0.last().is_none_or(|&(i, _)| index > i) {
+            self.0.push((index, line));
+        }
+    }
+
+    /// The first line with an index above `count`.
+    fn first_past(&self, count: usize) -> Option<u64> {
+        self.0
+            .iter()
+            .find(|&&(i, _)| i > count as u64)
+            .map(|&(_, line)| line)
+    }
 }
 
 /// State of one kind of face label (`o`, `g` or `usemtl`).
@@ -240,6 +285,7 @@ struct Parser<'a> {
     /// 1-based line where the current statement started (used in messages).
     stmt: u64,
     non_finite: NonFinite,
+    strictness: Strictness,
     in_header: bool,
 
     positions: Vec<[f64; 3]>,
@@ -252,6 +298,12 @@ struct Parser<'a> {
     tex_corners: Option<Vec<u32>>,
     normal_corners: Option<Vec<u32>>,
     max_ref: [MaxRef; 3],
+    /// Forward references of `vt` (0) and `vn` (1), kept under [`Strictness::Lenient`].
+    forward: [ForwardRefs; 2],
+    tags: SubdivisionTags,
+    /// Scratch arguments of the `t` statement being read.
+    tag_ints: Vec<i64>,
+    tag_floats: Vec<f64>,
 
     labels_active: bool,
     objects: LabelState,
@@ -267,7 +319,7 @@ struct Parser<'a> {
 }
 
 impl<'a> Parser<'a> {
-    fn new(b: &'a [u8], non_finite: NonFinite) -> Self {
+    fn new(b: &'a [u8], non_finite: NonFinite, strictness: Strictness) -> Self {
         // Estimates only, bounded by a fraction of the input (together < 0.85 × its size):
         // typical triangle meshes (F ≈ 2V, ~30 bytes per `v`, ~22 per `f`) have ~75 bytes
         // per vertex, ~12 per corner, ~37 per face. Excess capacity is released at the end.
@@ -278,6 +330,7 @@ impl<'a> Parser<'a> {
             line: 1,
             stmt: 1,
             non_finite,
+            strictness,
             in_header: true,
             positions: with_huge_capacity(n / 64),
             weights: None,
@@ -293,6 +346,10 @@ impl<'a> Parser<'a> {
             tex_corners: None,
             normal_corners: None,
             max_ref: [MaxRef::default(); 3],
+            forward: [ForwardRefs::default(), ForwardRefs::default()],
+            tags: SubdivisionTags::default(),
+            tag_ints: Vec::new(),
+            tag_floats: Vec::new(),
             labels_active: false,
             objects: LabelState::new(),
             groups: LabelState::new(),
@@ -437,19 +494,26 @@ impl<'a> Parser<'a> {
             out[n] = self.number("number")?;
             n += 1;
         }
-        let finite = out[..n].iter().all(|x| x.is_finite());
-        if !finite {
-            match self.non_finite {
-                NonFinite::Reject => {
-                    return Err(self.err(format!(
-                        "non-finite number (NaN or infinity) in `{keyword}` (rejected by default; NonFinite::Keep, or --keep-non-finite, keeps it)"
-                    )));
-                }
-                NonFinite::Keep => self.non_finite_seen.add(self.stmt),
-            }
-        }
+        self.check_finite(&out[..n], keyword)?;
         self.next_line();
         Ok(n)
+    }
+
+    /// Applies the non-finite policy to the numbers of one statement.
+    fn check_finite(&mut self, x: &[f64], keyword: &str) -> Result<(), ParseError> {
+        if x.iter().all(|x| x.is_finite()) {
+            return Ok(());
+        }
+        match self.non_finite {
+            NonFinite::Reject => Err(self.err(format!(
+                "non-finite number (NaN or infinity) in `{keyword}`{}",
+                crate::error::KEEP_HINT
+            ))),
+            NonFinite::Keep => {
+                self.non_finite_seen.add(self.stmt);
+                Ok(())
+            }
+        }
     }
 
     fn run(&mut self) -> Result<(), ParseError> {
@@ -495,6 +559,7 @@ impl<'a> Parser<'a> {
                 b"vn" => self.normal()?,
                 b"o" | b"g" | b"usemtl" => self.label(kw)?,
                 b"mtllib" => self.mtllib(),
+                b"t" => self.tag()?,
                 _ => self.ignore(kw)?,
             }
         }
@@ -791,6 +856,13 @@ impl<'a> Parser<'a> {
                     line: self.stmt,
                 };
             }
+            if self.strictness == Strictness::Lenient {
+                match kind {
+                    Kind::Vertex => {}
+                    Kind::Tex => self.forward[0].note(r, count, self.stmt),
+                    Kind::Normal => self.forward[1].note(r, count, self.stmt),
+                }
+            }
             Ok((r - 1) as u32)
         } else if raw < 0 {
             let k = raw.unsigned_abs();
@@ -904,6 +976,91 @@ impl<'a> Parser<'a> {
         self.next_line();
     }
 
+    /// A subdivision tag in OpenSubdiv's form, `t NAME nint/nfloat/nstring ARGS…`: exactly
+    /// the declared numbers of integer, float and string arguments, in that order.
+    fn tag(&mut self) -> Result<(), ParseError> {
+        const FORM: &str = "OpenSubdiv's form is `t NAME nint/nfloat/nstring ARGS…`, e.g. `t crease 2/1/0 0 1 2.5`";
+        let Some(name) = self.token() else {
+            return Err(self.err(format!("`t` without a tag name ({FORM})")));
+        };
+        let name = String::from_utf8_lossy(name);
+        let Some(head) = self.token() else {
+            return Err(self.err(format!(
+                "`t {name}` has no nint/nfloat/nstring header ({FORM})"
+            )));
+        };
+        let counts: Vec<Option<u64>> = head.split(|&c| c == b'/').map(parse_count).collect();
+        let [Some(n_int), Some(n_float), Some(n_string)] = counts[..] else {
+            return Err(self.err(format!(
+                "`t {name}`: bad argument header `{}` (expected three counts nint/nfloat/nstring; {FORM})",
+                show(head)
+            )));
+        };
+        let header = format!("`t {name} {n_int}/{n_float}/{n_string}`");
+        // Arguments are read until the declared count or the end of the statement, so a
+        // huge declared count reserves nothing.
+        let mut ints = std::mem::take(&mut self.tag_ints);
+        let mut floats = std::mem::take(&mut self.tag_floats);
+        ints.clear();
+        floats.clear();
+        let result = (|| {
+            let missing = |p: &Self, what: &str, n: u64, found: usize| {
+                p.err(format!(
+                    "{header} declares {n} {what} argument(s), the line has {found}"
+                ))
+            };
+            while (ints.len() as u64) < n_int {
+                let Some(t) = self.token() else {
+                    return Err(missing(self, "integer", n_int, ints.len()));
+                };
+                let v = parse_int(t).ok_or_else(|| {
+                    self.err(format!(
+                        "{header}: bad integer argument `{}` (integer {} of {n_int})",
+                        show(t),
+                        ints.len() + 1
+                    ))
+                })?;
+                ints.push(v);
+            }
+            while (floats.len() as u64) < n_float {
+                self.skip_ws();
+                if self.at_stmt_end() {
+                    return Err(missing(self, "float", n_float, floats.len()));
+                }
+                floats.push(self.number("float argument")?);
+            }
+            self.check_finite(&floats, "t")?;
+            // The strings are counted first and read again to be stored, so that no list
+            // of them is built (a line of many short strings would cost far more than its
+            // bytes).
+            let (pos, line) = (self.pos, self.line);
+            let mut found = 0u64;
+            while found < n_string {
+                if self.token().is_none() {
+                    return Err(missing(self, "string", n_string, found as usize));
+                }
+                found += 1;
+            }
+            if let Some(t) = self.token() {
+                return Err(self.err(format!(
+                    "{header} has more arguments than its header declares (at `{}`)",
+                    show(t)
+                )));
+            }
+            (self.pos, self.line) = (pos, line);
+            let mut tags = std::mem::take(&mut self.tags);
+            let strings =
+                (0..n_string).map(|_| String::from_utf8_lossy(self.token().unwrap_or_default()));
+            tags.push_from(&name, &ints, &floats, strings);
+            self.tags = tags;
+            self.skip_stmt();
+            Ok(())
+        })();
+        self.tag_ints = ints;
+        self.tag_floats = floats;
+        result
+    }
+
     /// Skips a statement egregium does not keep; fails on lines that are no statement.
     fn ignore(&mut self, kw: &[u8]) -> Result<(), ParseError> {
         let plausible = kw.len() <= 64
@@ -929,15 +1086,18 @@ impl<'a> Parser<'a> {
         Ok(())
     }
 
-    fn finish(self, mut warnings: Vec<Warning>) -> Result<Loaded, ParseError> {
+    fn finish(mut self, mut warnings: Vec<Warning>) -> Result<Loaded, ParseError> {
         let counts = [
             self.positions.len(),
             self.texcoords.as_ref().map_or(0, Vec::len),
             self.normals.as_ref().map_or(0, Vec::len),
         ];
         let kinds = [Kind::Vertex, Kind::Tex, Kind::Normal];
+        // A vertex index past the last `v` is always an error: there is no geometry to keep.
+        // Texture coordinate and normal indices past the end are one under Strict only.
+        let fatal = |k: usize| k == 0 || self.strictness == Strictness::Strict;
         let bad = (0..3)
-            .filter(|&k| self.max_ref[k].index > counts[k] as u64)
+            .filter(|&k| fatal(k) && self.max_ref[k].index > counts[k] as u64)
             .min_by_key(|&k| self.max_ref[k].line);
         if let Some(k) = bad {
             let m = self.max_ref[k];
@@ -954,6 +1114,36 @@ impl<'a> Parser<'a> {
         }
 
         let mut notes = Vec::new();
+        for (k, kind) in [(1, Kind::Tex), (2, Kind::Normal)] {
+            if self.max_ref[k].index <= counts[k] as u64 {
+                continue;
+            }
+            let column = if k == 1 {
+                &mut self.tex_corners
+            } else {
+                &mut self.normal_corners
+            };
+            let mut dropped = 0u64;
+            for c in column.iter_mut().flatten() {
+                if *c != NONE && *c as usize >= counts[k] {
+                    *c = NONE;
+                    dropped += 1;
+                }
+            }
+            let line = self.forward[k - 1]
+                .first_past(counts[k])
+                .unwrap_or(self.max_ref[k].line);
+            notes.push((
+                line,
+                WarningKind::MissingReference,
+                format!(
+                    "{dropped} face corner(s) refer to a {} past the last `{}` (the file has {}): read without one{STRICT_HINT}",
+                    kind.what(),
+                    kind.keyword(),
+                    counts[k]
+                ),
+            ));
+        }
         if self.degenerate.count > 0 {
             notes.push((
                 self.degenerate.first_line,
@@ -1016,6 +1206,7 @@ impl<'a> Parser<'a> {
             face_objects: self.objects.into_labels(),
             face_groups: self.groups.into_labels(),
             face_materials: self.materials.into_labels(),
+            subdivision_tags: self.tags,
             ..Attributes::default()
         };
         if let (Some(values), Some(corners)) = (self.normals, self.normal_corners) {
@@ -1044,6 +1235,38 @@ impl<'a> Parser<'a> {
             warnings,
         })
     }
+}
+
+/// A count of a `t` header: decimal digits only (so `-1` or `+1` is no count).
+fn parse_count(t: &[u8]) -> Option<u64> {
+    if t.is_empty() || !t.iter().all(u8::is_ascii_digit) {
+        return None;
+    }
+    crate::text::parse_u64(t)
+}
+
+/// An integer argument of a `t` statement: optional sign, then decimal digits, within `i64`.
+fn parse_int(t: &[u8]) -> Option<i64> {
+    let (neg, digits) = match t.first() {
+        Some(b'-') => (true, &t[1..]),
+        Some(b'+') => (false, &t[1..]),
+        _ => (false, t),
+    };
+    if digits.is_empty() || !digits.iter().all(u8::is_ascii_digit) {
+        return None;
+    }
+    let mut v: i64 = 0;
+    for &d in digits {
+        let d = i64::from(d - b'0');
+        v = v.checked_mul(10).and_then(|v| {
+            if neg {
+                v.checked_sub(d)
+            } else {
+                v.checked_add(d)
+            }
+        })?;
+    }
+    Some(v)
 }
 
 /// Releases the capacity that the up-front estimate left unused, when it matters.
@@ -1133,6 +1356,18 @@ pub fn write(w: &mut dyn Write, soup: &PolygonSoup, opts: &WriteOptions) -> Resu
             if !is_normal_name(name) {
                 return Err(unsupported(format!(
                     "`{kw}` name {name:?} would not read back as written (leading, trailing or repeated white space, line breaks, or a token starting with `#`)"
+                )));
+            }
+        }
+    }
+    for (i, t) in a.subdivision_tags.iter().enumerate() {
+        for (what, word) in
+            std::iter::once(("name", t.name)).chain(t.strings().map(|s| ("string", s)))
+        {
+            if !is_tag_token(word) {
+                return Err(unsupported(format!(
+                    "subdivision tag {i} (`{}`) has the {what} {word:?}, which is not one OBJ token (empty, white space or a leading `#`)",
+                    t.name
                 )));
             }
         }
@@ -1290,10 +1525,44 @@ pub fn write(w: &mut dyn Write, soup: &PolygonSoup, opts: &WriteOptions) -> Resu
         out.push(b'\n');
         flush(&mut out, false)?;
     }
+    // Tags after the faces, as OpenSubdiv writes them (their place in the file carries no
+    // meaning; their order does).
+    for t in a.subdivision_tags.iter() {
+        out.extend_from_slice(b"t ");
+        out.extend_from_slice(t.name.as_bytes());
+        out.push(b' ');
+        push_u64(&mut out, t.ints.len() as u64);
+        out.push(b'/');
+        push_u64(&mut out, t.floats.len() as u64);
+        out.push(b'/');
+        push_u64(&mut out, t.strings().len() as u64);
+        for &i in t.ints {
+            out.push(b' ');
+            if i < 0 {
+                out.push(b'-');
+            }
+            push_u64(&mut out, i.unsigned_abs());
+        }
+        for &x in t.floats {
+            out.push(b' ');
+            push_f64(&mut out, x);
+        }
+        for word in t.strings() {
+            out.push(b' ');
+            out.extend_from_slice(word.as_bytes());
+        }
+        if out.last() == Some(&b'\\') {
+            // Else the backslash would join the next line.
+            out.push(b' ');
+        }
+        out.push(b'\n');
+        flush(&mut out, false)?;
+    }
     if soup.n_vertices() == 0
         && soup.n_faces() == 0
         && a.comments.is_empty()
         && a.material_libraries.is_empty()
+        && a.subdivision_tags.is_empty()
     {
         // Nothing to say; a line end keeps the file from being empty, which readers reject.
         out.push(b'\n');
@@ -1309,6 +1578,12 @@ fn push_name(out: &mut Vec<u8>, name: &str) {
         out.push(b' ');
     }
     out.push(b'\n');
+}
+
+/// Whether the reader reads `word` back as one token of a `t` statement: not empty, no white
+/// space or line break, no leading `#` (a comment).
+fn is_tag_token(word: &str) -> bool {
+    !word.is_empty() && !word.starts_with('#') && !word.bytes().any(|c| is_space(c) || c == b'\n')
 }
 
 /// Whether the reader reads `name` back as itself: tokens separated by single spaces, no
@@ -1400,8 +1675,19 @@ mod tests {
         read_str(s).unwrap_or_else(|e| panic!("{e:?} reading {s:?}"))
     }
 
+    fn strict() -> ReadOptions {
+        ReadOptions {
+            strictness: Strictness::Strict,
+            ..ReadOptions::default()
+        }
+    }
+
     fn err_line(s: &str) -> (u64, String) {
-        match read_str(s) {
+        err_line_with(s, &ReadOptions::default())
+    }
+
+    fn err_line_with(s: &str, opts: &ReadOptions) -> (u64, String) {
+        match read(s.as_bytes(), opts) {
             Ok(l) => panic!("expected an error, read {:?}", l.soup),
             Err(e) => match e.location {
                 Location::Line(n) => (n, e.reason),
@@ -1685,10 +1971,18 @@ mod tests {
         let (l, r) = err_line("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 4\nf 1 2 3\n");
         assert_eq!(l, 5);
         assert!(r.contains("past the last"), "{r}");
-        let (l, r) = err_line("v 0 0 0\nvt 0 0\nf 1/1 1/2 1/1\n");
+        let (l, r) = err_line_with("v 0 0 0\nvt 0 0\nf 1/1 1/2 1/1\n", &strict());
         assert_eq!(l, 3);
         assert!(r.contains("texture coordinate index 2"), "{r}");
-        let (l, r) = err_line("v 0 0 0\nf 1//1 1//1 1//1\n");
+        let (l, r) = err_line_with("v 0 0 0\nf 1//1 1//1 1//1\n", &strict());
+        assert_eq!(l, 2);
+        assert!(r.contains("normal index 1"), "{r}");
+        // Strict or not, a vertex index past the end is an error, and it is reported even
+        // when a `vn` index past the end comes first.
+        let (l, r) = err_line("v 0 0 0\nf 1//1 1//1 1//1\nf 1 1 2\n");
+        assert_eq!(l, 3);
+        assert!(r.contains("vertex index 2"), "{r}");
+        let (l, r) = err_line_with("v 0 0 0\nf 1//1 1//1 1//1\nf 1 1 2\n", &strict());
         assert_eq!(l, 2);
         assert!(r.contains("normal index 1"), "{r}");
         let (l, r) = err_line("v 0 0 0\nf 1/-1 1 1\n");
@@ -1705,6 +1999,192 @@ mod tests {
         assert!(r.contains("too large"), "{r}");
         let (l, _) = err_line("v 0 0 0\nf 1 1 -99999999999999999999999999\n");
         assert_eq!(l, 2);
+    }
+
+    #[test]
+    fn attribute_indices_past_the_end_are_dropped_with_one_warning_each() {
+        // Normals referenced but never defined (OpenSubdiv's `f 1/1/1` without `vn`), and
+        // one `vt` of two past the end.
+        let s = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\n\
+                 f 1/1/1 2/1/2 3/1/3\nf 1/1 2/2 3/1\nf 1/1/3 2/2/1 3/2/2\n";
+        let l = ok(s);
+        assert_eq!(l.soup.polygon(2), &[0, 1, 2]);
+        let a = &l.soup.attributes;
+        assert!(a.corner_normals.is_none() && a.vertex_normals.is_none());
+        let t = a.corner_texcoords.as_ref().unwrap();
+        assert_eq!(t.values, vec![[0.0; 3]]);
+        assert_eq!(t.corners, vec![0, 0, 0, 0, NONE, 0, 0, NONE, NONE]);
+        let w: Vec<_> = l
+            .warnings
+            .iter()
+            .map(|w| (w.kind, w.location, w.message.clone()))
+            .collect();
+        assert_eq!(w.len(), 2, "{w:?}");
+        assert_eq!(w[0].0, WarningKind::MissingReference);
+        assert_eq!(w[0].1, Location::Line(5));
+        assert!(
+            w[0].2.starts_with(
+                "6 face corner(s) refer to a normal past the last `vn` (the file has 0)"
+            ),
+            "{}",
+            w[0].2
+        );
+        assert_eq!(w[1].1, Location::Line(6));
+        assert!(
+            w[1].2.starts_with(
+                "3 face corner(s) refer to a texture coordinate past the last `vt` (the file has 1)"
+            ),
+            "{}",
+            w[1].2
+        );
+        assert!(w.iter().all(|w| w.2.contains("--strict")), "{w:?}");
+        // What was read writes and reads back as itself.
+        round_trip(s);
+        let (line, r) = err_line_with(s, &strict());
+        assert_eq!(line, 5);
+        assert!(r.contains("normal index 3 is past the last `vn`"), "{r}");
+    }
+
+    #[test]
+    fn the_first_line_past_the_end_is_reported_when_faces_precede_their_values() {
+        // Faces before the `vt` lines: indices 2 and 3 are forward references when read;
+        // with two `vt` only index 3 is past the end, first on line 2 (not on line 1, where
+        // the then-largest index 2 appeared, nor on line 4, whose index 5 is the largest).
+        let s =
+            "f 1/2 1/1 1/1\nf 1/3 1/1 1/1\nf 1/2 1/1 1/1\nf 1/5 1/3 1/1\nv 0 0 0\nvt 0 0\nvt 1 1\n";
+        let l = ok(s);
+        assert_eq!(l.warnings.len(), 1, "{:?}", l.warnings);
+        assert_eq!(l.warnings[0].location, Location::Line(2));
+        assert!(
+            l.warnings[0].message.starts_with("3 face corner(s)"),
+            "{:?}",
+            l.warnings
+        );
+        let t = l.soup.attributes.corner_texcoords.as_ref().unwrap();
+        assert_eq!(t.corners[..6], [1, 0, 0, NONE, 0, 0]);
+        assert_eq!(t.corners[9..], [NONE, NONE, 0]);
+        // Commented-out `vn` lines: the normals are gone, the geometry stays.
+        let l = ok("v 0 0 0\nv 1 0 0\nv 0 1 0\n# vn 0 0 1\nf 1//1 2//1 3//1\n");
+        assert_eq!(l.soup.n_faces(), 1);
+        assert_eq!(l.warnings[0].location, Location::Line(5));
+        assert_eq!(
+            err_line_with("v 0 0 0\n# vn 0 0 1\nf 1//1 1//1 1//1\n", &strict()).0,
+            3
+        );
+    }
+
+    #[test]
+    fn subdivision_tags_are_kept_in_order() {
+        let s = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n\
+                 t crease 2/1/0 0 1 2.5\nt corner 1/1/0 3 10\nt interpolateboundary 1/0/0 1\n\
+                 t creasemethod 0/0/1 chaikin\nt vertexedit 3/2/2 -1 +2 3 0.0 -1e-3 add P\n\
+                 t hole 0/0/0\nt  crease  2/1/0\t1 2   3.0 # sharp\nt a\\ 0/0/1 b\\ \n";
+        let l = round_trip(s);
+        assert!(l.warnings.is_empty(), "{:?}", l.warnings);
+        let mut expected = SubdivisionTags::default();
+        expected.push("crease", &[0, 1], &[2.5], &[]);
+        expected.push("corner", &[3], &[10.0], &[]);
+        expected.push("interpolateboundary", &[1], &[], &[]);
+        expected.push("creasemethod", &[], &[], &["chaikin"]);
+        expected.push("vertexedit", &[-1, 2, 3], &[0.0, -1e-3], &["add", "P"]);
+        expected.push("hole", &[], &[], &[]);
+        expected.push("crease", &[1, 2], &[3.0], &[]);
+        expected.push("a\\", &[], &[], &["b\\"]);
+        assert_eq!(l.soup.attributes.subdivision_tags, expected);
+        // Written after the faces in OpenSubdiv's form.
+        let text = String::from_utf8(write_vec(&l.soup)).unwrap();
+        assert!(
+            text.ends_with(
+                "f 1 2 3 4\nt crease 2/1/0 0 1 2.5\nt corner 1/1/0 3 10\n\
+                 t interpolateboundary 1/0/0 1\nt creasemethod 0/0/1 chaikin\n\
+                 t vertexedit 3/2/2 -1 2 3 0 -0.001 add P\nt hole 0/0/0\nt crease 2/1/0 1 2 3\n\
+                 t a\\ 0/0/1 b\\ \n"
+            ),
+            "{text}"
+        );
+        // A file of tags only is not empty when written.
+        let l = round_trip("t interpolateboundary 1/0/0 2\n");
+        assert_eq!(l.soup.attributes.subdivision_tags.len(), 1);
+    }
+
+    #[test]
+    fn malformed_tags_are_errors_naming_the_line() {
+        for (bad, needle) in [
+            ("t", "without a tag name"),
+            ("t # c", "without a tag name"),
+            ("t crease", "no nint/nfloat/nstring header"),
+            ("t crease 2/1 0 1 2", "bad argument header `2/1`"),
+            ("t crease 2/1/0/0 0 1 2", "bad argument header"),
+            ("t crease 2/-1/0 0 1", "bad argument header"),
+            ("t crease a/1/0 0 1 2", "bad argument header"),
+            (
+                "t crease 2/1/0 0 1",
+                "declares 1 float argument(s), the line has 0",
+            ),
+            (
+                "t crease 2/1/0 0",
+                "declares 2 integer argument(s), the line has 1",
+            ),
+            (
+                "t crease 2/1/0 0 1.5 2",
+                "bad integer argument `1.5` (integer 2 of 2)",
+            ),
+            ("t crease 2/1/0 0 1 x", "bad float argument `x`"),
+            (
+                "t crease 2/1/0 0 1 2 3",
+                "more arguments than its header declares (at `3`)",
+            ),
+            (
+                "t creasemethod 0/0/1",
+                "declares 1 string argument(s), the line has 0",
+            ),
+            ("t x 1/0/0 99999999999999999999", "bad integer argument"),
+            ("t x 99999999999999999999/0/0 1", "bad argument header"),
+            (
+                "t x 4000000000/0/0 1",
+                "declares 4000000000 integer argument(s), the line has 1",
+            ),
+            ("t corner 1/1/0 0 nan", "non-finite"),
+        ] {
+            let (l, r) = err_line(&format!("v 0 0 0\n{bad}\nf 1 1 1\n"));
+            assert_eq!(l, 2, "{bad}: {r}");
+            assert!(r.contains(needle), "{bad}: {r}");
+        }
+        // Strictness does not change what a malformed tag is.
+        assert_eq!(err_line_with("t crease 2/1/0 0 1\n", &strict()).0, 1);
+        let keep = ReadOptions {
+            non_finite: NonFinite::Keep,
+            ..ReadOptions::default()
+        };
+        let l = read(b"t corner 1/1/0 0 inf\n", &keep).unwrap();
+        assert_eq!(
+            l.soup.attributes.subdivision_tags.get(0).floats,
+            [f64::INFINITY]
+        );
+        assert_eq!(l.warnings[0].kind, WarningKind::NonFinite);
+    }
+
+    #[test]
+    fn tags_the_writer_cannot_express_are_refused() {
+        for (name, strings) in [
+            ("", &[][..]),
+            ("a b", &[]),
+            ("#a", &[]),
+            ("a", &["x y"]),
+            ("a", &[""]),
+            ("a", &["#x"]),
+            ("a", &["x\ny"]),
+        ] {
+            let mut soup = PolygonSoup::from_triangles(vec![[0.0; 3]], &[[0, 0, 0]]);
+            soup.attributes
+                .subdivision_tags
+                .push(name, &[1], &[], strings);
+            let e = write(&mut Vec::new(), &soup, &WriteOptions::default()).unwrap_err();
+            assert!(
+                matches!(&e, Error::Unsupported { reason, .. } if reason.contains("subdivision tag 0")),
+                "{name:?} {strings:?}: {e}"
+            );
+        }
     }
 
     #[test]
@@ -2190,6 +2670,15 @@ mod tests {
                         vec("[a-zA-Z0-9_./]{1,8}", 0..3),
                         any::<bool>(),
                     ),
+                    vec(
+                        (
+                            "[a-z_][a-z0-9\\\\]{0,7}",
+                            vec(any::<i64>(), 0..3),
+                            vec(finite(), 0..3),
+                            vec("[!-~&&[^#]][!-~]{0,5}", 0..3),
+                        ),
+                        0..4,
+                    ),
                 )
                     .prop_map(
                         move |(
@@ -2202,6 +2691,7 @@ mod tests {
                             normals,
                             (o, g, m),
                             (comments, libs, per_vertex),
+                            tags,
                         )| {
                             let mut soup = PolygonSoup {
                                 positions,
@@ -2255,6 +2745,11 @@ mod tests {
                             a.face_materials = m;
                             a.comments = comments;
                             a.material_libraries = libs;
+                            for (name, ints, floats, strings) in &tags {
+                                let strings: Vec<&str> =
+                                    strings.iter().map(String::as_str).collect();
+                                a.subdivision_tags.push(name, ints, floats, &strings);
+                            }
                             soup
                         },
                     )

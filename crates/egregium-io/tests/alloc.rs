@@ -116,3 +116,45 @@ fn good_meshes_allocate_a_small_multiple_of_the_file_size() {
     let n = check_dir(&dir, by_extension);
     assert!(n > 0, "no meshes in {}", dir.display());
 }
+
+#[test]
+fn realworld_files_allocate_a_small_multiple_of_the_file_size() {
+    let dir = egregium_testkit::data("realworld");
+    let n = check_dir(&dir, |p| {
+        p.extension()
+            .and_then(|e| e.to_str())
+            .and_then(Format::from_extension)
+    });
+    assert!(n >= 5, "{n} files in {}", dir.display());
+}
+
+/// The OBJ inputs whose bookkeeping grows with the file: many short subdivision tags, tags
+/// of many short strings, and faces naming ever larger `vt` indices before any `vt` line
+/// (each such corner is a forward reference the lenient reader records).
+#[test]
+fn tag_and_forward_reference_floods_stay_within_the_allowance() {
+    let tags = "t a 0/0/0\n".repeat(100_000);
+    let strings = format!("t a 0/0/200000{}\n", " b".repeat(200_000));
+    let mut forward = String::new();
+    for i in 0..60_000 {
+        let k = 3 * i + 1;
+        forward.push_str(&format!("f 1/{k} 1/{} 1/{}\n", k + 1, k + 2));
+    }
+    forward.push_str("v 0 0 0\nvt 0 0\n");
+    for (what, text) in [("tags", tags), ("strings", strings), ("forward", forward)] {
+        let peak = peak_of_read(text.as_bytes(), Format::Obj);
+        eprintln!(
+            "{what}: {:.1} bytes allocated per file byte",
+            peak as f64 / text.len() as f64
+        );
+        // Measured 4.7–6.7×: the tags cost a few bytes per argument byte (flat arrays, no
+        // allocation per tag or string), the forward references one record per corner. 8×
+        // holds that with room for one more vector doubling; a list of the strings, or a
+        // String per tag, would break it.
+        assert!(
+            peak <= 8 * text.len(),
+            "{what}: reading allocated {peak} bytes for a {}-byte file",
+            text.len()
+        );
+    }
+}

@@ -26,6 +26,13 @@ pub fn shared_meshes() -> Option<PathBuf> {
     p.is_dir().then_some(p)
 }
 
+/// The shared data folder `../shared/data` beside the repository (subdivision shapes,
+/// patches, morphable-model sets), if it exists.
+pub fn shared_data() -> Option<PathBuf> {
+    let p = repo_root().parent()?.join("shared").join("data");
+    p.is_dir().then_some(p)
+}
+
 /// The shared peers' results folder `../shared/peers/results`, if it exists.
 pub fn shared_peer_results() -> Option<PathBuf> {
     let p = repo_root()

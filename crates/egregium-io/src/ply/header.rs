@@ -2,8 +2,12 @@
 
 use egregium_core::ScalarType;
 
+use crate::error::{Location, STRICT_HINT, Warning, WarningKind};
 use crate::text::show;
-use crate::{Encoding, ParseError};
+use crate::{Encoding, ParseError, Strictness};
+
+/// Skipped header lines reported one by one; the rest share a warning.
+const MAX_SKIPPED_REPORTED: u64 = 16;
 
 /// What a property holds.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -132,7 +136,18 @@ fn name_of(t: &[u8]) -> String {
 }
 
 /// Parses the header of `bytes` (which start at `ply`, after any byte-order mark).
-pub(super) fn parse(bytes: &[u8]) -> Result<Header, ParseError> {
+///
+/// A line whose first word is no PLY keyword is an error under [`Strictness::Strict`];
+/// under [`Strictness::Lenient`] it is skipped with a [`WarningKind::Ignored`] warning naming
+/// it (Blender 2.47 wrote `Created by Blender3D 247 …` without `comment`), the first
+/// [`MAX_SKIPPED_REPORTED`] one by one and the rest counted in one more.
+pub(super) fn parse(
+    bytes: &[u8],
+    strictness: Strictness,
+    warnings: &mut Vec<Warning>,
+) -> Result<Header, ParseError> {
+    let mut skipped = 0u64;
+    let mut first_unreported = 0u64;
     let mut pos = 0usize;
     let mut line_no = 0u64;
     let mut encoding = None;
@@ -270,6 +285,16 @@ pub(super) fn parse(bytes: &[u8]) -> Result<Header, ParseError> {
                 if !elements.iter().any(|e| e.name == "vertex") {
                     return Err(err("the header declares no `vertex` element".into()));
                 }
+                if skipped > MAX_SKIPPED_REPORTED {
+                    warnings.push(Warning {
+                        location: Location::Line(first_unreported),
+                        kind: WarningKind::Ignored,
+                        message: format!(
+                            "{} more header lines that are no PLY keyword skipped",
+                            skipped - MAX_SKIPPED_REPORTED
+                        ),
+                    });
+                }
                 return Ok(Header {
                     encoding,
                     elements,
@@ -279,8 +304,23 @@ pub(super) fn parse(bytes: &[u8]) -> Result<Header, ParseError> {
                     end_line: line_no,
                 });
             }
-            _ => {
+            _ if strictness == Strictness::Strict => {
                 return Err(err(format!("unknown header line `{}`", show(line))));
+            }
+            _ => {
+                skipped += 1;
+                if skipped <= MAX_SKIPPED_REPORTED {
+                    warnings.push(Warning {
+                        location: Location::Line(line_no),
+                        kind: WarningKind::Ignored,
+                        message: format!(
+                            "header line `{}` is no PLY keyword (`comment` missing?): skipped{STRICT_HINT}",
+                            show(line)
+                        ),
+                    });
+                } else if skipped == MAX_SKIPPED_REPORTED + 1 {
+                    first_unreported = line_no;
+                }
             }
         }
     }

@@ -49,7 +49,7 @@
 //!
 //! # Policies for bad input
 //! Errors name the line (header, ASCII body) or the byte offset (binary body):
-//! an unknown header line, format, or version; a missing `end_header`, `format` line or
+//! a malformed `format`, `element` or `property` line, an unknown format or version; a missing `end_header`, `format` line or
 //! `vertex` element; an element or property declared twice; an element count the remaining
 //! bytes cannot hold (checked before anything is reserved: rows of fixed size need
 //! `count × row size` bytes, rows with lists at least `count × minimum row size`); a list
@@ -57,6 +57,10 @@
 //! ASCII row with more or fewer values than properties, or a non-integer value for an
 //! integer property; a face index that is negative or not below the vertex count (the
 //! error names the face and the offset or line); more than `u32::MAX` vertices or corners.
+//! A header line whose first word is no PLY keyword (Blender 2.47's `Created by Blender3D 247
+//! …` without `comment`) is skipped with one [`WarningKind::Ignored`](crate::WarningKind::Ignored)
+//! warning naming it under [`Strictness::Lenient`](crate::Strictness) (the default), and is an
+//! error under `Strictness::Strict`.
 //! Repaired or kept, with one summarising [`Warning`](crate::Warning): faces with 0–2 corners
 //! ([`WarningKind::DegenerateFace`](crate::WarningKind::DegenerateFace)); NaN or infinite positions under
 //! [`NonFinite::Keep`](crate::NonFinite) ([`WarningKind::NonFinite`](crate::WarningKind::NonFinite); rejected by default);

@@ -1071,7 +1071,7 @@ pub(super) fn read(bytes: &[u8], opts: &ReadOptions) -> Result<Loaded, ParseErro
     let mut warnings = Vec::new();
     let b = text::strip_bom(bytes, &mut warnings)?;
     let base = (bytes.len() - b.len()) as u64;
-    let h = header::parse(b)?;
+    let h = header::parse(b, opts.strictness, &mut warnings)?;
 
     let mut plans = Vec::with_capacity(h.elements.len());
     let mut sink = Sink {

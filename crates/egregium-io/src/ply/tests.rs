@@ -424,8 +424,71 @@ fn err_of(text: &str) -> ParseError {
 }
 
 #[test]
+fn header_lines_that_are_no_keyword_are_skipped_unless_strict() {
+    // Blender 2.47's exporter wrote its banner without `comment`.
+    let text = "ply\nformat ascii 1.0\nCreated by Blender3D 247 - www.blender.org, source file: 'a.blend'\n\
+                element vertex 3\nproperty float x\nproperty float y\nproperty float z\n\
+                element face 1\nproperty list uchar uint vertex_indices\nbogus\nend_header\n\
+                0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+    let l = rd(text.as_bytes()).expect("reads");
+    assert_eq!(l.soup.polygon(0), &[0, 1, 2]);
+    assert!(l.soup.attributes.comments.is_empty());
+    let w: Vec<_> = l.warnings.iter().map(|w| (w.kind, w.location)).collect();
+    assert_eq!(
+        w,
+        [
+            (WarningKind::Ignored, Location::Line(3)),
+            (WarningKind::Ignored, Location::Line(10))
+        ]
+    );
+    assert!(
+        l.warnings[0].message.starts_with(
+            "header line `Created by Blender3D 247 - www.blender.o…` is no PLY keyword"
+        ),
+        "{}",
+        l.warnings[0].message
+    );
+    assert!(
+        l.warnings[1].message.contains("`bogus`"),
+        "{}",
+        l.warnings[1].message
+    );
+    let strict = ReadOptions {
+        strictness: crate::Strictness::Strict,
+        ..ReadOptions::default()
+    };
+    let e = read(text.as_bytes(), &strict).expect_err("strict refuses");
+    assert_eq!(e.location, Location::Line(3));
+    assert!(
+        e.reason
+            .contains("unknown header line `Created by Blender3D"),
+        "{e:?}"
+    );
+    // Malformed keyword lines stay errors in either mode.
+    let e = err_of("ply\nformat ascii 1.0\nelement vertex\nend_header\n");
+    assert_eq!(e.location, Location::Line(3));
+    // Many such lines: 16 named, the rest counted in one warning at the first of them.
+    let mut many = String::from("ply\nformat ascii 1.0\n");
+    for i in 0..20 {
+        many.push_str(&format!("junk {i}\n"));
+    }
+    many.push_str(
+        "element vertex 0\nproperty float x\nproperty float y\nproperty float z\nend_header\n",
+    );
+    let l = rd(many.as_bytes()).expect("reads");
+    assert_eq!(l.warnings.len(), 17);
+    let last = l.warnings.last().unwrap();
+    assert_eq!(last.location, Location::Line(19));
+    assert!(
+        last.message.starts_with("4 more header lines"),
+        "{}",
+        last.message
+    );
+}
+
+#[test]
 fn header_errors_name_the_line() {
-    let cases: [(&str, u64, &str); 10] = [
+    let cases: [(&str, u64, &str); 9] = [
         ("plx\nformat ascii 1.0\n", 1, "not a PLY"),
         ("ply\nformat ascii 2.0\nend_header\n", 2, "version"),
         (
@@ -462,11 +525,6 @@ fn header_errors_name_the_line() {
             "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float x\nend_header\n",
             5,
             "declared twice",
-        ),
-        (
-            "ply\nformat ascii 1.0\nbogus line\nend_header\n",
-            3,
-            "unknown header line",
         ),
     ];
     for (text, line, what) in cases {

@@ -2,8 +2,8 @@
 //! `tests/data/bad/FMT/`, reading it with the error checked, and encoding soups.
 
 use egregium_io::{
-    Encoding, Error, Format, Location, NonFinite, PolygonSoup, ReadOptions, WriteOptions,
-    read_with, write_to,
+    Encoding, Error, Format, Location, NonFinite, PolygonSoup, ReadOptions, Strictness,
+    WriteOptions, read_with, write_to,
 };
 
 /// A corpus file of `format`.
@@ -15,6 +15,14 @@ pub fn bad(format: Format, name: &str) -> std::path::PathBuf {
 pub fn keep() -> ReadOptions {
     ReadOptions {
         non_finite: NonFinite::Keep,
+        ..ReadOptions::default()
+    }
+}
+
+/// Read options that refuse what the lenient readers repair.
+pub fn strict() -> ReadOptions {
+    ReadOptions {
+        strictness: Strictness::Strict,
         ..ReadOptions::default()
     }
 }

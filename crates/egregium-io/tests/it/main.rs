@@ -5,5 +5,6 @@ mod obj;
 mod off;
 mod ply;
 mod read_file;
+mod realworld;
 mod roundtrip;
 mod stl;

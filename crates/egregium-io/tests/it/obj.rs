@@ -89,17 +89,48 @@ fn row05_line_elements_are_skipped_with_one_warning() {
     assert!(w.message.starts_with("2 `l`"), "{}", w.message);
 }
 
+/// References past the last `vt` / `vn` are read without that attribute (with a warning)
+/// unless strict; a relative one before the first is malformed either way.
 #[test]
 fn row06_references_to_missing_texcoords_and_normals() {
-    let (loc, reason) = fails("row06_missing_texcoord.obj");
+    let strict = corpus::strict();
+    let (loc, reason) = fails_with("row06_missing_texcoord.obj", &strict);
     assert_eq!(loc, Location::Line(6));
     assert!(reason.contains("texture coordinate index 3"), "{reason}");
-    let (loc, reason) = fails("row06_missing_normal.obj");
+    let (loc, reason) = fails_with("row06_missing_normal.obj", &strict);
     assert_eq!(loc, Location::Line(5));
     assert!(reason.contains("normal index 2"), "{reason}");
-    let (loc, reason) = fails("row06_relative_normal_before_first.obj");
-    assert_eq!(loc, Location::Line(4));
-    assert!(reason.contains("before the first `vn`"), "{reason}");
+    let l = read(bad("row06_missing_texcoord.obj")).unwrap();
+    let t = l.soup.attributes.corner_texcoords.as_ref().unwrap();
+    assert_eq!(t.corners, [0, 1, u32::MAX]);
+    assert_eq!(l.warnings.len(), 1);
+    assert_eq!(l.warnings[0].kind, WarningKind::MissingReference);
+    assert_eq!(l.warnings[0].location, Location::Line(6));
+    let l = read(bad("row06_missing_normal.obj")).unwrap();
+    let n = l.soup.attributes.corner_normals.as_ref().unwrap();
+    assert_eq!(n.corners, [0, 0, u32::MAX]);
+    assert_eq!(l.warnings[0].location, Location::Line(5));
+    assert_round_trip(&l, "row06");
+    for opts in [ReadOptions::default(), strict] {
+        let (loc, reason) = fails_with("row06_relative_normal_before_first.obj", &opts);
+        assert_eq!(loc, Location::Line(4));
+        assert!(reason.contains("before the first `vn`"), "{reason}");
+    }
+}
+
+#[test]
+fn malformed_subdivision_tags_name_the_line() {
+    for opts in [ReadOptions::default(), corpus::strict()] {
+        let (loc, reason) = fails_with("tag_fewer_arguments.obj", &opts);
+        assert_eq!(loc, Location::Line(5));
+        assert!(
+            reason.contains("`t crease 2/1/0` declares 1 float argument(s), the line has 0"),
+            "{reason}"
+        );
+        let (loc, reason) = fails_with("tag_two_counts.obj", &opts);
+        assert_eq!(loc, Location::Line(5));
+        assert!(reason.contains("bad argument header `2/1`"), "{reason}");
+    }
 }
 
 #[test]
