@@ -5,6 +5,8 @@ use std::path::PathBuf;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use egregium::io::Format;
 
+use crate::input::ReadArgs;
+
 /// Representing, storing, analysing and visualising 3D shapes.
 ///
 /// Reads OBJ, PLY (ASCII and binary), STL (ASCII and binary) and OFF meshes, reports their
@@ -118,9 +120,8 @@ pub enum Command {
 pub struct InfoArgs {
     /// The mesh file (.obj, .ply, .stl, .off).
     pub file: PathBuf,
-    /// Read as this format instead of the one the extension names.
-    #[arg(long, value_name = "FMT")]
-    pub format: Option<FormatArg>,
+    #[command(flatten)]
+    pub read: ReadArgs,
     /// Keep NaN and infinite coordinates (with a warning) instead of failing on them.
     #[arg(long)]
     pub keep_non_finite: bool,
@@ -150,6 +151,11 @@ pub struct ConvertArgs {
     /// Keep NaN and infinite coordinates (with a warning) instead of failing on them.
     #[arg(long)]
     pub keep_non_finite: bool,
+    /// Refuse, with an error naming the line, what other loaders accept and egregium
+    /// otherwise reads with a warning: OBJ `vt`/`vn` indices past the last `vt`/`vn`, PLY
+    /// header lines that are no PLY keyword.
+    #[arg(long)]
+    pub strict: bool,
     /// Write OUT as this format instead of the one its extension names.
     #[arg(long, value_name = "FMT")]
     pub to: Option<FormatArg>,
@@ -166,6 +172,11 @@ pub struct AnalyzeArgs {
     /// Keep NaN and infinite coordinates (with a warning) instead of failing on them.
     #[arg(long, requires = "file")]
     pub keep_non_finite: bool,
+    /// Refuse, with an error naming the line, what other loaders accept and egregium
+    /// otherwise reads with a warning: OBJ `vt`/`vn` indices past the last `vt`/`vn`, PLY
+    /// header lines that are no PLY keyword.
+    #[arg(long, requires = "file")]
+    pub strict: bool,
     /// Print the analysis as pretty JSON and nothing else on stdout: an object whose
     /// `diagnosis` member holds the keys of `info --json`.
     #[arg(long)]
@@ -189,20 +200,12 @@ impl Default for AnalyzeArgs {
             file: None,
             format: None,
             keep_non_finite: false,
+            strict: false,
             json: false,
             output: None,
             viewer_max_triangles: crate::analyze::MAX_VIEWER_TRIANGLES,
         }
     }
-}
-
-/// `--format FMT` of the commands that read one FILE (`info` words its own differently,
-/// `analyze`'s requires FILE, which is optional there).
-#[derive(Debug, Args)]
-pub struct ReadFormat {
-    /// Read FILE as this format instead of the one its extension names.
-    #[arg(long, value_name = "FMT")]
-    pub format: Option<FormatArg>,
 }
 
 /// A mesh format named on the command line.

@@ -25,7 +25,7 @@ use egregium_shape::{EnergyCounts, EnergyOptions, EnergyTotals, FaceEnergy, ener
 use serde::Serialize;
 
 use crate::geometry_cmds::num;
-use crate::shape_cmds::read;
+use crate::input::{ReadArgs, load};
 
 /// The per-face CSV columns.
 pub const CSV_HEADER: &str = "face,reference_area,deformed_area,trace_g,det_g,log_area_ratio,\
@@ -50,6 +50,9 @@ pub struct EnergyArgs {
     /// Print the totals and counts as pretty JSON and nothing else on stdout.
     #[arg(long)]
     pub json: bool,
+    // `--format` names the format of both REFERENCE and DEFORMED.
+    #[command(flatten)]
+    pub read: ReadArgs,
 }
 
 /// What `energy --json` prints.
@@ -67,8 +70,8 @@ struct Report {
 /// `egregium energy`.
 pub fn energy(args: &EnergyArgs, out: &mut dyn Write) -> Result<()> {
     let (rname, dname) = (args.reference.display(), args.deformed.display());
-    let reference = read(&args.reference)?;
-    let deformed = read(&args.deformed)?;
+    let reference = load(&args.reference, &args.read)?.soup;
+    let deformed = load(&args.deformed, &args.read)?.soup;
     let opts = EnergyOptions {
         mu: args.mu,
         lambda: args.lambda,

@@ -10,8 +10,8 @@ use clap::{Args, ValueEnum};
 use egregium_geom::{GeodesicMethod, HeatBoundary, HeatLaplacian, HeatOptions, soup_geodesic};
 use serde::Serialize;
 
-use crate::args::ReadFormat;
-use crate::geometry_cmds::{load, num};
+use crate::geometry_cmds::num;
+use crate::input::{ReadArgs, load};
 use crate::progress::Progress;
 
 /// Arguments of `egregium geodesic`.
@@ -47,7 +47,7 @@ pub struct GeodesicArgs {
     #[arg(long)]
     pub json: bool,
     #[command(flatten)]
-    pub read: ReadFormat,
+    pub read: ReadArgs,
 }
 
 /// A distance method named on the command line.
@@ -132,7 +132,7 @@ fn cell(x: f64) -> String {
 /// `egregium geodesic`.
 pub fn geodesic(args: &GeodesicArgs, out: &mut dyn Write) -> Result<()> {
     let name = args.file.display().to_string();
-    let loaded = load(&args.file, args.read.format)?;
+    let loaded = load(&args.file, &args.read)?;
     let mut progress = Progress::new("geodesic");
     progress.step("distances");
     let d = soup_geodesic(&loaded.soup, &args.source, &args.method())

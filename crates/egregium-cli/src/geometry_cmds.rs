@@ -8,15 +8,14 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
 use egregium::core::{CornerAttribute, Property, PropertyData, ScalarType};
-use egregium::io::{Format, Loaded, ReadOptions, WriteOptions};
+use egregium::io::{Format, WriteOptions};
 use egregium_geom::{
     BoundaryOperator, NormalWeighting, PointClass, PrincipalOptions, SoupCurvatures, TriangleMesh,
     Undefined, corner_normals, soup_curvatures_with,
 };
 use serde::Serialize;
 
-use crate::args::{FormatArg, ReadFormat};
-use crate::commands::print_warnings;
+use crate::input::{ReadArgs, load};
 use crate::progress::Progress;
 use crate::report::Section;
 
@@ -34,7 +33,7 @@ pub struct CurvatureArgs {
     #[arg(long)]
     pub json: bool,
     #[command(flatten)]
-    pub read: ReadFormat,
+    pub read: ReadArgs,
     /// The principal curvatures' operator at boundary vertices: the average of their faces'
     /// tensors (robust on scans) or the second fundamental form of their cubic jet (second
     /// order on smooth surfaces, noisier on scans).
@@ -70,7 +69,7 @@ pub struct NormalsArgs {
     #[arg(long, value_name = "DEG")]
     pub crease: Option<f64>,
     #[command(flatten)]
-    pub read: ReadFormat,
+    pub read: ReadArgs,
 }
 
 /// A normal weighting named on the command line.
@@ -92,17 +91,6 @@ impl From<WeightingArg> for NormalWeighting {
             WeightingArg::Angle => NormalWeighting::Angle,
         }
     }
-}
-
-/// Reads a mesh (non-finite coordinates are an error) and prints the reader's warnings.
-pub(crate) fn load(path: &Path, format: Option<FormatArg>) -> Result<Loaded> {
-    let opts = ReadOptions {
-        format: format.map(Format::from),
-        ..ReadOptions::default()
-    };
-    let loaded = egregium::io::read_with(path, &opts)?;
-    print_warnings(&path.display(), &loaded.warnings);
-    Ok(loaded)
 }
 
 /// A float as CSV text: shortest round-trip form, `nan` for NaN.
@@ -289,7 +277,7 @@ impl CurvatureSummary {
 /// `egregium curvature`.
 pub fn curvature(args: &CurvatureArgs, out: &mut dyn Write) -> Result<()> {
     let name = args.file.display().to_string();
-    let loaded = load(&args.file, args.read.format)?;
+    let loaded = load(&args.file, &args.read)?;
     let boundary = match args.boundary_operator {
         BoundaryOperatorArg::FaceAverage => BoundaryOperator::FaceAverage,
         BoundaryOperatorArg::Jet => BoundaryOperator::Jet,
@@ -462,7 +450,7 @@ pub fn normals(args: &NormalsArgs, out: &mut dyn Write) -> Result<()> {
         return crease_normals(args, deg, out);
     }
     let name = args.file.display().to_string();
-    let loaded = load(&args.file, args.read.format)?;
+    let loaded = load(&args.file, &args.read)?;
     let tm = TriangleMesh::from_soup(&loaded.soup).with_context(|| name.clone())?;
     let geom = tm.geometry().with_context(|| name.clone())?;
     let vn = geom.vertex_normals(args.weighting.into());
@@ -517,7 +505,7 @@ fn crease_normals(args: &NormalsArgs, deg: f64, out: &mut dyn Write) -> Result<(
         bail!("--crease {deg}: the crease angle must lie in 0..=180 degrees");
     }
     let name = args.file.display().to_string();
-    let loaded = load(&args.file, args.read.format)?;
+    let loaded = load(&args.file, &args.read)?;
     let mut soup = loaded.soup;
     let cn = corner_normals(&soup, args.weighting.into(), deg.to_radians())
         .with_context(|| name.clone())?;

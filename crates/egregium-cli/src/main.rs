@@ -11,6 +11,7 @@ mod commands;
 mod energy_cmd;
 mod geodesic_cmd;
 mod geometry_cmds;
+mod input;
 mod progress;
 mod render_cmd;
 mod report;
@@ -49,7 +50,7 @@ fn run(cli: Cli, out: &mut dyn Write) -> anyhow::Result<()> {
     match cli.command {
         Some(Command::Info(a)) => commands::info(&a, out),
         Some(Command::Convert(a)) => commands::convert(&a, out),
-        Some(Command::Analyze(a)) => commands::analyze(&a, out),
+        Some(Command::Analyze(a)) => analyze::analyze(&a, out),
         Some(Command::Curvature(a)) => geometry_cmds::curvature(&a, out),
         Some(Command::Normals(a)) => geometry_cmds::normals(&a, out),
         Some(Command::Normalize(a)) => shape_cmds::normalize_cmd(&a, out),
@@ -59,7 +60,7 @@ fn run(cli: Cli, out: &mut dyn Write) -> anyhow::Result<()> {
         Some(Command::Render(a)) => render_cmd::render(&a, out),
         Some(Command::Geodesic(a)) => geodesic_cmd::geodesic(&a, out),
         Some(Command::Spectrum(a)) => spectrum_cmd::spectrum_cmd(&a, out),
-        None => commands::analyze(&AnalyzeArgs::default(), out),
+        None => analyze::analyze(&AnalyzeArgs::default(), out),
     }
 }
 

@@ -10,8 +10,7 @@ use egregium_render::{
     View, Wireframe,
 };
 
-use crate::args::ReadFormat;
-use crate::commands::Input;
+use crate::input::{Input, ReadArgs, non_finite};
 
 /// Arguments of `egregium render`.
 #[derive(Debug, Args)]
@@ -71,7 +70,7 @@ pub struct RenderArgs {
     #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=8))]
     pub supersample: u32,
     #[command(flatten)]
-    pub read: ReadFormat,
+    pub read: ReadArgs,
     /// Keep NaN and infinite coordinates (with a warning; their faces are not drawn)
     /// instead of failing on them.
     #[arg(long)]
@@ -268,7 +267,7 @@ fn parse_range(s: &str) -> Result<ScalarRange, String> {
 /// `egregium render`.
 pub fn render(args: &RenderArgs, out: &mut dyn Write) -> Result<()> {
     let scalar_spec = args.scalar.as_deref().map(scalar_source).transpose()?;
-    let input = Input::read(&args.file, args.read.format, args.keep_non_finite)?;
+    let input = Input::read(&args.file, &args.read, non_finite(args.keep_non_finite))?;
     let name = &input.name;
     let soup = &input.loaded.soup;
     let scalar = match &scalar_spec {

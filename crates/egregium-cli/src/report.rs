@@ -93,6 +93,11 @@ impl Section {
     }
 }
 
+/// Sections of the human report for a diagnosis, from its serialized form.
+pub(crate) fn diagnosis_report(d: &egregium::core::Diagnosis) -> anyhow::Result<Vec<Section>> {
+    Ok(diagnosis_sections(&serde_json::to_value(d)?))
+}
+
 /// Sections for a serialized diagnosis: the known keys in their fixed order, then any other
 /// key under "Other". A non-object value yields one "Other" line.
 pub fn diagnosis_sections(diagnosis: &Value) -> Vec<Section> {

@@ -28,14 +28,14 @@ use std::path::{Path, PathBuf};
 use anyhow::{Result, anyhow};
 use clap::{Args, ValueEnum};
 use egregium::core::PolygonSoup;
-use egregium::io::{Format, WarningKind, WriteOptions};
+use egregium::io::{Format, WriteOptions};
 use egregium_shape::{
     Center, Moments, Normalization, NormalizeOptions, ProcrustesOptions, Reflection, Rotate, Scale,
     Scaling, Symmetry, SymmetryOptions, full_procrustes, normalize, procrustes, symmetry,
 };
 use serde::Serialize;
 
-use crate::commands::print_warnings;
+use crate::input::{ReadArgs, load};
 
 /// Arguments of `egregium normalize`.
 #[derive(Debug, Args)]
@@ -65,6 +65,8 @@ pub struct NormalizeArgs {
     /// stdout.
     #[arg(long)]
     pub json: bool,
+    #[command(flatten)]
+    pub read: ReadArgs,
 }
 
 /// Arguments of `egregium symmetry`.
@@ -79,6 +81,8 @@ pub struct SymmetryArgs {
     /// Print the planes and the centre as pretty JSON and nothing else on stdout.
     #[arg(long)]
     pub json: bool,
+    #[command(flatten)]
+    pub read: ReadArgs,
 }
 
 /// Arguments of `egregium align`.
@@ -101,6 +105,9 @@ pub struct AlignArgs {
     /// Print the fit as pretty JSON and nothing else on stdout.
     #[arg(long)]
     pub json: bool,
+    // `--format` names the format of both SOURCE and TARGET.
+    #[command(flatten)]
+    pub read: ReadArgs,
 }
 
 /// `--center`.
@@ -153,19 +160,6 @@ pub enum PcaArg {
     Vertex,
 }
 
-/// Reads a mesh and prints the reader's warnings (less the STL weld note) on stderr.
-pub(crate) fn read(path: &Path) -> Result<PolygonSoup> {
-    let loaded = egregium::io::read(path)?;
-    print_warnings(
-        &path.display(),
-        loaded
-            .warnings
-            .iter()
-            .filter(|w| w.kind != WarningKind::Welded),
-    );
-    Ok(loaded.soup)
-}
-
 /// Writes a mesh, first saying on stderr what the format cannot hold.
 fn write(path: &Path, soup: &PolygonSoup) -> Result<()> {
     if let Ok(format) = Format::from_path(path) {
@@ -193,7 +187,7 @@ struct NormalizeReport<'a> {
 
 /// `egregium normalize`.
 pub fn normalize_cmd(args: &NormalizeArgs, out: &mut dyn Write) -> Result<()> {
-    let mut soup = read(&args.file)?;
+    let mut soup = load(&args.file, &args.read)?.soup;
     let opts = NormalizeOptions {
         center: match args.center {
             CenterArg::Area => Center::Area,
@@ -281,7 +275,7 @@ struct SymmetryReport<'a> {
 
 /// `egregium symmetry`.
 pub fn symmetry_cmd(args: &SymmetryArgs, out: &mut dyn Write) -> Result<()> {
-    let soup = read(&args.file)?;
+    let soup = load(&args.file, &args.read)?.soup;
     let opts = SymmetryOptions {
         samples: args.samples,
         ..Default::default()
@@ -340,8 +334,8 @@ struct AlignReport {
 
 /// `egregium align`.
 pub fn align_cmd(args: &AlignArgs, out: &mut dyn Write) -> Result<()> {
-    let mut source = read(&args.source)?;
-    let target = read(&args.target)?;
+    let mut source = load(&args.source, &args.read)?.soup;
+    let target = load(&args.target, &args.read)?.soup;
     let what = || format!("{} onto {}", args.source.display(), args.target.display());
     let reflection = if args.allow_reflection {
         Reflection::Allow

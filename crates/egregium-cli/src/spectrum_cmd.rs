@@ -13,8 +13,8 @@ use egregium_geom::{
 };
 use serde::Serialize;
 
-use crate::args::ReadFormat;
-use crate::geometry_cmds::{load, num};
+use crate::geometry_cmds::num;
+use crate::input::{ReadArgs, load};
 use crate::progress::Progress;
 
 /// Arguments of `egregium spectrum`.
@@ -41,7 +41,7 @@ pub struct SpectrumArgs {
     #[arg(long)]
     pub json: bool,
     #[command(flatten)]
-    pub read: ReadFormat,
+    pub read: ReadArgs,
 }
 
 /// A Laplacian named on the command line.
@@ -161,7 +161,7 @@ fn named(name: &str) -> impl Fn(egregium_geom::Error) -> anyhow::Error + '_ {
 /// `egregium spectrum`.
 pub fn spectrum_cmd(args: &SpectrumArgs, out: &mut dyn Write) -> Result<()> {
     let name = args.file.display().to_string();
-    let loaded = load(&args.file, args.read.format)?;
+    let loaded = load(&args.file, &args.read)?;
     let mut progress = Progress::new("spectrum");
     progress.step("Laplacian");
     let op = operator(args, &loaded.soup, &name)?;

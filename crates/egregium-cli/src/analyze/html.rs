@@ -11,7 +11,7 @@ use super::encode::base64;
 use super::pictures::Picture;
 use super::viewer::ViewerMesh;
 use super::{Analysis, normalization_section, symmetry_section};
-use crate::commands::Input;
+use crate::input::Input;
 use crate::report::{Section, diagnosis_sections};
 
 const CSS: &str = include_str!("report.css");

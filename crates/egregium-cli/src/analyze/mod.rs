@@ -29,10 +29,10 @@ use egregium_shape::{
 use serde::Serialize;
 
 use crate::args::AnalyzeArgs;
-use crate::commands::{Input, InputSummary, diagnosis_report};
 use crate::geometry_cmds::CurvatureSummary;
+use crate::input::{Input, InputSummary, ReadArgs, non_finite};
 use crate::progress::Progress;
-use crate::report::{Section, format_value, write_sections};
+use crate::report::{Section, diagnosis_report, format_value, write_sections};
 
 pub use viewer::MAX_VIEWER_TRIANGLES;
 
@@ -120,7 +120,13 @@ impl Failure {
 /// `egregium analyze`.
 pub fn analyze(args: &AnalyzeArgs, out: &mut dyn Write) -> Result<()> {
     let input = match &args.file {
-        Some(path) => Input::read(path, args.format, args.keep_non_finite)?,
+        Some(path) => {
+            let read = ReadArgs {
+                format: args.format,
+                strict: args.strict,
+            };
+            Input::read(path, &read, non_finite(args.keep_non_finite))?
+        }
         None => {
             let _ = writeln!(
                 io::stderr(),

@@ -9,6 +9,7 @@ mod errors;
 mod geodesic;
 mod geometry;
 mod info;
+mod reading;
 mod render;
 mod shape;
 mod spectrum;
