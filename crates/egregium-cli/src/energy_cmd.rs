@@ -24,8 +24,8 @@ use clap::Args;
 use egregium_shape::{EnergyCounts, EnergyOptions, EnergyTotals, FaceEnergy, energies};
 use serde::Serialize;
 
-use crate::geometry_cmds::num;
 use crate::input::{ReadArgs, load};
+use crate::numbers::num;
 
 /// The per-face CSV columns.
 pub const CSV_HEADER: &str = "face,reference_area,deformed_area,trace_g,det_g,log_area_ratio,\

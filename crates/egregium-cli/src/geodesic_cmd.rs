@@ -10,8 +10,8 @@ use clap::{Args, ValueEnum};
 use egregium_geom::{GeodesicMethod, HeatBoundary, HeatLaplacian, HeatOptions, soup_geodesic};
 use serde::Serialize;
 
-use crate::geometry_cmds::num;
 use crate::input::{ReadArgs, load};
+use crate::numbers::num;
 use crate::progress::Progress;
 
 /// Arguments of `egregium geodesic`.

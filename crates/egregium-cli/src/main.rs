@@ -4,19 +4,27 @@
 //! Exit status: 0 on success, 2 on any error (one line on stderr,
 //! `egregium: FILE: what went wrong (line N)`), 2 for usage errors (clap's default). A
 //! closed stdout (`egregium info x.obj | head -1`) ends the program quietly with status 0.
+//!
+//! Layout: one module per command or family of commands (`commands` for info and convert,
+//! `analyze`, `*_cmd`, `*_cmds`), which import only the modules that belong to no command
+//! (`input`, the one loader; `report`, `numbers`, `stats`, `curvature_summary`,
+//! `progress`), never each other, so that every command reads and prints the same way.
 
 mod analyze;
 mod args;
 mod commands;
+mod curvature_summary;
 mod energy_cmd;
 mod geodesic_cmd;
 mod geometry_cmds;
 mod input;
+mod numbers;
 mod progress;
 mod render_cmd;
 mod report;
 mod shape_cmds;
 mod spectrum_cmd;
+mod stats;
 
 use std::io::{self, BufWriter, Write};
 use std::process::ExitCode;

@@ -13,8 +13,8 @@ use egregium_geom::{
 };
 use serde::Serialize;
 
-use crate::geometry_cmds::num;
 use crate::input::{ReadArgs, load};
+use crate::numbers::num;
 use crate::progress::Progress;
 
 /// Arguments of `egregium spectrum`.

@@ -29,7 +29,7 @@ use egregium_shape::{
 use serde::Serialize;
 
 use crate::args::AnalyzeArgs;
-use crate::geometry_cmds::CurvatureSummary;
+use crate::curvature_summary::CurvatureSummary;
 use crate::input::{Input, InputSummary, ReadArgs, non_finite};
 use crate::progress::Progress;
 use crate::report::{Section, diagnosis_report, format_value, write_sections};
