@@ -8,17 +8,16 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
 use egregium::core::{CornerAttribute, Property, PropertyData, ScalarType};
-use egregium::io::{Format, Loaded, ReadOptions, WriteOptions};
+use egregium::io::{Format, WriteOptions};
 use egregium_geom::{
     BoundaryOperator, NormalWeighting, PointClass, PrincipalOptions, SoupCurvatures, TriangleMesh,
     Undefined, corner_normals, soup_curvatures_with,
 };
-use serde::Serialize;
 
-use crate::args::{FormatArg, ReadFormat};
-use crate::commands::print_warnings;
+use crate::curvature_summary::CurvatureSummary;
+use crate::input::{ReadArgs, load};
+use crate::numbers::num;
 use crate::progress::Progress;
-use crate::report::Section;
 
 /// Arguments of `egregium curvature`.
 #[derive(Debug, Args)]
@@ -34,7 +33,7 @@ pub struct CurvatureArgs {
     #[arg(long)]
     pub json: bool,
     #[command(flatten)]
-    pub read: ReadFormat,
+    pub read: ReadArgs,
     /// The principal curvatures' operator at boundary vertices: the average of their faces'
     /// tensors (robust on scans) or the second fundamental form of their cubic jet (second
     /// order on smooth surfaces, noisier on scans).
@@ -70,7 +69,7 @@ pub struct NormalsArgs {
     #[arg(long, value_name = "DEG")]
     pub crease: Option<f64>,
     #[command(flatten)]
-    pub read: ReadFormat,
+    pub read: ReadArgs,
 }
 
 /// A normal weighting named on the command line.
@@ -94,207 +93,10 @@ impl From<WeightingArg> for NormalWeighting {
     }
 }
 
-/// Reads a mesh (non-finite coordinates are an error) and prints the reader's warnings.
-pub(crate) fn load(path: &Path, format: Option<FormatArg>) -> Result<Loaded> {
-    let opts = ReadOptions {
-        format: format.map(Format::from),
-        ..ReadOptions::default()
-    };
-    let loaded = egregium::io::read_with(path, &opts)?;
-    print_warnings(&path.display(), &loaded.warnings);
-    Ok(loaded)
-}
-
-/// A float as CSV text: shortest round-trip form, `nan` for NaN.
-pub(crate) fn num(x: f64) -> String {
-    if x.is_nan() {
-        "nan".to_owned()
-    } else {
-        format!("{x:?}")
-    }
-}
-
-/// Min, max and percentiles of the finite values (`null`s when there are none).
-#[derive(Debug, Serialize)]
-pub struct Stats {
-    n_finite: usize,
-    min: Option<f64>,
-    max: Option<f64>,
-    p01: Option<f64>,
-    p50: Option<f64>,
-    p99: Option<f64>,
-}
-
-impl Stats {
-    fn of(x: &[f64]) -> Self {
-        let mut v: Vec<f64> = x.iter().copied().filter(|x| x.is_finite()).collect();
-        // Unstable is exact here: values equal under total_cmp are bit-identical.
-        v.sort_unstable_by(f64::total_cmp);
-        // Linear interpolation between closest ranks (numpy's default).
-        let pct = |p: f64| {
-            (!v.is_empty()).then(|| {
-                let r = p / 100.0 * (v.len() - 1) as f64;
-                let (i, t) = (r.floor() as usize, r - r.floor());
-                let j = (i + 1).min(v.len() - 1);
-                v[i] + t * (v[j] - v[i])
-            })
-        };
-        Self {
-            n_finite: v.len(),
-            min: v.first().copied(),
-            max: v.last().copied(),
-            p01: pct(1.0),
-            p50: pct(50.0),
-            p99: pct(99.0),
-        }
-    }
-}
-
-/// The discrete Gauss–Bonnet check.
-#[derive(Debug, Serialize)]
-pub struct GaussBonnet {
-    total_angle_defect: f64,
-    euler_characteristic: i64,
-    two_pi_chi: f64,
-    error: f64,
-}
-
-/// What `curvature --json` prints (and `analyze` reports under `curvature`).
-#[derive(Debug, Serialize)]
-pub struct CurvatureSummary {
-    input: String,
-    n_vertices: usize,
-    n_unreferenced_vertices: usize,
-    n_zero_area_vertices: usize,
-    n_normal_fallbacks: usize,
-    n_split_vertices: usize,
-    gaussian: Stats,
-    mean: Stats,
-    angle_defect: Stats,
-    area: Stats,
-    k1: Stats,
-    k2: Stats,
-    classes: ClassCounts,
-    gauss_bonnet: GaussBonnet,
-}
-
-/// How many vertices fall in each point class (`undefined`: k1/k2 are NaN).
-#[derive(Debug, Default, Serialize)]
-pub struct ClassCounts {
-    elliptic: usize,
-    hyperbolic: usize,
-    parabolic: usize,
-    planar: usize,
-    umbilic: usize,
-    undefined: usize,
-}
-
-impl ClassCounts {
-    /// The counts as one line of a human report.
-    fn line(&self) -> String {
-        format!(
-            "{} elliptic, {} hyperbolic, {} parabolic, {} planar, {} umbilic, {} undefined",
-            self.elliptic,
-            self.hyperbolic,
-            self.parabolic,
-            self.planar,
-            self.umbilic,
-            self.undefined
-        )
-    }
-
-    fn of(classes: &[Option<PointClass>]) -> Self {
-        let mut c = Self::default();
-        for k in classes {
-            *match k {
-                Some(PointClass::Elliptic) => &mut c.elliptic,
-                Some(PointClass::Hyperbolic) => &mut c.hyperbolic,
-                Some(PointClass::Parabolic) => &mut c.parabolic,
-                Some(PointClass::Planar) => &mut c.planar,
-                Some(PointClass::Umbilic) => &mut c.umbilic,
-                None => &mut c.undefined,
-            } += 1;
-        }
-        c
-    }
-}
-
-impl CurvatureSummary {
-    /// The summary of a soup's curvatures.
-    pub fn new(input: String, sc: &SoupCurvatures) -> Self {
-        let c = &sc.curvatures;
-        let count = |w: Undefined| c.undefined.iter().filter(|(_, x)| *x == w).count();
-        let (total, chi) = (sc.total_angle_defect, sc.euler_characteristic);
-        let two_pi_chi = std::f64::consts::TAU * chi as f64;
-        Self {
-            input,
-            n_vertices: c.mean.len(),
-            n_unreferenced_vertices: count(Undefined::Isolated),
-            n_zero_area_vertices: count(Undefined::ZeroArea),
-            n_normal_fallbacks: c.normal_fallbacks.len(),
-            n_split_vertices: sc.n_split_vertices,
-            gaussian: Stats::of(&c.gaussian),
-            mean: Stats::of(&c.mean),
-            angle_defect: Stats::of(&c.angle_defect),
-            area: Stats::of(&c.area),
-            k1: Stats::of(&sc.principal.k1),
-            k2: Stats::of(&sc.principal.k2),
-            classes: ClassCounts::of(&sc.class),
-            gauss_bonnet: GaussBonnet {
-                total_angle_defect: total,
-                euler_characteristic: chi,
-                two_pi_chi,
-                error: total - two_pi_chi,
-            },
-        }
-    }
-
-    /// The "Curvature" section of a human report.
-    pub fn section(&self) -> Section {
-        let range = |s: &Stats| match (s.min, s.p50, s.max) {
-            (Some(lo), Some(mid), Some(hi)) => {
-                format!("{} / {} / {}", num(lo), num(mid), num(hi))
-            }
-            _ => "none".to_owned(),
-        };
-        let g = &self.gauss_bonnet;
-        Section::new("Curvature")
-            .line("Gaussian min / median / max", range(&self.gaussian))
-            .line("mean min / median / max", range(&self.mean))
-            .line("k1 min / median / max", range(&self.k1))
-            .line("k2 min / median / max", range(&self.k2))
-            .line("point classes", self.classes.line())
-            .line(
-                "Gauss-Bonnet",
-                format!(
-                    "total angle defect {} = 2π·χ {} (χ = {}, error {})",
-                    num(g.total_angle_defect),
-                    num(g.two_pi_chi),
-                    g.euler_characteristic,
-                    num(g.error)
-                ),
-            )
-            .line(
-                "vertices without a value",
-                format!(
-                    "{} unreferenced, {} zero-area",
-                    self.n_unreferenced_vertices, self.n_zero_area_vertices,
-                ),
-            )
-            .line(
-                "fallback normals",
-                format!(
-                    "{} vertices (area-weighted normal cancels)",
-                    self.n_normal_fallbacks
-                ),
-            )
-    }
-}
-
 /// `egregium curvature`.
 pub fn curvature(args: &CurvatureArgs, out: &mut dyn Write) -> Result<()> {
     let name = args.file.display().to_string();
-    let loaded = load(&args.file, args.read.format)?;
+    let loaded = load(&args.file, &args.read)?;
     let boundary = match args.boundary_operator {
         BoundaryOperatorArg::FaceAverage => BoundaryOperator::FaceAverage,
         BoundaryOperatorArg::Jet => BoundaryOperator::Jet,
@@ -480,7 +282,7 @@ pub fn normals(args: &NormalsArgs, out: &mut dyn Write) -> Result<()> {
         return crease_normals(args, deg, out);
     }
     let name = args.file.display().to_string();
-    let loaded = load(&args.file, args.read.format)?;
+    let loaded = load(&args.file, &args.read)?;
     let tm = TriangleMesh::from_soup(&loaded.soup).with_context(|| name.clone())?;
     let geom = tm.geometry().with_context(|| name.clone())?;
     let vn = geom.vertex_normals(args.weighting.into());
@@ -535,7 +337,7 @@ fn crease_normals(args: &NormalsArgs, deg: f64, out: &mut dyn Write) -> Result<(
         bail!("--crease {deg}: the crease angle must lie in 0..=180 degrees");
     }
     let name = args.file.display().to_string();
-    let loaded = load(&args.file, args.read.format)?;
+    let loaded = load(&args.file, &args.read)?;
     let mut soup = loaded.soup;
     let cn = corner_normals(&soup, args.weighting.into(), deg.to_radians())
         .with_context(|| name.clone())?;
