@@ -257,6 +257,27 @@ fn fan_curvatures(geom: &Geometry<'_>) -> Curvatures {
 /// the module documentation for how a file vertex's fans combine); NaN values are listed
 /// with their reason in [`Curvatures::undefined`].
 ///
+/// ```
+/// use egregium_core::PolygonSoup;
+/// use egregium_geom::{TriangleMesh, curvatures};
+///
+/// // Two closed tetrahedra touching at their apex (vertex 0): one pinched vertex whose
+/// // two fans are combined (defects and areas add up), so it still has a curvature.
+/// let p = vec![[0.0, 0.0, 0.0], [1.0, 0.0, 1.0], [-0.5, 0.9, 1.0], [-0.5, -0.9, 1.0],
+///              [1.0, 0.0, -1.0], [-0.5, 0.9, -1.0], [-0.5, -0.9, -1.0]];
+/// let up = [[0, 2, 1], [0, 3, 2], [0, 1, 3], [1, 2, 3]];
+/// let down = [[0, 4, 5], [0, 5, 6], [0, 6, 4], [4, 6, 5]];
+/// let f: Vec<[u32; 3]> = up.iter().chain(&down).copied().collect();
+/// let tm = TriangleMesh::from_soup(&PolygonSoup::from_triangles(p, &f))?;
+/// let c = curvatures(&tm.geometry()?);
+/// assert_eq!(tm.report.n_split_vertices, 1);
+/// assert!(c.gaussian[0].is_finite() && c.mean[0] > 0.0); // both tips are convex
+/// // Gauss–Bonnet over the two spheres: 2 · 4π.
+/// let total: f64 = c.angle_defect.iter().sum();
+/// assert!((total - 8.0 * std::f64::consts::PI).abs() < 1e-12);
+/// # Ok::<(), egregium_geom::Error>(())
+/// ```
+///
 /// At every vertex with a single fan these are libigl's definitions: `angle_defect` equals
 /// `gaussian_curvature` on interior vertices, `gaussian` equals it divided by
 /// `massmatrix(VORONOI)`, and `mean` equals `−½⟨M⁻¹ L_igl x, n⟩` with libigl's area-weighted

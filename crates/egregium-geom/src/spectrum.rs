@@ -145,6 +145,24 @@ pub struct Spectrum {
 /// restarts (see [`SpectrumOptions::block_size`]). Each deflation check
 /// ([`Multiplicities::Deflation`]) is a run of the same kind for one to a few pairs.
 ///
+/// ```
+/// use egregium_geom::{MassKind, SpectrumOptions, TriangleMesh, mass_matrix, spectrum};
+///
+/// // A regular octahedron: λ₀ = 0 (constants), then a triple eigenvalue (the linear
+/// // functions x, y, z, by symmetry).
+/// let p = vec![[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 1.0, 0.0],
+///              [0.0, -1.0, 0.0], [0.0, 0.0, 1.0], [0.0, 0.0, -1.0]];
+/// let f = [[0, 2, 4], [2, 1, 4], [1, 3, 4], [3, 0, 4],
+///          [2, 0, 5], [1, 2, 5], [3, 1, 5], [0, 3, 5]];
+/// let tm = TriangleMesh::from_soup(&egregium_core::PolygonSoup::from_triangles(p, &f))?;
+/// let g = tm.geometry()?;
+/// let m = mass_matrix(&g, MassKind::MixedVoronoi);
+/// let s = spectrum(g.cotan_laplacian(), &m, 4, &SpectrumOptions::default())?;
+/// assert!(s.values[0].abs() < 1e-12);
+/// assert!((s.values[1] - s.values[3]).abs() < 1e-9 * s.values[1]);
+/// # Ok::<(), egregium_geom::Error>(())
+/// ```
+///
 /// # Errors
 /// - [`Error::SpectrumInput`] for invalid options (see [`SpectrumOptions`]) or `k` above
 ///   [`MAX_EIGENPAIRS`];

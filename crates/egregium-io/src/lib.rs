@@ -9,6 +9,22 @@
 //! Bad input never panics: readers return [`Error::Parse`] naming the line or byte offset,
 //! or repair by a documented policy and report a [`Warning`]. Declared counts are capped by
 //! what the remaining bytes can hold before anything is reserved.
+//!
+//! ```
+//! use egregium_io::{Format, ReadOptions, WarningKind, read_bytes};
+//!
+//! // An OBJ whose corner refers to a texture coordinate the file does not have: read
+//! // leniently (the geometry loads, the attribute is dropped with one warning) ...
+//! let obj = b"v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/1 3/2\n";
+//! let loaded = read_bytes(obj, Format::Obj, &ReadOptions::default())?;
+//! assert_eq!((loaded.soup.n_vertices(), loaded.soup.n_faces()), (3, 1));
+//! assert!(loaded.warnings.iter().any(|w| w.kind == WarningKind::MissingReference));
+//! // ... or strictly, where it is an error naming the line.
+//! let strict = ReadOptions { strictness: egregium_io::Strictness::Strict, ..ReadOptions::default() };
+//! let err = read_bytes(obj, Format::Obj, &strict).unwrap_err();
+//! assert!(err.to_string().contains("line 5"), "{err}");
+//! # Ok::<(), egregium_io::Error>(())
+//! ```
 
 mod dropped;
 pub mod error;

@@ -36,8 +36,22 @@
 //!     assert_eq!(mesh.tail(h), v);
 //!     assert_eq!(mesh.twin(mesh.twin(h)), h);
 //! }
-//! # Ok::<(), Box<dyn std::error::Error>>(())
+//!
+//! // Geometry: one row per file vertex (quads fan-triangulated), one error type for `?`.
+//! let tm = TriangleMesh::from_soup(&loaded.soup)?;
+//! let geom = tm.geometry()?;
+//! let c = curvatures(&geom);
+//! // Gauss–Bonnet: the angle defects of a closed genus-0 surface sum to 4π.
+//! let total: f64 = c.angle_defect.iter().sum();
+//! assert!((total - 4.0 * std::f64::consts::PI).abs() < 1e-12);
+//! let n = normalize(&loaded.soup, &NormalizeOptions::default())?;
+//! assert_eq!(n.transform.len(), 4);
+//! # Ok::<(), egregium::Error>(())
 //! ```
+//!
+//! Runnable programs for everyday tasks are in `crates/egregium/examples/`
+//! (`cargo run --release -p egregium --example curvature_csv`, and `geodesic`,
+//! `eigenfunctions`, `symmetry_planes`, `picture`).
 
 pub use egregium_core as core;
 pub use egregium_geom as geom;
@@ -45,11 +59,52 @@ pub use egregium_io as io;
 pub use egregium_render as render;
 pub use egregium_shape as shape;
 
-/// The everyday types.
+/// Any error of the workspace's crates, so that one `?` works across reading, geometry,
+/// shape analysis and pictures. Each variant is the crate's own error, unchanged (its
+/// message names the offending file line, element or option).
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// A soup that no mesh can be built from (egregium-core).
+    #[error(transparent)]
+    Mesh(#[from] egregium_core::Error),
+    /// Reading or writing a mesh file (egregium-io).
+    #[error(transparent)]
+    Io(#[from] egregium_io::Error),
+    /// A geometry computation (egregium-geom).
+    #[error(transparent)]
+    Geometry(#[from] egregium_geom::Error),
+    /// Shape analysis (egregium-shape).
+    #[error(transparent)]
+    Shape(#[from] egregium_shape::Error),
+    /// A picture (egregium-render).
+    #[error(transparent)]
+    Render(#[from] egregium_render::Error),
+    /// The operating system, for files a program writes itself (CSV, reports).
+    #[error(transparent)]
+    Os(#[from] std::io::Error),
+}
+
+/// `Result` with the workspace's [`Error`].
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// The everyday types and functions: `use egregium::prelude::*;` reaches reading and
+/// writing, the soup and the half-edge mesh, the diagnosis, [`Geometry`](geom::Geometry)
+/// and its operators, curvatures, geodesics, the Laplace spectrum, normalization,
+/// symmetry and pictures, and the one [`Error`].
 pub mod prelude {
+    pub use crate::{Error, Result};
     pub use egregium_core::diagnosis::{Diagnosis, diagnose};
-    pub use egregium_core::{
-        DirectedEdgeMesh, EdgeId, FaceId, HalfedgeId, PolygonSoup, SurfaceMesh, VertexId,
+    pub use egregium_core::{EdgeId, FaceId, HalfedgeId, PolygonSoup, SurfaceMesh, VertexId};
+    pub use egregium_geom::{
+        Curvatures, GeodesicMethod, Geometry, HeatOptions, MassKind, NormalWeighting,
+        PrincipalCurvatures, Spectrum, SpectrumOptions, TriangleMesh, VertexSpace, curvatures,
+        graph_distances, heat_distances, mass_matrix, principal_curvatures, soup_curvatures,
+        soup_geodesic, spectrum,
     };
-    pub use egregium_io::{Format, read, write};
+    pub use egregium_io::{Format, Loaded, ReadOptions, WriteOptions, read, read_with, write};
+    pub use egregium_render::{RenderOptions, render};
+    pub use egregium_shape::{
+        Normalization, NormalizeOptions, Symmetry, SymmetryOptions, normalize, symmetry,
+    };
 }

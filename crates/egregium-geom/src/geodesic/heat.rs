@@ -413,6 +413,29 @@ impl HeatGeodesics {
 
 /// [`HeatGeodesics::new`] followed by one [`distance`](HeatGeodesics::distance) query.
 ///
+/// ```
+/// use egregium_core::VertexId;
+/// use egregium_geom::{HeatOptions, TriangleMesh, heat_distances};
+///
+/// // A flat 20 × 20 grid of unit squares: distances from a corner are Euclidean.
+/// let (n, p) = (20u32, |i: u32, j: u32| [f64::from(i), f64::from(j), 0.0]);
+/// let positions = (0..=n).flat_map(|j| (0..=n).map(move |i| p(i, j))).collect();
+/// let id = |i: u32, j: u32| j * (n + 1) + i;
+/// let mut quads = Vec::new();
+/// for j in 0..n {
+///     for i in 0..n {
+///         quads.push([id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)]);
+///     }
+/// }
+/// let soup = egregium_core::PolygonSoup::from_polygons(positions, &quads);
+/// let tm = TriangleMesh::from_soup(&soup)?;
+/// let d = heat_distances(&tm.geometry()?, &[VertexId(0)], &HeatOptions::default())?;
+/// let far = d[id(n, n) as usize];
+/// let exact = 20.0 * 2f64.sqrt();
+/// assert!((far - exact).abs() < 0.05 * exact, "{far} vs {exact}");
+/// # Ok::<(), egregium_geom::Error>(())
+/// ```
+///
 /// # Errors
 /// Those of both.
 pub fn heat_distances(
