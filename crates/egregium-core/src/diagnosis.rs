@@ -793,6 +793,8 @@ impl<'s> Diagnoser<'s> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    // Every quantity `assert_close!` compares here is of order 1 or more (unit solids, a
+    // torus of volume ~30), far from zero: no absolute floor (`abs = 0.0`).
     use egregium_testkit::assert_close;
 
     // The testkit's shapes are soups of the egregium-core the testkit links (a second copy
@@ -838,7 +840,7 @@ mod tests {
         assert!(d.is_watertight && d.is_winding_consistent);
         assert!(d.is_edge_manifold && d.is_vertex_manifold);
         assert_eq!(d.surface_area, 6.0);
-        assert_close!(d.volume, 1.0, 1e-15);
+        assert_close!(d.volume, 1.0, rel = 1e-15, abs = 0.0);
         assert_eq!(d.centroid_area_weighted, Some([0.5; 3]));
         assert_eq!((d.bbox_min, d.bbox_max), (Some([0.0; 3]), Some([1.0; 3])));
         assert_eq!(d.bbox_diagonal, Some(3f64.sqrt()));
@@ -857,8 +859,8 @@ mod tests {
     fn octahedron_area_and_volume() {
         let d = diagnose(&octahedron());
         // eight equilateral triangles of side √2; volume of the unit-circumradius octahedron
-        assert_close!(d.surface_area, 4.0 * 3f64.sqrt(), 1e-15);
-        assert_close!(d.volume, 4.0 / 3.0, 1e-15);
+        assert_close!(d.surface_area, 4.0 * 3f64.sqrt(), rel = 1e-15, abs = 0.0);
+        assert_close!(d.volume, 4.0 / 3.0, rel = 1e-15, abs = 0.0);
         assert_eq!((d.euler_characteristic, d.genus), (2, Some(0)));
         // symmetric about the origin: the centroid is 0 up to rounding of unit coordinates
         let c = d.centroid_area_weighted.unwrap();
@@ -896,8 +898,8 @@ mod tests {
         let e = diagnose(&far);
         // the translated coordinates carry ~1e4·2⁻⁵² absolute error each; relative to the
         // volume (~30) and area (~70) that is ~1e-12
-        assert_close!(e.volume, d.volume, 1e-10);
-        assert_close!(e.surface_area, d.surface_area, 1e-10);
+        assert_close!(e.volume, d.volume, rel = 1e-10, abs = 0.0);
+        assert_close!(e.surface_area, d.surface_area, rel = 1e-10, abs = 0.0);
         // the polyhedral torus is inscribed in the smooth one (2π²Rr² ≈ 39.5)
         assert!(d.volume > 30.0 && d.volume < 2.0 * std::f64::consts::PI.powi(2) * 2.0);
     }
@@ -958,7 +960,7 @@ mod tests {
         assert!(d.is_edge_manifold && d.is_vertex_manifold);
         assert_eq!(d.genus, None);
         // one of eight congruent tetrahedra (volume 1/6 each) now counts negatively
-        assert_close!(d.volume, 4.0 / 3.0 - 2.0 / 6.0, 1e-15);
+        assert_close!(d.volume, 4.0 / 3.0 - 2.0 / 6.0, rel = 1e-15, abs = 0.0);
     }
 
     #[test]

@@ -165,15 +165,37 @@ pub const DIAGNOSIS_KEYS: [&str; 28] = [
     "bbox_max",
 ];
 
-/// Asserts that two floats agree to a relative tolerance (absolute near zero).
+/// Asserts that two floats agree: `|a − b| ≤ max(rel · max(|a|, |b|), abs)`.
+///
+/// Both tolerances are required, by name: `assert_close!(a, b, rel = 1e-12, abs = 0.0)`.
+/// `rel` is the relative agreement expected; `abs` the absolute floor below which a
+/// difference counts as rounding of the quantity's scale (so it belongs to the quantity:
+/// `1e-15 · area` for an integral that should vanish, say), and `abs = 0.0` where the
+/// values are known to be far from zero. There is no default floor: a floor equal to `rel`
+/// (which this macro once had) silently accepts 0 for any expected value below `rel`.
+/// NaN never agrees with anything; a negative or NaN tolerance panics (a bug in the test).
+///
+/// ```
+/// egregium_testkit::assert_close!(1.0 + 1e-13, 1.0, rel = 1e-12, abs = 0.0);
+/// egregium_testkit::assert_close!(3e-17, 0.0, rel = 1e-12, abs = 1e-16);
+/// ```
+/// ```should_panic
+/// // an expected value below the relative tolerance does not accept 0
+/// egregium_testkit::assert_close!(0.0, 5e-10, rel = 1e-9, abs = 0.0);
+/// ```
 #[macro_export]
 macro_rules! assert_close {
-    ($a:expr, $b:expr, $rel:expr) => {{
-        let (a, b, rel): (f64, f64, f64) = ($a as f64, $b as f64, $rel as f64);
-        let scale = a.abs().max(b.abs()).max(1e-300);
+    ($a:expr, $b:expr, rel = $rel:expr, abs = $abs:expr $(,)?) => {{
+        let (a, b, rel, abs): (f64, f64, f64, f64) =
+            ($a as f64, $b as f64, $rel as f64, $abs as f64);
         assert!(
-            (a - b).abs() <= rel * scale || (a - b).abs() <= rel,
-            "{} = {a} and {} = {b} differ by more than {rel} relative",
+            rel >= 0.0 && abs >= 0.0,
+            "assert_close!: tolerances must be ≥ 0 (rel = {rel}, abs = {abs})"
+        );
+        let diff = (a - b).abs();
+        assert!(
+            diff <= (rel * a.abs().max(b.abs())).max(abs),
+            "{} = {a} and {} = {b} differ by {diff:e}: more than {rel} relative and {abs} absolute",
             stringify!($a),
             stringify!($b)
         );
@@ -275,4 +297,31 @@ pub fn rotation_from_quaternion(q: [f64; 4]) -> [[f64; 3]; 3] {
             1.0 - 2.0 * (x * x + y * y),
         ],
     ]
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn close_values_pass_on_either_tolerance() {
+        assert_close!(100.0, 100.0 + 1e-11, rel = 1e-12, abs = 0.0);
+        assert_close!(1e-20, -1e-20, rel = 0.0, abs = 1e-19);
+    }
+
+    #[test]
+    #[should_panic(expected = "differ by")]
+    fn zero_fails_against_a_small_expected_value() {
+        assert_close!(0.0, 1e-7, rel = 1e-6, abs = 0.0);
+    }
+
+    #[test]
+    #[should_panic(expected = "differ by")]
+    fn nan_never_agrees() {
+        assert_close!(f64::NAN, f64::NAN, rel = 1.0, abs = 1.0);
+    }
+
+    #[test]
+    #[should_panic(expected = "tolerances must be")]
+    fn a_negative_tolerance_is_a_bug() {
+        assert_close!(1.0, 1.0, rel = -1e-12, abs = 0.0);
+    }
 }

@@ -4,6 +4,7 @@
 
 use egregium_core::PolygonSoup;
 use egregium_shape::{EnergyCounts, EnergyOptions, EnergyTotals, Error, SoupEnergies, energies};
+use egregium_testkit::assert_close;
 
 use crate::{Rng, bent_torus, rotate};
 
@@ -112,7 +113,8 @@ fn isometric_roll_has_the_analytic_discrete_shell_bending() {
     let rolls: Vec<Roll> = [8, 16, 32].map(|n| rolled(n, n / 2, LU, LV, R)).into();
     for r in &rolls {
         let exact = 3.0 * (LU - r.hu) * LV / (R * R);
-        egregium_testkit::assert_close!(r.e.bending_shell, exact, 1e-12);
+        // E ≈ 8, a sum of ~1e3 terms of one rounding each: no floor needed.
+        assert_close!(r.e.bending_shell, exact, rel = 1e-12, abs = 0.0);
     }
     let err: Vec<f64> = rolls.iter().map(|r| limit - r.e.bending_shell).collect();
     for w in err.windows(2) {
@@ -135,13 +137,17 @@ fn isometric_roll_stretches_at_fourth_order_only() {
         let (x, ln) = (sigma * sigma, sigma.ln());
         let o = EnergyOptions::default();
         let w = 0.5 * o.mu * (x - 1.0 - 2.0 * ln) + 0.25 * o.lambda * (x - 1.0 - 2.0 * ln);
-        // The densities are of order hu⁴ ~ 1e-5…1e-7; the relative tolerance covers the
-        // rounding of x − 1 − ln x near x = 1 (absolute 1e-16 on values ≥ 1e-9).
-        egregium_testkit::assert_close!(r.e.metric, area * (x - 1.0).powi(2), 1e-9);
-        egregium_testkit::assert_close!(r.e.membrane, area * w, 1e-6);
-        egregium_testkit::assert_close!(r.e.area, area * ln * ln, 1e-9);
-        egregium_testkit::assert_close!(r.e.shape, area * ln * ln / 2.0, 1e-9);
-        egregium_testkit::assert_close!(r.e.deformed_area, area * sigma, 1e-12);
+        // The energies are of order area·hu⁴ ~ 1e-4…6e-8, never zero: no absolute floor,
+        // so an energy that vanished would fail (with the old floor equal to `rel`, 0 passed
+        // for the membrane energy at n = 32). The membrane density `tr G − 2 − ln det G`
+        // cancels O(1) terms down to ~hu⁴: the rounding of G (ε) is ~ε/hu⁴ ≈ 1e-9 of it at
+        // n = 32 (measured 5e-10), hence 1e-8. The others come from `G − I` without that
+        // cancellation (measured ≤ 6e-13): 1e-11. The deformed area is O(1) (1e-14).
+        assert_close!(r.e.metric, area * (x - 1.0).powi(2), rel = 1e-11, abs = 0.0);
+        assert_close!(r.e.membrane, area * w, rel = 1e-8, abs = 0.0);
+        assert_close!(r.e.area, area * ln * ln, rel = 1e-11, abs = 0.0);
+        assert_close!(r.e.shape, area * ln * ln / 2.0, rel = 1e-11, abs = 0.0);
+        assert_close!(r.e.deformed_area, area * sigma, rel = 1e-12, abs = 0.0);
         if let Some(p) = last {
             for (c, f) in stretching(&p).into_iter().zip(stretching(&r.e)) {
                 let s = slope(c, f);
@@ -167,7 +173,8 @@ fn isometric_roll_mean_and_shape_operator_bending_converge() {
     for r in &rolls {
         // hv = hu for these strips (lv = lu/2, nv = nu/2).
         let interior = (LU - r.hu) * (LV - r.hu) / (4.0 * R * R);
-        egregium_testkit::assert_close!(r.e.bending_mean, interior, 1e-12);
+        // 0.5…0.75, far from zero: no floor.
+        assert_close!(r.e.bending_mean, interior, rel = 1e-12, abs = 0.0);
     }
     let err = |f: fn(&EnergyTotals) -> f64, limit: f64| -> Vec<f64> {
         rolls.iter().map(|r| (f(&r.e) - limit).abs()).collect()
@@ -214,18 +221,30 @@ fn uniform_stretch_has_the_analytic_strain_and_no_bending() {
     };
     let e = energies(&r, &d, &o).unwrap();
     let area = e.totals.reference_area;
+    // s = 1.3: every quantity compared is O(1) (the smallest, ln s² ≈ 0.52; area ≈ 2.8),
+    // so no floor.
     for f in &e.faces {
-        egregium_testkit::assert_close!(f.trace_g, 2.0 * s * s, 1e-13);
-        egregium_testkit::assert_close!(f.det_g, s.powi(4), 1e-13);
-        egregium_testkit::assert_close!(f.log_area_ratio, (s * s).ln(), 1e-13);
+        assert_close!(f.trace_g, 2.0 * s * s, rel = 1e-13, abs = 0.0);
+        assert_close!(f.det_g, s.powi(4), rel = 1e-13, abs = 0.0);
+        assert_close!(f.log_area_ratio, (s * s).ln(), rel = 1e-13, abs = 0.0);
         // The eigenvalue spread is computed without cancellation: rounding level.
         assert!(f.shape_strain < 1e-14, "shape strain {}", f.shape_strain);
     }
     let t = &e.totals;
-    egregium_testkit::assert_close!(t.membrane, area * membrane(s, s, &o), 1e-13);
-    egregium_testkit::assert_close!(t.area, area * (s * s).ln().powi(2), 1e-13);
-    egregium_testkit::assert_close!(t.metric, area * 2.0 * (s * s - 1.0).powi(2), 1e-13);
-    egregium_testkit::assert_close!(t.deformed_area, area * s * s, 1e-13);
+    assert_close!(
+        t.membrane,
+        area * membrane(s, s, &o),
+        rel = 1e-13,
+        abs = 0.0
+    );
+    assert_close!(t.area, area * (s * s).ln().powi(2), rel = 1e-13, abs = 0.0);
+    assert_close!(
+        t.metric,
+        area * 2.0 * (s * s - 1.0).powi(2),
+        rel = 1e-13,
+        abs = 0.0
+    );
+    assert_close!(t.deformed_area, area * s * s, rel = 1e-13, abs = 0.0);
     assert!(t.shape < 1e-26 * area);
     // Flat before and after: no dihedral angle, no curvature, constant normals.
     for b in bending(t) {
@@ -241,13 +260,30 @@ fn anisotropic_stretch_has_a_shape_part() {
     let e = energies(&r, &d, &o).unwrap();
     let t = &e.totals;
     let area = t.reference_area;
-    egregium_testkit::assert_close!(t.shape, area * (a / b).ln().powi(2) / 2.0, 1e-12);
-    egregium_testkit::assert_close!(t.area, area * (a * b).ln().powi(2), 1e-12);
-    egregium_testkit::assert_close!(t.membrane, area * membrane(a, b, &o), 1e-12);
+    // (a, b) = (1.6, 0.75): the smallest value compared, area·ln²(ab) ≈ 0.09, is far from
+    // zero (and ln(a/b)/√2 ≈ 0.54): no floor.
+    assert_close!(
+        t.shape,
+        area * (a / b).ln().powi(2) / 2.0,
+        rel = 1e-12,
+        abs = 0.0
+    );
+    assert_close!(t.area, area * (a * b).ln().powi(2), rel = 1e-12, abs = 0.0);
+    assert_close!(
+        t.membrane,
+        area * membrane(a, b, &o),
+        rel = 1e-12,
+        abs = 0.0
+    );
     let metric = (a * a - 1.0).powi(2) + (b * b - 1.0).powi(2);
-    egregium_testkit::assert_close!(t.metric, area * metric, 1e-12);
+    assert_close!(t.metric, area * metric, rel = 1e-12, abs = 0.0);
     for f in &e.faces {
-        egregium_testkit::assert_close!(f.shape_strain, (a / b).ln() / 2f64.sqrt(), 1e-12);
+        assert_close!(
+            f.shape_strain,
+            (a / b).ln() / 2f64.sqrt(),
+            rel = 1e-12,
+            abs = 0.0
+        );
     }
     for x in bending(t) {
         assert!(x.abs() < 1e-20, "bending {x}");
@@ -266,13 +302,20 @@ fn scaling_a_sphere_keeps_the_dihedral_angles() {
     let same = run(&sphere, &with_positions(&sphere, |p| p.map(|c| 1e-9 * c)));
     // H̃²Ã summed, from the energy against an almost-point (H = 1e9 H̃): (1e9 − 1)² ΣH̃²Ã.
     let sum_h2 = same.totals.bending_mean / (1e9 - 1.0_f64).powi(2);
-    egregium_testkit::assert_close!(t.bending_mean, (1.0 / s - 1.0).powi(2) * sum_h2, 1e-9);
+    // (1/s − 1)² ΣH̃²Ã ≈ 5.6, ΣH̃²Ã ≈ 4π and the metric energy ≈ 10: no floor.
+    assert_close!(
+        t.bending_mean,
+        (1.0 / s - 1.0).powi(2) * sum_h2,
+        rel = 1e-9,
+        abs = 0.0
+    );
     // ΣH̃²Ã ≈ 4π·r²·(1/r)² = 4π on the unit sphere.
-    egregium_testkit::assert_close!(sum_h2, 4.0 * std::f64::consts::PI, 1e-2);
-    egregium_testkit::assert_close!(
+    assert_close!(sum_h2, 4.0 * std::f64::consts::PI, rel = 1e-2, abs = 0.0);
+    assert_close!(
         t.metric,
         2.0 * (s * s - 1.0).powi(2) * t.reference_area,
-        1e-12
+        rel = 1e-12,
+        abs = 0.0
     );
 }
 
@@ -298,9 +341,11 @@ fn polygons_sum_their_triangles_and_degenerate_faces_are_counted() {
         }
     );
     let total: f64 = e.faces.iter().map(|f| f.membrane).sum();
-    egregium_testkit::assert_close!(total, e.totals.membrane, 1e-14);
+    // The membrane energy is ≈ 1.3: no floor. The bending is zero to rounding (the box
+    // keeps its right dihedral angles, < 1e-24 below), which is its floor.
+    assert_close!(total, e.totals.membrane, rel = 1e-14, abs = 0.0);
     let bend: f64 = e.faces.iter().map(|f| f.bending_shell).sum();
-    egregium_testkit::assert_close!(bend, e.totals.bending_shell, 1e-14);
+    assert_close!(bend, e.totals.bending_shell, rel = 1e-14, abs = 1e-24);
     // Stretching along x keeps the dihedral angles of a box (all π/2).
     assert!(e.totals.bending_shell < 1e-24);
     // A degenerate (collinear) reference triangle: no strain, counted, totals finite.
@@ -452,7 +497,7 @@ fn energies_do_not_depend_on_the_numbering() {
         .chain(stretching(&a).into_iter().zip(stretching(&b)));
     for (x, y) in pairs {
         assert!(x > 1e-3, "a deformation that does something: {a:?}");
-        // Sums in another order: rounding of ~6000 terms.
-        egregium_testkit::assert_close!(x, y, 1e-11);
+        // Sums in another order: rounding of ~6000 terms; x > 1e-3 (above), so no floor.
+        assert_close!(x, y, rel = 1e-11, abs = 0.0);
     }
 }
