@@ -107,24 +107,56 @@ pub(crate) fn zeroed_u32(n: usize) -> Vec<u32> {
 mod tests {
     use super::{advise_huge_pages, push_huge, with_huge_capacity, zeroed_u32};
 
+    /// The 2 MiB-aligned part `[first, last)` of `v`'s allocation.
+    fn aligned_part<T>(v: &Vec<T>) -> (usize, usize) {
+        const HUGE: usize = 2 << 20;
+        let start = v.as_ptr() as usize;
+        let end = start + v.capacity() * size_of::<T>();
+        (start.next_multiple_of(HUGE), end & !(HUGE - 1))
+    }
+
     #[test]
     fn advice_changes_no_value() {
+        // Values written before the advice are the ones it could change (a destructive
+        // advice such as MADV_DONTNEED zeroes them): 8 MiB, so it holds aligned blocks, of
+        // values that are not zero.
+        let value = |i: usize| (i as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
+        let mut w: Vec<u64> = (0..1usize << 20).map(value).collect();
+        let (first, last) = aligned_part(&w);
+        assert!(
+            last > first,
+            "an 8 MiB allocation holds an aligned 2 MiB block"
+        );
+        advise_huge_pages(&mut w);
+        assert!(w.iter().enumerate().all(|(i, &x)| x == value(i)));
+        // The advice was given (else the check above tested nothing).
+        #[cfg(target_os = "linux")]
+        match advised_ranges() {
+            Some(ranges) => assert!(
+                ranges.iter().any(|&(a, b)| a <= first && b >= last),
+                "{first:#x}..{last:#x} not advised: {ranges:x?}"
+            ),
+            None => eprintln!(
+                "advice_changes_no_value: SKIPPED the check that the advice was given: this \
+                 kernel has no transparent huge pages"
+            ),
+        }
         for n in [0, 1, 1000, 3 << 20] {
             let v = zeroed_u32(n);
             assert_eq!(v.len(), n);
             assert!(v.iter().all(|&x| x == 0));
         }
-        let mut w: Vec<u64> = (0..(1u64 << 20)).collect();
-        advise_huge_pages(&mut w);
-        assert!(w.iter().enumerate().all(|(i, &x)| x == i as u64));
-        let mut pushed = with_huge_capacity::<[f64; 3]>(1 << 18);
-        assert!(pushed.is_empty() && pushed.capacity() >= 1 << 18);
-        pushed.extend((0..1 << 18).map(|i| [f64::from(i); 3]));
-        assert_eq!(pushed[12345], [12345.0; 3]);
+        let n = 1 << 18;
+        let mut pushed = with_huge_capacity::<[f64; 3]>(n);
+        assert!(pushed.is_empty() && pushed.capacity() >= n);
+        pushed.extend((0..n).map(|i| [i as f64; 3]));
+        assert!(pushed.iter().enumerate().all(|(i, x)| *x == [i as f64; 3]));
         let mut empty: Vec<u8> = Vec::new();
         advise_huge_pages(&mut empty);
+        assert!(empty.is_empty());
         let mut zst = vec![(); 1 << 30];
         advise_huge_pages(&mut zst);
+        assert_eq!(zst.len(), 1 << 30);
     }
 
     #[test]
@@ -149,12 +181,17 @@ mod tests {
 
     /// The `[start, end)` ranges of this process's mappings that carry `MADV_HUGEPAGE`
     /// (`hg` in `/proc/self/smaps`), or `None` where the kernel has no THP to advise.
+    ///
+    /// # Panics
+    /// Where the kernel has THP but `/proc/self/smaps` cannot be read (a failure to check
+    /// is not a skip).
     #[cfg(target_os = "linux")]
     fn advised_ranges() -> Option<Vec<(usize, usize)>> {
         if !std::path::Path::new("/sys/kernel/mm/transparent_hugepage/enabled").exists() {
             return None;
         }
-        let smaps = std::fs::read_to_string("/proc/self/smaps").ok()?;
+        let smaps = std::fs::read_to_string("/proc/self/smaps")
+            .unwrap_or_else(|e| panic!("/proc/self/smaps: {e}"));
         let mut ranges = Vec::new();
         let mut current = None;
         for line in smaps.lines() {
@@ -183,8 +220,12 @@ mod tests {
         let v = with_huge_capacity::<u8>(20 * HUGE + 12345);
         let start = v.as_ptr() as usize;
         let end = start + v.capacity();
-        let (first, last) = (start.next_multiple_of(HUGE), end & !(HUGE - 1));
+        let (first, last) = aligned_part(&v);
         let Some(ranges) = advised_ranges() else {
+            eprintln!(
+                "advice_covers_exactly_the_aligned_part: SKIPPED: this kernel has no \
+                 transparent huge pages (no /sys/kernel/mm/transparent_hugepage)"
+            );
             return;
         };
         let hit: Vec<_> = ranges

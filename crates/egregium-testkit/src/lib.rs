@@ -167,7 +167,8 @@ pub const DIAGNOSIS_KEYS: [&str; 28] = [
 
 /// Asserts that two floats agree: `|a − b| ≤ max(rel · max(|a|, |b|), abs)`.
 ///
-/// Both tolerances are required, by name: `assert_close!(a, b, rel = 1e-12, abs = 0.0)`.
+/// Both tolerances are required, by name: `assert_close!(a, b, rel = 1e-12, abs = 0.0)`,
+/// optionally followed by a format string and its arguments for the failure message.
 /// `rel` is the relative agreement expected; `abs` the absolute floor below which a
 /// difference counts as rounding of the quantity's scale (so it belongs to the quantity:
 /// `1e-15 · area` for an integral that should vanish, say), and `abs = 0.0` where the
@@ -177,7 +178,7 @@ pub const DIAGNOSIS_KEYS: [&str; 28] = [
 ///
 /// ```
 /// egregium_testkit::assert_close!(1.0 + 1e-13, 1.0, rel = 1e-12, abs = 0.0);
-/// egregium_testkit::assert_close!(3e-17, 0.0, rel = 1e-12, abs = 1e-16);
+/// egregium_testkit::assert_close!(3e-17, 0.0, rel = 1e-12, abs = 1e-16, "row {}", 3);
 /// ```
 /// ```should_panic
 /// // an expected value below the relative tolerance does not accept 0
@@ -185,21 +186,36 @@ pub const DIAGNOSIS_KEYS: [&str; 28] = [
 /// ```
 #[macro_export]
 macro_rules! assert_close {
-    ($a:expr, $b:expr, rel = $rel:expr, abs = $abs:expr $(,)?) => {{
-        let (a, b, rel, abs): (f64, f64, f64, f64) =
-            ($a as f64, $b as f64, $rel as f64, $abs as f64);
-        assert!(
-            rel >= 0.0 && abs >= 0.0,
-            "assert_close!: tolerances must be ≥ 0 (rel = {rel}, abs = {abs})"
-        );
-        let diff = (a - b).abs();
-        assert!(
-            diff <= (rel * a.abs().max(b.abs())).max(abs),
-            "{} = {a} and {} = {b} differ by {diff:e}: more than {rel} relative and {abs} absolute",
-            stringify!($a),
-            stringify!($b)
-        );
+    ($a:expr, $b:expr, rel = $rel:expr, abs = $abs:expr $(,)?) => {
+        $crate::assert_close!($a, $b, rel = $rel, abs = $abs, "assert_close!")
+    };
+    ($a:expr, $b:expr, rel = $rel:expr, abs = $abs:expr, $($msg:tt)+) => {{
+        let (a, b): (f64, f64) = ($a as f64, $b as f64);
+        if let Some(why) = $crate::close_failure(a, b, $rel as f64, $abs as f64) {
+            panic!(
+                "{}: {} = {a} and {} = {b} {why}",
+                format_args!($($msg)+),
+                stringify!($a),
+                stringify!($b)
+            );
+        }
     }};
+}
+
+/// What [`assert_close!`] checks: `None` when `|a − b| ≤ max(rel · max(|a|, |b|), abs)`,
+/// else why not.
+///
+/// # Panics
+/// If a tolerance is negative or NaN.
+#[doc(hidden)]
+pub fn close_failure(a: f64, b: f64, rel: f64, abs: f64) -> Option<String> {
+    assert!(
+        rel >= 0.0 && abs >= 0.0,
+        "assert_close!: tolerances must be ≥ 0 (rel = {rel}, abs = {abs})"
+    );
+    let diff = (a - b).abs();
+    let within = diff <= (rel * a.abs().max(b.abs())).max(abs); // false for NaN
+    (!within).then(|| format!("differ by {diff:e}: more than {rel} relative and {abs} absolute"))
 }
 
 /// An icosphere of radius `r` centred at the origin: the regular icosahedron with every

@@ -212,23 +212,73 @@ fn uniform_laplacian_is_the_graph_laplacian() {
 
 #[test]
 fn lazy_caches_return_the_same_values() {
+    // A cache can go wrong by serving one kind's value for another (a shared slot, a value
+    // filled for the wrong kind) or by depending on what was filled before. So every kind
+    // is asked for on one Geometry after the others were filled, compared with the free
+    // function on a fresh Geometry, and the kinds must differ from each other on spot (else
+    // a shared slot would go unseen).
     let m = data_mesh("spot.obj");
+    let fresh = || m.geometry().unwrap();
     let g = m.geometry().unwrap();
-    let a = g.cotan_laplacian() as *const _;
-    let b = g.cotan_laplacian() as *const _;
-    assert_eq!(a, b, "the second call returns the cached matrix");
-    assert_eq!(
-        egregium_geom::cotan_laplacian(&g),
-        *g.cotan_laplacian(),
-        "the free function and the cache agree"
+    let weightings = [
+        NormalWeighting::Uniform,
+        NormalWeighting::Area,
+        NormalWeighting::Angle,
+    ];
+    for w in weightings {
+        g.vertex_normals(w);
+    }
+    let mut normals = Vec::new();
+    for w in weightings.into_iter().rev() {
+        let cached = g.vertex_normals(w);
+        assert_eq!(*cached, egregium_geom::vertex_normals(&fresh(), w), "{w:?}");
+        assert!(
+            std::ptr::eq(cached, g.vertex_normals(w)),
+            "{w:?}: filled once"
+        );
+        normals.push(cached);
+    }
+    for (i, j) in [(0, 1), (1, 2), (0, 2)] {
+        assert_ne!(
+            normals[i], normals[j],
+            "weightings {i} and {j} give the same normals"
+        );
+    }
+    let kinds = [MassKind::Barycentric, MassKind::MixedVoronoi];
+    for k in kinds {
+        g.vertex_areas(k);
+    }
+    for k in kinds.into_iter().rev() {
+        assert_eq!(
+            g.vertex_areas(k),
+            egregium_geom::vertex_areas(&fresh(), k),
+            "{k:?}"
+        );
+    }
+    assert_ne!(
+        g.vertex_areas(MassKind::Barycentric),
+        g.vertex_areas(MassKind::MixedVoronoi)
     );
-    assert_eq!(
-        egregium_geom::vertex_normals(&g, NormalWeighting::Angle),
-        *g.vertex_normals(NormalWeighting::Angle)
-    );
+    // Filled after the cotangents and the areas above: the same matrix as from scratch.
+    let l = g.cotan_laplacian();
+    assert!(std::ptr::eq(l, g.cotan_laplacian()), "filled once");
+    assert_eq!(*l, egregium_geom::cotan_laplacian(&fresh()));
+    // Edge lengths against the faces' sides from the positions: spot is closed, so every
+    // edge is a side of two faces. Sums of ~9000 lengths of ~0.05 in another order: 1e-13.
     let el = g.edge_lengths();
     assert_eq!(el.len(), m.mesh.n_edges());
     assert!(el.iter().all(|&l| l > 0.0));
+    let p = &m.positions;
+    let sides: f64 = g
+        .triangles()
+        .iter()
+        .flat_map(|t| (0..3).map(move |k| (t[k], t[(k + 1) % 3])))
+        .map(|(a, b)| {
+            egregium_core::vec3::norm(egregium_core::vec3::sub(p[a as usize], p[b as usize]))
+        })
+        .sum();
+    // The total (~420) is far from zero: no absolute floor.
+    egregium_testkit::assert_close!(el.iter().sum::<f64>(), sides / 2.0, rel = 1e-13, abs = 0.0);
 }
 
 proptest::proptest! {

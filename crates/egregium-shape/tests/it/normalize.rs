@@ -175,7 +175,13 @@ fn check_against_oracle(name: &str, s: &PolygonSoup, q: &dyn Fn(&str) -> Option<
         ("centroid_area_weighted", Center::Area),
         ("center_of_mass_volume", Center::Volume),
     ] {
-        if let Some(v) = q(key).filter(|v| !v.is_null()) {
+        // the solid centroid only where the surface is closed; the others always
+        let v = match q(key).filter(|v| !v.is_null()) {
+            Some(v) => v,
+            None if center == Center::Volume => continue,
+            None => panic!("{name}: the oracle has no {key}"),
+        };
+        {
             let c = centroid(s, center).unwrap();
             let d = dist(c, vec3(&v));
             worst[0] = worst[0].max(d / size);
@@ -194,12 +200,9 @@ fn check_against_oracle(name: &str, s: &PolygonSoup, q: &dyn Fn(&str) -> Option<
         ("pca_vertex", Moments::Vertex),
         ("pca_surface", Moments::Surface),
     ] {
-        let (Some(ev), Some(ax)) = (
-            q(&format!("{prefix}_eigenvalues")),
-            q(&format!("{prefix}_axes")),
-        ) else {
-            continue;
-        };
+        let required = |key: String| q(&key).unwrap_or_else(|| panic!("{name}: no {key}"));
+        let ev = required(format!("{prefix}_eigenvalues"));
+        let ax = required(format!("{prefix}_axes"));
         let (_, cov) = covariance(s, moments).unwrap();
         let e = linalg::symmetric_eigen(&cov);
         let l0 = ev[0].as_f64().unwrap();
@@ -244,6 +247,47 @@ fn check_against_oracle(name: &str, s: &PolygonSoup, q: &dyn Fn(&str) -> Option<
     );
 }
 
+/// Compares our mixed Voronoi areas with the oracle's summary of libigl's
+/// `massmatrix(VORONOI)` diagonal (`n_finite_rows`, `sum`, `l2`, `min`, `max`), over the
+/// referenced vertices (libigl's rows of unreferenced vertices are NaN), and their sum
+/// with the surface area.
+fn check_voronoi_summary(name: &str, s: &PolygonSoup, summary: &Value, area: f64) {
+    let mut referenced = vec![false; s.positions.len()];
+    for f in s.polygons().filter(|f| f.len() >= 3) {
+        for &v in f {
+            referenced[v as usize] = true;
+        }
+    }
+    let w: Vec<f64> = vertex_voronoi_areas(s)
+        .unwrap()
+        .into_iter()
+        .zip(&referenced)
+        .filter_map(|(w, &r)| r.then_some(w))
+        .collect();
+    let want = |key: &str| {
+        summary[key]
+            .as_f64()
+            .unwrap_or_else(|| panic!("{name}: no voronoi {key}"))
+    };
+    assert_eq!(
+        w.len() as f64,
+        want("n_finite_rows"),
+        "{name}: referenced vertices"
+    );
+    let sum: f64 = w.iter().sum();
+    let l2 = w.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let (lo, hi) = w
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(a, b), &x| (a.min(x), b.max(x)));
+    // Positive sizes, far from zero: relative only. 1e-12: libigl sums in another order and
+    // writes the Voronoi formula from edge lengths (measured: ≤ 3.5e-15 on these meshes,
+    // 2.2e-14 for the sum of igea_loop1's 537 k areas).
+    for (key, ours) in [("sum", sum), ("l2", l2), ("min", lo), ("max", hi)] {
+        egregium_testkit::assert_close!(ours, want(key), rel = 1e-12, abs = 0.0, "{name} {key}");
+    }
+    egregium_testkit::assert_close!(sum, area, rel = 1e-12, abs = 0.0, "{name} area");
+}
+
 #[test]
 fn agrees_with_the_oracle_on_tests_data() {
     let r = reference();
@@ -251,47 +295,40 @@ fn agrees_with_the_oracle_on_tests_data() {
         let s = load(m["file"].as_str().unwrap());
         check_against_oracle(name, &s, &|k| m.get(k).cloned());
         // mixed Voronoi areas: the oracle keeps their summary statistics
-        let w = vertex_voronoi_areas(&s).unwrap();
-        let sm = &m["vertex_area_voronoi"];
-        let sum: f64 = w.iter().sum();
-        let l2 = w.iter().map(|x| x * x).sum::<f64>().sqrt();
-        let (lo, hi) = w
-            .iter()
-            .fold((f64::INFINITY, 0.0f64), |(a, b), &x| (a.min(x), b.max(x)));
-        for (key, ours) in [("sum", sum), ("l2", l2), ("min", lo), ("max", hi)] {
-            let want = sm[key].as_f64().unwrap();
-            assert!(
-                (ours - want).abs() <= 1e-12 * want,
-                "{name} voronoi {key}: {ours} vs {want}"
-            );
-        }
         let area = m["surface_area"].as_f64().unwrap();
-        assert!((sum - area).abs() <= 1e-12 * area);
+        check_voronoi_summary(name, &s, &m["vertex_area_voronoi"], area);
     }
 }
 
 /// The same comparison on the larger meshes of `../shared` when they are there (bunny: an
-/// open scan; igea_loop1: 1 M faces).
+/// open scan with 1113 unreferenced vertices; igea_loop1: 1 M faces). Without `../shared`
+/// it says that it skipped; with it, every oracle's mesh must load and be compared.
 #[test]
 fn agrees_with_the_oracle_on_shared_meshes() {
     let (Some(results), Some(meshes)) = (
         egregium_testkit::shared_peer_results(),
         egregium_testkit::shared_meshes(),
     ) else {
-        eprintln!("../shared not present: skipped");
+        eprintln!(
+            "agrees_with_the_oracle_on_shared_meshes: SKIPPED: ../shared/peers/results or \
+             ../shared/meshes is not there"
+        );
         return;
     };
-    for entry in std::fs::read_dir(&results).unwrap() {
+    let mut checked = Vec::new();
+    let entries =
+        std::fs::read_dir(&results).unwrap_or_else(|e| panic!("{}: {e}", results.display()));
+    for entry in entries {
         let path = entry.unwrap().path();
         let fname = path.file_name().unwrap().to_string_lossy().into_owned();
         if !fname.starts_with("oracle_") {
             continue;
         }
-        let d: Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+        let text =
+            std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let d: Value = serde_json::from_str(&text).unwrap();
         let file = d["mesh"]["file"].as_str().unwrap();
-        let Ok(loaded) = egregium_io::read(meshes.join(file)) else {
-            continue;
-        };
+        let loaded = egregium_io::read(meshes.join(file)).unwrap_or_else(|e| panic!("{e}"));
         let qs = &d["quantities"];
         let watertight = qs["is_watertight"]["value"].as_bool() == Some(true);
         check_against_oracle(file, &loaded.soup, &|k| {
@@ -300,7 +337,21 @@ fn agrees_with_the_oracle_on_shared_meshes() {
             }
             qs.get(k).map(|v| v["value"].clone())
         });
+        let area = qs["surface_area"]["value"].as_f64().unwrap();
+        check_voronoi_summary(
+            file,
+            &loaded.soup,
+            &qs["vertex_area_voronoi"]["summary"],
+            area,
+        );
+        checked.push(file.to_owned());
     }
+    assert!(
+        !checked.is_empty(),
+        "no oracle_*.json in {}",
+        results.display()
+    );
+    eprintln!("compared with the oracle: {checked:?}");
 }
 
 #[test]
