@@ -41,6 +41,7 @@
 use std::collections::BTreeMap;
 
 use crate::PolygonSoup;
+use crate::sum::Sum;
 
 /// What a soup contains, computed on the soup as given (before any repair).
 ///
@@ -196,31 +197,6 @@ pub struct Diagnosis {
 /// length.
 pub fn diagnose(soup: &PolygonSoup) -> Diagnosis {
     Diagnoser::new(soup).run()
-}
-
-/// Neumaier's compensated sum.
-#[derive(Clone, Copy, Default)]
-struct Sum {
-    s: f64,
-    c: f64,
-}
-
-impl Sum {
-    #[inline]
-    fn add(&mut self, x: f64) {
-        let t = self.s + x;
-        if self.s.abs() >= x.abs() {
-            self.c += (self.s - t) + x;
-        } else {
-            self.c += (x - t) + self.s;
-        }
-        self.s = t;
-    }
-
-    #[inline]
-    fn value(self) -> f64 {
-        self.s + self.c
-    }
 }
 
 /// Union-find over `u32` ids, path halving, the smaller root wins (deterministic).

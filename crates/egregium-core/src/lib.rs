@@ -15,6 +15,7 @@ pub mod error;
 pub mod ids;
 pub mod pages;
 pub mod soup;
+pub mod sum;
 pub mod surface_mesh;
 pub mod vec3;
 

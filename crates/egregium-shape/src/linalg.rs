@@ -14,6 +14,7 @@ pub type Mat3 = [[f64; 3]; 3];
 /// The identity matrix.
 pub const IDENTITY: Mat3 = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
 
+pub(crate) use egregium_core::sum::Sum;
 pub(crate) use egregium_core::vec3::{add, cross, dot, norm, scale, sub};
 
 #[inline]
@@ -207,31 +208,6 @@ pub(crate) fn any_perpendicular(u: [f64; 3]) -> [f64; 3] {
     let mut e = [0.0; 3];
     e[k] = 1.0;
     normalized(cross(u, e))
-}
-
-/// Neumaier's compensated sum.
-#[derive(Clone, Copy, Debug, Default)]
-pub(crate) struct Sum {
-    s: f64,
-    c: f64,
-}
-
-impl Sum {
-    #[inline]
-    pub(crate) fn add(&mut self, x: f64) {
-        let t = self.s + x;
-        if self.s.abs() >= x.abs() {
-            self.c += (self.s - t) + x;
-        } else {
-            self.c += (x - t) + self.s;
-        }
-        self.s = t;
-    }
-
-    #[inline]
-    pub(crate) fn value(self) -> f64 {
-        self.s + self.c
-    }
 }
 
 /// `N` compensated sums fed with plain partial sums of blocks of [`Blocked::BLOCK`] terms:
