@@ -19,12 +19,9 @@ const SIDES: [u32; 3] = [100, 316, 1000];
 fn shuffled(side: u32) -> PolygonSoup {
     let soup = grid(side, side);
     let (mut tris, _) = soup.fan_triangles();
-    let mut s: u64 = 0x9E37_79B9_7F4A_7C15;
+    let mut rng = egregium_core::rng::SplitMix64::new(0x9E37_79B9_7F4A_7C15);
     for i in (1..tris.len()).rev() {
-        s ^= s << 13;
-        s ^= s >> 7;
-        s ^= s << 17;
-        tris.swap(i, (s % (i as u64 + 1)) as usize);
+        tris.swap(i, (rng.next_u64() % (i as u64 + 1)) as usize);
     }
     PolygonSoup::from_triangles(soup.positions, &tris)
 }

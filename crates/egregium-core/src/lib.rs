@@ -14,6 +14,7 @@ pub mod directed_edge;
 pub mod error;
 pub mod ids;
 pub mod pages;
+pub mod rng;
 pub mod soup;
 pub mod sum;
 pub mod surface_mesh;

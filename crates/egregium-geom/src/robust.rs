@@ -370,13 +370,10 @@ mod tests {
     fn dirty() -> (Vec<[f64; 3]>, Vec<[u32; 3]>) {
         let soup = egregium_testkit::grid(12, 9);
         let mut p = soup.positions.clone();
-        let mut seed = 1u64;
+        let mut rng = egregium_testkit::Rng(1);
         for q in p.iter_mut() {
             for c in q.iter_mut().take(2) {
-                seed = seed
-                    .wrapping_mul(6364136223846793005)
-                    .wrapping_add(1442695040888963407);
-                *c += 0.45 * ((seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5);
+                *c += 0.45 * (rng.uniform() - 0.5);
             }
         }
         let mut t: Vec<[u32; 3]> = soup.polygons().map(|f| [f[0], f[1], f[2]]).collect();

@@ -110,7 +110,7 @@ fn build(points: &[[f64; 3]], order: &mut [u32], axis: &mut [u8], offset: usize)
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::rng::SplitMix64;
+    use egregium_core::rng::SplitMix64;
 
     #[test]
     fn nearest_matches_brute_force() {

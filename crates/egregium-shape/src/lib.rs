@@ -32,7 +32,6 @@ pub mod linalg;
 pub mod measure;
 pub mod normalize;
 pub mod procrustes;
-mod rng;
 pub mod sample;
 pub mod sphere;
 pub mod symmetry;

@@ -264,22 +264,13 @@ impl<const N: usize> Blocked<N> {
 mod tests {
     use super::*;
 
-    /// Deterministic xorshift for test matrices.
-    struct Rng(u64);
-    impl Rng {
-        fn next(&mut self) -> f64 {
-            self.0 ^= self.0 << 13;
-            self.0 ^= self.0 >> 7;
-            self.0 ^= self.0 << 17;
-            (self.0 >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    /// A matrix of uniform entries in `[-1, 1)`.
+    fn random_mat(rng: &mut egregium_testkit::Rng) -> Mat3 {
+        let mut m = [[0.0; 3]; 3];
+        for x in m.iter_mut().flatten() {
+            *x = rng.range(-1.0, 1.0);
         }
-        fn mat(&mut self) -> Mat3 {
-            let mut m = [[0.0; 3]; 3];
-            for x in m.iter_mut().flatten() {
-                *x = self.next();
-            }
-            m
-        }
+        m
     }
 
     fn max_abs_diff(a: &Mat3, b: &Mat3) -> f64 {
@@ -302,9 +293,9 @@ mod tests {
 
     #[test]
     fn eigen_of_random_symmetric_matrices() {
-        let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
+        let mut rng = egregium_testkit::Rng(0x9E37_79B9_7F4A_7C15);
         for _ in 0..2000 {
-            let b = rng.mat();
+            let b = random_mat(&mut rng);
             let a = mat_mul(&transpose(&b), &b); // symmetric PSD, entries O(1)
             let e = symmetric_eigen(&a);
             assert!(e.values[0] >= e.values[1] && e.values[1] >= e.values[2]);
@@ -337,9 +328,9 @@ mod tests {
 
     #[test]
     fn svd_reconstructs_with_rotations() {
-        let mut rng = Rng(12345);
+        let mut rng = egregium_testkit::Rng(12345);
         for i in 0..2000 {
-            let mut a = rng.mat();
+            let mut a = random_mat(&mut rng);
             if i % 3 == 1 {
                 // rank 2: a planar configuration
                 a[2] = add(scale(a[0], 0.3), scale(a[1], -2.0));

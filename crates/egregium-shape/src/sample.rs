@@ -10,11 +10,11 @@
 //! for bit.
 
 use egregium_core::PolygonSoup;
+use egregium_core::rng::SplitMix64;
 
 use crate::error::Error;
 use crate::linalg::{cross, norm, scale, sub};
 use crate::measure::{self, for_each_triangle};
-use crate::rng::SplitMix64;
 
 /// Points on a surface, each standing for the area `area / len`.
 #[derive(Clone, Debug, PartialEq)]

@@ -1,7 +1,8 @@
 //! The minimal enclosing sphere of a point set (Welzl 1991), deterministic.
 
+use egregium_core::rng::SplitMix64;
+
 use crate::linalg::{add, cross, dot, norm, scale, sub};
-use crate::rng::SplitMix64;
 
 /// A sphere: centre and radius.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -215,13 +216,8 @@ mod tests {
         check_encloses(&p, &s);
         // random clouds: enclosing, and minimal (no smaller sphere about a nearby centre;
         // the support points lie on it)
-        let mut state = 7u64;
-        let mut rnd = || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = egregium_testkit::Rng(7);
+        let mut rnd = || rng.uniform();
         for n in [2usize, 3, 4, 5, 10, 1000] {
             let p: Vec<[f64; 3]> = (0..n).map(|_| [rnd(), rnd(), rnd() * 0.3]).collect();
             let s = min_enclosing_sphere(&p).unwrap();

@@ -5,6 +5,7 @@
 use std::path::PathBuf;
 
 use egregium_core::PolygonSoup;
+use egregium_core::rng::SplitMix64;
 
 /// The repository root (two levels above this crate).
 pub fn repo_root() -> PathBuf {
@@ -289,6 +290,62 @@ pub fn icosphere(level: u32, r: f64) -> PolygonSoup {
         *q = [q[0] * r, q[1] * r, q[2] * r];
     }
     PolygonSoup::from_triangles(p, &f)
+}
+
+/// The tests' random numbers: the workspace's one generator,
+/// [`SplitMix64`], with the draws tests need. Fixed seeds:
+/// a test sees the same numbers on every run and platform.
+/// `Rng(seed)` is the generator seeded with `seed`; the field is the generator's state.
+#[derive(Clone, Debug)]
+pub struct Rng(pub u64);
+
+impl Rng {
+    /// Runs `f` on the generator of the current state and keeps the state it leaves.
+    fn draw<T>(&mut self, f: impl FnOnce(&mut SplitMix64) -> T) -> T {
+        let mut g = SplitMix64(self.0);
+        let x = f(&mut g);
+        self.0 = g.0;
+        x
+    }
+
+    /// The next 64 random bits.
+    pub fn next_u64(&mut self) -> u64 {
+        self.draw(SplitMix64::next_u64)
+    }
+
+    /// Uniform in `[0, 1)`.
+    pub fn uniform(&mut self) -> f64 {
+        self.draw(SplitMix64::uniform)
+    }
+
+    /// Uniform in `[lo, hi)`.
+    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.uniform()
+    }
+
+    /// Standard normal (Box–Muller).
+    pub fn normal(&mut self) -> f64 {
+        let u = 1.0 - self.uniform();
+        let v = self.uniform();
+        (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
+    }
+
+    /// An index in `0..n`; `n` must not be 0.
+    pub fn below(&mut self, n: usize) -> usize {
+        ((self.uniform() * n as f64) as usize).min(n - 1)
+    }
+
+    /// A uniformly random rotation (from a random unit quaternion), row-major.
+    pub fn rotation(&mut self) -> [[f64; 3]; 3] {
+        let q = loop {
+            let q = [self.normal(), self.normal(), self.normal(), self.normal()];
+            let n = q.iter().map(|x| x * x).sum::<f64>().sqrt();
+            if n > 1e-3 {
+                break q;
+            }
+        };
+        rotation_from_quaternion(q)
+    }
 }
 
 /// The rotation matrix (row-major, acting on column vectors) of the quaternion

@@ -1172,16 +1172,9 @@ fn time_builds(name: &str, s: &PolygonSoup) {
 }
 
 fn shuffle_faces(s: &PolygonSoup) -> PolygonSoup {
-    // A fixed pseudo-random permutation (xorshift keys).
-    let mut x = 0x9e37_79b9_7f4a_7c15_u64;
-    let mut keys: Vec<(u64, usize)> = (0..s.n_faces())
-        .map(|f| {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            (x, f)
-        })
-        .collect();
+    // A fixed pseudo-random permutation (random sort keys).
+    let mut rng = crate::rng::SplitMix64::new(0x9e37_79b9_7f4a_7c15);
+    let mut keys: Vec<(u64, usize)> = (0..s.n_faces()).map(|f| (rng.next_u64(), f)).collect();
     keys.sort_unstable();
     let polys: Vec<&[u32]> = keys.iter().map(|&(_, f)| s.polygon(f)).collect();
     PolygonSoup::from_polygons(s.positions.clone(), &polys)

@@ -11,6 +11,8 @@
 //! restart), with the unexpanded block appended; their couplings are recomputed by the next
 //! expansions.
 
+use egregium_core::rng::SplitMix64;
+
 use super::jacobi::symmetric_eigen;
 use crate::Error;
 use crate::factor::Cholesky;
@@ -29,20 +31,6 @@ pub(crate) struct Plan {
     pub tolerance: f64,
     pub max_restarts: usize,
     pub seed: u64,
-}
-
-/// splitmix64: a deterministic start and injection vector generator.
-struct Rng(u64);
-
-impl Rng {
-    fn next_f64(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-    }
 }
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {
@@ -68,7 +56,8 @@ struct Krylov<'a> {
     /// Projected matrix, row-major `cap × cap`.
     t: Vec<f64>,
     cap: usize,
-    rng: Rng,
+    /// The start and injection vectors' generator.
+    rng: SplitMix64,
 }
 
 impl Krylov<'_> {
@@ -103,7 +92,7 @@ impl Krylov<'_> {
     /// A fresh random vector orthogonal to the basis; false when the basis spans the space.
     fn inject(&mut self) -> bool {
         let n = self.m.n();
-        let mut r: Vec<f64> = (0..n).map(|_| self.rng.next_f64()).collect();
+        let mut r: Vec<f64> = (0..n).map(|_| self.rng.uniform() - 0.5).collect();
         let before = dot(&self.m.matvec(&r), &r).sqrt();
         let (_, mr, norm) = self.orthogonalize(&mut r);
         // Less than 1e-8 of the vector left: it lay in the span (to rounding).
@@ -169,7 +158,7 @@ pub(crate) fn largest(
         mv: Vec::with_capacity(cap),
         t: vec![0.0; cap * cap],
         cap,
-        rng: Rng(plan.seed),
+        rng: SplitMix64::new(plan.seed),
     };
     for _ in 0..b {
         if !kr.inject() {

@@ -70,7 +70,9 @@ fn divergence_of_the_gradient_is_minus_the_laplacian() {
     let mut rng = Rng(7);
     for (name, m) in meshes() {
         let g = m.geometry().unwrap();
-        let u: Vec<f64> = (0..m.positions.len()).map(|_| rng.next_f64()).collect();
+        let u: Vec<f64> = (0..m.positions.len())
+            .map(|_| rng.range(-1.0, 1.0))
+            .collect();
         let div = divergence(&g, &face_gradients(&g, &u).unwrap()).unwrap();
         let l = g.cotan_laplacian();
         let lu = l.matvec(&u);
@@ -93,7 +95,13 @@ fn divergence_of_the_gradient_is_minus_the_laplacian() {
         }
         eprintln!("{name}: worst |div ∇u + Lu| = {worst:.1e} of the row's Σ|L_ij|");
         let x: Vec<[f64; 3]> = (0..g.triangles().len())
-            .map(|_| [rng.next_f64(), rng.next_f64(), rng.next_f64()])
+            .map(|_| {
+                [
+                    rng.range(-1.0, 1.0),
+                    rng.range(-1.0, 1.0),
+                    rng.range(-1.0, 1.0),
+                ]
+            })
             .collect();
         let d = divergence(&g, &x).unwrap();
         let total: f64 = d.iter().sum();

@@ -66,8 +66,8 @@ fn harmonic_reproduces_linear_functions_on_planar_meshes() {
         .collect();
     for (v, p) in soup.positions.iter_mut().enumerate() {
         if !boundary[v] {
-            p[0] += 0.4 * rng.next_f64();
-            p[1] += 0.4 * rng.next_f64();
+            p[0] += 0.4 * rng.range(-1.0, 1.0);
+            p[1] += 0.4 * rng.range(-1.0, 1.0);
         }
     }
     let tm = TriangleMesh::from_soup(&soup).unwrap();
@@ -125,7 +125,7 @@ fn harmonic_minimizes_the_dirichlet_energy() {
             let mut w = u.clone();
             for (v, x) in w.iter_mut().enumerate() {
                 if !fixed.contains(&v) {
-                    *x += 1e-3 * rng.next_f64();
+                    *x += 1e-3 * rng.range(-1.0, 1.0);
                 }
             }
             assert!(energy(&w, k) > e0, "k={k}");
@@ -257,7 +257,7 @@ proptest::proptest! {
             let mut fixed: Vec<VertexId> = picks.iter().map(|&p| VertexId((p % n) as u32)).collect();
             fixed.sort();
             fixed.dedup();
-            let values: Vec<f64> = fixed.iter().map(|_| rng.next_f64()).collect();
+            let values: Vec<f64> = fixed.iter().map(|_| rng.range(-1.0, 1.0)).collect();
             let result = harmonic(&g, &fixed, &values, k);
             if let Ok(u) = &result {
                 proptest::prop_assert_eq!(u.len(), n);

@@ -109,7 +109,7 @@ fn psd_on_delaunay_meshes() {
         assert!(g.edge_cotan_weights().iter().all(|&w| w >= -1e-15));
         let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
         for _ in 0..20 {
-            let x: Vec<f64> = (0..l.n()).map(|_| rng.next_f64()).collect();
+            let x: Vec<f64> = (0..l.n()).map(|_| rng.range(-1.0, 1.0)).collect();
             let q = l.quadratic_form(&x);
             assert!(q >= -1e-12 * l.abs_sum(), "xᵀLx = {q}");
             assert!(q > 0.0, "a non-constant x has positive energy");
@@ -291,7 +291,7 @@ proptest::proptest! {
         let mut rng = Rng(seed);
         for p in s.positions.iter_mut() {
             for c in p.iter_mut() {
-                *c += amp * rng.next_f64();
+                *c += amp * rng.range(-1.0, 1.0);
             }
         }
         let m = TriangleMesh::from_soup(&s).unwrap();
@@ -374,7 +374,7 @@ fn full_mass_matrix_identities_and_libigl() {
                             -1.0
                         }
                     }
-                    _ => rng.next_f64(),
+                    _ => rng.range(-1.0, 1.0),
                 })
                 .collect();
             let bound: f64 = u.iter().zip(bary).map(|(x, a)| 0.25 * a * x * x).sum();

@@ -47,19 +47,7 @@ pub fn reference_rows(name: &str) -> Vec<Vec<f64>> {
         .collect()
 }
 
-/// A small deterministic generator (xorshift64*) for random vectors.
-pub struct Rng(pub u64);
-
-impl Rng {
-    /// A uniform float in [-1, 1).
-    pub fn next_f64(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        let x = self.0.wrapping_mul(0x2545_F491_4F6C_DD1D);
-        (x >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-    }
-}
+pub use egregium_testkit::Rng;
 
 /// Bounding-box diagonal of the positions.
 pub fn bbox_diagonal(p: &[[f64; 3]]) -> f64 {

@@ -69,9 +69,9 @@ fn spheres_are_exact_at_every_resolution() {
     let mut rng = crate::Rng(7);
     for p in s.positions.iter_mut() {
         let q = [
-            p[0] + 0.05 * rng.next_f64(),
-            p[1] + 0.05 * rng.next_f64(),
-            p[2] + 0.05 * rng.next_f64(),
+            p[0] + 0.05 * rng.range(-1.0, 1.0),
+            p[1] + 0.05 * rng.range(-1.0, 1.0),
+            p[2] + 0.05 * rng.range(-1.0, 1.0),
         ];
         let l = dot(q, q).sqrt();
         *p = [2.0 * q[0] / l, 2.0 * q[1] / l, 2.0 * q[2] / l];

@@ -34,7 +34,7 @@ fn check_identities(name: &str, soup: &PolygonSoup, r: &RobustLaplacian) {
     }
     let mut rng = Rng(7);
     for _ in 0..5 {
-        let x: Vec<f64> = (0..n).map(|_| rng.next_f64()).collect();
+        let x: Vec<f64> = (0..n).map(|_| rng.range(-1.0, 1.0)).collect();
         assert!(l.quadratic_form(&x) >= -1e-12 * scale * n as f64, "{name}");
     }
     let used: Vec<bool> = {

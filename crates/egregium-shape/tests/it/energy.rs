@@ -205,6 +205,31 @@ fn stretched_plane(a: f64, b: f64) -> (PolygonSoup, PolygonSoup) {
     (with_positions(&flat, place), deformed)
 }
 
+/// For each face, the relative rounding its metric `G` may carry: every coordinate of the
+/// two meshes is rounded to `ε·P` (`P` their largest coordinate), so an edge vector to
+/// `ε·P/e_min` of its length, and the reference frame's inverse amplifies that by the face's
+/// conditioning `e_max² / 2A` (`e_min`, `e_max`, `A` its shortest and longest edge and area).
+fn conditioning_rounding(r: &PolygonSoup, d: &PolygonSoup) -> Vec<f64> {
+    let all = r.positions.iter().chain(&d.positions).flatten();
+    let pmax = all.fold(0.0f64, |m, c| m.max(c.abs()));
+    r.polygons()
+        .map(|f| {
+            let p = |k: usize| r.positions[f[k] as usize];
+            let e = [0, 1, 2].map(|k| crate::dist(p(k), p((k + 1) % 3)));
+            let (emin, emax) = (e[0].min(e[1]).min(e[2]), e[0].max(e[1]).max(e[2]));
+            let u = [0, 1, 2].map(|k| p(1)[k] - p(0)[k]);
+            let v = [0, 1, 2].map(|k| p(2)[k] - p(0)[k]);
+            let c = [
+                u[1] * v[2] - u[2] * v[1],
+                u[2] * v[0] - u[0] * v[2],
+                u[0] * v[1] - u[1] * v[0],
+            ];
+            let twice_area = crate::dist(c, [0.0; 3]);
+            f64::EPSILON * pmax / emin * emax * emax / twice_area
+        })
+        .collect()
+}
+
 /// `μ/2 (tr G − 2 − ln det G) + λ/4 (det G − 1 − ln det G)` for `G = diag(a², b²)`.
 fn membrane(a: f64, b: f64, o: &EnergyOptions) -> f64 {
     let (t, d) = (a * a + b * b, (a * b).powi(2));
@@ -223,12 +248,19 @@ fn uniform_stretch_has_the_analytic_strain_and_no_bending() {
     let area = e.totals.reference_area;
     // s = 1.3: every quantity compared is O(1) (the smallest, ln s² ≈ 0.52; area ≈ 2.8),
     // so no floor.
-    for f in &e.faces {
+    for (f, bound) in e.faces.iter().zip(conditioning_rounding(&r, &d)) {
         assert_close!(f.trace_g, 2.0 * s * s, rel = 1e-13, abs = 0.0);
         assert_close!(f.det_g, s.powi(4), rel = 1e-13, abs = 0.0);
         assert_close!(f.log_area_ratio, (s * s).ln(), rel = 1e-13, abs = 0.0);
-        // The eigenvalue spread is computed without cancellation: rounding level.
-        assert!(f.shape_strain < 1e-14, "shape strain {}", f.shape_strain);
+        // The eigenvalue spread is computed without cancellation: the rounding of the
+        // edges, amplified by the face's shape (measured ≤ 0.6 of the bound, over two
+        // generators' jitter; a fixed 1e-14 held for one draw only, the worst face of
+        // another is at 6e-14).
+        assert!(
+            f.shape_strain <= 2.0 * bound,
+            "shape strain {} against {bound:e}",
+            f.shape_strain
+        );
     }
     let t = &e.totals;
     assert_close!(

@@ -11,47 +11,7 @@ mod symmetry;
 
 use egregium_core::PolygonSoup;
 
-/// A deterministic xorshift64* generator (no dependency, fixed seeds).
-pub struct Rng(pub u64);
-
-impl Rng {
-    /// Uniform in [0, 1).
-    pub fn uniform(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        (self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    /// Uniform in [lo, hi).
-    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.uniform()
-    }
-
-    /// Standard normal (Box–Muller).
-    pub fn normal(&mut self) -> f64 {
-        let u = 1.0 - self.uniform();
-        let v = self.uniform();
-        (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
-    }
-
-    /// An index in `0..n`.
-    pub fn below(&mut self, n: usize) -> usize {
-        ((self.uniform() * n as f64) as usize).min(n - 1)
-    }
-
-    /// A uniformly random rotation (from a random unit quaternion), row-major.
-    pub fn rotation(&mut self) -> [[f64; 3]; 3] {
-        let q = loop {
-            let q = [self.normal(), self.normal(), self.normal(), self.normal()];
-            let n = q.iter().map(|x| x * x).sum::<f64>().sqrt();
-            if n > 1e-3 {
-                break q.map(|x| x / n);
-            }
-        };
-        egregium_testkit::rotation_from_quaternion(q)
-    }
-}
+pub use egregium_testkit::Rng;
 
 /// `r · p`.
 pub fn rotate(r: &[[f64; 3]; 3], p: [f64; 3]) -> [f64; 3] {

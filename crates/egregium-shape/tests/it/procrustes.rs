@@ -87,7 +87,20 @@ fn identical_shapes_are_at_distance_zero() {
     let s = load("spot.obj");
     let y = similar(&s.positions, &rng.rotation(), 1e-3, [0.1, 0.2, 0.3]);
     let d = full_procrustes(&s.positions, &y, Reflection::Forbid).unwrap();
-    assert!(d.kendall_distance < 1e-13, "{}", d.kendall_distance);
+    // The copy's coordinates (~0.3, the translation) are rounded to ε·max|y| each, which is
+    // √(3n)·ε·max|y| / ‖y − ȳ‖ of its centred size (1e-3 of spot's): ~1.6e-13; twice that
+    // for the centring's own rounding. Over 78 random rotations the distance reaches 1.0 of
+    // the one bound (a fixed 1e-13 held for some rotations only).
+    let n = y.len() as f64;
+    let mean = [0, 1, 2].map(|k| y.iter().map(|p| p[k]).sum::<f64>() / n);
+    let size = y.iter().map(|p| dist(*p, mean).powi(2)).sum::<f64>().sqrt();
+    let ymax = y.iter().flatten().fold(0.0f64, |m, c| m.max(c.abs()));
+    let rounding = f64::EPSILON * ymax * (3.0 * n).sqrt() / size;
+    assert!(
+        d.kendall_distance <= 2.0 * rounding,
+        "{} against {rounding:e}",
+        d.kendall_distance
+    );
     let p = procrustes(
         &s.positions,
         &y,
