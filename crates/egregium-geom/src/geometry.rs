@@ -14,8 +14,8 @@ use crate::sparse::SparseMatrix;
 /// A face is treated as degenerate when `|e1 × e2| ≤ DEGENERATE_REL · |e1| |e2|` for two of
 /// its edges: the sine of its angle is within a few rounding errors of zero, so its normal
 /// direction and its cotangents are rounding noise. Relative, so it does not change under
-/// uniform scaling.
-pub(crate) const DEGENERATE_REL: f64 = 8.0 * f64::EPSILON;
+/// uniform scaling. Public for the users of [`laplacian::mixed_voronoi_corners`].
+pub const DEGENERATE_REL: f64 = 8.0 * f64::EPSILON;
 
 pub(crate) use egregium_core::vec3::{cross, dot, norm, sub};
 

@@ -51,8 +51,10 @@ pub fn vertex_areas(geom: &Geometry<'_>, kind: MassKind) -> Vec<f64> {
 
 /// The mixed Voronoi area of each corner of one face of area `af` with corner cotangents
 /// `c` (they sum to `af`); a degenerate face gives thirds (its cotangents are meaningless).
-/// Shared by [`vertex_areas`] and the per-corner weights of the principal curvatures.
-pub(crate) fn mixed_voronoi_corners(af: f64, c: [f64; 3], degenerate: bool) -> [f64; 3] {
+/// Shared by [`vertex_areas`], the per-corner weights of the principal curvatures and
+/// egregium-shape's Voronoi areas of a soup (with `c` and `degenerate` from the rule of
+/// [`Geometry`] and [`DEGENERATE_REL`](crate::geometry::DEGENERATE_REL)).
+pub fn mixed_voronoi_corners(af: f64, c: [f64; 3], degenerate: bool) -> [f64; 3] {
     if degenerate {
         return [af / 3.0; 3];
     }

@@ -21,6 +21,8 @@
 //!   cancellation.
 
 use egregium_core::PolygonSoup;
+use egregium_geom::geometry::DEGENERATE_REL;
+use egregium_geom::laplacian::mixed_voronoi_corners;
 
 use crate::error::Error;
 use crate::linalg::{Blocked, Mat3, Sum, cross, dot, norm, sub};
@@ -76,12 +78,17 @@ pub fn covariance(soup: &PolygonSoup, moments: Moments) -> Result<([f64; 3], Mat
 /// The mixed Voronoi area of every vertex (0 for unreferenced ones), libigl's
 /// `massmatrix(VORONOI)` diagonal on the fan triangles (Meyer et al. 2003): in a
 /// non-obtuse triangle each corner gets its Voronoi cell, in an obtuse one the obtuse
-/// corner gets `A/2` and the others `A/4`. They sum to the surface area.
+/// corner gets `A/2` and the others `A/4`; a degenerate triangle (sine within 8ε of zero)
+/// gives a third of its area to each corner. They sum to the surface area. Each triangle is
+/// split by egregium-geom's [`mixed_voronoi_corners`], so these are the values of its
+/// mixed Voronoi mass, bit for bit on a mesh without split vertices.
 ///
 /// # Errors
-/// [`Error::InvalidSoup`] for malformed offsets or indices.
+/// [`Error::InvalidSoup`] for malformed offsets or indices, [`Error::NonFinite`] for a
+/// referenced vertex with a NaN or infinite coordinate.
 pub fn vertex_voronoi_areas(soup: &PolygonSoup) -> Result<Vec<f64>, Error> {
     check_soup(soup)?;
+    find_non_finite(soup, None)?;
     Ok(voronoi_areas(soup))
 }
 
@@ -394,17 +401,21 @@ pub(crate) fn vertex_mean(soup: &PolygonSoup, mask: &[bool]) -> Result<([f64; 3]
     Ok(([s[0] / k, s[1] / k, s[2] / k], n))
 }
 
-/// Mixed Voronoi vertex areas (Meyer, Desbrun, Schröder & Barr 2003), libigl's
-/// `massmatrix(VORONOI)` on the fan triangles: in a non-obtuse triangle each corner gets its
-/// Voronoi cell, `(|ab|² cot C + |ac|² cot B)/8` at `a`; in an obtuse one the obtuse corner
-/// gets `A/2` and the others `A/4`. Triangles of zero area contribute nothing.
+/// Mixed Voronoi vertex areas (Meyer, Desbrun, Schröder & Barr 2003) of the soup's
+/// vertices, summed over the fan triangles: each triangle is split by egregium-geom's
+/// [`mixed_voronoi_corners`] (in a non-obtuse triangle each corner gets its Voronoi cell, in
+/// an obtuse one the obtuse corner gets `A/2` and the others `A/4`), with geom's rule for
+/// degenerate triangles: one whose sine is within [`DEGENERATE_REL`] of zero
+/// (`|e₁ × e₂| ≤ 8ε |e₁||e₂|`) has cotangents that are rounding noise, so it gives a third of
+/// its (tiny) area to each corner. On a mesh without split vertices these are the values of
+/// `vertex_areas(MassKind::MixedVoronoi)` bit for bit (a test checks it), and libigl's
+/// `massmatrix(VORONOI)` to rounding wherever no triangle is degenerate.
 ///
-/// Why not egregium-geom's `vertex_areas(MassKind::MixedVoronoi)`: that one needs a
-/// `Geometry` over a half-edge `SurfaceMesh`, whose build appends split copies of
-/// non-manifold vertices (their areas would have to be folded back onto the soup's
-/// vertices, which this crate's results index) and costs a half-edge build, for ~40 lines.
-/// The values are those of libigl, which the tests check against the peers' totals and
-/// extremes.
+/// Why not geom's `vertex_areas` itself: it needs a `Geometry` over a half-edge
+/// `SurfaceMesh`, whose build appends split copies of non-manifold vertices (their areas
+/// would have to be folded back onto the soup's vertices, which this crate's results index)
+/// and costs a half-edge build. So the triangle's area, cotangents and degeneracy are
+/// computed here with the expressions of `Geometry`'s face pass.
 pub(crate) fn voronoi_areas(soup: &PolygonSoup) -> Vec<f64> {
     let mut w = vec![0.0; soup.positions.len()];
     let (pos, idx) = (&soup.positions, &soup.indices);
@@ -417,34 +428,17 @@ pub(crate) fn voronoi_areas(soup: &PolygonSoup) -> Vec<f64> {
         for k in s + 1..e - 1 {
             let (i1, i2) = (idx[k] as usize, idx[k + 1] as usize);
             let (a, b, c) = (pos[i0], pos[i1], pos[i2]);
-            let area = 0.5 * norm(cross(sub(b, a), sub(c, a)));
-            if area.is_nan() || area <= 0.0 {
-                continue;
-            }
-            // squared lengths of the sides opposite a, b, c
-            let (la, lb, lc) = (
-                dot(sub(b, c), sub(b, c)),
-                dot(sub(c, a), sub(c, a)),
-                dot(sub(a, b), sub(a, b)),
-            );
-            let q = if la > lb + lc {
-                [0.5 * area, 0.25 * area, 0.25 * area]
-            } else if lb > lc + la {
-                [0.25 * area, 0.5 * area, 0.25 * area]
-            } else if lc > la + lb {
-                [0.25 * area, 0.25 * area, 0.5 * area]
+            let (ab, bc, ca) = (sub(b, a), sub(c, b), sub(a, c));
+            let dn = norm(cross(ab, sub(c, a)));
+            let degenerate =
+                dn <= DEGENERATE_REL * (dot(ab, ab).sqrt() * dot(ca, ca).sqrt()) || dn == 0.0;
+            let cot = if degenerate {
+                [0.0; 3]
             } else {
-                // cot of the angle at a: (b−a)·(c−a) / (2A)
-                let inv = 1.0 / (2.0 * area);
-                let cot_a = dot(sub(b, a), sub(c, a)) * inv;
-                let cot_b = dot(sub(c, b), sub(a, b)) * inv;
-                let cot_c = dot(sub(a, c), sub(b, c)) * inv;
-                [
-                    (lc * cot_c + lb * cot_b) / 8.0,
-                    (la * cot_a + lc * cot_c) / 8.0,
-                    (lb * cot_b + la * cot_a) / 8.0,
-                ]
+                let inv = 1.0 / dn;
+                [-dot(ab, ca) * inv, -dot(bc, ab) * inv, -dot(ca, bc) * inv]
             };
+            let q = mixed_voronoi_corners(0.5 * dn, cot, degenerate);
             w[i0] += q[0];
             w[i1] += q[1];
             w[i2] += q[2];

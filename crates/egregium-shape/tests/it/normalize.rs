@@ -2,6 +2,7 @@
 //! the peers' PCA, centroids and Voronoi areas, reported ambiguities, error cases.
 
 use egregium_core::PolygonSoup;
+use egregium_geom::{MassKind, TriangleMesh};
 use egregium_shape::{
     Ambiguity, Center, Error, Moments, NormalizeOptions, Rotate, Scale, SignRule, centroid,
     covariance, enclosed_volume, linalg, normalize, vertex_voronoi_areas,
@@ -641,4 +642,52 @@ mod props {
             }
         }
     }
+}
+
+#[test]
+fn voronoi_areas_are_geoms_mixed_voronoi_mass() {
+    // One definition: on meshes without split vertices the soup's Voronoi areas are
+    // egregium-geom's lumped mass bit for bit (the same triangles in the same order, the
+    // same per-triangle split and degeneracy rule).
+    for name in [
+        "spot.obj",
+        "spot_quad.obj",
+        "fertility.off",
+        "torus_binary.stl",
+    ] {
+        let s = load(name);
+        let tm = TriangleMesh::from_soup(&s).unwrap();
+        assert_eq!(
+            tm.mesh.n_vertices(),
+            s.positions.len(),
+            "{name}: no split vertex"
+        );
+        let g = tm.geometry().unwrap();
+        let ours = vertex_voronoi_areas(&s).unwrap();
+        assert!(ours == g.vertex_areas(MassKind::MixedVoronoi), "{name}");
+    }
+}
+
+#[test]
+fn a_degenerate_triangle_gives_thirds() {
+    // A needle whose sine (2e-17) is below geom's 8ε: its cotangents are rounding noise, so
+    // it gives a third of its area to each corner, not A/2 to the nearly flat corner (the
+    // rule of the obtuse triangles, which shape used to apply here).
+    let s = PolygonSoup::from_triangles(
+        vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.5, 1e-17, 0.0]],
+        &[[0, 1, 2]],
+    );
+    let w = vertex_voronoi_areas(&s).unwrap();
+    let area = 0.5e-17;
+    for x in w {
+        // areas of 5e-18: compared relative to themselves, no floor
+        egregium_testkit::assert_close!(x, area / 3.0, rel = 1e-15, abs = 0.0);
+    }
+    // a non-finite corner is an error, not NaN (or silently zero) areas
+    let mut bad = s.clone();
+    bad.positions[2][1] = f64::NAN;
+    assert_eq!(
+        vertex_voronoi_areas(&bad),
+        Err(Error::NonFinite { vertex: 2 })
+    );
 }
