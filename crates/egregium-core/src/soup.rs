@@ -148,13 +148,24 @@ impl PolygonSoup {
             }
         }
         let n = self.positions.len();
-        for (f, p) in self.polygons().enumerate() {
-            if let Some(&v) = p.iter().find(|&&v| v as usize >= n) {
-                return Err(Error::IndexOutOfRange {
-                    face: f,
-                    vertex: v,
-                    n_vertices: n,
-                });
+        // max() vectorises where a per-face search does not, so the faces are searched only
+        // to name the first bad one (2 M triangles on the dev VM: the whole validation ~3 ms,
+        // the per-face search alone 5–12 ms)
+        if self
+            .indices
+            .iter()
+            .copied()
+            .max()
+            .is_some_and(|m| m as usize >= n)
+        {
+            for (f, p) in self.polygons().enumerate() {
+                if let Some(&v) = p.iter().find(|&&v| v as usize >= n) {
+                    return Err(Error::IndexOutOfRange {
+                        face: f,
+                        vertex: v,
+                        n_vertices: n,
+                    });
+                }
             }
         }
         self.attributes

@@ -92,29 +92,10 @@ pub fn vertex_voronoi_areas(soup: &PolygonSoup) -> Result<Vec<f64>, Error> {
     Ok(voronoi_areas(soup))
 }
 
-/// Checks the soup's offsets and indices (the rest of the work indexes without failing).
+/// Checks the soup's structure ([`PolygonSoup::validate`]): the rest of the work indexes
+/// without failing.
 pub(crate) fn check_soup(soup: &PolygonSoup) -> Result<(), Error> {
-    let n = soup.positions.len();
-    let offsets_ok = soup.offsets.first() == Some(&0)
-        && soup.offsets.last().map(|&o| o as usize) == Some(soup.indices.len())
-        && soup.offsets.windows(2).all(|w| w[0] <= w[1]);
-    // max() vectorises where a short-circuiting all() does not
-    let indices_ok = soup
-        .indices
-        .iter()
-        .copied()
-        .max()
-        .is_none_or(|m| (m as usize) < n);
-    if offsets_ok && indices_ok {
-        return Ok(());
-    }
-    match soup.validate() {
-        Err(e) => Err(Error::InvalidSoup(e)),
-        // unreachable in practice: validate checks a superset of the above
-        Ok(()) => Err(Error::InvalidSoup(egregium_core::Error::BadOffsets {
-            face: 0,
-        })),
-    }
+    soup.validate().map_err(Error::InvalidSoup)
 }
 
 /// Calls `f(a, b, c)` for every fan triangle of every face with three corners or more.
