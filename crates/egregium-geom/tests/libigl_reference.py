@@ -11,11 +11,12 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.a
 sys.path.insert(0, os.path.join(os.path.dirname(ROOT), "shared", "peers"))
 import igl  # noqa: E402,F401  (re-exported for the scripts)
 import peerlib  # noqa: E402
+from test_meshes import mesh_path  # noqa: E402
 
 
 def load(mesh):
-    """V, F of tests/data/MESH with the peers' loading convention (vertices in file order)."""
-    V, F, _ = peerlib.load_mesh(os.path.join(ROOT, "tests", "data", mesh))
+    """V, F of the test mesh MESH with the peers' loading convention (vertices in file order)."""
+    V, F, _ = peerlib.load_mesh(mesh_path(mesh))
     return V, F
 
 

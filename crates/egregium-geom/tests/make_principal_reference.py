@@ -15,9 +15,11 @@ import tempfile
 
 import numpy as np
 
+from test_meshes import mesh_path
+
 root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 mesh = sys.argv[1]
-path = os.path.join(root, "tests", "data", mesh)
+path = mesh_path(mesh)
 oracle = os.path.join(os.path.dirname(root), "shared", "peers", "oracle.py")
 names = ["principal_curvature_max", "principal_curvature_min", "principal_direction_max"]
 with tempfile.TemporaryDirectory() as d:

@@ -16,9 +16,11 @@ import tempfile
 
 import numpy as np
 
+from test_meshes import mesh_path
+
 root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 mesh = sys.argv[1]
-path = os.path.join(root, "tests", "data", mesh)
+path = mesh_path(mesh)
 oracle = os.path.join(os.path.dirname(root), "shared", "peers", "oracle.py")
 with tempfile.TemporaryDirectory() as d:
     subprocess.run([sys.executable, oracle, path, "--dump", d, "--eigs", "0", "--no-principal",

@@ -113,6 +113,11 @@ fn good_meshes_allocate_a_small_multiple_of_the_file_size() {
             .and_then(|e| e.to_str())
             .and_then(Format::from_extension)
     };
-    let n = check_dir(&dir, by_extension);
-    assert!(n > 0, "no meshes in {}", dir.display());
+    let mut n = check_dir(&dir, by_extension);
+    // spot.obj lives in the CLI crate (egregium_testkit::spot), the only mesh there
+    let spot = egregium_testkit::spot();
+    n += check_dir(spot.parent().unwrap(), |p| {
+        (p == spot).then(|| by_extension(p)).flatten()
+    });
+    assert!(n > 1, "no meshes in {}", dir.display());
 }

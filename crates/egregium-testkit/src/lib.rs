@@ -16,9 +16,41 @@ pub fn repo_root() -> PathBuf {
         .to_path_buf()
 }
 
-/// A file of the repository's `tests/data`.
+/// The one copy of `spot.obj` (Keenan Crane's cow, public domain): the CLI embeds it as its
+/// default mesh, and a published crate can embed only its own files, so it lives in the CLI
+/// crate rather than in `tests/data`.
+pub fn spot() -> PathBuf {
+    repo_root().join("crates/egregium-cli/src/spot.obj")
+}
+
+/// A file of the repository's `tests/data`; `data("spot.obj")` is [`spot`].
 pub fn data(name: &str) -> PathBuf {
+    if name == "spot.obj" {
+        return spot();
+    }
     repo_root().join("tests").join("data").join(name)
+}
+
+/// The test meshes of the repository: every OBJ, PLY, STL and OFF file of `tests/data` (not
+/// its subfolders) and [`spot`], sorted by file name.
+///
+/// # Panics
+/// If `tests/data` cannot be read.
+pub fn data_meshes() -> Vec<PathBuf> {
+    let dir = data("");
+    let mut out: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+        .map(|e| e.expect("read tests/data").path())
+        .filter(|p| {
+            p.is_file()
+                && p.extension().and_then(|e| e.to_str()).is_some_and(|e| {
+                    ["obj", "ply", "stl", "off"].contains(&e.to_ascii_lowercase().as_str())
+                })
+        })
+        .chain([spot()])
+        .collect();
+    out.sort_by(|a, b| a.file_name().cmp(&b.file_name()));
+    out
 }
 
 /// The shared mesh folder `../shared/meshes` beside the repository, if it exists.

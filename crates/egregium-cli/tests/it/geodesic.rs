@@ -51,7 +51,7 @@ fn graph_distances_with_inf_and_nan() {
 #[test]
 fn heat_distances_of_spot_to_file_and_json() {
     let t = TempDir::new("geodesic-heat");
-    let spot = test_data().join("spot.obj");
+    let spot = egregium_testkit::spot();
     let r = egregium(
         t.dir(),
         [
@@ -87,7 +87,7 @@ fn heat_distances_of_spot_to_file_and_json() {
 #[test]
 fn heat_laplacian_choice() {
     let t = TempDir::new("geodesic-laplacian");
-    let spot = test_data().join("spot.obj");
+    let spot = egregium_testkit::spot();
     let run = |extra: &[&str]| {
         let mut a: Vec<&std::ffi::OsStr> = vec![
             "geodesic".as_ref(),

@@ -59,7 +59,7 @@ fn curvature_json_summary_and_output_file() {
 #[test]
 fn curvature_of_spot_in_loading_order() {
     let t = TempDir::new("curvature-spot");
-    let spot = test_data().join("spot.obj");
+    let spot = egregium_testkit::spot();
     egregium(
         t.dir(),
         [
@@ -128,7 +128,7 @@ fn curvature_ply_output_carries_the_columns() {
 #[test]
 fn curvature_json_has_principal_statistics_and_classes() {
     let t = TempDir::new("curvature-classes");
-    let spot = test_data().join("spot.obj");
+    let spot = egregium_testkit::spot();
     let r = egregium(
         t.dir(),
         ["curvature".as_ref(), spot.as_os_str(), "--json".as_ref()],

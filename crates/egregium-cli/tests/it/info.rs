@@ -67,17 +67,7 @@ fn json_counts_boundaries_and_unreferenced_vertices() {
 fn json_has_every_key_on_the_test_meshes() {
     let dir = test_data();
     let mut n = 0;
-    let mut entries: Vec<_> = std::fs::read_dir(&dir)
-        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
-        .map(|e| e.expect("read tests/data").path())
-        .filter(|p| {
-            p.extension().and_then(|e| e.to_str()).is_some_and(|e| {
-                ["obj", "ply", "stl", "off"].contains(&e.to_ascii_lowercase().as_str())
-            })
-        })
-        .collect();
-    entries.sort();
-    for path in entries {
+    for path in egregium_testkit::data_meshes() {
         let r = egregium(&dir, ["info".as_ref(), path.as_os_str(), "--json".as_ref()]);
         // Test meshes may be deliberately dirty, but they must load.
         let r = r.success();

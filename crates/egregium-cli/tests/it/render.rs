@@ -2,10 +2,10 @@
 
 use egregium_render::Image;
 
-use crate::{CUBE_OBJ, TempDir, egregium, test_data};
+use crate::{CUBE_OBJ, TempDir, egregium};
 
 fn spot() -> String {
-    test_data().join("spot.obj").display().to_string()
+    egregium_testkit::spot().display().to_string()
 }
 
 fn picture(t: &TempDir, name: &str) -> Image {

@@ -2,7 +2,7 @@
 
 use serde_json::Value;
 
-use crate::{SQUARE_WITH_STRAY_OBJ, TempDir, egregium, test_data};
+use crate::{SQUARE_WITH_STRAY_OBJ, TempDir, egregium};
 
 /// A tetrahedron with one normal per corner (`vn`, `f v//vn`), asymmetric enough that the
 /// PCA has distinct axes and decided signs.
@@ -102,7 +102,7 @@ fn normalize_writes_the_transformed_mesh_with_rotated_normals() {
 #[test]
 fn normalize_options_and_human_output() {
     let t = TempDir::new("normalize-options");
-    let spot = test_data().join("spot.obj");
+    let spot = egregium_testkit::spot();
     let spot = spot.to_str().unwrap();
     let r = egregium(
         t.dir(),
@@ -180,7 +180,7 @@ fn normalize_errors_are_one_line() {
 #[test]
 fn align_recovers_a_normalization() {
     let t = TempDir::new("align-spot");
-    let spot = test_data().join("spot.obj");
+    let spot = egregium_testkit::spot();
     let spot = spot.to_str().unwrap();
     // a normalized copy is a similar copy in vertex correspondence
     let n = egregium(t.dir(), ["normalize", spot, "-o", "n.obj", "--json"])

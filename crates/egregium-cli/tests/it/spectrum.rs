@@ -16,7 +16,7 @@ fn eigenvalues(j: &Value) -> Vec<f64> {
 /// `egregium spectrum spot.obj --k 4 --json` with `extra` options, parsed.
 fn spot_json(test: &str, extra: &[&str]) -> Value {
     let t = TempDir::new(test);
-    let spot = test_data().join("spot.obj");
+    let spot = egregium_testkit::spot();
     let mut args: Vec<&std::ffi::OsStr> = vec!["spectrum".as_ref(), spot.as_os_str()];
     for a in ["--k", "4", "--json"].iter().chain(extra) {
         args.push(a.as_ref());

@@ -12,10 +12,8 @@ use egregium_io::{
 };
 
 fn meshes() -> Vec<PathBuf> {
-    let mut dirs = vec![egregium_testkit::data("")];
-    dirs.extend(egregium_testkit::shared_meshes());
-    let mut out = Vec::new();
-    for d in dirs {
+    let mut out = egregium_testkit::data_meshes();
+    if let Some(d) = egregium_testkit::shared_meshes() {
         for e in std::fs::read_dir(&d)
             .expect("mesh folder is readable")
             .flatten()
