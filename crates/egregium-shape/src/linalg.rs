@@ -14,6 +14,7 @@ pub type Mat3 = [[f64; 3]; 3];
 /// The identity matrix.
 pub const IDENTITY: Mat3 = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
 
+pub(crate) use egregium_core::sum::Sum;
 pub(crate) use egregium_core::vec3::{add, cross, dot, norm, scale, sub};
 
 #[inline]
@@ -209,31 +210,6 @@ pub(crate) fn any_perpendicular(u: [f64; 3]) -> [f64; 3] {
     normalized(cross(u, e))
 }
 
-/// Neumaier's compensated sum.
-#[derive(Clone, Copy, Debug, Default)]
-pub(crate) struct Sum {
-    s: f64,
-    c: f64,
-}
-
-impl Sum {
-    #[inline]
-    pub(crate) fn add(&mut self, x: f64) {
-        let t = self.s + x;
-        if self.s.abs() >= x.abs() {
-            self.c += (self.s - t) + x;
-        } else {
-            self.c += (x - t) + self.s;
-        }
-        self.s = t;
-    }
-
-    #[inline]
-    pub(crate) fn value(self) -> f64 {
-        self.s + self.c
-    }
-}
-
 /// `N` compensated sums fed with plain partial sums of blocks of [`Blocked::BLOCK`] terms:
 /// the error of each block's plain sum is at most `BLOCK·ε` of the block's absolute sum
 /// (typically `√BLOCK·ε`), and the blocks are added without further loss. This keeps the
@@ -288,22 +264,13 @@ impl<const N: usize> Blocked<N> {
 mod tests {
     use super::*;
 
-    /// Deterministic xorshift for test matrices.
-    struct Rng(u64);
-    impl Rng {
-        fn next(&mut self) -> f64 {
-            self.0 ^= self.0 << 13;
-            self.0 ^= self.0 >> 7;
-            self.0 ^= self.0 << 17;
-            (self.0 >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    /// A matrix of uniform entries in `[-1, 1)`.
+    fn random_mat(rng: &mut egregium_testkit::Rng) -> Mat3 {
+        let mut m = [[0.0; 3]; 3];
+        for x in m.iter_mut().flatten() {
+            *x = rng.range(-1.0, 1.0);
         }
-        fn mat(&mut self) -> Mat3 {
-            let mut m = [[0.0; 3]; 3];
-            for x in m.iter_mut().flatten() {
-                *x = self.next();
-            }
-            m
-        }
+        m
     }
 
     fn max_abs_diff(a: &Mat3, b: &Mat3) -> f64 {
@@ -326,9 +293,9 @@ mod tests {
 
     #[test]
     fn eigen_of_random_symmetric_matrices() {
-        let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
+        let mut rng = egregium_testkit::Rng(0x9E37_79B9_7F4A_7C15);
         for _ in 0..2000 {
-            let b = rng.mat();
+            let b = random_mat(&mut rng);
             let a = mat_mul(&transpose(&b), &b); // symmetric PSD, entries O(1)
             let e = symmetric_eigen(&a);
             assert!(e.values[0] >= e.values[1] && e.values[1] >= e.values[2]);
@@ -361,9 +328,9 @@ mod tests {
 
     #[test]
     fn svd_reconstructs_with_rotations() {
-        let mut rng = Rng(12345);
+        let mut rng = egregium_testkit::Rng(12345);
         for i in 0..2000 {
-            let mut a = rng.mat();
+            let mut a = random_mat(&mut rng);
             if i % 3 == 1 {
                 // rank 2: a planar configuration
                 a[2] = add(scale(a[0], 0.3), scale(a[1], -2.0));

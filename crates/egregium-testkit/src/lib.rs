@@ -5,6 +5,7 @@
 use std::path::PathBuf;
 
 use egregium_core::PolygonSoup;
+use egregium_core::rng::SplitMix64;
 
 /// The repository root (two levels above this crate).
 pub fn repo_root() -> PathBuf {
@@ -15,9 +16,41 @@ pub fn repo_root() -> PathBuf {
         .to_path_buf()
 }
 
-/// A file of the repository's `tests/data`.
+/// The one copy of `spot.obj` (Keenan Crane's cow, public domain): the CLI embeds it as its
+/// default mesh, and a published crate can embed only its own files, so it lives in the CLI
+/// crate rather than in `tests/data`.
+pub fn spot() -> PathBuf {
+    repo_root().join("crates/egregium-cli/src/spot.obj")
+}
+
+/// A file of the repository's `tests/data`; `data("spot.obj")` is [`spot`].
 pub fn data(name: &str) -> PathBuf {
+    if name == "spot.obj" {
+        return spot();
+    }
     repo_root().join("tests").join("data").join(name)
+}
+
+/// The test meshes of the repository: every OBJ, PLY, STL and OFF file of `tests/data` (not
+/// its subfolders) and [`spot`], sorted by file name.
+///
+/// # Panics
+/// If `tests/data` cannot be read.
+pub fn data_meshes() -> Vec<PathBuf> {
+    let dir = data("");
+    let mut out: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+        .map(|e| e.expect("read tests/data").path())
+        .filter(|p| {
+            p.is_file()
+                && p.extension().and_then(|e| e.to_str()).is_some_and(|e| {
+                    ["obj", "ply", "stl", "off"].contains(&e.to_ascii_lowercase().as_str())
+                })
+        })
+        .chain([spot()])
+        .collect();
+    out.sort_by(|a, b| a.file_name().cmp(&b.file_name()));
+    out
 }
 
 /// The shared mesh folder `../shared/meshes` beside the repository, if it exists.
@@ -172,19 +205,57 @@ pub const DIAGNOSIS_KEYS: [&str; 28] = [
     "bbox_max",
 ];
 
-/// Asserts that two floats agree to a relative tolerance (absolute near zero).
+/// Asserts that two floats agree: `|a − b| ≤ max(rel · max(|a|, |b|), abs)`.
+///
+/// Both tolerances are required, by name: `assert_close!(a, b, rel = 1e-12, abs = 0.0)`,
+/// optionally followed by a format string and its arguments for the failure message.
+/// `rel` is the relative agreement expected; `abs` the absolute floor below which a
+/// difference counts as rounding of the quantity's scale (so it belongs to the quantity:
+/// `1e-15 · area` for an integral that should vanish, say), and `abs = 0.0` where the
+/// values are known to be far from zero. There is no default floor: a floor equal to `rel`
+/// (which this macro once had) silently accepts 0 for any expected value below `rel`.
+/// NaN never agrees with anything; a negative or NaN tolerance panics (a bug in the test).
+///
+/// ```
+/// egregium_testkit::assert_close!(1.0 + 1e-13, 1.0, rel = 1e-12, abs = 0.0);
+/// egregium_testkit::assert_close!(3e-17, 0.0, rel = 1e-12, abs = 1e-16, "row {}", 3);
+/// ```
+/// ```should_panic
+/// // an expected value below the relative tolerance does not accept 0
+/// egregium_testkit::assert_close!(0.0, 5e-10, rel = 1e-9, abs = 0.0);
+/// ```
 #[macro_export]
 macro_rules! assert_close {
-    ($a:expr, $b:expr, $rel:expr) => {{
-        let (a, b, rel): (f64, f64, f64) = ($a as f64, $b as f64, $rel as f64);
-        let scale = a.abs().max(b.abs()).max(1e-300);
-        assert!(
-            (a - b).abs() <= rel * scale || (a - b).abs() <= rel,
-            "{} = {a} and {} = {b} differ by more than {rel} relative",
-            stringify!($a),
-            stringify!($b)
-        );
+    ($a:expr, $b:expr, rel = $rel:expr, abs = $abs:expr $(,)?) => {
+        $crate::assert_close!($a, $b, rel = $rel, abs = $abs, "assert_close!")
+    };
+    ($a:expr, $b:expr, rel = $rel:expr, abs = $abs:expr, $($msg:tt)+) => {{
+        let (a, b): (f64, f64) = ($a as f64, $b as f64);
+        if let Some(why) = $crate::close_failure(a, b, $rel as f64, $abs as f64) {
+            panic!(
+                "{}: {} = {a} and {} = {b} {why}",
+                format_args!($($msg)+),
+                stringify!($a),
+                stringify!($b)
+            );
+        }
     }};
+}
+
+/// What [`assert_close!`] checks: `None` when `|a − b| ≤ max(rel · max(|a|, |b|), abs)`,
+/// else why not.
+///
+/// # Panics
+/// If a tolerance is negative or NaN.
+#[doc(hidden)]
+pub fn close_failure(a: f64, b: f64, rel: f64, abs: f64) -> Option<String> {
+    assert!(
+        rel >= 0.0 && abs >= 0.0,
+        "assert_close!: tolerances must be ≥ 0 (rel = {rel}, abs = {abs})"
+    );
+    let diff = (a - b).abs();
+    let within = diff <= (rel * a.abs().max(b.abs())).max(abs); // false for NaN
+    (!within).then(|| format!("differ by {diff:e}: more than {rel} relative and {abs} absolute"))
 }
 
 /// An icosphere of radius `r` centred at the origin: the regular icosahedron with every
@@ -260,6 +331,62 @@ pub fn icosphere(level: u32, r: f64) -> PolygonSoup {
     PolygonSoup::from_triangles(p, &f)
 }
 
+/// The tests' random numbers: the workspace's one generator,
+/// [`SplitMix64`], with the draws tests need. Fixed seeds:
+/// a test sees the same numbers on every run and platform.
+/// `Rng(seed)` is the generator seeded with `seed`; the field is the generator's state.
+#[derive(Clone, Debug)]
+pub struct Rng(pub u64);
+
+impl Rng {
+    /// Runs `f` on the generator of the current state and keeps the state it leaves.
+    fn draw<T>(&mut self, f: impl FnOnce(&mut SplitMix64) -> T) -> T {
+        let mut g = SplitMix64(self.0);
+        let x = f(&mut g);
+        self.0 = g.0;
+        x
+    }
+
+    /// The next 64 random bits.
+    pub fn next_u64(&mut self) -> u64 {
+        self.draw(SplitMix64::next_u64)
+    }
+
+    /// Uniform in `[0, 1)`.
+    pub fn uniform(&mut self) -> f64 {
+        self.draw(SplitMix64::uniform)
+    }
+
+    /// Uniform in `[lo, hi)`.
+    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.uniform()
+    }
+
+    /// Standard normal (Box–Muller).
+    pub fn normal(&mut self) -> f64 {
+        let u = 1.0 - self.uniform();
+        let v = self.uniform();
+        (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
+    }
+
+    /// An index in `0..n`; `n` must not be 0.
+    pub fn below(&mut self, n: usize) -> usize {
+        ((self.uniform() * n as f64) as usize).min(n - 1)
+    }
+
+    /// A uniformly random rotation (from a random unit quaternion), row-major.
+    pub fn rotation(&mut self) -> [[f64; 3]; 3] {
+        let q = loop {
+            let q = [self.normal(), self.normal(), self.normal(), self.normal()];
+            let n = q.iter().map(|x| x * x).sum::<f64>().sqrt();
+            if n > 1e-3 {
+                break q;
+            }
+        };
+        rotation_from_quaternion(q)
+    }
+}
+
 /// The rotation matrix (row-major, acting on column vectors) of the quaternion
 /// `q = [w, x, y, z]`, normalised first; `q` must not be zero.
 pub fn rotation_from_quaternion(q: [f64; 4]) -> [[f64; 3]; 3] {
@@ -282,4 +409,31 @@ pub fn rotation_from_quaternion(q: [f64; 4]) -> [[f64; 3]; 3] {
             1.0 - 2.0 * (x * x + y * y),
         ],
     ]
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn close_values_pass_on_either_tolerance() {
+        assert_close!(100.0, 100.0 + 1e-11, rel = 1e-12, abs = 0.0);
+        assert_close!(1e-20, -1e-20, rel = 0.0, abs = 1e-19);
+    }
+
+    #[test]
+    #[should_panic(expected = "differ by")]
+    fn zero_fails_against_a_small_expected_value() {
+        assert_close!(0.0, 1e-7, rel = 1e-6, abs = 0.0);
+    }
+
+    #[test]
+    #[should_panic(expected = "differ by")]
+    fn nan_never_agrees() {
+        assert_close!(f64::NAN, f64::NAN, rel = 1.0, abs = 1.0);
+    }
+
+    #[test]
+    #[should_panic(expected = "tolerances must be")]
+    fn a_negative_tolerance_is_a_bug() {
+        assert_close!(1.0, 1.0, rel = -1e-12, abs = 0.0);
+    }
 }
