@@ -4,7 +4,8 @@
 //! cargo run --release -p egregium --example curvature_csv -- [MESH] [OUT.csv]
 //! ```
 //!
-//! Defaults: `tests/data/spot.obj`, and `curvature.csv` in the system's temporary folder.
+//! Defaults: `crates/egregium-cli/src/spot.obj`, and `curvature.csv` in the system's
+//! temporary folder.
 
 use std::fmt::Write as _;
 

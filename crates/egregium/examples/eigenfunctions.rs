@@ -5,7 +5,7 @@
 //! cargo run --release -p egregium --example eigenfunctions -- [MESH] [OUT.csv]
 //! ```
 //!
-//! Defaults: `tests/data/spot.obj`, and `eigenfunctions.csv` in the system's temporary
+//! Defaults: `crates/egregium-cli/src/spot.obj`, and `eigenfunctions.csv` in the system's temporary
 //! folder.
 
 use std::fmt::Write as _;

@@ -5,8 +5,8 @@
 //! cargo run --release -p egregium --example geodesic -- [MESH] [OUT.csv]
 //! ```
 //!
-//! The source is vertex 0. Defaults: `tests/data/spot.obj`, and `geodesic.csv` in the
-//! system's temporary folder.
+//! The source is vertex 0. Defaults: `crates/egregium-cli/src/spot.obj`, and `geodesic.csv`
+//! in the system's temporary folder.
 
 use std::fmt::Write as _;
 

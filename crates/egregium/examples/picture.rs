@@ -4,7 +4,7 @@
 //! cargo run --release -p egregium --example picture -- [MESH] [OUT.png]
 //! ```
 //!
-//! Defaults: `tests/data/spot.obj`, and `mean_curvature.png` in the system's temporary
+//! Defaults: `crates/egregium-cli/src/spot.obj`, and `mean_curvature.png` in the system's temporary
 //! folder.
 
 use egregium::prelude::*;

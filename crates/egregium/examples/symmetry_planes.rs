@@ -5,7 +5,7 @@
 //! cargo run --release -p egregium --example symmetry_planes -- [MESH]
 //! ```
 //!
-//! Default: `tests/data/spot.obj`.
+//! Default: `crates/egregium-cli/src/spot.obj`.
 
 use egregium::prelude::*;
 
