@@ -137,7 +137,7 @@ pub fn curvature(args: &CurvatureArgs, out: &mut dyn Write) -> Result<()> {
         if n_split > 0 {
             let _ = writeln!(
                 err,
-                "egregium: note: {name}: {n_split} non-manifold vertex fans split off; each \
+                "egregium: note: {name}: {n_split} fans split off non-manifold vertices; each \
                  such vertex's row combines its fans (areas and integrated curvatures summed)"
             );
         }
