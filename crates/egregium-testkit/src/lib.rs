@@ -53,17 +53,28 @@ pub fn data_meshes() -> Vec<PathBuf> {
     out
 }
 
-/// The shared mesh folder `../shared/meshes` beside the repository, if it exists.
+/// The shared mesh folder `../shared/meshes` beside the repository, if it exists. When it
+/// does not, says so on stderr (`SKIPPED: …`), so that a test's part over it never passes
+/// silently.
 pub fn shared_meshes() -> Option<PathBuf> {
-    let p = repo_root().parent()?.join("shared").join("meshes");
-    p.is_dir().then_some(p)
+    shared("meshes")
 }
 
 /// The shared data folder `../shared/data` beside the repository (subdivision shapes,
-/// patches, morphable-model sets), if it exists.
+/// patches, morphable-model sets), if it exists; a `SKIPPED` line on stderr when not.
 pub fn shared_data() -> Option<PathBuf> {
-    let p = repo_root().parent()?.join("shared").join("data");
-    p.is_dir().then_some(p)
+    shared("data")
+}
+
+/// `../shared/<name>`, or `None` with a `SKIPPED` line naming the calling test's thread.
+fn shared(name: &str) -> Option<PathBuf> {
+    let p = repo_root().parent()?.join("shared").join(name);
+    if p.is_dir() {
+        return Some(p);
+    }
+    let test = std::thread::current().name().unwrap_or("?").to_owned();
+    eprintln!("SKIPPED ({test}): {} is absent", p.display());
+    None
 }
 
 /// The shared peers' results folder `../shared/peers/results`, if it exists.
