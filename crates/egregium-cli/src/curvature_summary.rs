@@ -1,7 +1,7 @@
 //! The curvature summary that `curvature --json` prints and `analyze` reports under
 //! `curvature`: one definition for both.
 
-use egregium_geom::{PointClass, SoupCurvatures, Undefined};
+use egregium_geom::{NormalFallback, PointClass, SoupCurvatures, Undefined};
 use serde::Serialize;
 
 use crate::numbers::num;
@@ -25,6 +25,8 @@ pub struct CurvatureSummary {
     n_unreferenced_vertices: usize,
     n_zero_area_vertices: usize,
     n_normal_fallbacks: usize,
+    /// The vertices counted in `n_normal_fallbacks`, ascending, with the normal taken.
+    normal_fallbacks: Vec<FallbackVertex>,
     n_split_vertices: usize,
     gaussian: Stats,
     mean: Stats,
@@ -77,6 +79,14 @@ impl ClassCounts {
     }
 }
 
+/// A vertex whose mean curvature used a fallback normal.
+#[derive(Debug, Serialize)]
+pub struct FallbackVertex {
+    vertex: u32,
+    /// `angle_weighted`, `largest_face` or `no_face`.
+    normal: &'static str,
+}
+
 impl CurvatureSummary {
     /// The summary of a soup's curvatures.
     pub fn new(input: String, sc: &SoupCurvatures) -> Self {
@@ -90,6 +100,18 @@ impl CurvatureSummary {
             n_unreferenced_vertices: count(Undefined::Isolated),
             n_zero_area_vertices: count(Undefined::ZeroArea),
             n_normal_fallbacks: c.normal_fallbacks.len(),
+            normal_fallbacks: c
+                .normal_fallbacks
+                .iter()
+                .map(|&(v, why)| FallbackVertex {
+                    vertex: v.0,
+                    normal: match why {
+                        NormalFallback::AngleWeighted => "angle_weighted",
+                        NormalFallback::LargestFace => "largest_face",
+                        NormalFallback::NoFace => "no_face",
+                    },
+                })
+                .collect(),
             n_split_vertices: sc.n_split_vertices,
             gaussian: Stats::of(&c.gaussian),
             mean: Stats::of(&c.mean),

@@ -368,3 +368,51 @@ fn curvature_boundary_operator_choice() {
     assert!(changed > 30 && same > 3 * changed, "{changed} {same}");
     assert!(worst[0] < 0.02 && worst[1] < 0.02, "{worst:?}");
 }
+
+/// Issue 13, point 1: on meshes with a pinched vertex (cow.obj), a folded pair of faces
+/// (suzanne.obj: its area-weighted normal cancels at vertex 137) and two triangles back to
+/// back, every vertex with area gets finite values, and the fallbacks and splits are said.
+#[test]
+fn curvature_is_finite_wherever_there_is_area() {
+    let t = TempDir::new("curvature-fallbacks");
+    // Two sheets of the same two triangles, opposite windings: every normal cancels.
+    t.write(
+        "sheets.obj",
+        "v 0 0 0\nv 1 0 0\nv 1 1 0.2\nv 0 1 0\nf 1 2 3\nf 1 3 4\nf 1 3 2\nf 1 4 3\n",
+    );
+    for (file, n_fallbacks, n_split) in [
+        (test_data().join("cow.obj"), 0, 1),
+        (test_data().join("suzanne.obj"), 1, 0),
+        (t.path("sheets.obj"), 4, 0),
+    ] {
+        let f = file.to_str().unwrap();
+        let csv = egregium(t.dir(), ["curvature", f]).success();
+        for row in csv.stdout.lines().skip(1) {
+            let cols: Vec<&str> = row.split(',').collect();
+            // gaussian, mean, k1, k2 (d1/d2 may be nan only without any face normal)
+            for c in &cols[1..5] {
+                assert_ne!(*c, "nan", "{f}: {row}");
+            }
+        }
+        let r = egregium(t.dir(), ["curvature", f, "--json"]).success();
+        let j = r.json();
+        assert_eq!(j["n_normal_fallbacks"], n_fallbacks, "{f}");
+        assert_eq!(j["normal_fallbacks"].as_array().unwrap().len(), n_fallbacks);
+        assert_eq!(j["n_split_vertices"], n_split, "{f}");
+        let said = |what: &str| r.stderr_lines().iter().any(|l| l.contains(what));
+        assert_eq!(said("fallback"), n_fallbacks > 0, "{f}: {}", r.stderr);
+        assert_eq!(said("split off"), n_split > 0, "{f}: {}", r.stderr);
+    }
+    let j = egregium(
+        t.dir(),
+        [
+            "curvature",
+            test_data().join("suzanne.obj").to_str().unwrap(),
+            "--json",
+        ],
+    )
+    .success()
+    .json();
+    assert_eq!(j["normal_fallbacks"][0]["vertex"], 137);
+    assert_eq!(j["normal_fallbacks"][0]["normal"], "largest_face");
+}
