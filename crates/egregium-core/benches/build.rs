@@ -1,5 +1,6 @@
 //! Connectivity benchmarks at three sizes: soup → half-edge mesh, soup → directed-edge
-//! mesh, and the diagnosis, on triangulated grids in coherent and shuffled face order.
+//! mesh, and the diagnosis, on triangulated grids in coherent and shuffled face order (and,
+//! for the diagnosis, with the vertices numbered at random, as in a subdivided scan).
 //! `cargo bench -p egregium-core --bench build`
 
 use egregium_core::PolygonSoup;
@@ -50,5 +51,27 @@ fn directed_edge(b: divan::Bencher, side: u32) {
 #[divan::bench(args = SIDES)]
 fn diagnosis(b: divan::Bencher, side: u32) {
     let soup = grid(side, side);
+    b.bench(|| diagnose(divan::black_box(&soup)));
+}
+
+#[divan::bench(args = SIDES)]
+fn diagnosis_shuffled_vertices(b: divan::Bencher, side: u32) {
+    let soup = grid(side, side);
+    let n = soup.positions.len();
+    let mut order: Vec<u32> = (0..n as u32).collect();
+    let mut s: u64 = 0x2545_F491_4F6C_DD1D;
+    for i in (1..n).rev() {
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        order.swap(i, (s % (i as u64 + 1)) as usize);
+    }
+    let mut positions = vec![[0.0; 3]; n];
+    for (old, &new) in order.iter().enumerate() {
+        positions[new as usize] = soup.positions[old];
+    }
+    let (tris, _) = soup.fan_triangles();
+    let tris: Vec<[u32; 3]> = tris.iter().map(|t| t.map(|v| order[v as usize])).collect();
+    let soup = PolygonSoup::from_triangles(positions, &tris);
     b.bench(|| diagnose(divan::black_box(&soup)));
 }

@@ -1,12 +1,28 @@
 //! The topology and defect diagnosis of a [`PolygonSoup`] as given, before any repair.
 //!
-//! [`diagnose`] makes a few sequential passes over the soup: one over the faces (validity,
-//! polygon sizes, referenced vertices, repeated corners), one that scatters every face edge
-//! into a bucket of its smaller endpoint and accumulates the measures of the fan triangles,
-//! one over the buckets (edge matching by sorting each small bucket, union-find of faces and
-//! of corners), and one over the corners (vertex manifoldness). No hashing: edges are matched
-//! by a counting sort on the smaller endpoint, duplicate faces and positions by a counting
-//! sort into small buckets (smallest corner; a hash of the coordinate bits) sorted one by one.
+//! [`diagnose`] takes one of two paths, which give the same values bit for bit (the tests
+//! run both on every soup the first one takes):
+//!
+//! - **Triangles** (every face a triangle of three distinct, valid corners; every vertex
+//!   with one fan — the common case of a clean mesh, with or without boundary): one pass
+//!   over the triangles that sums the measures and counts each vertex's corners, a counting
+//!   sort of the corners into per-vertex buckets (each entry the face's next and previous
+//!   vertex), and one pass over the vertices that matches each vertex's edges within its
+//!   bucket (a closed fan is recognised by following its links; anything else sorts its
+//!   handful of edges), checks that its faces form one fan, and finds duplicate faces in
+//!   the bucket of their smallest corner. One fan per vertex makes the face components
+//!   those of the vertices joined by edges (union-find over vertices) and the boundary loops
+//!   those of the boundary edges on the vertices. It gives up as soon as a vertex has two
+//!   fans, and the general path starts over.
+//! - **General** (polygons, invalid faces, repeated corners, several fans at a vertex): one
+//!   pass over the faces (validity, polygon sizes, referenced vertices, repeated corners),
+//!   one that scatters every face edge into a bucket of its smaller endpoint and accumulates
+//!   the measures, one over the buckets (edge matching by sorting each small bucket,
+//!   union-find of faces and of corners), and one over the corners (vertex manifoldness).
+//!   Duplicate faces are counted by a counting sort on their smallest corner.
+//!
+//! Neither hashes edges or faces. Duplicate positions (both paths) go through a bitmap
+//! filter, which sends only the vertices whose coordinate hash collides to an exact sort.
 //!
 //! # Topology is that of the stored polygons
 //!
@@ -188,13 +204,19 @@ pub struct Diagnosis {
 /// Never panics and never fails: faces that the soup's invariants do not allow (malformed
 /// offsets, out-of-range indices; see [`PolygonSoup::validate`]) are counted in
 /// [`Diagnosis::n_faces_invalid`] and otherwise ignored. Runs in time linear in corners
-/// and vertices (plus the sorting of small buckets): about 0.3 s of one core for the
-/// 1.07 M triangles of `igea_loop1.ply` in a release build.
+/// and vertices (plus the sorting of small buckets); see the module documentation for the
+/// two paths and BENCHMARKS.md for their cost.
 ///
 /// An empty soup gives zero counts, `false` for `is_watertight` and
 /// `is_winding_consistent`, `None` for the genus, centroid, bounding box and mean edge
 /// length.
 pub fn diagnose(soup: &PolygonSoup) -> Diagnosis {
+    triangles_fast(soup).unwrap_or_else(|| diagnose_general(soup))
+}
+
+/// [`diagnose`] for any soup: polygons, invalid faces, repeated corners, vertices with
+/// several fans.
+fn diagnose_general(soup: &PolygonSoup) -> Diagnosis {
     Diagnoser::new(soup).run()
 }
 
@@ -245,6 +267,19 @@ impl UnionFind {
         x
     }
 
+    /// Joins the set of root `r` with that of `x`; returns the root of the joined set.
+    #[inline]
+    fn join(&mut self, r: u32, x: u32) -> u32 {
+        let rx = self.find(x);
+        if rx < r {
+            self.parent[r as usize] = rx;
+            rx
+        } else {
+            self.parent[rx as usize] = r;
+            r
+        }
+    }
+
     #[inline]
     fn union(&mut self, a: u32, b: u32) {
         let (ra, rb) = (self.find(a), self.find(b));
@@ -292,6 +327,82 @@ fn cross_trimesh(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> [f64; 3] {
         u[2] * v[0] - u[0] * v[2],
         u[0] * v[1] - u[1] * v[0],
     ]
+}
+
+/// The measures of the fan triangles, summed in face order with compensation: libigl's
+/// double areas, trimesh's volume integrand about `origin`, and trimesh's area weights and
+/// area-weighted centroids.
+struct Measures {
+    origin: [f64; 3],
+    area2: Sum,
+    vol: Sum,
+    weight: Sum,
+    cen: [Sum; 3],
+}
+
+impl Measures {
+    fn new(origin: [f64; 3]) -> Self {
+        Self {
+            origin,
+            area2: Sum::default(),
+            vol: Sum::default(),
+            weight: Sum::default(),
+            cen: [Sum::default(); 3],
+        }
+    }
+
+    /// Adds the triangle `(a, b, c)`; returns whether its double area is zero.
+    #[inline]
+    fn add(&mut self, a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> bool {
+        let o = self.origin;
+        let dbl = double_area(a, b, c);
+        self.area2.add(dbl);
+        let x = cross_trimesh(a, b, c);
+        let f1 = ((a[0] - o[0]) + (b[0] - o[0])) + (c[0] - o[0]);
+        self.vol.add(x[0] * f1);
+        let w = (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]).sqrt() / 2.0;
+        self.weight.add(w);
+        for (d, s) in self.cen.iter_mut().enumerate() {
+            s.add(w * (((a[d] + b[d]) + c[d]) / 3.0));
+        }
+        dbl <= 0.0
+    }
+
+    /// Writes `surface_area`, `volume` and `centroid_area_weighted`.
+    fn finish(self, d: &mut Diagnosis) {
+        d.surface_area = self.area2.value() / 2.0;
+        d.volume = self.vol.value() / 6.0;
+        if d.surface_area > 0.0 {
+            let w = self.weight.value();
+            d.centroid_area_weighted = Some(self.cen.map(|s| s.value() / w));
+        }
+    }
+}
+
+/// The centre of the bounding box of `points`, with numpy's NaN propagation (a NaN in a
+/// coordinate makes that coordinate of the centre NaN); the origin when there are none.
+fn bbox_centre(points: impl Iterator<Item = [f64; 3]>) -> [f64; 3] {
+    let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+    let mut nan = [false; 3];
+    let mut any = false;
+    for x in points {
+        any = true;
+        for d in 0..3 {
+            nan[d] |= x[d].is_nan();
+            lo[d] = lo[d].min(x[d]);
+            hi[d] = hi[d].max(x[d]);
+        }
+    }
+    if !any {
+        return [0.0; 3];
+    }
+    std::array::from_fn(|d| {
+        if nan[d] {
+            f64::NAN
+        } else {
+            (lo[d] + hi[d]) / 2.0
+        }
+    })
 }
 
 /// The connected components of a graph given by its edges (node ids arbitrary `u32`):
@@ -352,6 +463,325 @@ fn count_duplicates<K: Ord + Copy>(
     dup
 }
 
+/// The boundary loops from the boundary edges as pairs of vertex fans (`on_fans`) and, where
+/// some vertex has several fans, as pairs of vertices (`None`: the fans are the vertices).
+fn boundary_loops(d: &mut Diagnosis, on_fans: &[(u32, u32)], on_vertices: Option<&[(u32, u32)]>) {
+    let mut lengths = graph_components(on_fans);
+    lengths.sort_unstable_by(|a, b| b.cmp(a));
+    d.n_boundary_loops = lengths.len();
+    d.boundary_loop_lengths = lengths;
+    d.n_boundary_components = on_vertices.map_or(d.n_boundary_loops, |e| graph_components(e).len());
+}
+
+/// What follows from the counts: unreferenced vertices, mean edge length, the manifold,
+/// watertight and winding flags, the Euler characteristic and the genus. `n_part` faces took
+/// part; `twice_used` edges were used twice, `twice_consistent` of them once each way.
+fn finish_topology(
+    d: &mut Diagnosis,
+    n_part: usize,
+    twice_used: usize,
+    twice_consistent: usize,
+    edge_len: Sum,
+) {
+    d.n_unreferenced_vertices = d.n_vertices - d.n_referenced_vertices;
+    if d.n_edges > 0 {
+        d.mean_unique_edge_length = Some(edge_len.value() / d.n_edges as f64);
+    }
+    let nonempty = n_part > 0;
+    d.is_edge_manifold = d.n_nonmanifold_edges == 0;
+    d.is_vertex_manifold = d.n_nonmanifold_vertices == 0;
+    d.is_watertight = nonempty && twice_used == d.n_edges;
+    d.is_winding_consistent = nonempty && twice_consistent == twice_used;
+    d.euler_characteristic = d.n_referenced_vertices as i64 - d.n_edges as i64 + n_part as i64;
+    if nonempty && d.is_edge_manifold && d.is_vertex_manifold && d.is_winding_consistent {
+        let twice = 2 * d.n_components as i64 - d.euler_characteristic - d.n_boundary_loops as i64;
+        if twice % 2 == 0 {
+            d.genus = Some(twice / 2);
+        }
+    }
+}
+
+/// The edge counts of the triangle path, gathered vertex by vertex.
+#[derive(Default)]
+struct EdgeTally {
+    twice_used: usize,
+    twice_consistent: usize,
+    edge_len: Sum,
+    /// Boundary edges `(lo, hi)`.
+    boundary: Vec<(u32, u32)>,
+}
+
+/// Scratch of the per-vertex pass of the triangle path, reused from vertex to vertex.
+#[derive(Default)]
+struct FanScratch {
+    /// The edge ends above the vertex, to be visited in increasing order.
+    ends: Vec<u32>,
+    /// `(end << 32) | (corner << 1) | incoming` for both edges of each corner.
+    entries: Vec<u64>,
+    /// Union-find of the corners at the vertex.
+    parent: Vec<u32>,
+    /// The other two corners of the faces whose smallest corner is the vertex.
+    faces: Vec<(u32, u32)>,
+}
+
+/// The diagnosis of a soup of triangles whose corners are all valid and distinct in each
+/// face and whose referenced vertices each have one fan; `None` for any other soup, which
+/// the general path diagnoses. Same values, bit for bit: the same compensated sums in the
+/// same order (faces in order; edges by smaller, then larger endpoint).
+///
+/// Passes: one over the triangles (validity), one that sums the measures and counts each
+/// vertex's corners, one that scatters the corners into per-vertex buckets (a counting
+/// sort), and one over the vertices that matches each vertex's edges within its bucket and
+/// checks that its faces form one fan; no per-edge array and no union of corners. With
+/// one fan per vertex the faces' components are those of the vertices joined by edges
+/// (union-find over vertices) and the boundary loops those of the boundary edges on the
+/// vertices; duplicate faces are found in the bucket of their smallest corner.
+fn triangles_fast(soup: &PolygonSoup) -> Option<Diagnosis> {
+    let (pos, idx, offsets) = (&soup.positions, &soup.indices, &soup.offsets);
+    let nv = pos.len();
+    let nf = offsets.len().checked_sub(1)?;
+    if nf == 0 || idx.len() != 3 * nf || nv >= u32::MAX as usize || idx.len() > u32::MAX as usize {
+        return None;
+    }
+    if offsets
+        .iter()
+        .enumerate()
+        .any(|(f, &o)| o as usize != 3 * f)
+    {
+        return None;
+    }
+    let (tris, _) = idx.as_chunks::<3>();
+    let mut max = 0;
+    let mut repeated = false;
+    for t in tris {
+        max = max.max(t[0]).max(t[1]).max(t[2]);
+        repeated |= t[0] == t[1] || t[1] == t[2] || t[0] == t[2];
+    }
+    if repeated || max as usize >= nv {
+        return None;
+    }
+    let mut d = Diagnosis {
+        n_vertices: nv,
+        n_faces: nf,
+        n_triangles: nf,
+        polygon_sides_histogram: BTreeMap::from([(3, nf)]),
+        ..Diagnosis::default()
+    };
+
+    // trimesh's reference point: triangles 0, s, 2s, … with s = T/10 + 1
+    let sampled = tris.iter().step_by(nf / 10 + 1).flatten();
+    let mut measures = Measures::new(bbox_centre(sampled.map(|&v| pos[v as usize])));
+    // corners per vertex, then (exclusive prefix) where each vertex's bucket starts
+    let mut end = vec![0u32; nv];
+    for t in tris {
+        for &v in t {
+            end[v as usize] += 1;
+        }
+        let zero = measures.add(pos[t[0] as usize], pos[t[1] as usize], pos[t[2] as usize]);
+        d.n_faces_zero_area += usize::from(zero);
+    }
+    measures.finish(&mut d);
+    let mut acc = 0u32;
+    for e in &mut end {
+        (*e, acc) = (acc, acc + *e);
+    }
+    // the corners by vertex; `end[v]` moves from the start to the end of `v`'s bucket
+    let mut bucket = vec![[0u32; 2]; idx.len()];
+    for t in tris {
+        for (k, &v) in t.iter().enumerate() {
+            let e = &mut end[v as usize];
+            bucket[*e as usize] = [t[(k + 1) % 3], t[(k + 2) % 3]];
+            *e += 1;
+        }
+    }
+
+    let mut vertices = UnionFind::new(nv);
+    let mut tally = EdgeTally::default();
+    let mut s = FanScratch::default();
+    let mut start = 0usize;
+    for v in 0..nv {
+        let corners = &bucket[start..end[v] as usize];
+        start = end[v] as usize;
+        if corners.is_empty() {
+            continue;
+        }
+        d.n_referenced_vertices += 1;
+        let v32 = v as u32;
+        if !one_fan(v32, corners, &mut s, &mut d, &mut tally) {
+            return None;
+        }
+        let mut root = vertices.find(v32);
+        for &w in &s.ends {
+            tally.edge_len.add(distance(pos[v], pos[w as usize]));
+            root = vertices.join(root, w);
+        }
+        d.n_duplicate_faces += duplicate_faces_at(v32, corners, &mut s);
+    }
+    drop(bucket);
+    let mut referenced = end;
+    // `referenced[v]` ≠ 0 where vertex `v`'s bucket is not empty (it ends after it starts)
+    let mut last = 0;
+    for r in &mut referenced {
+        (*r, last) = (u32::from(*r != last), *r);
+    }
+    for v in 0..nv as u32 {
+        if referenced[v as usize] != 0 && vertices.find(v) == v {
+            d.n_components += 1;
+        }
+    }
+    drop(vertices);
+    boundary_loops(&mut d, &tally.boundary, None);
+    finish_topology(
+        &mut d,
+        nf,
+        tally.twice_used,
+        tally.twice_consistent,
+        tally.edge_len,
+    );
+    vertex_pass(&mut d, pos, |v| referenced[v] != 0);
+    Some(d)
+}
+
+/// The length of `a − b`.
+#[inline]
+fn distance(a: [f64; 3], b: [f64; 3]) -> f64 {
+    let dx = [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+    (dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2]).sqrt()
+}
+
+/// Counts the edges `{v, w}`, `w > v`, of the faces around `v` (`corners`: each face's
+/// next and previous vertex after `v`) into `d` and `tally` and lists their `w` in `s.ends`,
+/// increasing; returns whether the faces form one fan (joined through shared edges at `v`).
+fn one_fan(
+    v: u32,
+    corners: &[[u32; 2]],
+    s: &mut FanScratch,
+    d: &mut Diagnosis,
+    tally: &mut EdgeTally,
+) -> bool {
+    s.ends.clear();
+    let closed = match corners.len() {
+        ..=8 => closed_fan::<8>(corners),
+        9..=16 => closed_fan::<16>(corners),
+        _ => false,
+    };
+    if closed {
+        // insertion sort: a handful of ends
+        for w in corners.iter().map(|c| c[0]).filter(|&w| w > v) {
+            let mut i = s.ends.len();
+            s.ends.push(w);
+            while i > 0 && s.ends[i - 1] > w {
+                s.ends[i] = s.ends[i - 1];
+                i -= 1;
+            }
+            s.ends[i] = w;
+        }
+        d.n_edges += s.ends.len();
+        tally.twice_used += s.ends.len();
+        tally.twice_consistent += s.ends.len();
+        return true;
+    }
+    // Anything else (a boundary vertex, an edge used once or more than twice, or in the
+    // same direction twice): group both edges of every corner by their other end.
+    let k = corners.len();
+    s.entries.clear();
+    for (i, &[next, prev]) in (0u64..).zip(corners) {
+        s.entries.push(u64::from(next) << 32 | i << 1);
+        s.entries.push(u64::from(prev) << 32 | i << 1 | 1);
+    }
+    s.entries.sort_unstable();
+    s.parent.clear();
+    s.parent.extend(0..k as u32);
+    let mut fan = UnionFind {
+        parent: std::mem::take(&mut s.parent),
+    };
+    let mut g = 0;
+    while g < s.entries.len() {
+        let w = (s.entries[g] >> 32) as u32;
+        let mut e = g + 1;
+        while e < s.entries.len() && (s.entries[e] >> 32) as u32 == w {
+            e += 1;
+        }
+        let group = &s.entries[g..e];
+        let corner = |x: u64| (x as u32) >> 1;
+        for &x in &group[1..] {
+            fan.union(corner(group[0]), corner(x));
+        }
+        if w > v {
+            s.ends.push(w);
+            d.n_edges += 1;
+            match group.len() {
+                1 => {
+                    d.n_boundary_edges += 1;
+                    tally.boundary.push((v, w));
+                }
+                2 => {
+                    tally.twice_used += 1;
+                    tally.twice_consistent += usize::from(group[0] & 1 != group[1] & 1);
+                }
+                _ => d.n_nonmanifold_edges += 1,
+            }
+        }
+        g = e;
+    }
+    let fans = (0..k as u32).filter(|&i| fan.find(i) == i).count();
+    s.parent = fan.parent;
+    fans == 1
+}
+
+/// Whether the faces around a vertex (`corners`, at most `N` ≤ 32: each face's next and
+/// previous vertex) form the usual closed fan: each face's previous vertex is exactly one
+/// face's next vertex, and following those links from the first face visits every face
+/// before it returns. Then the next vertices are distinct and each edge at the vertex is
+/// used twice, once each way. (`N` is a fixed width, so that the comparisons vectorize.)
+#[inline]
+fn closed_fan<const N: usize>(corners: &[[u32; 2]]) -> bool {
+    let k = corners.len();
+    let mut next = [u32::MAX; N]; // u32::MAX is no vertex: the soup has fewer
+    for (n, c) in next.iter_mut().zip(corners) {
+        *n = c[0];
+    }
+    let mut link = [0u8; N];
+    let mut exact = true;
+    for (l, c) in link.iter_mut().zip(corners) {
+        // one byte per face, 1 where its next vertex is this face's previous one
+        let hits = next.map(|n| u8::from(n == c[1]));
+        let mask = hits.chunks(8).rev().fold(0u128, |m, b| {
+            m << 64 | u128::from(u64::from_le_bytes(b.try_into().unwrap()))
+        });
+        exact &= mask.is_power_of_two();
+        *l = (mask.trailing_zeros() / 8) as u8;
+    }
+    if !exact {
+        return false;
+    }
+    let (mut j, mut steps) = (link[0] as usize, 1);
+    while j != 0 && steps < k {
+        j = link[j] as usize;
+        steps += 1;
+    }
+    j == 0 && steps == k
+}
+
+/// Faces whose smallest corner is `v` and whose other two corners (as a set) are those of
+/// an earlier such face.
+fn duplicate_faces_at(v: u32, corners: &[[u32; 2]], s: &mut FanScratch) -> usize {
+    s.faces.clear();
+    for &[n, p] in corners {
+        if v < n && v < p {
+            s.faces.push((n.min(p), n.max(p)));
+        }
+    }
+    match s.faces.len() {
+        0 | 1 => 0,
+        2 => usize::from(s.faces[0] == s.faces[1]),
+        _ => {
+            s.faces.sort_unstable();
+            s.faces.windows(2).filter(|w| w[0] == w[1]).count()
+        }
+    }
+}
+
 struct Diagnoser<'s> {
     soup: &'s PolygonSoup,
     /// Whether each face takes part (valid, at least three corners).
@@ -393,7 +823,7 @@ impl<'s> Diagnoser<'s> {
             self.d.n_faces_invalid = nf;
             self.d.is_edge_manifold = true;
             self.d.is_vertex_manifold = true;
-            self.vertex_pass(&[]);
+            vertex_pass(&mut self.d, &soup.positions, |_| false);
             self.d.n_unreferenced_vertices = nv;
             return self.d;
         }
@@ -480,9 +910,7 @@ impl<'s> Diagnoser<'s> {
         ];
         let mut fill = bucket_start.clone();
         let pos = &soup.positions;
-        let (mut area2, mut vol) = (Sum::default(), Sum::default());
-        let mut cen = [Sum::default(); 3];
-        let mut weight = Sum::default();
+        let mut measures = Measures::new(origin);
         for f in 0..nf {
             if !self.takes_part[f] {
                 continue;
@@ -504,27 +932,12 @@ impl<'s> Diagnoser<'s> {
             let mut all_zero = true;
             for i in 1..k - 1 {
                 let (b, c) = (pos[p[i] as usize], pos[p[i + 1] as usize]);
-                let dbl = double_area(a, b, c);
-                all_zero &= dbl <= 0.0;
-                area2.add(dbl);
-                let x = cross_trimesh(a, b, c);
-                let f1 = ((a[0] - origin[0]) + (b[0] - origin[0])) + (c[0] - origin[0]);
-                vol.add(x[0] * f1);
-                let w = (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]).sqrt() / 2.0;
-                weight.add(w);
-                for (d, s) in cen.iter_mut().enumerate() {
-                    s.add(w * (((a[d] + b[d]) + c[d]) / 3.0));
-                }
+                all_zero &= measures.add(a, b, c);
             }
             self.d.n_faces_zero_area += usize::from(all_zero);
         }
         drop(fill);
-        self.d.surface_area = area2.value() / 2.0;
-        self.d.volume = vol.value() / 6.0;
-        if self.d.surface_area > 0.0 {
-            let w = weight.value();
-            self.d.centroid_area_weighted = Some(cen.map(|s| s.value() / w));
-        }
+        measures.finish(&mut self.d);
 
         // ---- pass over the edge buckets ----
         let mut faces = UnionFind::new(nf);
@@ -594,13 +1007,6 @@ impl<'s> Diagnoser<'s> {
         }
         drop(occ);
         drop(bucket_start);
-        if self.d.n_edges > 0 {
-            self.d.mean_unique_edge_length = Some(edge_len.value() / self.d.n_edges as f64);
-        }
-        let nonempty = n_part > 0;
-        self.d.is_edge_manifold = self.d.n_nonmanifold_edges == 0;
-        self.d.is_watertight = nonempty && twice_used == self.d.n_edges;
-        self.d.is_winding_consistent = nonempty && twice_consistent == twice_used;
 
         // ---- corners: vertex manifoldness; faces: components ----
         let mut first_root = vec![u32::MAX; nv];
@@ -626,7 +1032,6 @@ impl<'s> Diagnoser<'s> {
         }
         drop(first_root);
         drop(flagged);
-        self.d.is_vertex_manifold = self.d.n_nonmanifold_vertices == 0;
 
         // ---- boundary loops: components of the boundary-edge graph, on the vertex fans
         // and on the vertices ----
@@ -635,33 +1040,13 @@ impl<'s> Diagnoser<'s> {
             .map(|b| (corners.find(b[2]), corners.find(b[3])))
             .collect();
         drop(corners);
-        let mut lengths = graph_components(&on_fans);
-        lengths.sort_unstable_by(|a, b| b.cmp(a));
-        self.d.n_boundary_loops = lengths.len();
-        self.d.boundary_loop_lengths = lengths;
         let on_vertices: Vec<(u32, u32)> = boundary.iter().map(|b| (b[0], b[1])).collect();
-        self.d.n_boundary_components = graph_components(&on_vertices).len();
+        boundary_loops(&mut self.d, &on_fans, Some(&on_vertices));
 
-        // ---- Euler characteristic and genus ----
         self.d.n_referenced_vertices = referenced.iter().filter(|&&r| r).count();
-        self.d.n_unreferenced_vertices = nv - self.d.n_referenced_vertices;
-        self.d.euler_characteristic =
-            self.d.n_referenced_vertices as i64 - self.d.n_edges as i64 + n_part as i64;
-        if nonempty
-            && self.d.is_edge_manifold
-            && self.d.is_vertex_manifold
-            && self.d.is_winding_consistent
-        {
-            let twice = 2 * self.d.n_components as i64
-                - self.d.euler_characteristic
-                - self.d.n_boundary_loops as i64;
-            if twice % 2 == 0 {
-                self.d.genus = Some(twice / 2);
-            }
-        }
-
+        finish_topology(&mut self.d, n_part, twice_used, twice_consistent, edge_len);
         self.d.n_duplicate_faces = self.duplicate_faces();
-        self.vertex_pass(&referenced);
+        vertex_pass(&mut self.d, &soup.positions, |v| referenced[v]);
         self.d
     }
 
@@ -669,13 +1054,9 @@ impl<'s> Diagnoser<'s> {
     /// the corners of triangles `0, s, 2s, …` with `s = T/10 + 1` (fan order).
     fn volume_origin(&self) -> [f64; 3] {
         let t_all = self.d.n_triangles;
-        if t_all == 0 {
-            return [0.0; 3];
-        }
         let step = t_all / 10 + 1;
         let pos = &self.soup.positions;
-        let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
-        let mut nan = [false; 3];
+        let mut sampled = Vec::new();
         let mut next = 0usize; // next sampled triangle
         let mut t0 = 0usize; // first triangle of the current face
         for f in 0..self.takes_part.len() {
@@ -686,26 +1067,12 @@ impl<'s> Diagnoser<'s> {
             let t1 = t0 + p.len() - 2;
             while next < t1 {
                 let i = next - t0 + 1;
-                for v in [p[0], p[i], p[i + 1]] {
-                    let x = pos[v as usize];
-                    for d in 0..3 {
-                        // numpy's min/max propagate NaN
-                        nan[d] |= x[d].is_nan();
-                        lo[d] = lo[d].min(x[d]);
-                        hi[d] = hi[d].max(x[d]);
-                    }
-                }
+                sampled.extend([p[0], p[i], p[i + 1]].map(|v| pos[v as usize]));
                 next += step;
             }
             t0 = t1;
         }
-        std::array::from_fn(|d| {
-            if nan[d] {
-                f64::NAN
-            } else {
-                (lo[d] + hi[d]) / 2.0
-            }
-        })
+        bbox_centre(sampled.into_iter())
     }
 
     /// Faces taking part whose sorted corners equal those of an earlier face.
@@ -745,49 +1112,71 @@ impl<'s> Diagnoser<'s> {
         }
         dup
     }
+}
 
-    /// Vertex measures: non-finite coordinates, duplicate positions, bounding box.
-    fn vertex_pass(&mut self, referenced: &[bool]) {
-        let pos = &self.soup.positions;
-        let canon = |x: f64| if x == 0.0 { 0u64 } else { x.to_bits() };
-        let mut keys: Vec<[u64; 3]> = Vec::with_capacity(pos.len());
-        let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
-        let mut any = false;
-        for (v, x) in pos.iter().enumerate() {
-            let finite = x.iter().all(|c| c.is_finite());
-            if !finite {
-                self.d.n_nonfinite_vertices += 1;
+/// Vertex measures: non-finite coordinates, duplicate positions, and the bounding box of the
+/// referenced vertices (`referenced(v)`) with finite coordinates.
+fn vertex_pass(d: &mut Diagnosis, pos: &[[f64; 3]], referenced: impl Fn(usize) -> bool) {
+    let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+    let mut any = false;
+    for (v, x) in pos.iter().enumerate() {
+        let finite = x.iter().all(|c| c.is_finite());
+        if !finite {
+            d.n_nonfinite_vertices += 1;
+        } else if referenced(v) {
+            any = true;
+            for d in 0..3 {
+                lo[d] = lo[d].min(x[d]);
+                hi[d] = hi[d].max(x[d]);
             }
-            if !x.iter().any(|c| c.is_nan()) {
-                keys.push(x.map(canon));
-            }
-            if finite && referenced.get(v) == Some(&true) {
-                any = true;
-                for d in 0..3 {
-                    lo[d] = lo[d].min(x[d]);
-                    hi[d] = hi[d].max(x[d]);
-                }
-            }
-        }
-        // bucket by a hash of the bits: equal keys share a bucket, buckets are small
-        let bits = keys.len().next_power_of_two().trailing_zeros();
-        let hash = |k: &[u64; 3]| {
-            let h = (k[0] ^ k[1].rotate_left(21) ^ k[2].rotate_left(42))
-                .wrapping_mul(0x9E37_79B9_7F4A_7C15);
-            if bits == 0 {
-                0
-            } else {
-                (h >> (64 - bits)) as usize
-            }
-        };
-        self.d.n_duplicate_vertex_positions = count_duplicates(&keys, hash, 1 << bits);
-        if any {
-            self.d.bbox_min = Some(lo);
-            self.d.bbox_max = Some(hi);
-            let e = [hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]];
-            self.d.bbox_diagonal = Some((e[0] * e[0] + e[1] * e[1] + e[2] * e[2]).sqrt());
         }
     }
+    d.n_duplicate_vertex_positions = duplicate_positions(pos);
+    if any {
+        d.bbox_min = Some(lo);
+        d.bbox_max = Some(hi);
+        let e = [hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]];
+        d.bbox_diagonal = Some((e[0] * e[0] + e[1] * e[1] + e[2] * e[2]).sqrt());
+    }
+}
+
+/// Vertices whose coordinates equal (`==`, so `0.0 == -0.0`; NaN equals nothing) those of an
+/// earlier vertex.
+///
+/// No hash table and no sort of all vertices: a filter of eight slots per vertex, two bits
+/// each (seen once, seen again), addressed by a multiplicative hash of the coordinate bits,
+/// passes only the vertices whose slot was hit twice (a duplicate, or one of the ~1/8 that
+/// share a slot by chance) to an exact sort. The two bitmaps take 2 bits per slot: 2 MiB
+/// for a million vertices, which stay in cache where an array of keys would not.
+fn duplicate_positions(pos: &[[f64; 3]]) -> usize {
+    let canon = |x: f64| if x == 0.0 { 0u64 } else { x.to_bits() };
+    let key = |p: &[f64; 3]| (!p.iter().any(|c| c.is_nan())).then(|| p.map(canon));
+    // at least 64 slots (one word), else 8 per vertex rounded up to a power of two
+    let bits = (pos.len().next_power_of_two().trailing_zeros() + 3).max(6);
+    let slot = |k: &[u64; 3]| {
+        let h = (k[0] ^ k[1].rotate_left(21) ^ k[2].rotate_left(42))
+            .wrapping_mul(0x9E37_79B9_7F4A_7C15);
+        (h >> (64 - bits)) as usize
+    };
+    let mut once = vec![0u64; 1 << (bits - 6)];
+    let mut again = vec![0u64; 1 << (bits - 6)];
+    for k in pos.iter().filter_map(key) {
+        let s = slot(&k);
+        let (w, b) = (s >> 6, 1u64 << (s & 63));
+        again[w] |= once[w] & b;
+        once[w] |= b;
+    }
+    drop(once);
+    let mut hit: Vec<[u64; 3]> = pos
+        .iter()
+        .filter_map(key)
+        .filter(|k| {
+            let s = slot(k);
+            again[s >> 6] >> (s & 63) & 1 != 0
+        })
+        .collect();
+    hit.sort_unstable();
+    hit.windows(2).filter(|w| w[0] == w[1]).count()
 }
 
 #[cfg(test)]
@@ -819,6 +1208,95 @@ mod tests {
     }
     fn torus(n: u32, m: u32) -> PolygonSoup {
         testkit_shape!(torus(n, m))
+    }
+    fn icosphere(level: u32) -> PolygonSoup {
+        testkit_shape!(icosphere(level, 1.0))
+    }
+
+    /// Both paths' diagnoses of a triangle soup that the triangle path takes, compared
+    /// bit for bit (through `Debug`, which writes every `f64` exactly and NaN as NaN).
+    fn both_paths(s: &PolygonSoup) -> Diagnosis {
+        let fast = triangles_fast(s).expect("the triangle path takes this soup");
+        let general = diagnose_general(s);
+        assert_eq!(format!("{fast:?}"), format!("{general:?}"));
+        fast
+    }
+
+    /// A soup of `tris` over the positions of `base`.
+    fn retriangulated(base: &PolygonSoup, tris: &[[u32; 3]]) -> PolygonSoup {
+        PolygonSoup::from_triangles(base.positions.clone(), tris)
+    }
+
+    /// A cone of `n` triangles around an apex, closed by a fan at the centre of its base
+    /// (apex and centre have `n` faces each), with the base ring's vertices first.
+    fn double_cone(n: u32) -> PolygonSoup {
+        let mut p: Vec<[f64; 3]> = (0..n)
+            .map(|i| {
+                let t = f64::from(i) / f64::from(n) * std::f64::consts::TAU;
+                [t.cos(), t.sin(), 0.0]
+            })
+            .collect();
+        p.extend([[0.0, 0.0, 1.0], [0.0, 0.0, -1.0]]);
+        let tris: Vec<[u32; 3]> = (0..n)
+            .flat_map(|i| [[i, (i + 1) % n, n], [(i + 1) % n, i, n + 1]])
+            .collect();
+        PolygonSoup::from_triangles(p, &tris)
+    }
+
+    #[test]
+    fn triangle_path_agrees_with_the_general_path() {
+        // closed, one fan per vertex: the usual case
+        for s in [octahedron(), torus(12, 8), icosphere(2)] {
+            let d = both_paths(&s);
+            assert!(d.is_watertight && d.is_winding_consistent && d.genus.is_some());
+        }
+        // boundaries; apexes of valence 12 and 40 (past the fixed-width closed-fan test)
+        for s in [grid(5, 4), double_cone(12), double_cone(40)] {
+            both_paths(&s);
+        }
+        let (tris, _) = torus(12, 8).fan_triangles();
+        let base = torus(12, 8);
+        // a flipped face (winding), holes, a doubled face (three faces on its edges and a
+        // duplicate), two faces back to back (a closed fan of two at each corner)
+        let mut flipped = tris.clone();
+        flipped[7].swap(0, 1);
+        let holed: Vec<[u32; 3]> = [&tris[2..40], &tris[41..]].concat();
+        let mut doubled = tris.clone();
+        doubled.push(tris[5]);
+        doubled.push([tris[9][0], tris[9][2], tris[9][1]]);
+        for t in [flipped, holed, doubled, vec![[0, 1, 2], [0, 2, 1]]] {
+            let d = both_paths(&retriangulated(&base, &t));
+            assert!(d.n_edges > 0);
+        }
+        // two components, unreferenced, duplicate, NaN and infinite positions
+        let mut two = torus(6, 4);
+        let n = two.positions.len() as u32;
+        let (oct, _) = octahedron().fan_triangles();
+        let mut t2: Vec<[u32; 3]> = two.fan_triangles().0;
+        t2.extend(oct.iter().map(|t| t.map(|v| v + n)));
+        two.positions.extend(octahedron().positions);
+        two.positions
+            .extend([[0.0; 3], [f64::NAN, 0.0, 1.0], [f64::INFINITY, 0.0, 0.0]]);
+        two.positions[3] = [-0.0, 0.0, 0.0];
+        let d = both_paths(&retriangulated(&two, &t2));
+        assert_eq!(d.n_components, 2);
+        assert!(d.n_unreferenced_vertices == 3 && d.n_nonfinite_vertices == 2);
+    }
+
+    #[test]
+    fn triangle_path_declines_what_it_cannot_diagnose() {
+        let p = vec![[0.0; 3]; 5];
+        // a bowtie (two fans at vertex 0), a repeated corner, an invalid corner, a quad
+        for faces in [
+            vec![vec![0, 1, 2], vec![0, 3, 4]],
+            vec![vec![0, 1, 1]],
+            vec![vec![0, 1, 7]],
+            vec![vec![0, 1, 2, 3]],
+            vec![],
+        ] {
+            let s = PolygonSoup::from_polygons(p.clone(), &faces);
+            assert!(triangles_fast(&s).is_none(), "{faces:?}");
+        }
     }
 
     #[test]
@@ -1106,6 +1584,50 @@ mod tests {
                 prop_assert!(d.n_faces_invalid + d.n_faces_under_3_corners <= d.n_faces);
                 if s.validate().is_ok() {
                     prop_assert_eq!(d.n_faces_invalid, 0);
+                }
+            }
+
+            /// The triangle path, where it takes a soup, gives the general path's values bit
+            /// for bit: a torus with faces removed (holes, sometimes pinched vertices),
+            /// flipped (winding), repeated (duplicates, edges used three or four times) and
+            /// with flaps on its edges (edges used three times by single fans); and random
+            /// triangles over a few vertices.
+            #[test]
+            fn triangle_path_is_the_general_path(
+                drops in proptest::collection::vec(0usize..32, 0..3),
+                flips in any::<u32>(),
+                repeats in proptest::collection::vec((0usize..32, any::<bool>()), 0..3),
+                flaps in proptest::collection::vec((0usize..32, 0usize..3, any::<bool>()), 0..3),
+                nv in 3usize..7,
+                tris in proptest::collection::vec([0u32..7, 0u32..7, 0u32..7], 1..5),
+            ) {
+                let mut base = torus(4, 4);
+                let (all, _) = base.fan_triangles();
+                let flip = |f: [u32; 3], yes: bool| if yes { [f[1], f[0], f[2]] } else { f };
+                let mut t: Vec<[u32; 3]> = Vec::new();
+                for (i, &f) in all.iter().enumerate() {
+                    if !drops.contains(&i) {
+                        t.push(flip(f, flips >> i & 1 == 1));
+                    }
+                }
+                t.extend(repeats.iter().map(|&(i, r)| flip(all[i], r)));
+                for &(i, k, r) in &flaps {
+                    let tip = base.positions.len() as u32;
+                    base.positions.push([0.1 * i as f64, 3.0, k as f64]);
+                    t.push(flip([all[i][k], all[i][(k + 1) % 3], tip], r));
+                }
+                let s = retriangulated(&base, &t);
+                let fast = triangles_fast(&s);
+                // only a removed face can leave a vertex with two fans
+                prop_assert!(fast.is_some() || !drops.is_empty());
+                if let Some(fast) = fast {
+                    prop_assert_eq!(format!("{fast:?}"), format!("{:?}", diagnose_general(&s)));
+                }
+                let pos: Vec<[f64; 3]> =
+                    (0..nv).map(|i| [i as f64, (i * i % 5) as f64, (i % 3) as f64]).collect();
+                let s = PolygonSoup::from_triangles(pos, &tris);
+                if let Some(fast) = triangles_fast(&s) {
+                    prop_assert_eq!(format!("{fast:?}"), format!("{:?}", diagnose_general(&s)));
                 }
             }
         }

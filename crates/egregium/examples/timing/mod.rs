@@ -1,5 +1,5 @@
-//! What `build_timing` and `read_timing` share: their arguments, the timed loop and its
-//! one-line summary.
+//! What `build_timing`, `read_timing` and `diagnose_timing` share: their arguments, the timed
+//! loop and its one-line summary.
 
 use std::fmt::Display;
 use std::time::Instant;
