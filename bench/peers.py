@@ -60,7 +60,7 @@ def main():
                     + " | ".join(f"{p[k]['median_s']*1e3:.1f} ms ({p[k]['median_s']/read:.1f}×)"
                                  if "median_s" in p.get(k, {}) else "n/a"
                                  for k in ("load_libigl", "load_open3d", "load_trimesh")) + " |")
-        for op in ("halfedge_build", "directed_edge_build", "diagnose"):
+        for op in ("halfedge_build", "diagnose"):
             if op in rec["ops"]:
                 t = rec["ops"][op]["median_s"]
                 extra = ""

@@ -1,11 +1,9 @@
-//! Connectivity benchmarks at three sizes: soup → half-edge mesh, soup → directed-edge
-//! mesh, and the diagnosis, on triangulated grids in coherent and shuffled face order (and,
+//! Connectivity benchmarks at three sizes: soup → half-edge mesh and the diagnosis, on triangulated grids in coherent and shuffled face order (and,
 //! for the diagnosis, with the vertices numbered at random, as in a subdivided scan).
 //! `cargo bench -p egregium-core --bench build`
 
 use egregium_core::PolygonSoup;
 use egregium_core::diagnosis::diagnose;
-use egregium_core::directed_edge::DirectedEdgeMesh;
 use egregium_core::surface_mesh::SurfaceMesh;
 use egregium_testkit::grid;
 
@@ -40,12 +38,6 @@ fn halfedge(b: divan::Bencher, side: u32) {
 fn halfedge_shuffled(b: divan::Bencher, side: u32) {
     let soup = shuffled(side);
     b.bench(|| SurfaceMesh::from_soup(divan::black_box(&soup)).map(|(m, _)| m.n_halfedges()));
-}
-
-#[divan::bench(args = SIDES)]
-fn directed_edge(b: divan::Bencher, side: u32) {
-    let soup = grid(side, side);
-    b.bench(|| DirectedEdgeMesh::from_soup(divan::black_box(&soup)).map(|(m, _)| m.n_halfedges()));
 }
 
 #[divan::bench(args = SIDES)]

@@ -41,12 +41,4 @@ pub enum Error {
         /// How many there would be.
         count: usize,
     },
-    /// An operation that needs triangles met a polygon with another number of corners.
-    #[error("face {face} has {corners} corners, but a triangle mesh is required")]
-    NotTriangles {
-        /// The first face that is not a triangle.
-        face: usize,
-        /// Its number of corners.
-        corners: usize,
-    },
 }

@@ -10,7 +10,6 @@
 
 pub mod attributes;
 pub mod diagnosis;
-pub mod directed_edge;
 pub mod error;
 pub mod ids;
 pub mod pages;
@@ -23,7 +22,6 @@ pub use attributes::{
     ScalarTypes,
 };
 pub use diagnosis::{Diagnosis, diagnose};
-pub use directed_edge::DirectedEdgeMesh;
 pub use error::Error;
 pub use ids::{EdgeId, FaceId, HalfedgeId, VertexId};
 pub use soup::PolygonSoup;

@@ -7,7 +7,6 @@
 use std::time::Instant;
 
 use egregium::core::diagnosis::diagnose;
-use egregium::core::directed_edge::DirectedEdgeMesh;
 use egregium::core::surface_mesh::SurfaceMesh;
 
 fn time<T>(runs: usize, mut f: impl FnMut() -> T) -> (f64, f64) {
@@ -72,12 +71,6 @@ fn main() {
             SurfaceMesh::from_soup(&soup).map(|(h, _)| h.n_halfedges())
         });
         ops.push(("halfedge_build", m, lo));
-        if soup.is_triangle_mesh() {
-            let (m, lo) = time(runs, || {
-                DirectedEdgeMesh::from_soup(&soup).map(|(d, _)| d.n_halfedges())
-            });
-            ops.push(("directed_edge_build", m, lo));
-        }
         let (m, lo) = time(runs, || diagnose(&soup));
         ops.push(("diagnose", m, lo));
         // All curvatures with principal directions and classes, from the soup (half-edge

@@ -48,8 +48,6 @@ pub use egregium_shape as shape;
 /// The everyday types.
 pub mod prelude {
     pub use egregium_core::diagnosis::{Diagnosis, diagnose};
-    pub use egregium_core::{
-        DirectedEdgeMesh, EdgeId, FaceId, HalfedgeId, PolygonSoup, SurfaceMesh, VertexId,
-    };
+    pub use egregium_core::{EdgeId, FaceId, HalfedgeId, PolygonSoup, SurfaceMesh, VertexId};
     pub use egregium_io::{Format, read, write};
 }

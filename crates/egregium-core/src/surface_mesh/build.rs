@@ -1,5 +1,4 @@
-//! The build core shared by [`SurfaceMesh`](super::SurfaceMesh) and
-//! [`DirectedEdgeMesh`](crate::directed_edge::DirectedEdgeMesh): validation and face skipping,
+//! The build core of [`SurfaceMesh`](super::SurfaceMesh): validation and face skipping,
 //! sort-based twin matching with the cut policy, and the fan pass that splits non-manifold
 //! vertices.
 //!
@@ -86,9 +85,8 @@ fn repeated_vertex(p: &[u32]) -> Option<u32> {
 }
 
 /// Validates the soup, skips faces with fewer than three corners or a repeated vertex, and
-/// counts per-vertex degrees. With `triangles_only`, any polygon that is not
-/// a triangle is an error.
-pub(crate) fn prepare(soup: &PolygonSoup, triangles_only: bool) -> Result<Prepared<'_>, Error> {
+/// counts per-vertex degrees.
+pub(crate) fn prepare(soup: &PolygonSoup) -> Result<Prepared<'_>, Error> {
     let n_v = soup.positions.len();
     let idx = &soup.indices;
     let offs = &soup.offsets;
@@ -153,12 +151,6 @@ pub(crate) fn prepare(soup: &PolygonSoup, triangles_only: bool) -> Result<Prepar
                     face: f,
                     vertex: v,
                     n_vertices: n_v,
-                });
-            }
-            if triangles_only && p.len() != 3 {
-                return Err(Error::NotTriangles {
-                    face: f,
-                    corners: p.len(),
                 });
             }
             if p.len() < 3 {
@@ -518,37 +510,21 @@ const FAST_MAX_DEG: usize = 64;
 /// Flag of [`ManifoldTriangles::fan`] entries whose fan is open (the vertex is on the boundary).
 pub(crate) const OPEN: u32 = 1 << 31;
 
-/// The mesh the fast path builds, which decides what [`ManifoldTriangles`] holds.
-#[derive(Clone, Copy, PartialEq, Eq, Debug)]
-pub(crate) enum FastTarget {
-    /// [`SurfaceMesh`](super::SurfaceMesh): an open fan's entry is the corner before its
-    /// counter-clockwise-most corner, the corners without a partner are listed, and the
-    /// partner and bucket arrays have room for the boundary halfedges (see
-    /// [`boundary_room`]).
-    HalfEdge,
-    /// [`DirectedEdgeMesh`](crate::directed_edge::DirectedEdgeMesh): an open fan's entry is
-    /// its clockwise-most corner, and the corners without a partner are only counted.
-    DirectedEdge,
-}
-
 /// The twins and fans of a triangle soup without defects, from [`match_manifold_triangles`].
 pub(crate) struct ManifoldTriangles {
     /// Corner → opposite corner (the other face's corner of the same edge, reversed), or
     /// [`NONE`] on the boundary. Corner `c` denotes the directed edge from `indices[c]` to the
-    /// next corner of its face. For [`FastTarget::HalfEdge`] its capacity has room for
-    /// [`boundary_room`] more entries.
+    /// next corner of its face. Its capacity has room for [`boundary_room`] more entries.
     pub partner: Vec<u32>,
     /// Per input vertex: [`NONE`] if isolated; for a closed fan its first corner (in face
-    /// order); for an open fan [`OPEN`] | its clockwise-most corner (the one whose edge has no
-    /// partner) for [`FastTarget::DirectedEdge`], else [`OPEN`] | the corner before its
-    /// counter-clockwise-most corner (whose edge, into the vertex, has no partner). Held in
-    /// the allocation that was [`Prepared::deg`].
+    /// order); for an open fan [`OPEN`] | the corner before its counter-clockwise-most corner
+    /// (whose edge, into the vertex, has no partner). Held in the allocation that was
+    /// [`Prepared::deg`].
     pub fan: Vec<u32>,
     /// Number of corners without a partner.
     pub n_boundary: u32,
-    /// For [`FastTarget::HalfEdge`], the corners without a partner (one per open fan, its
-    /// clockwise-most corner), in vertex order; empty for [`FastTarget::DirectedEdge`],
-    /// which does not read them.
+    /// The corners without a partner (one per open fan, its clockwise-most corner), in vertex
+    /// order.
     pub boundary: Vec<u32>,
     /// The corner buckets' allocation (one `u32` per corner, contents dead), handed on so that
     /// the caller can reuse its already touched pages instead of faulting in fresh ones; with
@@ -569,7 +545,7 @@ fn tri_prev(c: u32) -> u32 {
 ///
 /// The fan takes over the allocation of `prep.deg` (its pages are already touched); on
 /// failure `prep.deg` is counted again, so the general path finds it as [`prepare`] left it.
-/// For [`FastTarget::HalfEdge`], `partner` and `scratch` come with room for the boundary
+/// `partner` and `scratch` come with room for the boundary
 /// halfedges the half-edge build appends ([`boundary_room`]), which the caller gives back.
 ///
 /// One counting sort buckets the corners by their vertex (in face order within a bucket), and
@@ -580,19 +556,11 @@ fn tri_prev(c: u32) -> u32 {
 /// the `u` of a bucket each distinct, every edge at `v` is manifold and these links form
 /// disjoint paths and cycles; one path or one cycle covering the bucket is a single fan.
 /// All random access is thus limited to one bucket and the faces around its vertex.
-pub(crate) fn match_manifold_triangles(
-    prep: &mut Prepared<'_>,
-    target: FastTarget,
-) -> Option<ManifoldTriangles> {
+pub(crate) fn match_manifold_triangles(prep: &mut Prepared<'_>) -> Option<ManifoldTriangles> {
     debug_assert!(prep.all_triangles);
-    let room = match target {
-        FastTarget::HalfEdge => {
-            boundary_room(prep.n_vertices as usize - prep.report.unreferenced_vertices.len())
-        }
-        FastTarget::DirectedEdge => 0,
-    };
+    let room = boundary_room(prep.n_vertices as usize - prep.report.unreferenced_vertices.len());
     let deg = std::mem::take(&mut prep.deg);
-    let m = match_in_buckets(&prep.indices, deg, target, room);
+    let m = match_in_buckets(&prep.indices, deg, room);
     if m.is_none() {
         let mut deg = vec![0u32; prep.n_vertices as usize];
         for &v in prep.indices.iter() {
@@ -667,12 +635,7 @@ const FAN_AHEAD: usize = 72;
 /// [`match_manifold_triangles`] on the triangles `idx`, with the vertex degrees in `pos`
 /// (whose allocation becomes the fan); `partner` and the bucket get capacity for `room`
 /// more entries.
-fn match_in_buckets(
-    idx: &[u32],
-    mut pos: Vec<u32>,
-    target: FastTarget,
-    room: usize,
-) -> Option<ManifoldTriangles> {
+fn match_in_buckets(idx: &[u32], mut pos: Vec<u32>, room: usize) -> Option<ManifoldTriangles> {
     let n_c = idx.len();
     // Zeroed allocations (not `with_capacity` and `resize`) leave fresh pages to the kernel
     // until written, the room included; the vectors are cut to `n_c` once the passes, which
@@ -681,8 +644,7 @@ fn match_in_buckets(
     bucket_corners(idx, &mut pos, &mut bucket[..n_c]);
     // Every corner's partner is written once, from the bucket of its vertex.
     let mut partner = zeroed_u32(n_c + room);
-    let (n_boundary, boundary) =
-        match_fans(idx, &mut pos, &bucket[..n_c], &mut partner[..n_c], target)?;
+    let (n_boundary, boundary) = match_fans(idx, &mut pos, &bucket[..n_c], &mut partner[..n_c])?;
     partner.truncate(n_c);
     bucket.truncate(n_c);
     Some(ManifoldTriangles {
@@ -696,7 +658,7 @@ fn match_in_buckets(
 
 /// The per-vertex pass of [`match_in_buckets`]: writes every corner's partner and replaces
 /// each bucket start in `pos` by the vertex's fan entry. Returns the number of corners
-/// without a partner and, for [`FastTarget::HalfEdge`], their list; `None` on any defect.
+/// without a partner and their list; `None` on any defect.
 ///
 /// Not inlined (nor is [`bucket_corners`]): the caller's vectors, whose capacities now differ
 /// from their lengths, then take no registers from the hot loops; inlined, the loops spilled
@@ -707,13 +669,10 @@ fn match_fans(
     pos: &mut [u32],
     bucket: &[u32],
     partner: &mut [u32],
-    target: FastTarget,
 ) -> Option<(u32, Vec<u32>)> {
     let n_c = idx.len();
     let tris = idx.as_chunks::<3>().0;
     let mut scratch = FanScratch::new(pos.len());
-    let open_at_start = target == FastTarget::DirectedEdge;
-    let list_boundary = target == FastTarget::HalfEdge;
     let (mut boundary, mut n_boundary) = (Vec::new(), 0u32);
     for v in 0..pos.len() {
         let s = pos[v] as usize;
@@ -732,12 +691,10 @@ fn match_fans(
                 prefetch(tris, g);
                 prefetch(partner, 3 * g);
             }
-            let (fan, start) = scratch.fan(b, tris, partner, open_at_start)?;
+            let (fan, start) = scratch.fan(b, tris, partner)?;
             if start != NONE {
                 n_boundary += 1;
-                if list_boundary {
-                    boundary.push(start);
-                }
+                boundary.push(start);
             }
             fan
         };
@@ -786,13 +743,7 @@ impl FanScratch {
     /// closed); `None` on any defect (the scratch is then left dirty: the fast path is
     /// abandoned).
     #[inline]
-    fn fan(
-        &mut self,
-        b: &[u32],
-        tris: &[[u32; 3]],
-        partner: &mut [u32],
-        open_at_start: bool,
-    ) -> Option<(u32, u32)> {
+    fn fan(&mut self, b: &[u32], tris: &[[u32; 3]], partner: &mut [u32]) -> Option<(u32, u32)> {
         let d = b.len();
         if d > FAST_MAX_DEG {
             return None;
@@ -873,11 +824,7 @@ impl FanScratch {
         let out = if n_start == 0 {
             self.cs[0]
         } else {
-            OPEN | if open_at_start {
-                self.cs[start]
-            } else {
-                tri_prev(self.cs[first & ENTRY])
-            }
+            OPEN | tri_prev(self.cs[first & ENTRY])
         };
         (count == d).then_some((out, if n_start == 0 { NONE } else { self.cs[start] }))
     }

@@ -37,8 +37,8 @@ mod report;
 mod tests;
 
 pub(crate) use build::{
-    FanGraph, FastTarget, ManifoldTriangles, NONE, OPEN, Prepared, match_edges,
-    match_manifold_triangles, prepare, split_fans,
+    FanGraph, ManifoldTriangles, NONE, OPEN, Prepared, match_edges, match_manifold_triangles,
+    prepare, split_fans,
 };
 pub use report::{BuildReport, NonManifoldEdge, SkipReason, SkippedFace, WindingConflict};
 
@@ -172,9 +172,9 @@ impl SurfaceMesh {
     /// [`Error::IndexOutOfRange`] (naming the face), and [`Error::TooLarge`] when the corners
     /// or vertices exceed the 32-bit id range (2³¹ corners).
     pub fn from_soup(soup: &PolygonSoup) -> Result<(SurfaceMesh, BuildReport), Error> {
-        let mut prep = prepare(soup, false)?;
+        let mut prep = prepare(soup)?;
         if prep.all_triangles
-            && let Some(m) = match_manifold_triangles(&mut prep, FastTarget::HalfEdge)
+            && let Some(m) = match_manifold_triangles(&mut prep)
         {
             return Ok(Self::from_manifold_triangles(prep, m));
         }
@@ -186,7 +186,7 @@ impl SurfaceMesh {
     pub(crate) fn from_soup_general(
         soup: &PolygonSoup,
     ) -> Result<(SurfaceMesh, BuildReport), Error> {
-        Ok(Self::from_prepared(prepare(soup, false)?))
+        Ok(Self::from_prepared(prepare(soup)?))
     }
 
     /// The general build: sort-based twin matching with the cut policy, then the fan pass.

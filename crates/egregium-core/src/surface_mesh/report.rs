@@ -48,9 +48,7 @@ pub struct WindingConflict {
     pub faces: [FaceId; 2],
 }
 
-/// What [`SurfaceMesh::from_soup`](super::SurfaceMesh::from_soup) (and
-/// [`DirectedEdgeMesh::from_soup`](crate::directed_edge::DirectedEdgeMesh::from_soup)) found
-/// and repaired. All ids refer to the soup: vertex ids are input vertices, face ids soup
+/// What [`SurfaceMesh::from_soup`](super::SurfaceMesh::from_soup) found and repaired. All ids refer to the soup: vertex ids are input vertices, face ids soup
 /// faces. Every list is in ascending order of its first id.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct BuildReport {

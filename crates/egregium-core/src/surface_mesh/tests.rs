@@ -1,13 +1,12 @@
-//! Tests of the half-edge and directed-edge builds: invariant checkers run on shapes with
-//! known topology, hand-made non-manifold cases and random (often non-manifold) soups, plus
-//! cross-checks of the two representations and of the report against a naive reference.
+//! Tests of the half-edge build: invariant checkers run on shapes with known topology,
+//! hand-made non-manifold cases and random (often non-manifold) soups, plus cross-checks of
+//! the fast path against the general path and of the report against a naive reference.
 
 use std::collections::{BTreeMap, BTreeSet};
 
 use proptest::prelude::*;
 
 use super::*;
-use crate::directed_edge::DirectedEdgeMesh;
 
 /// Converts a testkit soup (built against the library crate, a different type in unit tests)
 /// into this crate's `PolygonSoup`.
@@ -283,128 +282,6 @@ fn check_surface(m: &SurfaceMesh, r: &BuildReport, soup: &PolygonSoup) {
     );
 }
 
-/// All invariants of a [`DirectedEdgeMesh`], and its agreement with the [`SurfaceMesh`] of
-/// the same soup.
-fn check_directed(d: &DirectedEdgeMesh, r: &BuildReport, soup: &PolygonSoup) {
-    let (m, rm) = SurfaceMesh::from_soup(soup).unwrap();
-    assert_eq!(r, &rm, "both builds report the same");
-    check_report(r, soup);
-    assert_eq!(d.n_vertices(), m.n_vertices());
-    assert_eq!(d.n_faces(), m.n_faces());
-    assert_eq!(d.n_edges(), m.n_edges());
-    assert_eq!(d.euler_characteristic(), m.euler_characteristic());
-    let nh = d.n_halfedges();
-    assert_eq!(nh, 3 * d.n_faces());
-    let mut n_boundary = 0;
-    for h in (0..nh as u32).map(HalfedgeId) {
-        assert_eq!(d.next(d.prev(h)), h);
-        assert_eq!(d.prev(d.next(h)), h);
-        assert_eq!(d.next(d.next(d.next(h))), h);
-        assert_eq!(d.head(h), d.tail(d.next(h)));
-        assert_eq!(d.face(h), d.face(d.next(h)));
-        assert_eq!(d.face(h).0, h.0 / 3);
-        match d.twin(h) {
-            Some(t) => {
-                assert_eq!(d.twin(t), Some(h));
-                assert_eq!((d.head(t), d.tail(t)), (d.tail(h), d.head(h)));
-                assert_ne!(d.face(t), d.face(h));
-            }
-            None => {
-                n_boundary += 1;
-                assert!(d.is_boundary_vertex(d.tail(h)) && d.is_boundary_vertex(d.head(h)));
-            }
-        }
-    }
-    assert_eq!(d.n_edges() * 2, nh + n_boundary);
-    for f in (0..d.n_faces() as u32).map(FaceId) {
-        let sf = d.face_origin(f);
-        assert_eq!(sf, m.face_origin(f));
-        let vs: Vec<u32> = d
-            .face_vertices(f)
-            .iter()
-            .map(|&v| d.vertex_origin(v).0)
-            .collect();
-        assert_eq!(vs, soup.polygon(sf.idx()));
-        // The same vertex ids (splits included) and the same adjacency as the half-edge mesh.
-        assert_eq!(
-            d.face_vertices(f).to_vec(),
-            m.face_vertices(f).collect::<Vec<_>>()
-        );
-        let hm: Vec<HalfedgeId> = m.face_halfedges(f).collect();
-        for (i, h) in d.face_halfedges(f).into_iter().enumerate() {
-            assert_eq!(h, d.halfedge(f, i));
-            assert_eq!(d.twin(h).map(|t| d.face(t)), m.face(m.twin(hm[i])));
-        }
-        assert_eq!(
-            d.face_faces(f).collect::<Vec<_>>(),
-            m.face_faces(f).collect::<Vec<_>>()
-        );
-    }
-    let mut out_seen = vec![false; nh];
-    for v in (0..d.n_vertices() as u32).map(VertexId) {
-        assert_eq!(d.vertex_origin(v), m.vertex_origin(v));
-        assert_eq!(d.is_isolated(v), m.is_isolated(v));
-        assert_eq!(d.is_boundary_vertex(v), m.is_boundary_vertex(v));
-        let out: Vec<HalfedgeId> = d.outgoing_halfedges(v).collect();
-        assert_eq!(out.first().copied(), d.vertex_halfedge(v));
-        for (i, &h) in out.iter().enumerate() {
-            assert_eq!(d.tail(h), v);
-            assert!(!out_seen[h.idx()]);
-            out_seen[h.idx()] = true;
-            if i > 0 {
-                assert!(!d.is_boundary_halfedge(h), "only the first may lack a twin");
-            }
-        }
-        let nbrs: Vec<VertexId> = d.vertex_vertices(v).collect();
-        let mut a = nbrs.clone();
-        let mut b: Vec<VertexId> = m.vertex_vertices(v).collect();
-        assert_eq!(d.valence(v), b.len());
-        a.sort();
-        b.sort();
-        assert_eq!(a, b, "neighbours of {v}");
-        let mut fa: Vec<FaceId> = d.vertex_faces(v).collect();
-        let mut fb: Vec<FaceId> = m.vertex_faces(v).collect();
-        fa.sort();
-        fb.sort();
-        assert_eq!(fa, fb);
-        for &h in &out {
-            let g = d.find_halfedge(v, d.head(h)).unwrap();
-            assert_eq!((d.tail(g), d.head(g)), (v, d.head(h)));
-        }
-    }
-    assert!(
-        out_seen.iter().all(|&s| s),
-        "a halfedge outside its tail's one-ring"
-    );
-    let loops = d.boundary_loops();
-    let mut in_loop = vec![false; nh];
-    for l in &loops {
-        for (i, &h) in l.iter().enumerate() {
-            assert!(d.is_boundary_halfedge(h));
-            assert!(!in_loop[h.idx()]);
-            in_loop[h.idx()] = true;
-            let n = l[(i + 1) % l.len()];
-            assert_eq!(d.next_boundary(h), Some(n), "boundary loop closes");
-            assert_eq!(d.tail(n), d.head(h));
-        }
-    }
-    assert_eq!(loops.iter().map(Vec::len).sum::<usize>(), n_boundary);
-    let mut la: Vec<usize> = loops.iter().map(Vec::len).collect();
-    let mut lb: Vec<usize> = m.boundary_loops().iter().map(Vec::len).collect();
-    la.sort();
-    lb.sort();
-    assert_eq!(la, lb, "boundary loop lengths agree");
-    let nb = if r.skipped_faces.is_empty() {
-        0
-    } else {
-        d.n_faces()
-    };
-    assert_eq!(
-        d.connectivity_bytes(),
-        4 * (6 * d.n_faces() + d.n_vertices() + r.n_split_vertices + nb)
-    );
-}
-
 fn build(soup: &PolygonSoup) -> (SurfaceMesh, BuildReport) {
     let (m, r) = SurfaceMesh::from_soup(soup).expect("valid soup");
     check_surface(&m, &r, soup);
@@ -413,20 +290,10 @@ fn build(soup: &PolygonSoup) -> (SurfaceMesh, BuildReport) {
     assert_eq!((&m, &r), (&general.0, &general.1), "fast path differs");
     // The fast path's arrays are exactly as long as they need to be: the room reserved for
     // the boundary halfedges is given back, and nothing grew by doubling.
-    let mut prep = prepare(soup, false).expect("valid soup");
-    let fast =
-        prep.all_triangles && match_manifold_triangles(&mut prep, FastTarget::HalfEdge).is_some();
+    let mut prep = prepare(soup).expect("valid soup");
+    let fast = prep.all_triangles && match_manifold_triangles(&mut prep).is_some();
     if fast {
         assert_eq!(m.spare_capacity_bytes(), 0, "fast path left spare capacity");
-    }
-    if soup.is_triangle_mesh() {
-        let (d, rd) = DirectedEdgeMesh::from_soup(soup).expect("triangle soup");
-        check_directed(&d, &rd, soup);
-        if fast {
-            assert_eq!(d.spare_capacity_bytes(), 0, "fast path left spare capacity");
-        }
-        let general = DirectedEdgeMesh::from_soup_general(soup).expect("triangle soup");
-        assert_eq!((&d, &rd), (&general.0, &general.1), "fast path differs");
     }
     (m, r)
 }
@@ -644,14 +511,14 @@ fn edge_twice_in_one_direction_at_a_fan() {
     let (_, r) = build(&closed_plus);
     // Edge {0, 1} has three faces (two of them 0 → 1).
     assert_eq!(r.non_manifold_edges.len(), 1);
-    let mut prep = super::prepare(&closed_plus, false).unwrap();
-    assert!(super::match_manifold_triangles(&mut prep, FastTarget::HalfEdge).is_none());
+    let mut prep = super::prepare(&closed_plus).unwrap();
+    assert!(super::match_manifold_triangles(&mut prep).is_none());
     // The same on an open fan (one corner without clockwise neighbour): 0 → 2 twice.
     let open = soup(6, &[&[0, 1, 2], &[0, 2, 3], &[0, 3, 4], &[0, 2, 5]]);
     let (_, r) = build(&open);
     assert_eq!(r.non_manifold_edges.len(), 1);
-    let mut prep = super::prepare(&open, false).unwrap();
-    assert!(super::match_manifold_triangles(&mut prep, FastTarget::HalfEdge).is_none());
+    let mut prep = super::prepare(&open).unwrap();
+    assert!(super::match_manifold_triangles(&mut prep).is_none());
 }
 
 #[test]
@@ -768,8 +635,6 @@ fn empty_soup() {
     let (m, r) = build(&PolygonSoup::new());
     assert_eq!((m.n_vertices(), m.n_edges(), m.n_faces()), (0, 0, 0));
     assert!(r.is_manifold());
-    let (d, _) = DirectedEdgeMesh::from_soup(&PolygonSoup::new()).unwrap();
-    assert_eq!(d.n_faces(), 0);
 }
 
 #[test]
@@ -795,56 +660,28 @@ fn structural_errors() {
         SurfaceMesh::from_soup(&s).unwrap_err(),
         Error::BadOffsets { face: 1 }
     );
-    let q = tk!(egregium_testkit::cube_quads());
-    assert_eq!(
-        DirectedEdgeMesh::from_soup(&q).unwrap_err(),
-        Error::NotTriangles {
-            face: 0,
-            corners: 4
-        }
-    );
-    let s = soup(3, &[&[0, 1, 2], &[0, 1]]);
-    assert_eq!(
-        DirectedEdgeMesh::from_soup(&s).unwrap_err(),
-        Error::NotTriangles {
-            face: 1,
-            corners: 2
-        }
-    );
 }
 
 #[test]
-fn directed_edge_on_grid_and_torus() {
-    let s = tk!(egregium_testkit::grid(4, 3));
-    let (d, r) = DirectedEdgeMesh::from_soup(&s).unwrap();
-    check_directed(&d, &r, &s);
-    assert_eq!(d.boundary_loops().len(), 1);
-    assert_eq!(d.boundary_loops()[0].len(), 14);
-    // Corner vertex (4, 0) has one face and two neighbours, vertex 0 two faces.
-    assert_eq!(d.valence(VertexId(4)), 2);
-    assert_eq!(d.vertex_faces(VertexId(4)).count(), 1);
-    assert_eq!(d.valence(VertexId(0)), 3);
-    assert_eq!(d.vertex_faces(VertexId(0)).count(), 2);
-    let s = tk!(egregium_testkit::torus(6, 4));
-    let (d, r) = DirectedEdgeMesh::from_soup(&s).unwrap();
-    check_directed(&d, &r, &s);
-    assert_eq!(d.euler_characteristic(), 0);
-    assert!(d.boundary_loops().is_empty());
-    assert_eq!(d.connectivity_bytes(), 4 * (6 * 48 + 24));
-}
-
-#[test]
-fn directed_edge_bowtie_and_conflict() {
+fn bowtie_and_a_third_face_on_an_edge() {
+    // vertex 0 joins two fans; edge 0-1 has three faces, the third (face 3) is cut off
     let s = soup(6, &[&[0, 1, 2], &[0, 3, 4], &[1, 0, 5], &[0, 1, 4]]);
-    let (d, r) = DirectedEdgeMesh::from_soup(&s).unwrap();
-    check_directed(&d, &r, &s);
+    let (m, r) = build(&s);
     assert_eq!(r.non_manifold_edges.len(), 1);
-    let h = d.halfedge(FaceId(3), 0);
-    assert!(d.twin(h).is_none(), "the third face on edge 0-1 is cut");
-    assert_eq!(
-        d.twin(d.halfedge(FaceId(0), 0)),
-        Some(d.halfedge(FaceId(2), 0))
+    // the halfedge of face `f` from input vertex `a` to input vertex `b`
+    let edge = |f: u32, a: u32, b: u32| {
+        let o = |v| m.vertex_origin(v).0;
+        m.face_halfedges(FaceId(f))
+            .find(|&h| (o(m.tail(h)), o(m.head(h))) == (a, b))
+            .expect("the face has that edge")
+    };
+    let h = edge(3, 0, 1);
+    assert!(
+        m.face(m.twin(h)).is_none(),
+        "the third face on edge 0-1 is cut"
     );
+    // the first face keeps its twin across 0-1: face 2, which runs from 1 to 0
+    assert_eq!(m.twin(edge(0, 0, 1)), edge(2, 1, 0));
 }
 
 // ----- manifold input keeps its ids under any face order and vertex numbering -----
@@ -1027,8 +864,8 @@ fn shared_meshes_fast_path_equals_general() {
         let manifold = !matches!(name, "cow.obj" | "truck.obj");
         assert_eq!(r.is_manifold(), manifold, "{name}");
         if soup.is_triangle_mesh() {
-            let mut prep = super::prepare(&soup, false).unwrap();
-            let fast = super::match_manifold_triangles(&mut prep, FastTarget::HalfEdge).is_some();
+            let mut prep = super::prepare(&soup).unwrap();
+            let fast = super::match_manifold_triangles(&mut prep).is_some();
             assert_eq!(fast, manifold, "{name}: fast path taken");
         }
     }
@@ -1045,8 +882,8 @@ fn boundary_longer_than_the_reserved_room() {
     let (m, r) = build(&s);
     assert!(r.is_manifold());
     assert_eq!(loop_lengths(&m), vec![802]);
-    let mut prep = prepare(&s, false).unwrap();
-    let fast = match_manifold_triangles(&mut prep, FastTarget::HalfEdge).unwrap();
+    let mut prep = prepare(&s).unwrap();
+    let fast = match_manifold_triangles(&mut prep).unwrap();
     assert_eq!(fast.n_boundary, 802);
 }
 
@@ -1119,7 +956,7 @@ fn median(v: &mut [f64]) -> f64 {
 
 fn time_builds(name: &str, s: &PolygonSoup) {
     let reps = 11;
-    let (mut t_sm, mut t_de, mut faults) = (Vec::new(), Vec::new(), Vec::new());
+    let (mut t_sm, mut faults) = (Vec::new(), Vec::new());
     let mut cpu_sm = Vec::new();
     let mut out = None;
     for _ in 0..reps {
@@ -1134,18 +971,12 @@ fn time_builds(name: &str, s: &PolygonSoup) {
             faults.push((b - a) as f64);
         }
         out = Some(built);
-        let t = std::time::Instant::now();
-        let d = DirectedEdgeMesh::from_soup(s).unwrap();
-        t_de.push(t.elapsed().as_secs_f64());
-        drop(d);
     }
     let best = t_sm.iter().copied().fold(f64::MAX, f64::min);
-    let best_de = t_de.iter().copied().fold(f64::MAX, f64::min);
     let (m, r) = out.unwrap();
-    let (d, _) = DirectedEdgeMesh::from_soup(s).unwrap();
     let nf = s.n_faces() as f64;
     println!(
-        "{name}: {} faces, {} vertices; SurfaceMesh best {:.1} ms, median {:.1} ms, on CPU median {:.1} ms, {:.0} page faults (median), {:.1} B/face; DirectedEdgeMesh best {:.1} ms, median {:.1} ms, {:.1} B/face; manifold {}, χ {}",
+        "{name}: {} faces, {} vertices; SurfaceMesh best {:.1} ms, median {:.1} ms, on CPU median {:.1} ms, {:.0} page faults (median), {:.1} B/face; manifold {}, χ {}",
         s.n_faces(),
         s.n_vertices(),
         best * 1e3,
@@ -1161,9 +992,6 @@ fn time_builds(name: &str, s: &PolygonSoup) {
             median(&mut faults)
         },
         m.connectivity_bytes() as f64 / nf,
-        best_de * 1e3,
-        median(&mut t_de) * 1e3,
-        d.connectivity_bytes() as f64 / nf,
         r.is_manifold(),
         m.euler_characteristic()
     );
@@ -1204,8 +1032,7 @@ fn speed_build() {
     }
 }
 
-/// One build for instruction counts: `EGREGIUM_BUILD=sm|de|sm-shuffled|de-shuffled` picks
-/// it; run under `valgrind --tool=callgrind --toggle-collect='*from_soup*'`. Natively
+/// One build for instruction counts: `EGREGIUM_BUILD=sm|sm-shuffled` picks it; run under `valgrind --tool=callgrind --toggle-collect='*from_soup*'`. Natively
 /// (`--nocapture`) it prints the build's time and minor page faults in a fresh process. The
 /// mesh is igea_loop1 unless `EGREGIUM_MESH` names a binary PLY or an OBJ (as the readers
 /// above take them) or `grid:N` (the testkit's N × N grid, 2N² triangles, with a boundary).
@@ -1235,15 +1062,9 @@ fn callgrind_build() {
         soup
     };
     let (f0, c0, t) = (minor_faults(), cpu_ns(), std::time::Instant::now());
-    let spare = if which.starts_with("de") {
-        let (d, _) = DirectedEdgeMesh::from_soup(&s).unwrap();
-        assert_eq!(d.n_faces(), s.n_faces());
-        d.spare_capacity_bytes()
-    } else {
-        let (m, _) = SurfaceMesh::from_soup(&s).unwrap();
-        assert_eq!(m.n_faces(), s.n_faces());
-        m.spare_capacity_bytes()
-    };
+    let (m, _) = SurfaceMesh::from_soup(&s).unwrap();
+    assert_eq!(m.n_faces(), s.n_faces());
+    let spare = m.spare_capacity_bytes();
     // The first build of a process: every array is fresh memory.
     let ms = t.elapsed().as_secs_f64() * 1e3;
     println!(
@@ -1271,11 +1092,7 @@ fn callgrind_build() {
     let (mut wall, mut cpu, mut faults) = (Vec::new(), Vec::new(), Vec::new());
     for _ in 0..reps {
         let (f0, c0, t) = (minor_faults(), cpu_ns(), std::time::Instant::now());
-        if which.starts_with("de") {
-            std::hint::black_box(DirectedEdgeMesh::from_soup(&s).unwrap());
-        } else {
-            std::hint::black_box(SurfaceMesh::from_soup(&s).unwrap());
-        }
+        std::hint::black_box(SurfaceMesh::from_soup(&s).unwrap());
         wall.push(t.elapsed().as_secs_f64() * 1e3);
         if let (Some(a), Some(b)) = (c0, cpu_ns()) {
             cpu.push((b - a) as f64 * 1e-6);
