@@ -12,7 +12,6 @@ pub mod attributes;
 pub mod diagnosis;
 pub mod error;
 pub mod ids;
-pub mod pages;
 pub mod soup;
 pub mod surface_mesh;
 pub mod vec3;

@@ -14,6 +14,7 @@ mod dropped;
 pub mod error;
 pub mod obj;
 pub mod off;
+mod pages;
 pub mod ply;
 pub mod stl;
 mod text;
@@ -178,7 +179,7 @@ fn read_file(path: &Path) -> std::io::Result<Vec<u8>> {
         .ok()
         .and_then(|n| bytes.try_reserve_exact(n.saturating_add(1)).ok())
         .ok_or(std::io::ErrorKind::OutOfMemory)?;
-    egregium_core::pages::advise_huge_pages(&mut bytes);
+    pages::advise_huge_pages(&mut bytes);
     file.read_to_end(&mut bytes)?;
     Ok(bytes)
 }

@@ -98,7 +98,7 @@
 use std::collections::HashMap;
 use std::io::Write;
 
-use egregium_core::pages::{push_huge, with_huge_capacity};
+use crate::pages::{push_huge, with_huge_capacity};
 use egregium_core::{Attributes, CornerAttribute, FaceLabels};
 
 use crate::error::{Location, Warning, WarningKind};

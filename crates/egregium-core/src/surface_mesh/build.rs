@@ -19,7 +19,6 @@ use super::prefetch::prefetch;
 use super::report::{BuildReport, NonManifoldEdge, SkipReason, SkippedFace, WindingConflict};
 use crate::error::Error;
 use crate::ids::{FaceId, VertexId};
-use crate::pages::{advise_huge_pages, zeroed_u32};
 use crate::soup::PolygonSoup;
 
 /// The private sentinel of every connectivity array.
@@ -257,7 +256,6 @@ pub(crate) fn match_edges(prep: &mut Prepared<'_>, mut emit: impl FnMut(u32, u32
     }
     let n = acc as usize;
     let mut entries = vec![0u64; n];
-    advise_huge_pages(&mut entries);
     {
         let mut cursor = bucket_start[..n_v].to_vec();
         let mut push = |c: usize, a: u32, b: u32| {
@@ -640,10 +638,10 @@ fn match_in_buckets(idx: &[u32], mut pos: Vec<u32>, room: usize) -> Option<Manif
     // Zeroed allocations (not `with_capacity` and `resize`) leave fresh pages to the kernel
     // until written, the room included; the vectors are cut to `n_c` once the passes, which
     // see slices only, are done.
-    let mut bucket = zeroed_u32(n_c + room);
+    let mut bucket = vec![0u32; n_c + room];
     bucket_corners(idx, &mut pos, &mut bucket[..n_c]);
     // Every corner's partner is written once, from the bucket of its vertex.
-    let mut partner = zeroed_u32(n_c + room);
+    let mut partner = vec![0u32; n_c + room];
     let (n_boundary, boundary) = match_fans(idx, &mut pos, &bucket[..n_c], &mut partner[..n_c])?;
     partner.truncate(n_c);
     bucket.truncate(n_c);

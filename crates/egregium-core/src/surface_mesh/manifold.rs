@@ -2,7 +2,7 @@
 //! [`match_manifold_triangles`](super::match_manifold_triangles) to the mesh arrays.
 //!
 //! Memory: fresh pages cost a fault each (with 4 KiB pages, about a third of the build on
-//! 1 M faces; the large arrays ask for huge pages, see [`crate::pages`]), so the fast path
+//! 1 M faces), so the fast path
 //! touches little beyond the result: the corner buckets' allocation becomes
 //! `he_next`, the partner array becomes the corner → halfedge map (numbered in place) and
 //! then `he_prev` (the inverse of `next`, one extra pass that costs less than the ~2 100
@@ -12,7 +12,6 @@
 use std::hint::select_unpredictable;
 
 use super::{ManifoldTriangles, NONE, OPEN, Prepared, SurfaceMesh};
-use crate::pages::{advise_huge_pages, zeroed_u32};
 use crate::surface_mesh::BuildReport;
 
 impl SurfaceMesh {
@@ -31,8 +30,8 @@ impl SurfaceMesh {
         // one from its fan); fresh zeroed pages need no memset. The buckets' allocation
         // becomes `next` (its entries are no longer needed).
         let mut next = overwritable(m.scratch, n_he);
-        let mut head = zeroed_u32(n_he);
-        let mut face = zeroed_u32(n_he);
+        let mut head = vec![0u32; n_he];
+        let mut face = vec![0u32; n_he];
         // The corner → halfedge map takes the partners' place.
         let mut corner_he = m.partner;
         let f_he = face_pass(idx, &mut corner_he, (&mut next, &mut head, &mut face));
@@ -79,15 +78,14 @@ impl SurfaceMesh {
 /// A vector of `n` entries for the caller to overwrite (`v`'s values are not kept): `v`'s
 /// allocation when it holds them (within the room reserved for the boundary; only the
 /// extension is zeroed), else a fresh zeroed one of exactly `n`. So a boundary longer than
-/// the room costs no copy: growing `v` would copy it, as its block is advised for huge pages
-/// and cannot be `mremap`ped (see [`crate::pages`]).
+/// the room costs no copy: `v`'s entries are dead, so growing it would copy them for nothing.
 fn overwritable(mut v: Vec<u32>, n: usize) -> Vec<u32> {
     if n <= v.capacity() {
         v.resize(n, 0);
         v
     } else {
         drop(v);
-        zeroed_u32(n)
+        vec![0u32; n]
     }
 }
 
@@ -106,7 +104,6 @@ fn face_pass(
     let n_he = next.len().min(head.len()).min(face.len());
     let (next, head, face) = (&mut next[..n_he], &mut head[..n_he], &mut face[..n_he]);
     let mut f_he = Vec::with_capacity(idx.len() / 3);
-    advise_huge_pages(&mut f_he);
     let mut e = 0u32;
     for (f, t) in idx.chunks_exact(3).enumerate() {
         let mut hs = [0u32; 3];

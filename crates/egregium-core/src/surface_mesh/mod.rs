@@ -44,7 +44,6 @@ pub use report::{BuildReport, NonManifoldEdge, SkipReason, SkippedFace, WindingC
 
 use crate::error::Error;
 use crate::ids::{EdgeId, FaceId, HalfedgeId, VertexId};
-use crate::pages::zeroed_u32;
 use crate::soup::PolygonSoup;
 
 /// A half-edge mesh of polygons of any size (three corners or more): connectivity only.
@@ -162,9 +161,7 @@ impl SurfaceMesh {
     /// arrays (about 1 byte per vertex and 4 per boundary corner beyond the result, plus room
     /// for 8√V + 64 boundary halfedges, reserved untouched and given back); the general
     /// path's temporaries are about 16 bytes per corner. The result's arrays hold no spare
-    /// capacity. On Linux, arrays over 4 MiB ask for transparent huge pages (a hint, see
-    /// [`pages`](crate::pages)): on 1 M faces that saves ~10 k of the build's ~14 k page
-    /// faults.
+    /// capacity.
     ///
     /// # Errors
     ///
@@ -194,7 +191,7 @@ impl SurfaceMesh {
         let n_corners = prep.indices.len();
         // Corner → partner corner (NONE: boundary or cut). `match_edges` emits every corner
         // exactly once, so zeroed memory (no memset) will do.
-        let mut corner_he = zeroed_u32(n_corners);
+        let mut corner_he = vec![0u32; n_corners];
         let mut n_edges = 0u32;
         match_edges(&mut prep, |c, p| {
             corner_he[c as usize] = p;
@@ -207,12 +204,12 @@ impl SurfaceMesh {
         // Every halfedge's next, prev and head are written below (face halfedges in the face
         // pass, boundary ones in the fan pass), and its face in the face pass (NONE for the
         // twin of an unpaired corner): zeroed memory needs no memset.
-        let mut next = zeroed_u32(n_he);
-        let mut prev = zeroed_u32(n_he);
-        let mut head = zeroed_u32(n_he);
-        let mut face = zeroed_u32(n_he);
+        let mut next = vec![0u32; n_he];
+        let mut prev = vec![0u32; n_he];
+        let mut head = vec![0u32; n_he];
+        let mut face = vec![0u32; n_he];
         let n_f = prep.n_faces();
-        let mut f_he = zeroed_u32(n_f);
+        let mut f_he = vec![0u32; n_f];
         let mut out = vec![NONE; prep.n_vertices as usize];
         {
             // Edges are numbered in order of first appearance (faces in order, corners in

@@ -1,28 +1,28 @@
-//! Huge pages for large arrays that are written once, front to back or scattered: the
-//! builds' per-corner arrays here, and the readers' file buffer and soup arrays.
+//! Huge pages for the readers' large arrays, which are written once, front to back: the file
+//! buffer of [`read`](crate::read) and the PLY and OBJ readers' position, offset and index
+//! arrays. Crate-private: the advice pays in these arrays in a one-shot `egregium` process
+//! (BENCHMARKS.md, "Huge-page advice: where it pays"), and nowhere else was it shown to.
 //!
-//! A build writes each of its per-corner arrays once into fresh memory, which Linux hands
-//! out one 4 KiB page per fault. On this project's VM a fault costs 1.4–5 µs, and the
-//! half-edge mesh of 1 M triangles is ~14 k pages: 20–70 ms, as much as the build's own
-//! work. Backed by 2 MiB transparent huge pages, that memory is ~30 pages (the build as a
-//! whole still faults ~3.4 k times: the arrays' unaligned ends and its smaller arrays).
+//! A reader writes each of these arrays once into fresh memory, which Linux hands out one
+//! 4 KiB page per fault; on this project's VM a fault costs 1.4–5 µs, and the file buffer
+//! and soup of `igea_loop1.ply` (1 M triangles) are ~10 k pages. Backed by 2 MiB transparent
+//! huge pages, they are a few dozen.
 //!
 //! [`advise_huge_pages`] asks for them with `madvise(MADV_HUGEPAGE)` on the 2 MiB-aligned
-//! part of an allocation, before its pages are touched. It is a hint, as with THP set to
-//! `always` (the kernel's default in several distributions): with THP `never` it does
-//! nothing, with `madvise` (the Debian and Ubuntu default) it makes these arrays behave as
-//! under `always`, except that with `defrag` at its default (`madvise`) a fault in them may
-//! stall to compact memory rather than fall back to 4 KiB pages at once.
+//! part of an allocation, before its pages are touched. It is a hint that changes no value:
+//! with THP `never` it does nothing, with `madvise` (the Debian and Ubuntu default) it makes
+//! these arrays behave as under `always`, except that with `defrag` at its default
+//! (`madvise`) a fault in them may stall to compact memory rather than fall back to 4 KiB
+//! pages at once.
 //!
 //! Only the first touch of a 2 MiB block faults it in, so capacity never written costs no
 //! memory; a block the data ends in is backed whole, up to 2 MiB − 4 KiB more than 4 KiB
-//! pages would take per array (the OBJ reader's estimated capacities, the room a build
-//! reserves for boundary halfedges). An advised vector that outgrows its capacity should
-//! grow through [`push_huge`]: `Vec`'s own growth cannot `mremap` the advised block and
-//! copies it into unadvised memory (in a C test here, growing 16 MiB to 32 took 15 ms
-//! instead of 0.1 ms). The advice belongs to the address range, not the vector: memory the
-//! allocator keeps after the vector is freed (glibc's heap, below its mmap threshold) stays
-//! advised for whatever it holds next; memory it unmaps loses it.
+//! pages would take per array (the OBJ reader's estimated capacities). An advised vector
+//! that outgrows its capacity grows through [`push_huge`]: `Vec`'s own growth cannot
+//! `mremap` the advised block and copies it into unadvised memory (in a C test here, growing
+//! 16 MiB to 32 took 15 ms instead of 0.1 ms). The advice belongs to the address range, not
+//! the vector: memory the allocator keeps after the vector is freed (glibc's heap, below its
+//! mmap threshold) stays advised for whatever it holds next; memory it unmaps loses it.
 //! The aligned blocks are 2 MiB, the huge page of x86-64 and of 4 KiB-page arm64 and
 //! riscv64; kernels with larger base pages (16 or 64 KiB on arm64, ppc64) have larger huge
 //! pages, which these ranges rarely cover: there the hint is harmless and mostly idle.
@@ -33,7 +33,7 @@
 /// aligned huge page, one under 4 MiB may hold none: those are left alone (no system call).
 /// Pages outside the allocation are never advised; the advice outlives `v` (see the
 /// [module](self) docs). Off Linux this does nothing.
-pub fn advise_huge_pages<T>(v: &mut Vec<T>) {
+pub(crate) fn advise_huge_pages<T>(v: &mut Vec<T>) {
     #[cfg(target_os = "linux")]
     {
         const HUGE: usize = 2 << 20;
@@ -62,7 +62,7 @@ pub fn advise_huge_pages<T>(v: &mut Vec<T>) {
 /// An empty vector with room for `n` elements, that room advised with [`advise_huge_pages`]
 /// (for arrays filled by pushes, whose length is known or estimated up front; an estimate
 /// that may fall short wants [`push_huge`]). Its capacity is `n`, as `Vec::with_capacity`.
-pub fn with_huge_capacity<T>(n: usize) -> Vec<T> {
+pub(crate) fn with_huge_capacity<T>(n: usize) -> Vec<T> {
     let mut v = Vec::with_capacity(n);
     advise_huge_pages(&mut v);
     v
@@ -78,7 +78,7 @@ pub fn with_huge_capacity<T>(n: usize) -> Vec<T> {
 ///
 /// As `Vec::push`, if the new capacity exceeds `isize::MAX` bytes.
 #[inline]
-pub fn push_huge<T>(v: &mut Vec<T>, x: T) {
+pub(crate) fn push_huge<T>(v: &mut Vec<T>, x: T) {
     if v.len() == v.capacity() {
         grow_huge(v);
     }
@@ -94,26 +94,12 @@ fn grow_huge<T>(v: &mut Vec<T>) {
     *v = w;
 }
 
-/// `n` zeroed `u32`s, with [`advise_huge_pages`] applied: a fresh allocation (`calloc`) is
-/// advised before its first write; memory the allocator reuses is zeroed first and merely
-/// marked.
-pub(crate) fn zeroed_u32(n: usize) -> Vec<u32> {
-    let mut v = vec![0u32; n];
-    advise_huge_pages(&mut v);
-    v
-}
-
 #[cfg(test)]
 mod tests {
-    use super::{advise_huge_pages, push_huge, with_huge_capacity, zeroed_u32};
+    use super::{advise_huge_pages, push_huge, with_huge_capacity};
 
     #[test]
     fn advice_changes_no_value() {
-        for n in [0, 1, 1000, 3 << 20] {
-            let v = zeroed_u32(n);
-            assert_eq!(v.len(), n);
-            assert!(v.iter().all(|&x| x == 0));
-        }
         let mut w: Vec<u64> = (0..(1u64 << 20)).collect();
         advise_huge_pages(&mut w);
         assert!(w.iter().enumerate().all(|(i, &x)| x == i as u64));
