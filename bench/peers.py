@@ -9,7 +9,7 @@ Defaults to ../shared/meshes/igea_loop1.ply and an OBJ copy of it written by
 (`bash ../shared/peers/setup.sh`; $PEERS_VENV, default ~/.cache/peers-venv). With --write,
 the table replaces the section between the markers in BENCHMARKS.md.
 """
-import argparse, json, os, subprocess, sys, tempfile
+import argparse, json, os, subprocess, sys, tempfile, time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SHARED = os.path.join(os.path.dirname(ROOT), "shared")
@@ -28,6 +28,19 @@ def ours(files, runs):
     exe = os.path.join(ROOT, "target", "release", "examples", "time_ops")
     out = run([exe, "--runs", str(runs)] + files)
     return [json.loads(line) for line in out.splitlines() if line.strip()]
+
+
+def info_process(path, runs):
+    """Median wall time of whole `egregium info --json FILE` processes (start, read, diagnose,
+    JSON, exit), each a fresh process, as a user runs it."""
+    exe = os.path.join(ROOT, "target", "release", "egregium")
+    t = []
+    for _ in range(runs):
+        s = time.perf_counter()
+        subprocess.run([exe, "info", "--json", path], check=True, stdout=subprocess.DEVNULL)
+        t.append(time.perf_counter() - s)
+    t.sort()
+    return t[len(t) // 2]
 
 
 def peers(path, runs):
@@ -60,6 +73,13 @@ def main():
                     + " | ".join(f"{p[k]['median_s']*1e3:.1f} ms ({p[k]['median_s']/read:.1f}×)"
                                  if "median_s" in p.get(k, {}) else "n/a"
                                  for k in ("load_libigl", "load_open3d", "load_trimesh")) + " |")
+        # The whole `info --json` process against the peers' bare load (which computes
+        # nothing, and runs inside an already started Python).
+        info = info_process(rec["file"], a.runs)
+        rows.append(f"| {name} | {rec['n_triangles']} | `info --json`, whole process | {info*1e3:.1f} ms | "
+                    + " | ".join(f"{p[k]['median_s']*1e3:.1f} ms ({p[k]['median_s']/info:.2f}×)"
+                                 if "median_s" in p.get(k, {}) else "n/a"
+                                 for k in ("load_libigl", "load_open3d")) + " | |")
         for op in ("halfedge_build", "diagnose"):
             if op in rec["ops"]:
                 t = rec["ops"][op]["median_s"]
@@ -74,7 +94,7 @@ def main():
         "|---|---:|---|---:|---:|---:|---:|",
         *rows,
     ])
-    print(table)
+    print(table, flush=True)
     if a.write:
         path = os.path.join(ROOT, "BENCHMARKS.md")
         text = open(path).read()
