@@ -28,10 +28,8 @@
 
 pub mod attributes;
 pub mod diagnosis;
-pub mod directed_edge;
 pub mod error;
 pub mod ids;
-pub mod pages;
 pub mod rng;
 pub mod soup;
 pub mod sum;
@@ -43,7 +41,6 @@ pub use attributes::{
     ScalarTypes, SubdivisionTag, SubdivisionTags,
 };
 pub use diagnosis::{Diagnosis, diagnose};
-pub use directed_edge::DirectedEdgeMesh;
 pub use error::Error;
 pub use ids::{EdgeId, FaceId, HalfedgeId, VertexId};
 pub use soup::PolygonSoup;
