@@ -1,0 +1,5 @@
+//! Integration tests of egregium-parametric: analytic truth for curves and surfaces,
+//! convergence of the discrete estimators on tessellations, patches against geomdl's
+//! reference values, `.bpt` networks (the teapot) and bad input.
+
+mod curves;
