@@ -5,16 +5,24 @@
 //! - [`Curve`]: point and derivatives to third order; Frenet frame, curvature, torsion, arc
 //!   length (adaptive Gauss–Kronrod), its inverse and arc-length resampling. Built-ins in
 //!   [`curves`] and the [`Polyline`] with its discrete curvature.
+//! - [`Surface`]: point and partial derivatives to second order; [`LocalGeometry`] with the
+//!   normal, both fundamental forms, the shape operator, `k1 ≥ k2` with 3D directions, `H`,
+//!   `K` and the area element, and documented values at singular points
+//!   ([`surface`](crate::surface#singular-points)). Built-ins in [`surfaces`].
+//! - [`catalog`]: the built-ins by name with named parameters (what the CLI exposes).
 //!
 //! Conventions (pinned for the whole project, see DESIGN.md): f64 everywhere; curvature
 //! signs are such that a sphere with outward normals has `H = +1/r`, `K = 1/r²`, `k1 ≥ k2`.
 
+pub mod catalog;
 pub mod cubic;
 pub mod curve;
 pub mod curves;
 pub mod error;
 pub mod polyline;
 pub mod quadrature;
+pub mod surface;
+pub mod surfaces;
 mod vec;
 
 pub use cubic::CubicBasis;
@@ -23,3 +31,8 @@ pub use curves::{CubicBSplineCurve, CubicBezierCurve, Ellipse, Helix, Line};
 pub use error::Error;
 pub use polyline::Polyline;
 pub use quadrature::{Quadrature, QuadratureOptions};
+pub use surface::{Domain, DomainEdge, LocalGeometry, Regularity, Surface, SurfaceDerivatives};
+pub use surfaces::{
+    Catenoid, Cone, Cylinder, Ellipsoid, Enneper, HeightJet, Helicoid, MongePatch, Plane,
+    Revolution, Torus,
+};

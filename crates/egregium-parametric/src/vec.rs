@@ -1,6 +1,6 @@
 //! Small helpers on `[f64; 3]` beyond `egregium_core::vec3`.
 
-pub(crate) use egregium_core::vec3::{cross, dot, norm, scale, sub};
+pub(crate) use egregium_core::vec3::{add, cross, dot, norm, scale, sub};
 
 /// `a + s·b`.
 #[inline]

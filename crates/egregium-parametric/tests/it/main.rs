@@ -3,3 +3,4 @@
 //! reference values, `.bpt` networks (the teapot) and bad input.
 
 mod curves;
+mod surfaces;
