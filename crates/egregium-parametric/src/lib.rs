@@ -9,6 +9,8 @@
 //!   normal, both fundamental forms, the shape operator, `k1 ≥ k2` with 3D directions, `H`,
 //!   `K` and the area element, and documented values at singular points
 //!   ([`surface`](crate::surface#singular-points)). Built-ins in [`surfaces`].
+//! - [`tessellate()`]: any surface on its parameter grid as a welded triangle soup with the
+//!   exact normals and curvatures as vertex attributes.
 //! - [`catalog`]: the built-ins by name with named parameters (what the CLI exposes).
 //!
 //! Conventions (pinned for the whole project, see DESIGN.md): f64 everywhere; curvature
@@ -23,6 +25,7 @@ pub mod polyline;
 pub mod quadrature;
 pub mod surface;
 pub mod surfaces;
+pub mod tessellate;
 mod vec;
 
 pub use cubic::CubicBasis;
@@ -36,3 +39,4 @@ pub use surfaces::{
     Catenoid, Cone, Cylinder, Ellipsoid, Enneper, HeightJet, Helicoid, MongePatch, Plane,
     Revolution, Torus,
 };
+pub use tessellate::{MAX_GRID_VERTICES, SCALAR_NAMES, Tessellation, tessellate};

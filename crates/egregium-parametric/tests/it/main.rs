@@ -4,3 +4,4 @@
 
 mod curves;
 mod surfaces;
+mod tessellation;
