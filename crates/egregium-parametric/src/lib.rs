@@ -11,11 +11,16 @@
 //!   ([`surface`](crate::surface#singular-points)). Built-ins in [`surfaces`].
 //! - [`tessellate()`]: any surface on its parameter grid as a welded triangle soup with the
 //!   exact normals and curvatures as vertex attributes.
+//! - Patches: the seed's bicubic [`BicubicPatch`] (`U M P Mᵀ Vᵀ`, Bézier or B-spline), Bézier
+//!   patches of any degree ([`BezierPatch`]: Bernstein and de Casteljau, subdivision) and
+//!   tensor-product B-spline / NURBS surfaces ([`BSplineSurface`]), all [`Surface`]s.
 //! - [`catalog`]: the built-ins by name with named parameters (what the CLI exposes).
 //!
 //! Conventions (pinned for the whole project, see DESIGN.md): f64 everywhere; curvature
 //! signs are such that a sphere with outward normals has `H = +1/r`, `K = 1/r²`, `k1 ≥ k2`.
 
+pub mod bezier;
+pub mod bspline;
 pub mod catalog;
 pub mod cubic;
 pub mod curve;
@@ -28,6 +33,8 @@ pub mod surfaces;
 pub mod tessellate;
 mod vec;
 
+pub use bezier::{BezierPatch, BicubicPatch, MAX_BEZIER_DEGREE};
+pub use bspline::{BSplineSurface, GridDerivatives, MAX_SPLINE_DEGREE};
 pub use cubic::CubicBasis;
 pub use curve::{ArcSample, Curve, CurveDerivatives, Frenet, MAX_CURVE_SAMPLES};
 pub use curves::{CubicBSplineCurve, CubicBezierCurve, Ellipse, Helix, Line};

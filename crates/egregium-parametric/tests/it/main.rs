@@ -3,5 +3,6 @@
 //! reference values, `.bpt` networks (the teapot) and bad input.
 
 mod curves;
+mod patches;
 mod surfaces;
 mod tessellation;
