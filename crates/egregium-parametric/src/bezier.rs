@@ -226,8 +226,9 @@ impl BezierPatch {
     }
 }
 
-/// de Casteljau's algorithm on a control polygon at `t`.
-fn casteljau(points: &[[f64; 3]], t: f64) -> [f64; 3] {
+/// de Casteljau's algorithm on a control polygon at `t` (exactly the end points at `t = 0`
+/// and `t = 1`).
+pub(crate) fn casteljau(points: &[[f64; 3]], t: f64) -> [f64; 3] {
     let mut w = points.to_vec();
     for r in 1..w.len() {
         for k in 0..w.len() - r {

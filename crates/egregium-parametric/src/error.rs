@@ -64,8 +64,8 @@ pub enum Error {
         /// The accepted range.
         reason: String,
     },
-    /// A `.bpt` patch file is malformed; `line` is 1-based (0 when the file ended early
-    /// without a line to name: then `reason` says what was missing).
+    /// A `.bpt` patch file is malformed; `line` is 1-based (the line after the last one
+    /// when the file ended early: then `reason` says what was missing).
     #[error("bpt line {line}: {reason}")]
     Bpt {
         /// The 1-based line number.

@@ -14,18 +14,22 @@
 //! - Patches: the seed's bicubic [`BicubicPatch`] (`U M P Mᵀ Vᵀ`, Bézier or B-spline), Bézier
 //!   patches of any degree ([`BezierPatch`]: Bernstein and de Casteljau, subdivision) and
 //!   tensor-product B-spline / NURBS surfaces ([`BSplineSurface`]), all [`Surface`]s.
+//! - [`bpt`] files and [`PatchNetwork`]s: shared edges, C⁰/G¹/C¹ continuity across each, one
+//!   welded crack-free tessellation.
 //! - [`catalog`]: the built-ins by name with named parameters (what the CLI exposes).
 //!
 //! Conventions (pinned for the whole project, see DESIGN.md): f64 everywhere; curvature
 //! signs are such that a sphere with outward normals has `H = +1/r`, `K = 1/r²`, `k1 ≥ k2`.
 
 pub mod bezier;
+pub mod bpt;
 pub mod bspline;
 pub mod catalog;
 pub mod cubic;
 pub mod curve;
 pub mod curves;
 pub mod error;
+pub mod network;
 pub mod polyline;
 pub mod quadrature;
 pub mod surface;
@@ -34,11 +38,13 @@ pub mod tessellate;
 mod vec;
 
 pub use bezier::{BezierPatch, BicubicPatch, MAX_BEZIER_DEGREE};
+pub use bpt::{read_bpt, read_bpt_file, write_bpt};
 pub use bspline::{BSplineSurface, GridDerivatives, MAX_SPLINE_DEGREE};
 pub use cubic::CubicBasis;
 pub use curve::{ArcSample, Curve, CurveDerivatives, Frenet, MAX_CURVE_SAMPLES};
 pub use curves::{CubicBSplineCurve, CubicBezierCurve, Ellipse, Helix, Line};
 pub use error::Error;
+pub use network::{Continuity, NetworkMesh, NetworkOptions, PatchEdge, PatchNetwork, SharedEdge};
 pub use polyline::Polyline;
 pub use quadrature::{Quadrature, QuadratureOptions};
 pub use surface::{Domain, DomainEdge, LocalGeometry, Regularity, Surface, SurfaceDerivatives};

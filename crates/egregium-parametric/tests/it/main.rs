@@ -3,6 +3,7 @@
 //! reference values, `.bpt` networks (the teapot) and bad input.
 
 mod curves;
+mod network;
 mod patches;
 mod surfaces;
 mod tessellation;
