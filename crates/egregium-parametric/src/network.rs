@@ -32,13 +32,12 @@
 //! orientation (`S_u × S_v`).
 
 use egregium_core::PolygonSoup;
-use egregium_core::attributes::{Property, PropertyData, ScalarType};
 
 use crate::bezier::{BezierPatch, BicubicPatch, casteljau};
 use crate::cubic::CubicBasis;
 use crate::error::Error;
 use crate::surface::{DomainEdge, Regularity, Surface};
-use crate::tessellate::{MAX_GRID_VERTICES, SCALAR_NAMES};
+use crate::tessellate::{MAX_GRID_VERTICES, scalar_properties};
 use crate::vec::{dot, norm, sub};
 
 /// Samples per edge for matching and continuity.
@@ -461,17 +460,7 @@ impl PatchNetwork {
             }
         }
         mesh.soup.attributes.vertex_normals = Some(normals);
-        mesh.soup.attributes.extra_vertex = SCALAR_NAMES
-            .iter()
-            .zip(scalars)
-            .map(|(name, values)| Property {
-                name: (*name).to_string(),
-                data: PropertyData::Scalar {
-                    ty: ScalarType::F64,
-                    values,
-                },
-            })
-            .collect();
+        mesh.soup.attributes.extra_vertex = scalar_properties(scalars);
         Ok(mesh)
     }
 

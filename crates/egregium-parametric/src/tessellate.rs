@@ -161,17 +161,7 @@ pub fn tessellate<S: Surface + ?Sized>(
         }
     }
     t.soup.attributes.vertex_normals = Some(normals);
-    t.soup.attributes.extra_vertex = SCALAR_NAMES
-        .iter()
-        .zip(scalars)
-        .map(|(name, values)| Property {
-            name: (*name).to_string(),
-            data: PropertyData::Scalar {
-                ty: ScalarType::F64,
-                values,
-            },
-        })
-        .collect();
+    t.soup.attributes.extra_vertex = scalar_properties(scalars);
     Ok(t)
 }
 
@@ -217,6 +207,21 @@ fn weld_roots(nu: usize, nv: usize, dom: &crate::surface::Domain) -> Vec<u32> {
     }
     (0..parent.len() as u32)
         .map(|x| find(&mut parent, x))
+        .collect()
+}
+
+/// The f64 vertex properties `k1`, `k2`, `mean`, `gaussian` of [`SCALAR_NAMES`].
+pub(crate) fn scalar_properties(scalars: [Vec<f64>; 4]) -> Vec<Property> {
+    SCALAR_NAMES
+        .iter()
+        .zip(scalars)
+        .map(|(name, values)| Property {
+            name: (*name).to_string(),
+            data: PropertyData::Scalar {
+                ty: ScalarType::F64,
+                values,
+            },
+        })
         .collect()
 }
 
