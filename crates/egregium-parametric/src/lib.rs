@@ -18,6 +18,24 @@
 //!   welded crack-free tessellation.
 //! - [`catalog`]: the built-ins by name with named parameters (what the CLI exposes).
 //!
+//! # Accuracy (tests/it)
+//! - Exact geometry to 1e-12 relative at random parameters: helix κ, τ, arc length; sphere,
+//!   torus, ellipsoid `k1`, `k2`, `H`, `K`; `H = 0` on the helicoid, catenoid and Enneper's
+//!   surface; arc lengths of ellipses against the Gauss–Kummer series.
+//! - Patches: the matrix form, de Casteljau and the Bernstein basis agree to ~40 ulp;
+//!   B-spline and NURBS points and derivatives to second order agree with geomdl to 1e-12.
+//! - Polyline curvature → κ: order 2.00 on equal arc-length spacing, 1.98 on smoothly
+//!   varying spacing, 1.00 where the spacing jumps.
+//! - egregium-geom's estimators on [`tessellate()`] grids `nu × 2nu`, nu = 64–256 (observed
+//!   order of the max error):
+//!
+//! | surface | mean (cotan) | Gaussian (angle defect) | k1 / k2 (Rusinkiewicz) |
+//! |---|---|---|---|
+//! | sphere | 1.95 | 1.99 | exact to rounding |
+//! | torus | 2.00 | 2.00 | 2.00 / 2.00 |
+//! | ellipsoid, all vertices | 0.01 (O(1) error at the poles) | 0.02 (the poles) | 1.89 / 1.66 |
+//! | ellipsoid, polar angle in [0.2, π − 0.2] | 0.93 | 1.05 | |
+//!
 //! Conventions (pinned for the whole project, see DESIGN.md): f64 everywhere; curvature
 //! signs are such that a sphere with outward normals has `H = +1/r`, `K = 1/r²`, `k1 ≥ k2`.
 
