@@ -191,6 +191,13 @@ pub struct SoupEnergies {
 /// The energies of the deformation that takes `reference` to `deformed`: two embeddings of
 /// one triangle mesh (the same triangles, corner for corner).
 ///
+/// Vertex terms and normals are per fan: whatever the geometries' [`VertexSpace`], the
+/// energies are computed on the half-edge mesh's vertices ([`Geometry::split`]), so each
+/// fan of a non-manifold vertex is a sheet of its own (with its own normal, boundary and
+/// mean curvature) and [`MeshEnergies::vertex_mean`] has one entry per mesh vertex.
+///
+/// [`VertexSpace`]: egregium_geom::VertexSpace
+///
 /// Cost: linear in the mesh size (a few passes over faces, edges and vertices, and the
 /// cotangent Laplacians of both meshes for the mean curvature).
 ///
@@ -218,6 +225,8 @@ pub fn mesh_energies(
             deformed: td[f].to_vec(),
         });
     }
+    // Per fan (see above); a no-op where nothing was split.
+    let (reference, deformed) = (reference.split(), deformed.split());
     let edge_shell = bending::shell_edges(reference, deformed);
     let vertex_mean = bending::mean_vertices(reference, deformed);
     let mut faces = face_energies(reference, deformed, opts);

@@ -533,3 +533,55 @@ fn energies_do_not_depend_on_the_numbering() {
         assert_close!(x, y, rel = 1e-11, abs = 0.0);
     }
 }
+
+/// Two unit icospheres touching at one point, as one soup: with the point one shared (pinched)
+/// vertex, or with a vertex of its own in each sphere.
+fn touching_spheres(pinched: bool) -> PolygonSoup {
+    let a = egregium_testkit::icosphere(2, 1.0);
+    // Vertex 0 of the icosphere is at u, vertex 3 at −u: the second sphere, centred at 2u,
+    // has its vertex 3 at u.
+    let u = a.positions[0];
+    let mut p = a.positions.clone();
+    let n = p.len() as u32;
+    p.extend(
+        a.positions
+            .iter()
+            .map(|q| [q[0] + 2.0 * u[0], q[1] + 2.0 * u[1], q[2] + 2.0 * u[2]]),
+    );
+    let id = |v: u32| if pinched && v == 3 { 0 } else { v + n };
+    let mut f: Vec<[u32; 3]> = a.polygons().map(|t| [t[0], t[1], t[2]]).collect();
+    f.extend(a.polygons().map(|t| [id(t[0]), id(t[1]), id(t[2])]));
+    PolygonSoup::from_triangles(p, &f)
+}
+
+#[test]
+fn a_pinched_vertex_costs_what_its_fans_cost() {
+    // Each fan of a pinched vertex is a sheet of its own: the energies of two spheres
+    // touching at a shared vertex are those of the same spheres apart (issue 13: the
+    // file's vertex ids must not index the mesh's per-fan values).
+    let bend = |p: [f64; 3]| {
+        let [x, y, z] = p;
+        [
+            x + 0.1 * y * y,
+            1.1 * y + 0.05 * x * z,
+            0.9 * z - 0.08 * x * x,
+        ]
+    };
+    let (r1, r2) = (touching_spheres(true), touching_spheres(false));
+    let a = run(&r1, &with_positions(&r1, bend));
+    let b = run(&r2, &with_positions(&r2, bend));
+    assert_eq!(a.counts, b.counts);
+    let pairs = bending(&a.totals)
+        .into_iter()
+        .zip(bending(&b.totals))
+        .chain(stretching(&a.totals).into_iter().zip(stretching(&b.totals)));
+    for (x, y) in pairs {
+        assert!(
+            x > 1e-3,
+            "a deformation that does something: {:?}",
+            a.totals
+        );
+        // The same terms summed in another order (~2000 of them); x > 1e-3, so no floor.
+        assert_close!(x, y, rel = 1e-11, abs = 0.0);
+    }
+}
