@@ -120,15 +120,13 @@ impl<'m> Geometry<'m> {
                 found: positions.len(),
             });
         }
-        let (tri, tri_he) = gather_triangles(m, |v| m.vertex_origin(v).0)?;
-        let mut seen = vec![false; positions.len()];
-        for t in &tri {
-            for &v in t {
-                if !std::mem::replace(&mut seen[v as usize], true) {
-                    check_position(v, &positions[v as usize])?;
-                }
-            }
-        }
+        // Where nothing was split the mesh's ids are the file's: no map to look up.
+        let (tri, tri_he) = if m.n_vertices() == m.n_input_vertices() {
+            gather_triangles(m, |v| v.0)?
+        } else {
+            gather_triangles(m, |v| m.vertex_origin(v).0)?
+        };
+        check_face_positions(m, positions)?;
         Ok(Self::from_parts(
             m,
             Cow::Borrowed(positions),
@@ -467,6 +465,31 @@ impl<'m> Geometry<'m> {
         self.cotan_laplacian
             .get_or_init(|| laplacian::cotan_laplacian(self))
     }
+}
+
+/// Checks the position of every input vertex that is in a face (one of its fans is), in
+/// ascending order, so the error names the lowest such vertex.
+fn check_face_positions(m: &SurfaceMesh, positions: &[[f64; 3]]) -> Result<(), Error> {
+    let n_in = m.n_input_vertices();
+    if m.n_vertices() == n_in {
+        // One sequential pass, no scatter.
+        for v in m.vertices() {
+            if !m.is_isolated(v) {
+                check_position(v.0, &positions[v.idx()])?;
+            }
+        }
+        return Ok(());
+    }
+    let mut in_face = vec![false; n_in];
+    for v in m.vertices() {
+        if !m.is_isolated(v) {
+            in_face[m.vertex_origin(v).idx()] = true;
+        }
+    }
+    for (v, _) in in_face.iter().enumerate().filter(|(_, f)| **f) {
+        check_position(v as u32, &positions[v])?;
+    }
+    Ok(())
 }
 
 /// Three ids per face: its corner vertices, and its halfedges.

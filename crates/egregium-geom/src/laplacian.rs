@@ -122,7 +122,13 @@ pub fn full_mass_matrix(geom: &Geometry<'_>) -> SparseMatrix {
 /// [`assemble`] over the mesh's edges in the geometry's vertex space.
 fn assemble_edges(geom: &Geometry<'_>, weight: impl Fn(usize) -> f64) -> SparseMatrix {
     let mesh = geom.mesh();
-    assemble(mesh, geom.n_vertices(), |v| geom.vertex_of(v).idx(), weight)
+    let n = geom.n_vertices();
+    if geom.vertex_space() == VertexSpace::Split || !geom.has_split_vertices() {
+        // The mesh's ids are this space's: no map to look up per edge end.
+        assemble(mesh, n, |v| v.idx(), weight)
+    } else {
+        assemble(mesh, n, |v| mesh.vertex_origin(v).idx(), weight)
+    }
 }
 
 /// Assembles the Laplacian with off-diagonal entries `−weight(e)` for every edge `e = ij`
