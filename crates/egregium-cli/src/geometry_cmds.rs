@@ -297,8 +297,8 @@ pub fn normals(args: &NormalsArgs, out: &mut dyn Write) -> Result<()> {
     if missing > 0 {
         let _ = writeln!(
             io::stderr().lock(),
-            "egregium: note: {name}: {missing} vertices have no normal (unreferenced, or only \
-             zero-area faces): written as 0 0 0"
+            "egregium: note: {name}: {missing} vertices have no normal (unreferenced, only \
+             zero-area faces, or face normals that cancel): written as 0 0 0"
         );
     }
     let mut soup = loaded.soup;

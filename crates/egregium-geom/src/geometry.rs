@@ -108,8 +108,8 @@ impl<'m> Geometry<'m> {
     ///
     /// # Errors
     /// [`Error::PositionCount`] if `positions` does not have one entry per input vertex,
-    /// [`Error::NonFinitePosition`] naming the first vertex of a face with a NaN or infinite
-    /// coordinate, [`Error::CoordinateTooLarge`] for one beyond
+    /// [`Error::NonFinitePosition`] naming the lowest-numbered vertex in a face with a NaN
+    /// or infinite coordinate, [`Error::CoordinateTooLarge`] for one beyond
     /// ±[`MAX_COORDINATE`](crate::MAX_COORDINATE) (vertices in no face may hold anything: no
     /// quantity reads them).
     pub fn new(mesh: &'m TriangleMesh, positions: &'m [[f64; 3]]) -> Result<Self, Error> {

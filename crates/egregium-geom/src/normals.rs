@@ -36,7 +36,10 @@ pub struct VertexNormals {
 pub const CANCELLED: f64 = 1e-12;
 
 /// Unit vertex normals: the normalized weighted sum of the unit normals of the incident
-/// non-degenerate faces (degenerate faces, see [`Geometry`], contribute nothing). Equal to
+/// non-degenerate faces (degenerate faces, see [`Geometry`], contribute nothing). In the
+/// file's vertex space (the default) a non-manifold vertex sums the faces of all its fans,
+/// as libigl does, so the fans of a pinched vertex can cancel (it is then undefined); on
+/// [`Geometry::split`] each fan has its own normal. Equal to
 /// libigl's `per_vertex_normals` with the same weighting (tested to 1e-9 on real meshes);
 /// where libigl would return NaN (0/0), the vertex is listed in
 /// [`VertexNormals::undefined`].

@@ -36,7 +36,11 @@
 //!   vertex is listed in [`PrincipalCurvatures::undefined`] with its [`Undefined`] reason.
 //! - Values are computed per fan on [`Geometry::split`]; in the file's vertex space a
 //!   non-manifold vertex's fans are combined: `k1` and `k2` are the means over its fans
-//!   weighted by their mixed Voronoi areas, `d1` and `d2` those of its fan with the most area.
+//!   weighted by their mixed Voronoi areas, `d1` and `d2` those of its fan with the most area
+//!   among the fans that have directions (a fan without a non-degenerate face has none); the
+//!   vertex is listed in [`PrincipalCurvatures::no_direction`] only when none of its fans
+//!   has directions. So `k1 ≥ k2` still holds, but at such a vertex `d1` is the direction of
+//!   one fan's `k1`, not of the combined value.
 //!
 //! # Boundary vertices: jet normals
 //!

@@ -393,10 +393,10 @@ pub(crate) fn vertex_mean(soup: &PolygonSoup, mask: &[bool]) -> Result<([f64; 3]
 /// `massmatrix(VORONOI)` to rounding wherever no triangle is degenerate.
 ///
 /// Why not geom's `vertex_areas` itself: it needs a `Geometry` over a half-edge
-/// `SurfaceMesh`, whose build appends split copies of non-manifold vertices (their areas
-/// would have to be folded back onto the soup's vertices, which this crate's results index)
-/// and costs a half-edge build. So the triangle's area, cotangents and degeneracy are
-/// computed here with the expressions of `Geometry`'s face pass.
+/// `SurfaceMesh`, which costs a half-edge build (and drops the soup faces the build skips,
+/// e.g. with repeated corners) where one pass over the soup suffices. So the triangle's
+/// area, cotangents and degeneracy are computed here with the expressions of `Geometry`'s
+/// face pass.
 pub(crate) fn voronoi_areas(soup: &PolygonSoup) -> Vec<f64> {
     let mut w = vec![0.0; soup.positions.len()];
     let (pos, idx) = (&soup.positions, &soup.indices);
