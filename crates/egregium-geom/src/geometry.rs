@@ -219,15 +219,61 @@ impl<'m> Geometry<'m> {
         }
     }
 
-    /// Whether each vertex of this space lies on the boundary: a mesh vertex whose fan is
-    /// open; a file vertex of which some fan is open.
+    /// Whether each vertex of this space lies on the boundary: it is an end of an edge of
+    /// this space (a pair of its vertices joined by a triangle side) that exactly one
+    /// triangle holds, as libigl's `boundary_facets` on the file in [`VertexSpace::File`].
+    /// The operators sum the triangles at such a pair, so a side that the half-edge build
+    /// cut (a face wound against its neighbours, a non-manifold edge) is on the boundary
+    /// only if one triangle holds it in all; a pinched vertex is on it if one of its fans is
+    /// open.
+    ///
+    /// Cost: one pass over the mesh's boundary edges, and where there are some one pass
+    /// over the edges (each looked up among them).
     pub fn boundary_vertices(&self) -> &[bool] {
         self.boundary.get_or_init(|| {
             let m = self.mesh;
+            let ends = |e: egregium_core::EdgeId| {
+                let [a, b] = m.edge_vertices(e).map(|v| self.vertex_of(v).0);
+                (a.min(b), a.max(b))
+            };
+            // Candidates: the pairs of the mesh's one-face edges, sorted.
+            let mut one: Vec<(u32, u32)> = m
+                .edges()
+                .filter(|&e| m.is_boundary_edge(e))
+                .map(ends)
+                .collect();
             let mut b = vec![false; self.n_vertices()];
-            for v in m.vertices() {
-                if m.is_boundary_vertex(v) {
-                    b[self.vertex_of(v).idx()] = true;
+            if one.is_empty() {
+                return b;
+            }
+            one.sort_unstable();
+            // Faces at each candidate pair, over every mesh edge that lands on it.
+            let mut faces = vec![0u32; one.len()];
+            let mut touched = vec![false; self.n_vertices()];
+            for &(x, _) in &one {
+                touched[x as usize] = true;
+            }
+            for e in m.edges() {
+                let key = ends(e);
+                if !touched[key.0 as usize] {
+                    continue;
+                }
+                let i = one.partition_point(|k| *k < key);
+                if one.get(i) == Some(&key) {
+                    let n = m
+                        .edge_halfedges(e)
+                        .iter()
+                        .filter(|&&h| m.face(h).is_some())
+                        .count();
+                    faces[i] += n as u32;
+                }
+            }
+            // A pair that several one-face edges land on (a cut side) is counted at its
+            // first entry in `one` (where `partition_point` finds it); the others stay 0.
+            for (i, &(x, y)) in one.iter().enumerate() {
+                if faces[i] == 1 {
+                    b[x as usize] = true;
+                    b[y as usize] = true;
                 }
             }
             b

@@ -34,7 +34,10 @@ pub enum HeatBoundary {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum HeatLaplacian {
     /// The cotangent Laplacian of the mesh itself ([`Geometry::cotan_laplacian`]) with the
-    /// mass of [`HeatOptions::mass`], the mesh's boundary and mean edge length.
+    /// mass of [`HeatOptions::mass`], the boundary ([`Geometry::boundary_vertices`]) and the
+    /// mean edge length of the geometry's vertex space (the file's by default: a side that
+    /// the half-edge build cut counts once, and is on the boundary only if one triangle
+    /// holds it).
     Cotan,
     /// The intrinsic Delaunay triangulation of the mollified tufted cover
     /// ([`robust_intrinsic`] with default [`RobustOptions`]), as potpourri3d's
@@ -195,11 +198,7 @@ impl HeatGeodesics {
             .map(|he| he.map(|h| len[(h >> 1) as usize]))
             .collect();
         let boundary = geom.boundary_vertices();
-        let mean_edge_length = if len.is_empty() {
-            0.0
-        } else {
-            len.iter().sum::<f64>() / len.len() as f64
-        };
+        let mean_edge_length = mean_edge_length(geom);
         Self::from_operators(
             &HeatOperators {
                 triangles: geom.triangles(),
@@ -409,6 +408,32 @@ impl HeatGeodesics {
         }
         phi
     }
+}
+
+/// The mean length of the edges of the geometry's space: its pairs of vertices joined by a
+/// triangle side, each once (libigl's `avg_edge_length` on the file in the file space), so
+/// that the sides the half-edge build cut into several edges (a face wound against its
+/// neighbours, a non-manifold edge) count once. These pairs are the off-diagonal pattern of
+/// the cotangent Laplacian; where it merged no edges they are the mesh's edges.
+fn mean_edge_length(geom: &Geometry<'_>) -> f64 {
+    let l = geom.cotan_laplacian();
+    let len = geom.edge_lengths();
+    if l.nnz() == l.n() + 2 * len.len() {
+        return if len.is_empty() {
+            0.0
+        } else {
+            len.iter().sum::<f64>() / len.len() as f64
+        };
+    }
+    let p = geom.positions();
+    let (mut sum, mut count) = (0.0, 0usize);
+    for i in 0..l.n() {
+        for &j in l.row(i).0.iter().filter(|&&j| j as usize > i) {
+            sum += crate::geometry::norm(crate::geometry::sub(p[j as usize], p[i]));
+            count += 1;
+        }
+    }
+    if count == 0 { 0.0 } else { sum / count as f64 }
 }
 
 /// [`HeatGeodesics::new`] followed by one [`distance`](HeatGeodesics::distance) query.

@@ -676,3 +676,48 @@ fn bad_meshes_give_finite_or_infinite_values() {
         }
     }
 }
+
+/// A closed surface whose file winds one face the other way is still closed: the file's
+/// cotangent Laplacian and mass do not depend on the winding (libigl's neither, nor its
+/// `boundary_facets`), so the cotan heat method must give the distances of the consistently
+/// wound surface, with no boundary (the half-edge mesh cuts the flipped face's edges and
+/// splits its corners into fans of their own, which are open: no file vertex is on the
+/// boundary for that).
+#[test]
+fn a_flipped_face_is_no_boundary() {
+    let s = icosphere(3, 1.0);
+    let mut flipped = s.clone();
+    let k = flipped.offsets[7] as usize;
+    flipped.indices.swap(k + 1, k + 2);
+    let (a, b) = (
+        TriangleMesh::from_soup(&s).unwrap(),
+        TriangleMesh::from_soup(&flipped).unwrap(),
+    );
+    assert!(b.report.n_split_vertices > 0, "the flip is cut in the mesh");
+    let (ga, gb) = (a.geometry().unwrap(), b.geometry().unwrap());
+    assert!(gb.boundary_vertices().iter().all(|&x| !x), "closed");
+    let opts = HeatOptions {
+        laplacian: HeatLaplacian::Cotan,
+        ..HeatOptions::default()
+    };
+    let src = [VertexId(0)];
+    let da = heat_distances(&ga, &src, &opts).unwrap();
+    let db = heat_distances(&gb, &src, &opts).unwrap();
+    for (v, (x, y)) in da.iter().zip(&db).enumerate() {
+        // The same operators summed in another order: rounding of the two solves only.
+        assert!((x - y).abs() <= 1e-12, "vertex {v}: {x} vs {y}");
+    }
+    // On an open grid the boundary stays the outer one, with a face flipped inside or at
+    // the border.
+    let s = grid(6, 5);
+    let ga_mesh = TriangleMesh::from_soup(&s).unwrap();
+    let want = ga_mesh.geometry().unwrap().boundary_vertices().to_vec();
+    assert_eq!(want.iter().filter(|&&x| x).count(), 2 * (6 + 5));
+    for f in [0, 27] {
+        let mut flipped = s.clone();
+        let k = flipped.offsets[f] as usize;
+        flipped.indices.swap(k + 1, k + 2);
+        let tm = TriangleMesh::from_soup(&flipped).unwrap();
+        assert_eq!(tm.geometry().unwrap().boundary_vertices(), want, "face {f}");
+    }
+}
