@@ -11,7 +11,7 @@
 //! Curvature is a property of a fan (a disk or half-disk of faces around a vertex). Every
 //! value is first computed per fan, on the half-edge mesh ([`Geometry::split`]), where a
 //! non-manifold vertex of the file is one vertex per fan. In the file's vertex space
-//! ([`VertexSpace::File`](crate::VertexSpace::File), the default) a vertex's fans are then
+//! ([`VertexSpace::File`], the default) a vertex's fans are then
 //! combined by one rule: **integrated quantities add up, pointwise ones are the sums over
 //! the summed area**. So the angle defect is the sum of the fans' defects (Gauss–Bonnet
 //! still holds over the file's vertices), the area is the sum of the fans' areas (the file
@@ -30,11 +30,12 @@
 //! fallback are listed in [`Curvatures::normal_fallbacks`]. So every vertex with positive
 //! mixed Voronoi area gets finite `gaussian` and `mean`.
 
+use std::borrow::Cow;
 use std::f64::consts::{PI, TAU};
 
 use egregium_core::VertexId;
 
-use crate::geometry::{Geometry, dot};
+use crate::geometry::{Geometry, VertexSpace, dot};
 use crate::laplacian::MassKind;
 use crate::normals::NormalWeighting;
 use crate::principal::{self, ClassifyOptions, PointClass, PrincipalCurvatures, PrincipalOptions};
@@ -104,25 +105,44 @@ pub struct Curvatures {
 /// still holds exactly.
 pub fn angle_defects(geom: &Geometry<'_>) -> Vec<f64> {
     let mesh = geom.mesh();
-    // Per fan (mesh vertex): the corner angles' sum, then the defect.
+    // Per fan (mesh vertex): the corner angles' sum, then the defect. Where this space's
+    // ids are the mesh's, its triangles hold the fans' ids (no halfedge to look up).
+    let coincide = geom.vertex_space() == VertexSpace::Split || !geom.has_split_vertices();
     let mut fan = vec![0.0; mesh.n_vertices()];
-    for (he, a) in geom.triangle_halfedges().iter().zip(geom.corner_angles()) {
-        for k in 0..3 {
-            fan[mesh.tail(egregium_core::HalfedgeId(he[k])).idx()] += a[k];
+    let angles = geom.corner_angles();
+    if coincide {
+        for (t, a) in geom.triangles().iter().zip(angles) {
+            for k in 0..3 {
+                fan[t[k] as usize] += a[k];
+            }
+        }
+    } else {
+        for (he, a) in geom.triangle_halfedges().iter().zip(angles) {
+            for k in 0..3 {
+                fan[mesh.tail(egregium_core::HalfedgeId(he[k])).idx()] += a[k];
+            }
         }
     }
-    let mut out = vec![0.0; geom.n_vertices()];
-    for (v, s) in fan.iter().enumerate() {
-        let v = VertexId(v as u32);
-        let d = if mesh.is_isolated(v) {
+    let defect = |v: VertexId, s: f64| {
+        if mesh.is_isolated(v) {
             f64::NAN
         } else if mesh.is_boundary_vertex(v) {
             PI - s
         } else {
             TAU - s
-        };
+        }
+    };
+    if coincide {
+        for (v, s) in fan.iter_mut().enumerate() {
+            *s = defect(VertexId(v as u32), *s);
+        }
+        return fan;
+    }
+    let mut out = vec![0.0; geom.n_vertices()];
+    for (v, &s) in fan.iter().enumerate() {
+        let v = VertexId(v as u32);
         // Only input vertices can be isolated (split fans have faces): no NaN is mixed in.
-        out[geom.vertex_of(v).idx()] += d;
+        out[geom.vertex_of(v).idx()] += defect(v, s);
     }
     out
 }
@@ -163,16 +183,22 @@ pub fn mean_curvature_normals(geom: &Geometry<'_>) -> Vec<[f64; 3]> {
         .collect()
 }
 
+/// The normals of [`fan_normals`] (borrowed from the geometry's cache where none is
+/// missing) and the fallbacks taken.
+pub(crate) type FanNormals<'g> = (Cow<'g, [[f64; 3]]>, Vec<(VertexId, NormalFallback)>);
+
 /// A unit normal for every vertex of `geom` (of a space where each vertex is one fan): the
 /// area-weighted normal, else the fallbacks of the module documentation. NaN where the
 /// vertex has no non-degenerate face; the fallbacks taken, by vertex.
-pub(crate) fn fan_normals(geom: &Geometry<'_>) -> (Vec<[f64; 3]>, Vec<(VertexId, NormalFallback)>) {
-    let mut normals = geom.vertex_normals(NormalWeighting::Area).normals.clone();
+pub(crate) fn fan_normals<'g>(geom: &'g Geometry<'_>) -> FanNormals<'g> {
+    let area_weighted = geom.vertex_normals(NormalWeighting::Area);
     let mut used = Vec::new();
-    let missing = &geom.vertex_normals(NormalWeighting::Area).undefined;
+    let missing = &area_weighted.undefined;
     if missing.is_empty() {
-        return (normals, used);
+        // The cache itself: no copy where every normal exists.
+        return (Cow::Borrowed(&area_weighted.normals), used);
     }
+    let mut normals = area_weighted.normals.clone();
     let angle = &geom.vertex_normals(NormalWeighting::Angle).normals;
     let area = geom.vertex_areas(MassKind::MixedVoronoi);
     let largest = largest_face_normals(geom);
@@ -189,7 +215,7 @@ pub(crate) fn fan_normals(geom: &Geometry<'_>) -> (Vec<[f64; 3]>, Vec<(VertexId,
             used.push((v, why));
         }
     }
-    (normals, used)
+    (Cow::Owned(normals), used)
 }
 
 /// The unit normal of each vertex's largest non-degenerate face (the first of equal ones in

@@ -298,7 +298,7 @@ fn fan_principal(geom: &Geometry<'_>, opts: &PrincipalOptions) -> PrincipalCurva
     let mut normals = max_normals(geom, &fd.degenerate);
     if normals.iter().any(|m| m[0].is_nan()) {
         let (fallback, _) = crate::curvature::fan_normals(geom);
-        for (m, f) in normals.iter_mut().zip(fallback) {
+        for (m, &f) in normals.iter_mut().zip(fallback.iter()) {
             if m[0].is_nan() {
                 *m = f;
             }
