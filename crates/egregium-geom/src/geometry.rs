@@ -108,8 +108,8 @@ impl<'m> Geometry<'m> {
     ///
     /// # Errors
     /// [`Error::PositionCount`] if `positions` does not have one entry per input vertex,
-    /// [`Error::NonFinitePosition`] naming the first vertex of a face with a NaN or infinite
-    /// coordinate, [`Error::CoordinateTooLarge`] for one beyond
+    /// [`Error::NonFinitePosition`] naming the lowest-numbered vertex in a face with a NaN
+    /// or infinite coordinate, [`Error::CoordinateTooLarge`] for one beyond
     /// ±[`MAX_COORDINATE`](crate::MAX_COORDINATE) (vertices in no face may hold anything: no
     /// quantity reads them).
     pub fn new(mesh: &'m TriangleMesh, positions: &'m [[f64; 3]]) -> Result<Self, Error> {
@@ -120,15 +120,13 @@ impl<'m> Geometry<'m> {
                 found: positions.len(),
             });
         }
-        let (tri, tri_he) = gather_triangles(m, |v| m.vertex_origin(v).0)?;
-        let mut seen = vec![false; positions.len()];
-        for t in &tri {
-            for &v in t {
-                if !std::mem::replace(&mut seen[v as usize], true) {
-                    check_position(v, &positions[v as usize])?;
-                }
-            }
-        }
+        // Where nothing was split the mesh's ids are the file's: no map to look up.
+        let (tri, tri_he) = if m.n_vertices() == m.n_input_vertices() {
+            gather_triangles(m, |v| v.0)?
+        } else {
+            gather_triangles(m, |v| m.vertex_origin(v).0)?
+        };
+        check_face_positions(m, positions)?;
         Ok(Self::from_parts(
             m,
             Cow::Borrowed(positions),
@@ -221,15 +219,61 @@ impl<'m> Geometry<'m> {
         }
     }
 
-    /// Whether each vertex of this space lies on the boundary: a mesh vertex whose fan is
-    /// open; a file vertex of which some fan is open.
+    /// Whether each vertex of this space lies on the boundary: it is an end of an edge of
+    /// this space (a pair of its vertices joined by a triangle side) that exactly one
+    /// triangle holds, as libigl's `boundary_facets` on the file in [`VertexSpace::File`].
+    /// The operators sum the triangles at such a pair, so a side that the half-edge build
+    /// cut (a face wound against its neighbours, a non-manifold edge) is on the boundary
+    /// only if one triangle holds it in all; a pinched vertex is on it if one of its fans is
+    /// open.
+    ///
+    /// Cost: one pass over the mesh's boundary edges, and where there are some one pass
+    /// over the edges (each looked up among them).
     pub fn boundary_vertices(&self) -> &[bool] {
         self.boundary.get_or_init(|| {
             let m = self.mesh;
+            let ends = |e: egregium_core::EdgeId| {
+                let [a, b] = m.edge_vertices(e).map(|v| self.vertex_of(v).0);
+                (a.min(b), a.max(b))
+            };
+            // Candidates: the pairs of the mesh's one-face edges, sorted.
+            let mut one: Vec<(u32, u32)> = m
+                .edges()
+                .filter(|&e| m.is_boundary_edge(e))
+                .map(ends)
+                .collect();
             let mut b = vec![false; self.n_vertices()];
-            for v in m.vertices() {
-                if m.is_boundary_vertex(v) {
-                    b[self.vertex_of(v).idx()] = true;
+            if one.is_empty() {
+                return b;
+            }
+            one.sort_unstable();
+            // Faces at each candidate pair, over every mesh edge that lands on it.
+            let mut faces = vec![0u32; one.len()];
+            let mut touched = vec![false; self.n_vertices()];
+            for &(x, _) in &one {
+                touched[x as usize] = true;
+            }
+            for e in m.edges() {
+                let key = ends(e);
+                if !touched[key.0 as usize] {
+                    continue;
+                }
+                let i = one.partition_point(|k| *k < key);
+                if one.get(i) == Some(&key) {
+                    let n = m
+                        .edge_halfedges(e)
+                        .iter()
+                        .filter(|&&h| m.face(h).is_some())
+                        .count();
+                    faces[i] += n as u32;
+                }
+            }
+            // A pair that several one-face edges land on (a cut side) is counted at its
+            // first entry in `one` (where `partition_point` finds it); the others stay 0.
+            for (i, &(x, y)) in one.iter().enumerate() {
+                if faces[i] == 1 {
+                    b[x as usize] = true;
+                    b[y as usize] = true;
                 }
             }
             b
@@ -467,6 +511,31 @@ impl<'m> Geometry<'m> {
         self.cotan_laplacian
             .get_or_init(|| laplacian::cotan_laplacian(self))
     }
+}
+
+/// Checks the position of every input vertex that is in a face (one of its fans is), in
+/// ascending order, so the error names the lowest such vertex.
+fn check_face_positions(m: &SurfaceMesh, positions: &[[f64; 3]]) -> Result<(), Error> {
+    let n_in = m.n_input_vertices();
+    if m.n_vertices() == n_in {
+        // One sequential pass, no scatter.
+        for v in m.vertices() {
+            if !m.is_isolated(v) {
+                check_position(v.0, &positions[v.idx()])?;
+            }
+        }
+        return Ok(());
+    }
+    let mut in_face = vec![false; n_in];
+    for v in m.vertices() {
+        if !m.is_isolated(v) {
+            in_face[m.vertex_origin(v).idx()] = true;
+        }
+    }
+    for (v, _) in in_face.iter().enumerate().filter(|(_, f)| **f) {
+        check_position(v as u32, &positions[v])?;
+    }
+    Ok(())
 }
 
 /// Three ids per face: its corner vertices, and its halfedges.
