@@ -19,6 +19,13 @@
 //! area-weighted mean of the fans' `H` (the integrated mean curvatures `A·H` add up). A
 //! vertex with one fan, every vertex of a manifold mesh, keeps its fan's values.
 //!
+//! Fans are those of the consistently wound triangles: where two faces traverse a shared
+//! side the same way (a winding conflict, which the half-edge build cuts), the estimators
+//! run on the same triangles with the smaller-area side of each component turned over
+//! (`orient.rs`), so a wrongly wound face cuts no fan and its corners keep the values of
+//! the mesh without the defect; `H` and the principal curvatures have the sign of the
+//! orientation that holds the larger area.
+//!
 //! # A normal at every vertex with area
 //!
 //! `H` is the projection of the mean-curvature normal on the fan's normal. Where the
@@ -309,6 +316,23 @@ fn fan_curvatures(geom: &Geometry<'_>) -> Curvatures {
 /// `massmatrix(VORONOI)`, and `mean` equals `−½⟨M⁻¹ L_igl x, n⟩` with libigl's area-weighted
 /// normal, where that normal exists (libigl gives NaN where it cancels).
 pub fn curvatures(geom: &Geometry<'_>) -> Curvatures {
+    consistently_wound(geom, combined_curvatures)
+}
+
+/// `f` of `geom`, or of the same triangles with a consistent winding where the file's has
+/// conflicts (see the module documentation): the curvature estimators' fans are then not
+/// cut by a wrongly wound face.
+pub(crate) fn consistently_wound<R>(geom: &Geometry<'_>, f: impl Fn(&Geometry<'_>) -> R) -> R {
+    if let Some(tm) = geom.consistently_wound()
+        && let Ok(g) = Geometry::new(&tm, geom.positions())
+    {
+        return f(&g);
+    }
+    f(geom)
+}
+
+/// [`curvatures`] on `geom`'s own fans.
+fn combined_curvatures(geom: &Geometry<'_>) -> Curvatures {
     let split = geom.split();
     let fans = fan_curvatures(split);
     if std::ptr::eq(split, geom) {
@@ -375,9 +399,11 @@ pub struct SoupCurvatures {
     /// Σ of the angle defects over the mesh.
     pub total_angle_defect: f64,
     /// Euler characteristic of the faces' half-edge mesh (isolated vertices not counted,
-    /// split fans counted as vertices): `2π χ` is what the total defect equals.
+    /// split fans counted as vertices; after the winding is made consistent, see the module
+    /// documentation): `2π χ` is what the total defect equals.
     pub euler_characteristic: i64,
-    /// How many vertex fans the half-edge build split off non-manifold vertices.
+    /// How many vertex fans the half-edge build split off non-manifold vertices (of the
+    /// consistently wound triangles: winding conflicts split nothing here).
     pub n_split_vertices: usize,
     /// Principal curvatures and directions per input vertex (see
     /// [`principal_curvatures`](crate::principal_curvatures)); all NaN for an unreferenced
@@ -412,24 +438,34 @@ pub fn soup_curvatures_with(
 ) -> Result<SoupCurvatures, crate::Error> {
     let tm = crate::TriangleMesh::from_soup(soup)?;
     let geom = tm.geometry()?;
-    let mut curvatures = curvatures(&geom);
+    consistently_wound(&geom, |g| soup_values(g, opts))
+}
+
+/// The values of [`soup_curvatures_with`] on one geometry (of consistent winding).
+fn soup_values(
+    geom: &Geometry<'_>,
+    opts: &PrincipalOptions,
+) -> Result<SoupCurvatures, crate::Error> {
+    let mesh = geom.mesh();
+    let n_split_vertices = mesh.n_vertices() - mesh.n_input_vertices();
+    let mut curvatures = combined_curvatures(geom);
     // An unreferenced vertex has no value at all, its (zero) area included.
     for &(v, why) in &curvatures.undefined {
         if why == Undefined::Isolated {
             curvatures.area[v.idx()] = f64::NAN;
         }
     }
-    let principal = principal::principal_curvatures_with(&geom, opts);
+    let principal = principal::combined_principal(geom, opts);
     let class = principal::point_classes(
         &principal,
-        principal::length_scale(&geom),
+        principal::length_scale(geom),
         &ClassifyOptions::default(),
     );
     Ok(SoupCurvatures {
         curvatures,
-        total_angle_defect: total_angle_defect(&geom),
-        euler_characteristic: euler_characteristic_of_faces(&geom),
-        n_split_vertices: tm.report.n_split_vertices,
+        total_angle_defect: total_angle_defect(geom),
+        euler_characteristic: euler_characteristic_of_faces(geom),
+        n_split_vertices,
         principal,
         class,
     })

@@ -98,6 +98,8 @@ pub struct Geometry<'m> {
     boundary: OnceCell<Vec<bool>>,
     /// The split-space geometry of a file-space one whose mesh split vertices.
     split: OnceCell<Box<Geometry<'m>>>,
+    /// Whether the half-edge build cut sides two faces traverse the same way.
+    winding_conflicts: bool,
 }
 
 impl<'m> Geometry<'m> {
@@ -127,13 +129,28 @@ impl<'m> Geometry<'m> {
             gather_triangles(m, |v| m.vertex_origin(v).0)?
         };
         check_face_positions(m, positions)?;
-        Ok(Self::from_parts(
-            m,
-            Cow::Borrowed(positions),
-            VertexSpace::File,
-            tri,
-            tri_he,
-        ))
+        let mut g = Self::from_parts(m, Cow::Borrowed(positions), VertexSpace::File, tri, tri_he);
+        g.winding_conflicts = !mesh.report.winding_conflicts.is_empty();
+        Ok(g)
+    }
+
+    /// The triangle mesh of this geometry's triangles with the winding made consistent
+    /// (see `orient.rs`), when the file's is not: the curvature estimators run on its fans,
+    /// which the file's winding conflicts would cut. `None` when there is no conflict (or
+    /// in the split space, which is the mesh's own).
+    pub(crate) fn consistently_wound(&self) -> Option<TriangleMesh> {
+        if !self.winding_conflicts || self.space != VertexSpace::File {
+            return None;
+        }
+        let flips = crate::orient::consistent_flips(&self.tri, self.face_areas());
+        let tris: Vec<[u32; 3]> = self
+            .tri
+            .iter()
+            .zip(&flips)
+            .map(|(&[a, b, c], &f)| if f { [a, c, b] } else { [a, b, c] })
+            .collect();
+        let soup = PolygonSoup::from_triangles(self.positions.to_vec(), &tris);
+        TriangleMesh::from_soup(&soup).ok()
     }
 
     fn from_parts(
@@ -158,6 +175,7 @@ impl<'m> Geometry<'m> {
             cotan_laplacian: OnceCell::new(),
             boundary: OnceCell::new(),
             split: OnceCell::new(),
+            winding_conflicts: false,
         }
     }
 

@@ -44,6 +44,7 @@ pub mod gradient;
 pub mod harmonic;
 pub mod laplacian;
 pub mod normals;
+mod orient;
 pub mod principal;
 pub mod robust;
 pub mod sparse;

@@ -219,6 +219,14 @@ pub fn principal_curvatures_with(
     geom: &Geometry<'_>,
     opts: &PrincipalOptions,
 ) -> PrincipalCurvatures {
+    crate::curvature::consistently_wound(geom, |g| combined_principal(g, opts))
+}
+
+/// [`principal_curvatures_with`] on `geom`'s own fans.
+pub(crate) fn combined_principal(
+    geom: &Geometry<'_>,
+    opts: &PrincipalOptions,
+) -> PrincipalCurvatures {
     let split = geom.split();
     let fans = fan_principal(split, opts);
     if std::ptr::eq(split, geom) {

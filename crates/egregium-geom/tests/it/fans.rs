@@ -256,3 +256,41 @@ fn a_pinched_vertex_combines_its_fans() {
     assert_eq!(pf.d1[0], ps.d1[big]);
     assert!(cf.undefined.is_empty());
 }
+
+/// A face wound against its neighbours is a winding conflict: the half-edge build cuts its
+/// sides, which would leave its corners with open fans and one-sided mean and principal
+/// curvatures (H ≈ 0.8 instead of 1 on a unit icosphere). The estimators run on the
+/// consistently wound triangles instead, so its corners get the values of the mesh
+/// without the defect, to rounding, and the outward orientation of the majority.
+#[test]
+fn a_flipped_face_does_not_change_the_curvatures() {
+    let good = egregium_testkit::icosphere(3, 1.0);
+    let mut bad = good.clone();
+    let f = 17 * 3;
+    bad.indices.swap(f + 1, f + 2);
+    let (tg, tb) = (
+        TriangleMesh::from_soup(&good).unwrap(),
+        TriangleMesh::from_soup(&bad).unwrap(),
+    );
+    assert!(!tb.report.winding_conflicts.is_empty());
+    let (gg, gb) = (tg.geometry().unwrap(), tb.geometry().unwrap());
+    let (cg, cb) = (curvatures(&gg), curvatures(&gb));
+    let (pg, pb) = (principal_curvatures(&gg), principal_curvatures(&gb));
+    let mut worst = 0.0f64;
+    for v in 0..gg.n_vertices() {
+        for (x, y) in [
+            (cg.mean[v], cb.mean[v]),
+            (cg.gaussian[v], cb.gaussian[v]),
+            (pg.k1[v], pb.k1[v]),
+            (pg.k2[v], pb.k2[v]),
+        ] {
+            worst = worst.max((x - y).abs());
+        }
+    }
+    // The same triangles up to the one face's corner order: the values agree to rounding.
+    assert!(worst < 1e-12, "worst difference {worst:e}");
+    for &v in &bad.indices[f..f + 3] {
+        let v = v as usize;
+        assert!((cb.mean[v] - 1.0).abs() < 0.05, "H = {}", cb.mean[v]);
+    }
+}
