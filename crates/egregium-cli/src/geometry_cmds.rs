@@ -128,7 +128,8 @@ pub fn curvature(args: &CurvatureArgs, out: &mut dyn Write) -> Result<()> {
             let _ = writeln!(
                 err,
                 "egregium: note: {name}: {} vertices have no area-weighted normal (it \
-                 cancels); their mean curvature uses a fallback (first: vertex {}, {})",
+                 cancels, or no face has one); their mean curvature uses a fallback (first: \
+                 vertex {}, {})",
                 c.normal_fallbacks.len(),
                 v.0,
                 why.name()

@@ -43,7 +43,7 @@ pub struct SpectrumArgs {
     /// naming the input vertex.
     #[arg(long)]
     pub split_non_manifold: bool,
-    /// Print JSON on stdout (keys: input, laplacian, mass, n_vertices,
+    /// Print JSON on stdout (keys: input, laplacian, mass, vertices, n_vertices,
     /// n_unreferenced_vertices, n_components, k, eigenvalues, restarts, robust).
     #[arg(long)]
     pub json: bool,
@@ -79,6 +79,8 @@ struct SpectrumJson {
     input: String,
     laplacian: &'static str,
     mass: &'static str,
+    /// `file` (the file's vertices) or `split` (`--split-non-manifold`: one row per fan).
+    vertices: &'static str,
     n_vertices: usize,
     n_unreferenced_vertices: usize,
     n_components: usize,
@@ -222,6 +224,10 @@ pub fn spectrum_cmd(args: &SpectrumArgs, out: &mut dyn Write) -> Result<()> {
             input: name,
             laplacian,
             mass,
+            vertices: match (args.laplacian, args.split_non_manifold) {
+                (LaplacianArg::Cotan, true) => "split",
+                _ => "file",
+            },
             n_vertices: op.row.len(),
             n_unreferenced_vertices: op.row.iter().filter(|r| r.1.is_none()).count(),
             n_components: s.n_components,

@@ -72,8 +72,11 @@ fn corner_angle(p: &[[f64; 3]], poly: &[u32], k: usize, n: [f64; 3]) -> f64 {
 /// polygon `f` at vertex `v` gets the normalized sum, over the corners `c'` at `v` (of any
 /// polygon `g`, `f` included) with `N_g · N_f ≥ cos(crease)`, of `w(c') N_g`, with `w` the
 /// polygon's area, 1, or its interior angle at `c'` (`weighting`; above π at the reflex
-/// corner of a non-convex polygon). `crease = π` gives every corner its vertex's normal (for a triangle mesh, [`vertex_normals`](crate::vertex_normals)
-/// with the same weighting); `crease = 0` gives each corner its polygon's normal (and the
+/// corner of a non-convex polygon). `crease = π` gives every corner its vertex's normal (for a
+/// triangle mesh, [`vertex_normals`](crate::vertex_normals) with the same weighting, except
+/// where the sum nearly cancels: `vertex_normals` then has none, see
+/// [`CANCELLED`](crate::normals::CANCELLED), while a corner keeps the rounded direction
+/// unless the sum is exactly zero); `crease = 0` gives each corner its polygon's normal (and the
 /// normals of coplanar neighbours, averaged: the same up to rounding). Polygon normals come
 /// from the fan triangles' summed area vector, which is the Newell normal of any polygon;
 /// for a non-planar one the "area" weighed is that vector's half length (the area of the

@@ -147,6 +147,8 @@ fn cow_uses_the_file_operator_unless_split() {
         }
         let j = egregium(t.dir(), args).success().json();
         let rows = std::fs::read_to_string(t.dir().join("phi.csv")).unwrap();
+        let split = !extra.is_empty();
+        assert_eq!(j["vertices"], if split { "split" } else { "file" });
         (eigenvalues(&j), rows.lines().count() - 1)
     };
     let (file, n_file) = run(&[]);
