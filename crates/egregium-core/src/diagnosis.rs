@@ -1,19 +1,21 @@
 //! The topology and defect diagnosis of a [`PolygonSoup`] as given, before any repair.
 //!
-//! [`diagnose`] takes one of two paths, which give the same values bit for bit (the tests
-//! run both on every soup the first one takes):
+//! [`diagnose`] takes one of two paths, which give the same counts, flags and bounding box
+//! bit for bit and the same sums (area, volume, centroid, mean edge length) to rounding
+//! (the tests run both on every soup the first one takes):
 //!
 //! - **Triangles** (every face a triangle of three distinct, valid corners; every vertex
-//!   with one fan — the common case of a clean mesh, with or without boundary): one pass
-//!   over the triangles that sums the measures and counts each vertex's corners, a counting
-//!   sort of the corners into per-vertex buckets (each entry the face's next and previous
-//!   vertex), and one pass over the vertices that matches each vertex's edges within its
-//!   bucket (a closed fan is recognised by following its links; anything else sorts its
-//!   handful of edges), checks that its faces form one fan, and finds duplicate faces in
-//!   the bucket of their smallest corner. One fan per vertex makes the face components
-//!   those of the vertices joined by edges (union-find over vertices) and the boundary loops
-//!   those of the boundary edges on the vertices. It gives up as soon as a vertex has two
-//!   fans, and the general path starts over.
+//!   with one fan — the common case of a clean mesh, with or without boundary): a pass
+//!   over the triangles that validates them and counts each vertex's corners, one that
+//!   sums the measures and the edge lengths (in blocks, see "Measures" below) while it
+//!   scatters the corners into per-vertex buckets (a counting sort; each entry the face's
+//!   next and previous vertex), and one pass over the vertices that checks that each
+//!   vertex's faces form one fan. A closed fan (the usual vertex) is recognised by
+//!   following its links and needs nothing more; anything else sorts its handful of edges,
+//!   and finds duplicate faces in the bucket of their smallest corner. One fan per vertex
+//!   makes the face components those of the vertices joined by edges (union-find over
+//!   vertices) and the boundary loops those of the boundary edges on the vertices. It
+//!   gives up as soon as a vertex has two fans, and the general path starts over.
 //! - **General** (polygons, invalid faces, repeated corners, several fans at a vertex): one
 //!   pass over the faces (validity, polygon sizes, referenced vertices, repeated corners),
 //!   one that scatters every face edge into a bucket of its smaller endpoint and accumulates
@@ -22,7 +24,8 @@
 //!   Duplicate faces are counted by a counting sort on their smallest corner.
 //!
 //! Neither hashes edges or faces. Duplicate positions (both paths) go through a bitmap
-//! filter, which sends only the vertices whose coordinate hash collides to an exact sort.
+//! filter, which sends only the vertices whose coordinate hash collides to an exact hash
+//! table of those few.
 //!
 //! # Topology is that of the stored polygons
 //!
@@ -43,6 +46,10 @@
 //! `(c0,c1,c2), (c0,c2,c3), …` of each face, evaluated with the peers' own per-triangle
 //! formulas (libigl's `doublearea`, trimesh's mass-properties integrand) and summed with
 //! Neumaier's compensated summation, so that they agree with the peers to ~1e-15 relative.
+//! The triangle path takes one cross product per triangle (libigl's) for all three and sums
+//! plainly within blocks of 128 triangles, compensated across blocks: within ~1.5e-14 of
+//! the sum of the terms' absolute values (the bound is at `FaceSums`), ~1e-16 relative on
+//! the meshes of `../shared/meshes`.
 //!
 //! # Which faces take part
 //!
@@ -243,10 +250,12 @@ impl UnionFind {
         x
     }
 
-    /// Joins the set of root `r` with that of `x`; returns the root of the joined set.
+    /// Joins the set of root `r` with that of `x`; returns the root of the joined set and
+    /// counts in `joins` whether they were two sets.
     #[inline]
-    fn join(&mut self, r: u32, x: u32) -> u32 {
+    fn join(&mut self, r: u32, x: u32, joins: &mut usize) -> u32 {
         let rx = self.find(x);
+        *joins += usize::from(rx != r);
         if rx < r {
             self.parent[r as usize] = rx;
             rx
@@ -482,7 +491,10 @@ fn finish_topology(
 struct EdgeTally {
     twice_used: usize,
     twice_consistent: usize,
-    edge_len: Sum,
+    /// What the face pass's sum of edge lengths (each use of an edge, halved) needs added
+    /// to count each edge once: gathered at the vertices whose fan is not closed, from
+    /// their edges used other than twice (see [`other_fan`]).
+    edge_len_fix: Sum,
     /// Boundary edges `(lo, hi)`.
     boundary: Vec<(u32, u32)>,
 }
@@ -490,7 +502,7 @@ struct EdgeTally {
 /// Scratch of the per-vertex pass of the triangle path, reused from vertex to vertex.
 #[derive(Default)]
 struct FanScratch {
-    /// The edge ends above the vertex, to be visited in increasing order.
+    /// The edge ends above the vertex.
     ends: Vec<u32>,
     /// `(end << 32) | (corner << 1) | incoming` for both edges of each corner.
     entries: Vec<u64>,
@@ -500,18 +512,139 @@ struct FanScratch {
     faces: Vec<(u32, u32)>,
 }
 
+/// Triangles per block of the face pass's plain partial sums (see [`FaceSums`]).
+const BLOCK: usize = 128;
+
+/// What the triangle path's face pass gathers: the measures, the sum of the lengths of
+/// the three edges of every triangle (each edge of a closed surface twice), and the
+/// zero-area triangles.
+///
+/// Each triangle's terms are summed plainly within a block of [`BLOCK`] triangles and each
+/// block's sum is added to a Neumaier sum ([`Sum`]): the error of a block's plain sum is
+/// at most `(BLOCK − 1)·u` (`u = 2⁻⁵³`) of the block's sum of absolute terms, and the
+/// compensated sum of the blocks adds ~`2u` of the total, so each sum is within
+/// `1.5e-14·Σ|terms| + 2.3e-16·|sum|` of the exact sum of its terms (typically `√BLOCK`
+/// times less than the first bound). The terms themselves are one cross product per
+/// triangle, libigl's `(a − c) × (b − c)`, for all three measures: its norm is libigl's
+/// double area exactly (so the zero-area count is libigl's), and it replaces trimesh's
+/// `(b − a) × (c − b)` in the volume integrand and the area weights (equal in exact
+/// arithmetic, a few ulps apart in floating point). The general path sums trimesh's terms
+/// one by one, compensated; the two agree to the bound above plus a few ulps of
+/// `Σ|terms|`.
+struct FaceSums {
+    /// `Σ 2·area`, `Σ 6·volume`, `Σ 2·area·(a + b + c)` (three coordinates), `Σ |a − b|`
+    /// over all three edges of each triangle.
+    sums: [Sum; 6],
+    zero_area: usize,
+}
+
+/// Each vertex's number of corners; `None` when a triangle repeats a corner or refers to
+/// no vertex.
+fn corner_counts(tris: &[[u32; 3]], nv: usize) -> Option<Vec<u32>> {
+    let mut count = vec![0u32; nv];
+    for &[a, b, c] in tris {
+        if a == b || b == c || a == c || a.max(b).max(c) as usize >= nv {
+            return None;
+        }
+        count[a as usize] += 1;
+        count[b as usize] += 1;
+        count[c as usize] += 1;
+    }
+    Some(count)
+}
+
+/// The face pass of the triangle path (see [`FaceSums`]) over valid triangles (see
+/// [`corner_counts`]), which also scatters each corner into its vertex's bucket:
+/// `bucket[fill[v]]` gets the face's next and previous vertex after `v`, and `fill[v]`
+/// moves on (a counting sort, interleaved with the arithmetic so that the scattered
+/// writes overlap it). `origin` is trimesh's reference point of the volume.
+fn face_pass(
+    tris: &[[u32; 3]],
+    pos: &[[f64; 3]],
+    origin: [f64; 3],
+    fill: &mut [u32],
+    bucket: &mut [[u32; 2]],
+) -> FaceSums {
+    let o = origin;
+    let mut sums = [Sum::default(); 6];
+    let mut zero_area = 0usize;
+    for block in tris.chunks(BLOCK) {
+        let mut s = [0.0f64; 6];
+        for &[a, b, c] in block {
+            for (v, corner) in [(a, [b, c]), (b, [c, a]), (c, [a, b])] {
+                let e = &mut fill[v as usize];
+                bucket[*e as usize] = corner;
+                *e += 1;
+            }
+            let (pa, pb, pc) = (pos[a as usize], pos[b as usize], pos[c as usize]);
+            // libigl's doublearea: the cross product's z, x and y from the third corner
+            let r = [pa[0] - pc[0], pa[1] - pc[1], pa[2] - pc[2]];
+            let q = [pb[0] - pc[0], pb[1] - pc[1], pb[2] - pc[2]];
+            let z = r[0] * q[1] - r[1] * q[0];
+            let x = r[1] * q[2] - r[2] * q[1];
+            let y = r[2] * q[0] - r[0] * q[2];
+            let dsq = (z * z + x * x) + y * y;
+            zero_area += usize::from(dsq <= 0.0);
+            // all three edges (each edge of a closed surface twice, the two lengths the
+            // same bit for bit: a sign does not change a square); `|pb − pc|` and
+            // `|pc − pa|` are those of `q` and `r`
+            let ab = [pa[0] - pb[0], pa[1] - pb[1], pa[2] - pb[2]];
+            let sq = |e: [f64; 3]| (e[0] * e[0] + e[1] * e[1]) + e[2] * e[2];
+            // four square roots in two instructions (one takes as long as the other)
+            let [dbl, l_ab] = sqrt2([dsq, sq(ab)]);
+            let [l_bc, l_ca] = sqrt2([sq(q), sq(r)]);
+            s[0] += dbl;
+            s[1] += x * (((pa[0] - o[0]) + (pb[0] - o[0])) + (pc[0] - o[0]));
+            for d in 0..3 {
+                s[2 + d] += dbl * ((pa[d] + pb[d]) + pc[d]);
+            }
+            s[5] += (l_ab + l_bc) + l_ca;
+        }
+        for (t, x) in sums.iter_mut().zip(s) {
+            t.add(x);
+        }
+    }
+    FaceSums { sums, zero_area }
+}
+
+/// The square roots of two numbers, in one SSE2 instruction on x86-64 (the compiler does
+/// not pair them itself; one `sqrtpd` takes as long as one `sqrtsd`).
+#[inline(always)]
+fn sqrt2(x: [f64; 2]) -> [f64; 2] {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_mm_cvtsd_f64, _mm_set_pd, _mm_sqrt_pd, _mm_unpackhi_pd};
+        // SAFETY: as in `fan_links_8`: register-only intrinsics of SSE2, which x86-64 has.
+        #[allow(unsafe_code)]
+        unsafe {
+            let r = _mm_sqrt_pd(_mm_set_pd(x[1], x[0]));
+            [_mm_cvtsd_f64(r), _mm_cvtsd_f64(_mm_unpackhi_pd(r, r))]
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        x.map(f64::sqrt)
+    }
+}
+
 /// The diagnosis of a soup of triangles whose corners are all valid and distinct in each
 /// face and whose referenced vertices each have one fan; `None` for any other soup, which
-/// the general path diagnoses. Same values, bit for bit: the same compensated sums in the
-/// same order (faces in order; edges by smaller, then larger endpoint).
+/// the general path diagnoses. The same counts, flags and bounding box as the general
+/// path; the four sums to rounding (summed in blocks, in face order, from one cross
+/// product per triangle: see [`FaceSums`] for the bound).
 ///
-/// Passes: one over the triangles (validity), one that sums the measures and counts each
-/// vertex's corners, one that scatters the corners into per-vertex buckets (a counting
-/// sort), and one over the vertices that matches each vertex's edges within its bucket and
-/// checks that its faces form one fan; no per-edge array and no union of corners. With
-/// one fan per vertex the faces' components are those of the vertices joined by edges
-/// (union-find over vertices) and the boundary loops those of the boundary edges on the
-/// vertices; duplicate faces are found in the bucket of their smallest corner.
+/// Passes: one over the offsets, one over the triangles that validates them and counts
+/// each vertex's corners, one over the triangles that sums the measures and the lengths of
+/// all three edges (in a closed surface every edge twice, so the sum is halved) and
+/// scatters the corners into per-vertex buckets (a counting sort), and one over the
+/// vertices that checks that each vertex's faces form one fan. Where that fan is closed
+/// (the common case) nothing else is needed: each edge at the vertex is used twice, once
+/// each way, and no two of its faces are duplicates (unless it has exactly two). Any other
+/// vertex ([`other_fan`]) matches its edges within its bucket and corrects the edge-length
+/// sum for its edges used other than twice. With one fan per vertex the faces' components
+/// are those of the vertices joined by edges (union-find over vertices, counting the
+/// joins) and the boundary loops those of the boundary edges on the vertices; duplicate
+/// faces are found in the bucket of their smallest corner.
 fn triangles_fast(soup: &PolygonSoup) -> Option<Diagnosis> {
     let (pos, idx, offsets) = (&soup.positions, &soup.indices, &soup.offsets);
     let nv = pos.len();
@@ -527,15 +660,6 @@ fn triangles_fast(soup: &PolygonSoup) -> Option<Diagnosis> {
         return None;
     }
     let (tris, _) = idx.as_chunks::<3>();
-    let mut max = 0;
-    let mut repeated = false;
-    for t in tris {
-        max = max.max(t[0]).max(t[1]).max(t[2]);
-        repeated |= t[0] == t[1] || t[1] == t[2] || t[0] == t[2];
-    }
-    if repeated || max as usize >= nv {
-        return None;
-    }
     let mut d = Diagnosis {
         n_vertices: nv,
         n_faces: nf,
@@ -545,74 +669,97 @@ fn triangles_fast(soup: &PolygonSoup) -> Option<Diagnosis> {
     };
 
     // trimesh's reference point: triangles 0, s, 2s, … with s = T/10 + 1
-    let sampled = tris.iter().step_by(nf / 10 + 1).flatten();
-    let mut measures = Measures::new(bbox_centre(sampled.map(|&v| pos[v as usize])));
-    // corners per vertex, then (exclusive prefix) where each vertex's bucket starts
-    let mut end = vec![0u32; nv];
-    for t in tris {
-        for &v in t {
-            end[v as usize] += 1;
-        }
-        let zero = measures.add(pos[t[0] as usize], pos[t[1] as usize], pos[t[2] as usize]);
-        d.n_faces_zero_area += usize::from(zero);
-    }
-    measures.finish(&mut d);
+    let sampled: Vec<[f64; 3]> = tris
+        .iter()
+        .step_by(nf / 10 + 1)
+        .flatten()
+        .map(|&v| pos.get(v as usize).copied())
+        .collect::<Option<_>>()?;
+    let mut end = corner_counts(tris, nv)?;
+    // (exclusive prefix) where each vertex's bucket starts
     let mut acc = 0u32;
     for e in &mut end {
         (*e, acc) = (acc, acc + *e);
     }
     // the corners by vertex; `end[v]` moves from the start to the end of `v`'s bucket
-    let mut bucket = vec![[0u32; 2]; idx.len()];
-    for t in tris {
-        for (k, &v) in t.iter().enumerate() {
-            let e = &mut end[v as usize];
-            bucket[*e as usize] = [t[(k + 1) % 3], t[(k + 2) % 3]];
-            *e += 1;
-        }
+    // (8 entries past the last bucket, so that every bucket starts an 8-entry window)
+    let mut bucket = vec![[0u32; 2]; idx.len() + 8];
+    let faces = face_pass(
+        tris,
+        pos,
+        bbox_centre(sampled.into_iter()),
+        &mut end,
+        &mut bucket,
+    );
+    let [area2, vol6, cx, cy, cz, edge_len2] = faces.sums;
+    let area2 = area2.value();
+    d.surface_area = area2 / 2.0;
+    d.volume = vol6.value() / 6.0;
+    if d.surface_area > 0.0 {
+        d.centroid_area_weighted = Some([cx, cy, cz].map(|c| c.value() / (3.0 * area2)));
     }
+    d.n_faces_zero_area = faces.zero_area;
 
     let mut vertices = UnionFind::new(nv);
+    let mut joins = 0usize;
     let mut tally = EdgeTally::default();
     let mut s = FanScratch::default();
-    let mut start = 0usize;
-    for v in 0..nv {
-        let corners = &bucket[start..end[v] as usize];
-        start = end[v] as usize;
-        if corners.is_empty() {
+    // the common case in a loop of its own, with few live values: a fan of at most 8
+    // faces that is closed; each of its edges is used twice, once each way
+    let (mut start, mut referenced, mut closed_edges) = (0usize, 0usize, 0usize);
+    for (v32, &e) in (0u32..).zip(&end) {
+        let k = e as usize - start;
+        if k == 0 {
             continue;
         }
-        d.n_referenced_vertices += 1;
-        let v32 = v as u32;
-        if !one_fan(v32, corners, &mut s, &mut d, &mut tally) {
-            return None;
-        }
+        referenced += 1;
+        let window: &[[u32; 2]; 8] = bucket[start..start + 8].try_into().unwrap();
+        let corners = &window[..k.min(8)];
         let mut root = vertices.find(v32);
-        for &w in &s.ends {
-            tally.edge_len.add(distance(pos[v], pos[w as usize]));
-            root = vertices.join(root, w);
+        // two faces back to back, the one closed fan that holds duplicate faces, go the
+        // other way
+        if k <= 8 && k != 2 && closed_fan_8(window, k) {
+            for &[w, _] in corners {
+                if w > v32 {
+                    closed_edges += 1;
+                    root = vertices.join(root, w, &mut joins);
+                }
+            }
+        } else {
+            let corners = &bucket[start..start + k];
+            if !other_fan(v32, corners, pos, &mut s, &mut d, &mut tally) {
+                return None;
+            }
+            for &w in &s.ends {
+                root = vertices.join(root, w, &mut joins);
+            }
         }
-        d.n_duplicate_faces += duplicate_faces_at(v32, corners, &mut s);
+        start += k;
     }
+    d.n_referenced_vertices = referenced;
+    d.n_edges += closed_edges;
+    tally.twice_used += closed_edges;
+    tally.twice_consistent += closed_edges;
     drop(bucket);
+    drop(vertices);
+    // every join merged two components of referenced vertices
+    d.n_components = d.n_referenced_vertices - joins;
     let mut referenced = end;
     // `referenced[v]` ≠ 0 where vertex `v`'s bucket is not empty (it ends after it starts)
     let mut last = 0;
     for r in &mut referenced {
         (*r, last) = (u32::from(*r != last), *r);
     }
-    for v in 0..nv as u32 {
-        if referenced[v as usize] != 0 && vertices.find(v) == v {
-            d.n_components += 1;
-        }
-    }
-    drop(vertices);
     boundary_loops(&mut d, &tally.boundary, None);
+    let mut edge_len = Sum::default();
+    edge_len.add(edge_len2.value() / 2.0);
+    edge_len.add(tally.edge_len_fix.value());
     finish_topology(
         &mut d,
         nf,
         tally.twice_used,
         tally.twice_consistent,
-        tally.edge_len,
+        edge_len,
     );
     vertex_pass(&mut d, pos, |v| referenced[v] != 0);
     Some(d)
@@ -625,40 +772,50 @@ fn distance(a: [f64; 3], b: [f64; 3]) -> f64 {
     (dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2]).sqrt()
 }
 
-/// Counts the edges `{v, w}`, `w > v`, of the faces around `v` (`corners`: each face's
-/// next and previous vertex after `v`) into `d` and `tally` and lists their `w` in `s.ends`,
-/// increasing; returns whether the faces form one fan (joined through shared edges at `v`).
-fn one_fan(
+/// The vertices that are not a closed fan of 3 to 8 faces (the triangle path's loop over
+/// the vertices handles those; `corners`: each face's next and previous vertex after
+/// `v`): counts the edges `{v, w}`, `w > v`, into `d` and `tally`, lists their `w` in
+/// `s.ends`, and counts the duplicate faces. Returns whether the faces form one fan
+/// (joined through shared edges at `v`).
+///
+/// A closed fan of 2 or 9 to 16 faces is recognised as in the loop. Any other (a boundary
+/// vertex, an edge used once or more than twice, or in the same direction twice) groups
+/// both edges of every corner by their other end, and adds to `tally.edge_len_fix` what
+/// makes the face pass's length sum (each use of an edge, halved) count each of its edges
+/// once.
+#[cold]
+#[inline(never)]
+fn other_fan(
     v: u32,
     corners: &[[u32; 2]],
+    pos: &[[f64; 3]],
     s: &mut FanScratch,
     d: &mut Diagnosis,
     tally: &mut EdgeTally,
 ) -> bool {
-    s.ends.clear();
     let closed = match corners.len() {
-        ..=8 => closed_fan::<8>(corners),
+        ..=8 => {
+            let mut window = [[0u32; 2]; 8];
+            window[..corners.len()].copy_from_slice(corners);
+            closed_fan_8(&window, corners.len())
+        }
         9..=16 => closed_fan::<16>(corners),
         _ => false,
     };
+    s.ends.clear();
     if closed {
-        // insertion sort: a handful of ends
-        for w in corners.iter().map(|c| c[0]).filter(|&w| w > v) {
-            let mut i = s.ends.len();
-            s.ends.push(w);
-            while i > 0 && s.ends[i - 1] > w {
-                s.ends[i] = s.ends[i - 1];
-                i -= 1;
-            }
-            s.ends[i] = w;
-        }
+        s.ends
+            .extend(corners.iter().map(|c| c[0]).filter(|&w| w > v));
         d.n_edges += s.ends.len();
         tally.twice_used += s.ends.len();
         tally.twice_consistent += s.ends.len();
+        // two faces back to back are the only duplicates a closed fan can hold
+        if corners.len() == 2 {
+            d.n_duplicate_faces += duplicate_faces_at(v, corners, s);
+        }
         return true;
     }
-    // Anything else (a boundary vertex, an edge used once or more than twice, or in the
-    // same direction twice): group both edges of every corner by their other end.
+    // group both edges of every corner by their other end
     let k = corners.len();
     s.entries.clear();
     for (i, &[next, prev]) in (0u64..).zip(corners) {
@@ -686,6 +843,13 @@ fn one_fan(
         if w > v {
             s.ends.push(w);
             d.n_edges += 1;
+            if group.len() != 2 {
+                // the face pass counted the edge once per use, halved: count it once
+                let len = distance(pos[v as usize], pos[w as usize]);
+                tally
+                    .edge_len_fix
+                    .add((2.0 - group.len() as f64) * len / 2.0);
+            }
             match group.len() {
                 1 => {
                     d.n_boundary_edges += 1;
@@ -702,6 +866,7 @@ fn one_fan(
     }
     let fans = (0..k as u32).filter(|&i| fan.find(i) == i).count();
     s.parent = fan.parent;
+    d.n_duplicate_faces += duplicate_faces_at(v, corners, s);
     fans == 1
 }
 
@@ -737,6 +902,77 @@ fn closed_fan<const N: usize>(corners: &[[u32; 2]]) -> bool {
         steps += 1;
     }
     j == 0 && steps == k
+}
+
+/// [`closed_fan`] for the first `k` ≤ 8 faces of `window` (the others are ignored): on
+/// x86-64 each face's previous vertex is compared with the next vertices of all faces in
+/// two SSE2 compares and one movemask (written with intrinsics: the compiler's own
+/// vectorization of the portable loop computes a popcount per face on the SSE2 baseline,
+/// several times the instructions).
+///
+/// Each face is linked to the first face whose next vertex is its previous one (or to none),
+/// and the fan is closed when following the links from face 0 first returns to face 0 at
+/// step `k`. That needs no check that the links are unique: the walk then visits all `k`
+/// faces, so no face is linked to none; and were two faces' next vertices equal, the later
+/// one (not face 0, which is first) would be no face's link and never visited. So the
+/// links are a single cycle through all faces, and each edge at the vertex is used twice,
+/// once each way.
+#[inline]
+fn closed_fan_8(window: &[[u32; 2]; 8], k: usize) -> bool {
+    let mut link = [8u8; 16]; // 8: linked to no face (and 8 links to itself)
+    fan_links_8(window, k, &mut link);
+    let (mut j, mut steps) = (link[0], 1);
+    while j != 0 && steps < k {
+        j = link[usize::from(j & 15)];
+        steps += 1;
+    }
+    j == 0 && steps == k
+}
+
+/// For each of the first `k` ≤ 8 faces `i` of `window`, `link[i]` = the first of those
+/// faces whose next vertex is face `i`'s previous vertex, or 8 where there is none.
+#[cfg(target_arch = "x86_64")]
+#[inline]
+fn fan_links_8(window: &[[u32; 2]; 8], k: usize, link: &mut [u8; 16]) {
+    use std::arch::x86_64::{
+        _mm_cmpeq_epi32, _mm_cmplt_epi32, _mm_movemask_epi8, _mm_or_si128, _mm_packs_epi32,
+        _mm_set_epi32, _mm_set1_epi32,
+    };
+    let n = |i: usize| window[i][0] as i32;
+    // SAFETY: these intrinsics compute on registers only (no pointer, no memory access),
+    // and SSE2, the one target feature they need, is part of the x86-64 baseline (every
+    // x86-64 CPU has it; `target_arch = "x86_64"` implies `target_feature = "sse2"`).
+    #[allow(unsafe_code)]
+    unsafe {
+        // the faces from k on are no face: their next vertex becomes u32::MAX, no vertex
+        let kk = _mm_set1_epi32(k as i32 - 1);
+        let lo = _mm_or_si128(
+            _mm_set_epi32(n(3), n(2), n(1), n(0)),
+            _mm_cmplt_epi32(kk, _mm_set_epi32(3, 2, 1, 0)),
+        );
+        let hi = _mm_or_si128(
+            _mm_set_epi32(n(7), n(6), n(5), n(4)),
+            _mm_cmplt_epi32(kk, _mm_set_epi32(7, 6, 5, 4)),
+        );
+        for (l, c) in link.iter_mut().zip(&window[..k]) {
+            let p = _mm_set1_epi32(c[1] as i32);
+            // bits 2j and 2j + 1 set where face j's next vertex is this face's previous one
+            let eq = _mm_packs_epi32(_mm_cmpeq_epi32(lo, p), _mm_cmpeq_epi32(hi, p));
+            let mask = _mm_movemask_epi8(eq) as u32 | 1 << 16;
+            *l = (mask.trailing_zeros() / 2) as u8;
+        }
+    }
+}
+
+/// For each of the first `k` ≤ 8 faces `i` of `window`, `link[i]` = the first of those
+/// faces whose next vertex is face `i`'s previous vertex, or 8 where there is none.
+#[cfg(not(target_arch = "x86_64"))]
+#[inline]
+fn fan_links_8(window: &[[u32; 2]; 8], k: usize, link: &mut [u8; 16]) {
+    let faces = &window[..k];
+    for (l, c) in link.iter_mut().zip(faces) {
+        *l = faces.iter().position(|d| d[0] == c[1]).unwrap_or(8) as u8;
+    }
 }
 
 /// Faces whose smallest corner is `v` and whose other two corners (as a set) are those of
@@ -1092,22 +1328,53 @@ impl<'s> Diagnoser<'s> {
 
 /// Vertex measures: non-finite coordinates, duplicate positions, and the bounding box of the
 /// referenced vertices (`referenced(v)`) with finite coordinates.
+///
+/// Duplicate positions: no hash table over all vertices and no sort. One pass over the
+/// vertices marks, in a filter of eight (at least) slots per vertex with two bits each
+/// (seen once, seen again) addressed by a hash of the coordinates, which slots were hit
+/// more than once; a second pass lists the vertices in those slots (a duplicate, or one
+/// of the ~1/16 that share a slot by chance), and only they go into an exact hash table
+/// sized for them. The filter takes 2 MiB for a million vertices and stays in cache where
+/// a table of all vertices would not.
 fn vertex_pass(d: &mut Diagnosis, pos: &[[f64; 3]], referenced: impl Fn(usize) -> bool) {
     let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
     let mut any = false;
+    // at least 32 slots (one word), else 8 per vertex rounded up to a power of two
+    let bits = (pos.len().next_power_of_two().trailing_zeros() + 3).max(5);
+    let slot = |h: u64| (h >> (64 - bits)) as usize;
+    let mut seen = vec![0u64; 1 << (bits - 5)];
     for (v, x) in pos.iter().enumerate() {
-        let finite = x.iter().all(|c| c.is_finite());
-        if !finite {
-            d.n_nonfinite_vertices += 1;
-        } else if referenced(v) {
-            any = true;
-            for d in 0..3 {
-                lo[d] = lo[d].min(x[d]);
-                hi[d] = hi[d].max(x[d]);
+        let hash = if x[0].is_finite() && x[1].is_finite() && x[2].is_finite() {
+            if referenced(v) {
+                any = true;
+                // finite: `<` is the minimum (no NaN to propagate)
+                for d in 0..3 {
+                    lo[d] = if x[d] < lo[d] { x[d] } else { lo[d] };
+                    hi[d] = if x[d] > hi[d] { x[d] } else { hi[d] };
+                }
             }
+            position_hash(x)
+        } else {
+            d.n_nonfinite_vertices += 1;
+            match position_key(x) {
+                Some(_) => position_hash(x),
+                None => continue,
+            }
+        };
+        let s = slot(hash);
+        let (w, b) = (s >> 5, 2 * (s & 31));
+        // bit `b`: seen once; bit `b + 1`: seen again
+        seen[w] |= (1 | (seen[w] >> b & 1) << 1) << b;
+    }
+    let mut hits: Vec<u32> = Vec::new();
+    for (v, x) in (0u32..).zip(pos) {
+        let s = slot(position_hash(x));
+        if seen[s >> 5] >> (2 * (s & 31) + 1) & 1 != 0 {
+            hits.push(v);
         }
     }
-    d.n_duplicate_vertex_positions = duplicate_positions(pos);
+    drop(seen);
+    d.n_duplicate_vertex_positions = duplicates_among(pos, &hits);
     if any {
         d.bbox_min = Some(lo);
         d.bbox_max = Some(hi);
@@ -1116,43 +1383,61 @@ fn vertex_pass(d: &mut Diagnosis, pos: &[[f64; 3]], referenced: impl Fn(usize) -
     }
 }
 
-/// Vertices whose coordinates equal (`==`, so `0.0 == -0.0`; NaN equals nothing) those of an
-/// earlier vertex.
-///
-/// No hash table and no sort of all vertices: a filter of eight slots per vertex, two bits
-/// each (seen once, seen again), addressed by a multiplicative hash of the coordinate bits,
-/// passes only the vertices whose slot was hit twice (a duplicate, or one of the ~1/8 that
-/// share a slot by chance) to an exact sort. The two bitmaps take 2 bits per slot: 2 MiB
-/// for a million vertices, which stay in cache where an array of keys would not.
-fn duplicate_positions(pos: &[[f64; 3]]) -> usize {
-    let canon = |x: f64| if x == 0.0 { 0u64 } else { x.to_bits() };
-    let key = |p: &[f64; 3]| (!p.iter().any(|c| c.is_nan())).then(|| p.map(canon));
-    // at least 64 slots (one word), else 8 per vertex rounded up to a power of two
-    let bits = (pos.len().next_power_of_two().trailing_zeros() + 3).max(6);
-    let slot = |k: &[u64; 3]| {
-        let h = (k[0] ^ k[1].rotate_left(21) ^ k[2].rotate_left(42))
-            .wrapping_mul(0x9E37_79B9_7F4A_7C15);
-        (h >> (64 - bits)) as usize
-    };
-    let mut once = vec![0u64; 1 << (bits - 6)];
-    let mut again = vec![0u64; 1 << (bits - 6)];
-    for k in pos.iter().filter_map(key) {
-        let s = slot(&k);
-        let (w, b) = (s >> 6, 1u64 << (s & 63));
-        again[w] |= once[w] & b;
-        once[w] |= b;
+/// The bits that decide equality of positions (`==` on each coordinate, so `-0.0` is
+/// `0.0`), `None` with a NaN coordinate (NaN equals nothing).
+#[inline]
+fn position_key(x: &[f64; 3]) -> Option<[u64; 3]> {
+    // `c + 0.0` is `c`, except that `-0.0` becomes `0.0`
+    let key = [
+        (x[0] + 0.0).to_bits(),
+        (x[1] + 0.0).to_bits(),
+        (x[2] + 0.0).to_bits(),
+    ];
+    (!(x[0].is_nan() || x[1].is_nan() || x[2].is_nan())).then_some(key)
+}
+
+/// A hash of the coordinates' bits (`-0.0` as `0.0`), its high bits the best mixed; equal
+/// positions (see [`position_key`]) have equal hashes.
+#[inline]
+fn position_hash(x: &[f64; 3]) -> u64 {
+    // `c + 0.0` is `c`, except that `-0.0` becomes `0.0`
+    let k = [
+        (x[0] + 0.0).to_bits(),
+        (x[1] + 0.0).to_bits(),
+        (x[2] + 0.0).to_bits(),
+    ];
+    (k[0] ^ k[1].rotate_left(21) ^ k[2].rotate_left(42)).wrapping_mul(0x9E37_79B9_7F4A_7C15)
+}
+
+/// Among the vertices `ids`, those whose position equals (see [`position_key`]) that of an
+/// earlier one of them: an open-addressing table of at least twice as many slots as ids,
+/// holding the first vertex of each position.
+fn duplicates_among(pos: &[[f64; 3]], ids: &[u32]) -> usize {
+    let bits = (2 * ids.len()).next_power_of_two().trailing_zeros().max(1);
+    let mask = (1usize << bits) - 1;
+    let mut table = vec![u32::MAX; 1 << bits];
+    let mut dup = 0;
+    for &v in ids {
+        let Some(k) = position_key(&pos[v as usize]) else {
+            continue;
+        };
+        let h = position_hash(&pos[v as usize]);
+        // the filter took the high bits; remix them into the low ones
+        let mut i = ((h ^ h >> 29).wrapping_mul(0xBF58_476D_1CE4_E5B9) >> (64 - bits)) as usize;
+        loop {
+            let t = table[i];
+            if t == u32::MAX {
+                table[i] = v;
+                break;
+            }
+            if position_key(&pos[t as usize]) == Some(k) {
+                dup += 1;
+                break;
+            }
+            i = (i + 1) & mask;
+        }
     }
-    drop(once);
-    let mut hit: Vec<[u64; 3]> = pos
-        .iter()
-        .filter_map(key)
-        .filter(|k| {
-            let s = slot(k);
-            again[s >> 6] >> (s & 63) & 1 != 0
-        })
-        .collect();
-    hit.sort_unstable();
-    hit.windows(2).filter(|w| w[0] == w[1]).count()
+    dup
 }
 
 #[cfg(test)]
@@ -1191,12 +1476,52 @@ mod tests {
         testkit_shape!(icosphere(level, 1.0))
     }
 
+    /// Where the triangle path's diagnosis differs from the general path's: every count,
+    /// flag and bounding box must be the same bit for bit (compared through `Debug`, which
+    /// writes every `f64` exactly and NaN as NaN); the four sums may differ by rounding
+    /// only, being summed in another order (blocks, face order for the edges) from another
+    /// cross product (libigl's for trimesh's). The bound of [`FaceSums`] is ~1.5e-14 of the
+    /// sum of absolute terms, plus a few ulps of it for the cross product; these allow
+    /// 1e-12 of a scale that bounds that sum: the area for itself and for the mean edge
+    /// length's numerator (the edge lengths are positive), area × bounding-box diagonal
+    /// for the volume (each term is at most 2·area·3·diagonal / 6), the diagonal for the
+    /// centroid (a weighted mean of points within the box).
+    fn paths_differ(fast: &Diagnosis, general: &Diagnosis) -> Option<String> {
+        let strip = |d: &Diagnosis| Diagnosis {
+            surface_area: 0.0,
+            volume: 0.0,
+            centroid_area_weighted: d.centroid_area_weighted.map(|_| [0.0; 3]),
+            mean_unique_edge_length: d.mean_unique_edge_length.map(|_| 0.0),
+            ..d.clone()
+        };
+        if format!("{:?}", strip(fast)) != format!("{:?}", strip(general)) {
+            return Some(format!("{fast:?}\n  vs\n{general:?}"));
+        }
+        let diag = general.bbox_diagonal.unwrap_or(0.0);
+        let area = general.surface_area;
+        let close = |a: f64, b: f64, scale: f64| (a - b).abs() <= 1e-12 * scale;
+        let mut ok =
+            close(fast.surface_area, area, area) && close(fast.volume, general.volume, area * diag);
+        if let (Some(a), Some(b)) = (fast.centroid_area_weighted, general.centroid_area_weighted) {
+            ok &= (0..3).all(|i| close(a[i], b[i], diag));
+        }
+        if let (Some(a), Some(b)) = (
+            fast.mean_unique_edge_length,
+            general.mean_unique_edge_length,
+        ) {
+            ok &= close(a, b, b);
+        }
+        (!ok).then(|| format!("measures: {fast:?}\n  vs\n{general:?}"))
+    }
+
     /// Both paths' diagnoses of a triangle soup that the triangle path takes, compared
-    /// bit for bit (through `Debug`, which writes every `f64` exactly and NaN as NaN).
+    /// ([`paths_differ`]).
     fn both_paths(s: &PolygonSoup) -> Diagnosis {
         let fast = triangles_fast(s).expect("the triangle path takes this soup");
         let general = diagnose_general(s);
-        assert_eq!(format!("{fast:?}"), format!("{general:?}"));
+        if let Some(why) = paths_differ(&fast, &general) {
+            panic!("the paths differ: {why}");
+        }
         fast
     }
 
@@ -1565,8 +1890,8 @@ mod tests {
                 }
             }
 
-            /// The triangle path, where it takes a soup, gives the general path's values bit
-            /// for bit: a torus with faces removed (holes, sometimes pinched vertices),
+            /// The triangle path, where it takes a soup, gives the general path's values
+            /// (counts bit for bit, sums to rounding, [`paths_differ`]): a torus with faces removed (holes, sometimes pinched vertices),
             /// flipped (winding), repeated (duplicates, edges used three or four times) and
             /// with flaps on its edges (edges used three times by single fans); and random
             /// triangles over a few vertices.
@@ -1599,13 +1924,13 @@ mod tests {
                 // only a removed face can leave a vertex with two fans
                 prop_assert!(fast.is_some() || !drops.is_empty());
                 if let Some(fast) = fast {
-                    prop_assert_eq!(format!("{fast:?}"), format!("{:?}", diagnose_general(&s)));
+                    prop_assert_eq!(paths_differ(&fast, &diagnose_general(&s)), None);
                 }
                 let pos: Vec<[f64; 3]> =
                     (0..nv).map(|i| [i as f64, (i * i % 5) as f64, (i % 3) as f64]).collect();
                 let s = PolygonSoup::from_triangles(pos, &tris);
                 if let Some(fast) = triangles_fast(&s) {
-                    prop_assert_eq!(format!("{fast:?}"), format!("{:?}", diagnose_general(&s)));
+                    prop_assert_eq!(paths_differ(&fast, &diagnose_general(&s)), None);
                 }
             }
         }
