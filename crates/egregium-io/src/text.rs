@@ -179,11 +179,21 @@ pub(crate) fn show(t: &[u8]) -> String {
 #[inline]
 pub(crate) fn push_f64(out: &mut Vec<u8>, x: f64) {
     if x.is_finite() {
-        let mut b = ryu::Buffer::new();
+        // Żmij: the same shortest round-trip digits and layout as ryu (tested below on two
+        // million values) but `1e+16` for ryu's `1e16`, in about a third of the time.
+        let mut b = zmij::Buffer::new();
         let s = b.format_finite(x);
         // "1.0" → "1": shorter and still exact.
         let s = s.strip_suffix(".0").unwrap_or(s);
-        out.extend_from_slice(s.as_bytes());
+        // Positive exponents only from 1e16 on: ryu's form, without the `+`.
+        match (x.abs() >= 1e16).then(|| s.split_once("e+")).flatten() {
+            Some((m, e)) => {
+                out.extend_from_slice(m.as_bytes());
+                out.push(b'e');
+                out.extend_from_slice(e.as_bytes());
+            }
+            None => out.extend_from_slice(s.as_bytes()),
+        }
     } else if x.is_nan() {
         out.extend_from_slice(b"nan");
     } else if x > 0.0 {
@@ -227,23 +237,111 @@ pub(crate) fn push_i64(out: &mut Vec<u8>, v: i64) {
 
 /// Appends an unsigned integer in decimal.
 #[inline]
-pub(crate) fn push_u64(out: &mut Vec<u8>, mut v: u64) {
-    let mut tmp = [0u8; 20];
-    let mut i = tmp.len();
-    loop {
-        i -= 1;
-        tmp[i] = b'0' + (v % 10) as u8;
-        v /= 10;
-        if v == 0 {
-            break;
+pub(crate) fn push_u64(out: &mut Vec<u8>, v: u64) {
+    // Two digits at a time from a table into a fixed buffer, left-aligned, appended whole
+    // and cut back: a copy of constant length compiles to a few moves, where a copy of the
+    // number's own length is a `memcpy` call (together the calls and the digit-by-digit
+    // division were a third of the OBJ writer's instructions on large meshes).
+    const PAIRS: [u8; 200] = {
+        let mut t = [0u8; 200];
+        let mut k = 0;
+        while k < 100 {
+            t[2 * k] = b'0' + (k / 10) as u8;
+            t[2 * k + 1] = b'0' + (k % 10) as u8;
+            k += 1;
         }
+        t
+    };
+    let n = v.checked_ilog10().map_or(1, |d| d as usize + 1);
+    let mut tmp = [0u8; 20];
+    let (mut i, mut x) = (n, v);
+    while x >= 100 {
+        let r = (x % 100) as usize * 2;
+        x /= 100;
+        i -= 2;
+        tmp[i] = PAIRS[r];
+        tmp[i + 1] = PAIRS[r + 1];
     }
-    out.extend_from_slice(&tmp[i..]);
+    if x >= 10 {
+        let r = x as usize * 2;
+        tmp[i - 2] = PAIRS[r];
+        tmp[i - 1] = PAIRS[r + 1];
+    } else {
+        tmp[i - 1] = b'0' + x as u8;
+    }
+    let len = out.len();
+    out.extend_from_slice(&tmp);
+    out.truncate(len + n);
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Żmij writes what ryu writes, digit for digit and in the same layout but for the `+`
+    /// of positive exponents (which `push_f64` drops, so files stay byte-identical across
+    /// the switch), on random bit patterns of every exponent and on the edge values.
+    #[test]
+    fn zmij_writes_what_ryu_writes() {
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        let mut values = vec![
+            0.0,
+            -0.0,
+            1.0,
+            0.1,
+            1e-7,
+            1e16,
+            1e15,
+            123456789012345680.0,
+            f64::MIN_POSITIVE,
+            f64::MAX,
+            f64::MIN,
+            5e-324,
+        ];
+        for _ in 0..1_000_000 {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            values.push(f64::from_bits(state));
+            // Short decimals too, as files hold them.
+            values.push((state % 2_000_001) as f64 / 1000.0 - 1000.0);
+        }
+        for x in values.into_iter().filter(|x| x.is_finite()) {
+            let (mut a, mut b) = (ryu::Buffer::new(), zmij::Buffer::new());
+            let r = a.format_finite(x);
+            assert_eq!(r, b.format_finite(x).replacen("e+", "e", 1), "{x:e}");
+            let mut out = Vec::new();
+            push_f64(&mut out, x);
+            assert_eq!(out, r.strip_suffix(".0").unwrap_or(r).as_bytes(), "{x:e}");
+        }
+    }
+
+    #[test]
+    fn integers_print_as_decimal() {
+        let mut cases = vec![
+            0u64,
+            7,
+            9,
+            10,
+            42,
+            99,
+            100,
+            101,
+            12_345,
+            u64::MAX,
+            u64::MAX - 1,
+        ];
+        let mut p = 1u64;
+        for _ in 0..19 {
+            p *= 10;
+            cases.extend([p - 1, p, p + 1]);
+        }
+        for v in cases {
+            let mut out = b"x".to_vec();
+            push_u64(&mut out, v);
+            assert_eq!(out, format!("x{v}").into_bytes(), "{v}");
+        }
+    }
 
     #[test]
     fn numbers_parse_and_print_exactly() {
