@@ -4,9 +4,17 @@
 //! the clamped knots `0 0 0 0 .2 .4 .6 .8 1 1 1 1`. Also pointwise `Surface::derivatives`
 //! (second order) and the full `geometry` on a 100 × 100 grid. The peers' numbers, in one
 //! run with these, come from `benches/time_patch_peers.py` (BENCHMARKS.md).
+//!
+//! The teapot (`tests/data/teapot.bpt`, 32 bicubic Bézier patches) tessellated as one welded
+//! network at 16, 32 and 64 steps per patch edge, with the exact normals and curvatures
+//! (`PatchNetwork::tessellate`) and positions only (`tessellate_with(.., None)`, what a plain
+//! OBJ needs); the whole `egregium patches` process is timed by `bench/time_patches.py`.
 
 use divan::Bencher;
-use egregium_parametric::{BSplineSurface, GridDerivatives, Surface};
+use egregium_parametric::{
+    BSplineSurface, GridDerivatives, NetworkOptions, PatchNetwork, Surface, VertexAttributes,
+    read_bpt_file,
+};
 
 fn main() {
     divan::main();
@@ -67,4 +75,21 @@ fn pointwise_geometry_100x100(b: Bencher) {
         }
         divan::black_box(acc)
     });
+}
+
+fn teapot() -> PatchNetwork {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/teapot.bpt");
+    PatchNetwork::new(read_bpt_file(&path).unwrap(), NetworkOptions::default()).unwrap()
+}
+
+#[divan::bench(args = [16, 32, 64])]
+fn teapot_tessellation_exact(b: Bencher, steps: usize) {
+    let net = teapot();
+    b.bench_local(|| divan::black_box(net.tessellate(steps).unwrap()));
+}
+
+#[divan::bench(args = [16, 32, 64])]
+fn teapot_tessellation_positions(b: Bencher, steps: usize) {
+    let net = teapot();
+    b.bench_local(|| divan::black_box(net.tessellate_with(steps, VertexAttributes::None).unwrap()));
 }

@@ -78,14 +78,7 @@ impl Surface for BicubicPatch {
         // U^(k) M (rows) and, as M^T V^(l)ᵀ = (V^(l) M)ᵀ, the same rows for v.
         let a: [[f64; 4]; 3] = std::array::from_fn(|k| row_times(&pu[k], m));
         let b: [[f64; 4]; 3] = std::array::from_fn(|l| row_times(&pv[l], m));
-        SurfaceDerivatives {
-            point: self.contract(&a[0], &b[0]),
-            du: self.contract(&a[1], &b[0]),
-            dv: self.contract(&a[0], &b[1]),
-            duu: self.contract(&a[2], &b[0]),
-            duv: self.contract(&a[1], &b[1]),
-            dvv: self.contract(&a[0], &b[2]),
-        }
+        SurfaceDerivatives::from_orders(|k, l| self.contract(&a[k], &b[l]))
     }
 }
 
@@ -331,15 +324,7 @@ impl Surface for BezierPatch {
         let mut bv: [Vec<f64>; 3] = Default::default();
         bernstein(m, u.clamp(0.0, 1.0), &mut bu);
         bernstein(n, v.clamp(0.0, 1.0), &mut bv);
-        let t = |k: usize, l: usize| tensor(&self.control, n + 1, &bu[k], &bv[l]);
-        SurfaceDerivatives {
-            point: t(0, 0),
-            du: t(1, 0),
-            dv: t(0, 1),
-            duu: t(2, 0),
-            duv: t(1, 1),
-            dvv: t(0, 2),
-        }
+        SurfaceDerivatives::from_orders(|k, l| tensor(&self.control, n + 1, &bu[k], &bv[l]))
     }
 }
 

@@ -15,7 +15,8 @@
 //!   patches of any degree ([`BezierPatch`]: Bernstein and de Casteljau, subdivision) and
 //!   tensor-product B-spline / NURBS surfaces ([`BSplineSurface`]), all [`Surface`]s.
 //! - [`bpt`] files and [`PatchNetwork`]s: shared edges, C⁰/G¹/C¹ continuity across each, one
-//!   welded crack-free tessellation.
+//!   welded crack-free tessellation (a grid evaluation: the teapot at 64 steps per patch
+//!   edge, 131 k vertices with their exact curvatures, in ~25 ms; BENCHMARKS.md).
 //! - [`catalog`]: the built-ins by name with named parameters (what the CLI exposes).
 //!
 //! # Accuracy (tests/it)
@@ -62,7 +63,9 @@ pub use cubic::CubicBasis;
 pub use curve::{ArcSample, Curve, CurveDerivatives, Frenet, MAX_CURVE_SAMPLES};
 pub use curves::{CubicBSplineCurve, CubicBezierCurve, Ellipse, Helix, Line};
 pub use error::Error;
-pub use network::{Continuity, NetworkMesh, NetworkOptions, PatchEdge, PatchNetwork, SharedEdge};
+pub use network::{
+    Continuity, NetworkMesh, NetworkOptions, PatchEdge, PatchNetwork, SharedEdge, VertexAttributes,
+};
 pub use polyline::Polyline;
 pub use quadrature::{Quadrature, QuadratureOptions};
 pub use surface::{Domain, DomainEdge, LocalGeometry, Regularity, Surface, SurfaceDerivatives};

@@ -30,15 +30,28 @@
 //! of `steps` triangles and no degenerate one. Triangles of cell `(i, j)` are
 //! `(a, b, c), (a, c, d)` as in [`crate::tessellate()`], so each patch keeps its own
 //! orientation (`S_u × S_v`).
+//!
+//! The evaluation is a grid evaluation: the basis rows (`T^(k)(t_i) M` of a bicubic net,
+//! the Bernstein values of other degrees) are tabulated once per grid and shared by every
+//! patch, each net is contracted along `v` once per grid column, and each point is then a
+//! few dot products of length 4 — the same products summed in the same order as the
+//! pointwise [`Surface::derivatives`], so every value is bit for bit the pointwise one, and
+//! the curvatures come from these derivatives by [`crate::surface::regular_geometry`]'s own
+//! arithmetic (singular points fall back to [`Surface::geometry`]). The weld sorts the
+//! boundary points by grid cell instead of hashing them. [`PatchNetwork::tessellate_with`]
+//! leaves out the attributes that are not wanted (positions only cost a fifth of the
+//! exact geometry).
 
 use egregium_core::PolygonSoup;
 
-use crate::bezier::{BezierPatch, BicubicPatch, casteljau};
-use crate::cubic::CubicBasis;
+use crate::bezier::{BezierPatch, BicubicPatch, bernstein, casteljau, tensor};
+use crate::cubic::{CubicBasis, power_rows, row_times};
 use crate::error::Error;
-use crate::surface::{DomainEdge, Regularity, Surface};
-use crate::tessellate::{MAX_GRID_VERTICES, scalar_properties};
-use crate::vec::{dot, norm, sub};
+use crate::surface::{
+    DomainEdge, LocalGeometry, Regularity, Surface, SurfaceDerivatives, regular_curvatures,
+};
+use crate::tessellate::{MAX_GRID_VERTICES, normals_of, scalar_of, scalar_properties};
+use crate::vec::{axpy, dot, norm, sub};
 
 /// Samples per edge for matching and continuity.
 const EDGE_SAMPLES: usize = 17;
@@ -68,6 +81,19 @@ impl Default for NetworkOptions {
             tolerance: 1e-9,
         }
     }
+}
+
+/// Which per-vertex attributes [`PatchNetwork::tessellate_with`] computes.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum VertexAttributes {
+    /// The exact unit normals and `k1`, `k2`, `mean`, `gaussian` (what
+    /// [`PatchNetwork::tessellate`] gives).
+    #[default]
+    Exact,
+    /// The exact unit normals only.
+    Normals,
+    /// None: positions and triangles.
+    None,
 }
 
 /// An edge of one patch.
@@ -133,6 +159,20 @@ pub struct NetworkMesh {
     pub face_patch: Vec<u32>,
     /// The vertices whose geometry is not regular, ascending, with how it was obtained.
     pub irregular: Vec<(u32, Regularity)>,
+}
+
+impl NetworkMesh {
+    /// The exact per-vertex values of one of [`SCALAR_NAMES`](crate::SCALAR_NAMES), or
+    /// `None` for another name or when they were not computed
+    /// ([`PatchNetwork::tessellate_with`]).
+    pub fn scalar(&self, name: &str) -> Option<&[f64]> {
+        scalar_of(&self.soup, name)
+    }
+
+    /// The exact unit normals (empty when they were not computed).
+    pub fn normals(&self) -> &[[f64; 3]] {
+        normals_of(&self.soup)
+    }
 }
 
 /// The patches of a `.bpt` file read in one basis.
@@ -225,6 +265,21 @@ impl PatchNetwork {
     /// The absolute tolerance: the relative one times the bounding-box diagonal.
     pub fn tolerance(&self) -> f64 {
         self.tol
+    }
+
+    /// The differential geometry of patch `k` at `(u, v)`, evaluated as the tessellation
+    /// evaluates it (bicubic nets in the matrix form of the network's basis, other degrees
+    /// in the Bernstein basis).
+    ///
+    /// # Panics
+    /// If `k` is not below the number of patches.
+    pub fn geometry(&self, k: usize, u: f64, v: f64) -> LocalGeometry {
+        self.piece(k).surface().geometry(u, v)
+    }
+
+    /// The basis the nets are read in.
+    pub fn basis(&self) -> CubicBasis {
+        self.opts.basis
     }
 
     fn piece(&self, k: usize) -> Piece<'_> {
@@ -374,6 +429,21 @@ impl PatchNetwork {
     /// [`Error::InvalidCount`] when `steps` is 0 or the patches would have more than
     /// [`MAX_GRID_VERTICES`] grid vertices in all.
     pub fn tessellate(&self, steps: usize) -> Result<NetworkMesh, Error> {
+        self.tessellate_with(steps, VertexAttributes::Exact)
+    }
+
+    /// [`tessellate`](Self::tessellate) computing only the vertex attributes asked for (the
+    /// same positions and triangles in every case): the exact geometry is most of the
+    /// work, so a mesh written as plain OBJ need not pay for it. Without geometry
+    /// ([`VertexAttributes::None`]) [`NetworkMesh::irregular`] is empty.
+    ///
+    /// # Errors
+    /// As [`tessellate`](Self::tessellate).
+    pub fn tessellate_with(
+        &self,
+        steps: usize,
+        attributes: VertexAttributes,
+    ) -> Result<NetworkMesh, Error> {
         let per = steps.checked_add(1).and_then(|s| s.checked_mul(s));
         let total = per.and_then(|p| p.checked_mul(self.patches.len()));
         if steps == 0 || total.is_none_or(|t| t > MAX_GRID_VERTICES) {
@@ -384,83 +454,127 @@ impl PatchNetwork {
             });
         }
         let side = steps + 1;
-        // Grid points of all patches: the geometry once per point, the position from the
-        // canonical edge curves on the boundary, and which points are on a boundary.
-        let n_total = total.unwrap_or(0);
-        let mut geo = Vec::with_capacity(n_total);
-        let mut pos: Vec<[f64; 3]> = Vec::with_capacity(n_total);
-        let mut boundary = Vec::new();
-        for k in 0..self.patches.len() {
+        let per = side * side;
+        let n_grid = total.unwrap_or(0);
+        // 1. The boundary points of every patch (from the canonical edge curves of a Bézier
+        //    net, else evaluated), welded: the roots of all grid points.
+        let edges: Vec<Option<[Vec<[f64; 3]>; 4]>> = (0..self.patches.len())
+            .map(|k| self.canonical_edges(k, steps))
+            .collect();
+        let mut boundary = Vec::with_capacity(self.patches.len() * 4 * steps);
+        let mut bpos = Vec::with_capacity(self.patches.len() * 4 * steps);
+        for (k, e) in edges.iter().enumerate() {
             let piece = self.piece(k);
-            let edges = self.canonical_edges(k, steps);
             for i in 0..side {
                 for j in 0..side {
-                    let g = piece.surface().geometry(lerp01(i, steps), lerp01(j, steps));
-                    let on_edge = i == 0 || j == 0 || i == steps || j == steps;
-                    let p = match (&edges, on_edge) {
-                        (Some(e), true) if i == 0 => e[0][j],
-                        (Some(e), true) if i == steps => e[1][j],
-                        (Some(e), true) if j == 0 => e[2][i],
-                        (Some(e), true) => e[3][i],
-                        _ => g.point,
-                    };
-                    if on_edge {
-                        boundary.push(pos.len());
+                    if i == 0 || j == 0 || i == steps || j == steps {
+                        boundary.push((k * per + i * side + j) as u32);
+                        bpos.push(boundary_point(e.as_ref(), &piece, (i, j), steps));
                     }
-                    pos.push(p);
-                    geo.push(g);
                 }
             }
         }
-        let root = self.weld(&pos, &boundary);
-        // Number the roots in order and evaluate their geometry.
-        let mut id = vec![u32::MAX; pos.len()];
+        let root = weld(n_grid, &boundary, &bpos, self.tol);
+        // 2. The roots in grid order: position, exact normal and curvatures. The basis is
+        //    tabulated once per grid (per degree), each patch's net contracted along v once
+        //    per column, so a point costs a few small dot products.
+        let mut tables = GridTables::new(self.opts.basis, steps);
+        let n_roots = (0..n_grid).filter(|&g| root[g] as usize == g).count();
+        let mut id = vec![u32::MAX; n_grid];
         let mut mesh = NetworkMesh {
             soup: PolygonSoup::new(),
-            origin: Vec::new(),
-            face_patch: Vec::new(),
+            origin: Vec::with_capacity(n_roots),
+            face_patch: Vec::with_capacity(self.patches.len() * 2 * steps * steps),
             irregular: Vec::new(),
         };
-        let mut normals = Vec::new();
-        let mut scalars: [Vec<f64>; 4] = Default::default();
-        for g in 0..pos.len() {
-            if root[g] != g {
-                continue;
-            }
-            let (k, rest) = (g / (side * side), g % (side * side));
-            let (u, v) = (lerp01(rest / side, steps), lerp01(rest % side, steps));
-            let geo = &geo[g];
-            let n = mesh.origin.len() as u32;
-            id[g] = n;
-            if geo.regularity != Regularity::Regular {
-                mesh.irregular.push((n, geo.regularity));
-            }
-            mesh.soup.positions.push(pos[g]);
-            mesh.origin.push((k as u32, [u, v]));
-            normals.push(geo.normal);
-            for (s, x) in scalars
-                .iter_mut()
-                .zip([geo.k1, geo.k2, geo.mean, geo.gaussian])
-            {
-                s.push(x);
+        mesh.soup.positions.reserve_exact(n_roots);
+        mesh.soup
+            .indices
+            .reserve_exact(3 * mesh.face_patch.capacity());
+        mesh.soup
+            .offsets
+            .reserve_exact(mesh.face_patch.capacity() + 1);
+        let (want_normals, want_curvatures) = match attributes {
+            VertexAttributes::Exact => (true, true),
+            VertexAttributes::Normals => (true, false),
+            VertexAttributes::None => (false, false),
+        };
+        let cap = |want: bool| if want { n_roots } else { 0 };
+        let mut normals = Vec::with_capacity(cap(want_normals));
+        let mut scalars: [Vec<f64>; 4] =
+            std::array::from_fn(|_| Vec::with_capacity(cap(want_curvatures)));
+        for (k, e) in edges.iter().enumerate() {
+            let piece = self.piece(k);
+            let eval = tables.patch(&piece, &self.patches[k]);
+            for i in 0..side {
+                for j in 0..side {
+                    let g = k * per + i * side + j;
+                    if root[g] as usize != g {
+                        continue;
+                    }
+                    let (u, v) = (lerp01(i, steps), lerp01(j, steps));
+                    let n = mesh.origin.len() as u32;
+                    id[g] = n;
+                    let on_edge = i == 0 || j == 0 || i == steps || j == steps;
+                    let point = if want_normals {
+                        let d = eval.derivatives(i, j);
+                        let (normal, c, regularity) = match regular_curvatures(&d) {
+                            Some(c) => (c.normal, [c.k1, c.k2, c.mean, c.gaussian], None),
+                            None => {
+                                let g = piece.surface().geometry(u, v);
+                                let c = [g.k1, g.k2, g.mean, g.gaussian];
+                                (g.normal, c, Some(g.regularity))
+                            }
+                        };
+                        if let Some(r) = regularity.filter(|r| *r != Regularity::Regular) {
+                            mesh.irregular.push((n, r));
+                        }
+                        normals.push(normal);
+                        if want_curvatures {
+                            for (s, x) in scalars.iter_mut().zip(c) {
+                                s.push(x);
+                            }
+                        }
+                        d.point
+                    } else if on_edge {
+                        // Taken from the canonical edges below when there are some.
+                        [0.0; 3]
+                    } else {
+                        eval.point(i, j)
+                    };
+                    let p = if on_edge {
+                        boundary_point(e.as_ref(), &piece, (i, j), steps)
+                    } else {
+                        point
+                    };
+                    mesh.soup.positions.push(p);
+                    mesh.origin.push((k as u32, [u, v]));
+                }
             }
         }
         for k in 0..self.patches.len() {
-            let vid = |i: usize, j: usize| id[root[k * side * side + i * side + j]];
+            let vid = |i: usize, j: usize| id[root[k * per + i * side + j] as usize];
             for i in 0..steps {
                 for j in 0..steps {
                     let (a, b, c, d) = (vid(i, j), vid(i + 1, j), vid(i + 1, j + 1), vid(i, j + 1));
                     for tri in [[a, b, c], [a, c, d]] {
                         if tri[0] != tri[1] && tri[1] != tri[2] && tri[0] != tri[2] {
-                            mesh.soup.push_polygon(&tri);
+                            // `push_polygon` without the call: at most 3 · 2²⁵ corners
+                            // (2 triangles per cell, cells < MAX_GRID_VERTICES).
+                            mesh.soup.indices.extend_from_slice(&tri);
+                            mesh.soup.offsets.push(mesh.soup.indices.len() as u32);
                             mesh.face_patch.push(k as u32);
                         }
                     }
                 }
             }
         }
-        mesh.soup.attributes.vertex_normals = Some(normals);
-        mesh.soup.attributes.extra_vertex = scalar_properties(scalars);
+        if want_normals {
+            mesh.soup.attributes.vertex_normals = Some(normals);
+        }
+        if want_curvatures {
+            mesh.soup.attributes.extra_vertex = scalar_properties(scalars);
+        }
         Ok(mesh)
     }
 
@@ -498,65 +612,252 @@ impl PatchNetwork {
                 .collect()
         }))
     }
+}
 
-    /// For each grid point, the first grid point it is welded to: the boundary points within
-    /// the tolerance (in every coordinate) merged by union–find.
-    fn weld(&self, pos: &[[f64; 3]], boundary: &[usize]) -> Vec<usize> {
-        let mut parent: Vec<usize> = (0..pos.len()).collect();
-        fn find(p: &mut [usize], mut x: usize) -> usize {
-            while p[x] != x {
-                p[x] = p[p[x]];
-                x = p[x];
+/// The position of boundary grid point `(i, j)` of a patch: from its canonical edge curves
+/// when it has them (a Bézier net), else evaluated.
+fn boundary_point(
+    edges: Option<&[Vec<[f64; 3]>; 4]>,
+    piece: &Piece<'_>,
+    (i, j): (usize, usize),
+    steps: usize,
+) -> [f64; 3] {
+    match edges {
+        Some(e) if i == 0 => e[0][j],
+        Some(e) if i == steps => e[1][j],
+        Some(e) if j == 0 => e[2][i],
+        Some(e) => e[3][i],
+        None => piece.surface().point(lerp01(i, steps), lerp01(j, steps)),
+    }
+}
+
+/// For each of `n` grid points, the first grid point it is welded to: the `boundary` points
+/// (at `pos`) within `tol` of each other in every coordinate merged by union–find, every
+/// other point its own.
+fn weld(n: usize, boundary: &[u32], pos: &[[f64; 3]], tol: f64) -> Vec<u32> {
+    let mut parent: Vec<u32> = (0..n as u32).collect();
+    fn find(p: &mut [u32], mut x: u32) -> u32 {
+        while p[x as usize] != x {
+            p[x as usize] = p[p[x as usize] as usize];
+            x = p[x as usize];
+        }
+        x
+    }
+    for (a, b) in near_pairs(pos, tol) {
+        let (ri, rj) = (
+            find(&mut parent, boundary[a]),
+            find(&mut parent, boundary[b]),
+        );
+        let (lo, hi) = (ri.min(rj), ri.max(rj));
+        parent[hi as usize] = lo;
+    }
+    for &b in boundary {
+        let r = find(&mut parent, b);
+        parent[b as usize] = r;
+    }
+    parent
+}
+
+/// The basis values of one grid's parameters `t_i = i/steps`, tabulated once and shared by
+/// every patch: for bicubic nets the rows `T^(k)(t_i) M` of the network's basis (`k = 0, 1,
+/// 2`), for Bézier nets of other degrees the Bernstein values and derivatives per degree.
+struct GridTables {
+    steps: usize,
+    cubic: Vec<[[f64; 4]; 3]>,
+    /// Per degree: the values `[order][i]`, each `degree + 1` long.
+    bernstein: Vec<(usize, Vec<[Vec<f64>; 3]>)>,
+}
+
+/// One patch's grid evaluator (see [`GridTables`]).
+enum PatchGrid<'a> {
+    /// Bicubic: per grid column `j`, the net contracted along `v` for each order `l`,
+    /// `R[j][l][a] = Σ_b T^(l)(v_j) M_b P_ab`, as [`BicubicPatch`] sums it.
+    Cubic {
+        rows: &'a [[[f64; 4]; 3]],
+        columns: Vec<[[[f64; 3]; 4]; 3]>,
+    },
+    /// Other degrees: the Bernstein tables of `u` and `v` and the net.
+    General {
+        bu: &'a [[Vec<f64>; 3]],
+        bv: &'a [[Vec<f64>; 3]],
+        patch: &'a BezierPatch,
+    },
+}
+
+impl GridTables {
+    fn new(basis: CubicBasis, steps: usize) -> Self {
+        let m = basis.matrix();
+        let cubic = (0..=steps)
+            .map(|i| {
+                let t = power_rows(lerp01(i, steps));
+                std::array::from_fn(|k| row_times(&t[k], m))
+            })
+            .collect();
+        Self {
+            steps,
+            cubic,
+            bernstein: Vec::new(),
+        }
+    }
+
+    /// The Bernstein table of degree `n`, made on first use.
+    fn bernstein(&mut self, n: usize) -> usize {
+        if let Some(k) = self.bernstein.iter().position(|(d, _)| *d == n) {
+            return k;
+        }
+        let rows = (0..=self.steps)
+            .map(|i| {
+                let mut out: [Vec<f64>; 3] = Default::default();
+                bernstein(n, lerp01(i, self.steps), &mut out);
+                out
+            })
+            .collect();
+        self.bernstein.push((n, rows));
+        self.bernstein.len() - 1
+    }
+
+    /// The evaluator of one patch (`piece` is `patch` in the network's basis).
+    fn patch<'a>(&'a mut self, piece: &Piece<'_>, patch: &'a BezierPatch) -> PatchGrid<'a> {
+        match piece {
+            Piece::Bicubic(b) => {
+                let columns = self
+                    .cubic
+                    .iter()
+                    .map(|rows| {
+                        std::array::from_fn(|l| {
+                            std::array::from_fn(|a| {
+                                let mut r = [0.0; 3];
+                                for (w, p) in rows[l].iter().zip(&b.control[a]) {
+                                    r = axpy(r, *w, *p);
+                                }
+                                r
+                            })
+                        })
+                    })
+                    .collect();
+                PatchGrid::Cubic {
+                    rows: &self.cubic,
+                    columns,
+                }
             }
-            x
+            Piece::General(p) => {
+                let [m, n] = p.degree();
+                let (ku, kv) = (self.bernstein(m), self.bernstein(n));
+                PatchGrid::General {
+                    bu: &self.bernstein[ku].1,
+                    bv: &self.bernstein[kv].1,
+                    patch,
+                }
+            }
         }
-        let pts: Vec<[f64; 3]> = boundary.iter().map(|&b| pos[b]).collect();
-        for (a, b) in near_pairs(&pts, self.tol) {
-            let (ri, rj) = (
-                find(&mut parent, boundary[a]),
-                find(&mut parent, boundary[b]),
-            );
-            let (lo, hi) = (ri.min(rj), ri.max(rj));
-            parent[hi] = lo;
+    }
+}
+
+impl PatchGrid<'_> {
+    /// The point at grid point `(i, j)`, bit for bit that of
+    /// [`derivatives`](Self::derivatives).
+    #[inline]
+    fn point(&self, i: usize, j: usize) -> [f64; 3] {
+        match self {
+            PatchGrid::Cubic { rows, columns } => {
+                let mut out = [0.0; 3];
+                for (w, x) in rows[i][0].iter().zip(&columns[j][0]) {
+                    out = axpy(out, *w, *x);
+                }
+                out
+            }
+            PatchGrid::General { bu, bv, patch } => {
+                let n = patch.degree()[1];
+                tensor(patch.control(), n + 1, &bu[i][0], &bv[j][0])
+            }
         }
-        (0..pos.len()).map(|x| find(&mut parent, x)).collect()
+    }
+
+    /// The derivatives at grid point `(i, j)`: bit for bit those of the patch's
+    /// [`Surface::derivatives`] at `(t_i, t_j)` (the same products summed in the same order).
+    #[inline]
+    fn derivatives(&self, i: usize, j: usize) -> SurfaceDerivatives {
+        match self {
+            PatchGrid::Cubic { rows, columns } => {
+                let (a, r) = (&rows[i], &columns[j]);
+                let dot = |k: usize, l: usize| {
+                    let mut out = [0.0; 3];
+                    for (w, x) in a[k].iter().zip(&r[l]) {
+                        out = axpy(out, *w, *x);
+                    }
+                    out
+                };
+                SurfaceDerivatives::from_orders(dot)
+            }
+            PatchGrid::General { bu, bv, patch } => {
+                let n = patch.degree()[1];
+                SurfaceDerivatives::from_orders(|k, l| {
+                    tensor(patch.control(), n + 1, &bu[i][k], &bv[j][l])
+                })
+            }
+        }
     }
 }
 
 /// The pairs `(i, j)`, `i < j`, of points within `tol` of each other in every coordinate,
-/// ascending: points are bucketed in a hash grid of cells of side `tol` (by their exact bits
-/// when `tol` is 0) and compared with the 27 neighbouring cells, so the cost is linear in
-/// the points plus the pairs found.
+/// ascending. Sorting, not hashing: the points are sorted by the cell of a grid of side
+/// `8·tol` they fall in (by their exact bits when `tol` is 0), and each is compared with
+/// the points of the cells that `[p − 2·tol, p + 2·tol]` reaches in each axis, found by
+/// binary search. Rounding is monotone, so a point `q` within `tol` of `p` has its cell
+/// index between those of `p − 2·tol` and `p + 2·tol`: at most three values per axis
+/// (one or two but where the coordinates' precision is coarser than the tolerance), and a
+/// point is within `2·tol` of a cell face in an axis with probability 1/2, so about 3.4
+/// cells are searched per point: O(n log n) in all, no allocation per cell.
 fn near_pairs(points: &[[f64; 3]], tol: f64) -> Vec<(usize, usize)> {
-    use std::collections::HashMap;
-    let key = |p: [f64; 3]| -> [i64; 3] {
+    let cell = 8.0 * tol;
+    // Saturating float-to-int casts: huge coordinates share the extreme cells.
+    // Truncation is monotone like floor (cell 0 is twice as wide) and needs no libm call.
+    let index = |x: f64| (x / cell) as i64;
+    let key = |p: &[f64; 3]| -> [i64; 3] {
         if tol > 0.0 {
-            // Saturating float-to-int casts: huge coordinates share the extreme cells.
-            p.map(|x| (x / tol).floor() as i64)
+            p.map(index)
         } else {
             p.map(|x| (if x == 0.0 { 0.0 } else { x }).to_bits() as i64)
         }
     };
-    let mut cells: HashMap<[i64; 3], Vec<usize>> = HashMap::new();
-    for (i, p) in points.iter().enumerate() {
-        cells.entry(key(*p)).or_default().push(i);
-    }
-    let reach: i64 = if tol > 0.0 { 1 } else { 0 };
+    let mut order: Vec<([i64; 3], usize)> = points
+        .iter()
+        .enumerate()
+        .map(|(i, p)| (key(p), i))
+        .collect();
+    order.sort_unstable();
     let mut out = Vec::new();
     for (i, p) in points.iter().enumerate() {
-        let k = key(*p);
-        for dx in -reach..=reach {
-            for dy in -reach..=reach {
-                for dz in -reach..=reach {
-                    let c = [
-                        k[0].saturating_add(dx),
-                        k[1].saturating_add(dy),
-                        k[2].saturating_add(dz),
-                    ];
-                    for &j in cells.get(&c).map_or(&[][..], Vec::as_slice) {
-                        if j > i && (0..3).all(|a| (points[j][a] - p[a]).abs() <= tol) {
-                            out.push((i, j));
-                        }
+        let k = key(p);
+        // The cells each axis must search: those of p − 2·tol, p and p + 2·tol.
+        let cells = |a: usize| -> ([i64; 3], usize) {
+            if tol > 0.0 {
+                let mut c = [index(p[a] - 2.0 * tol), k[a], index(p[a] + 2.0 * tol)];
+                c.sort_unstable();
+                let mut n = 1;
+                for t in 1..3 {
+                    if c[t] != c[n - 1] {
+                        c[n] = c[t];
+                        n += 1;
+                    }
+                }
+                (c, n)
+            } else {
+                ([k[a]; 3], 1)
+            }
+        };
+        let ((xs, nx), (ys, ny), (zs, nz)) = (cells(0), cells(1), cells(2));
+        for &cx in &xs[..nx] {
+            for &cy in &ys[..ny] {
+                let lo = [cx, cy, zs[0]];
+                let hi = [cx, cy, zs[nz - 1]];
+                let start = order.partition_point(|(c, _)| *c < lo);
+                for &(c, j) in &order[start..] {
+                    if c > hi {
+                        break;
+                    }
+                    if j > i && (0..3).all(|a| (points[j][a] - p[a]).abs() <= tol) {
+                        out.push((i, j));
                     }
                 }
             }
@@ -569,4 +870,46 @@ fn near_pairs(points: &[[f64; 3]], tol: f64) -> Vec<(usize, usize)> {
 /// `k / n`, exactly 1 at `k = n`.
 fn lerp01(k: usize, n: usize) -> f64 {
     crate::tessellate::lerp([0.0, 1.0], k, n)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `near_pairs` finds exactly the pairs a brute-force comparison finds, on clusters of
+    /// points straddling cell faces, exact duplicates, and with a zero tolerance.
+    #[test]
+    fn near_pairs_is_the_brute_force_answer() {
+        let mut rng = egregium_testkit::Rng(14);
+        let mut next = || rng.uniform();
+        let tol = 1e-3;
+        let mut pts = Vec::new();
+        for _ in 0..300 {
+            let c = [next(), next(), next()].map(|x| (x * 20.0).round() * 0.004);
+            // A cluster around a point on (or near) the cell grid.
+            for _ in 0..4 {
+                pts.push(c.map(|x| x + (next() - 0.5) * 2.4 * tol));
+            }
+            pts.push(c);
+            pts.push(c);
+        }
+        for t in [tol, 0.0] {
+            let mut brute = Vec::new();
+            for i in 0..pts.len() {
+                for j in i + 1..pts.len() {
+                    if (0..3).all(|a| (pts[j][a] - pts[i][a]).abs() <= t) {
+                        brute.push((i, j));
+                    }
+                }
+            }
+            let found = near_pairs(&pts, t);
+            assert_eq!(found, brute, "tol {t}");
+            // Every cluster holds a duplicated point; with tol > 0 its others pair up too.
+            assert!(
+                found.len() >= if t > 0.0 { 1500 } else { 300 },
+                "{}",
+                found.len()
+            );
+        }
+    }
 }

@@ -59,6 +59,21 @@ pub struct SurfaceDerivatives {
     pub dvv: [f64; 3],
 }
 
+impl SurfaceDerivatives {
+    /// The derivatives from `f(k, l) = ∂^(k+l) S / ∂u^k ∂v^l` for the six `k + l ≤ 2`.
+    #[inline]
+    pub(crate) fn from_orders(f: impl Fn(usize, usize) -> [f64; 3]) -> Self {
+        Self {
+            point: f(0, 0),
+            du: f(1, 0),
+            dv: f(0, 1),
+            duu: f(2, 0),
+            duv: f(1, 1),
+            dvv: f(0, 2),
+        }
+    }
+}
+
 /// An edge of the rectangular parameter domain.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum DomainEdge {
@@ -211,56 +226,137 @@ pub trait Surface {
 
 /// The geometry from the derivatives at a regular point; `None` at a singular one.
 pub fn regular_geometry(d: &SurfaceDerivatives) -> Option<LocalGeometry> {
-    let c = cross(d.du, d.dv);
-    let area = norm(c);
-    let (lu, lv) = (norm(d.du), norm(d.dv));
-    let scale2 = lu.max(lv) * lu.max(lv);
-    // Written so that a NaN anywhere makes the point singular.
-    let regular = area > 1e-12 * scale2 && area.is_finite();
-    if !regular {
-        return None;
-    }
-    let n = scale(c, 1.0 / area);
-    let (e, f, g) = (lu * lu, dot(d.du, d.dv), lv * lv);
-    let (l, m, nn) = (-dot(d.duu, n), -dot(d.duv, n), -dot(d.dvv, n));
-    // II in the orthonormal frame e1 = S_u/|S_u|, e2 = n × e1: W = J⁻ᵀ II J⁻¹ with
-    // J = [[|S_u|, S_v·e1], [0, S_v·e2]].
-    let e1 = scale(d.du, 1.0 / lu);
-    let e2 = cross(n, e1);
-    let (a12, a22) = (dot(d.dv, e1), dot(d.dv, e2));
-    let (p, q, r) = (1.0 / lu, -a12 / (lu * a22), 1.0 / a22);
-    let w00 = l * p * p;
-    let w01 = p * (l * q + m * r);
-    let w11 = q * (l * q + m * r) + r * (m * q + nn * r);
-    let (k1, k2, d1) = principal(w00, w01, w11, e1, e2);
-    let det = e * g - f * f;
+    let f = Frame::new(d)?;
+    let (k1, k2, d1) = principal(f.w00, f.w01, f.w11, f.e1, f.e2);
+    let [[e, ff], [_, g]] = f.first;
+    let [[l, m], [_, nn]] = f.second;
+    let det = e * g - ff * ff;
     let shape = [
-        [(g * l - f * m) / det, (g * m - f * nn) / det],
-        [(e * m - f * l) / det, (e * nn - f * m) / det],
+        [(g * l - ff * m) / det, (g * m - ff * nn) / det],
+        [(e * m - ff * l) / det, (e * nn - ff * m) / det],
     ];
     Some(LocalGeometry {
         point: d.point,
-        normal: n,
-        first_form: [[e, f], [f, g]],
-        second_form: [[l, m], [m, nn]],
+        normal: f.n,
+        first_form: f.first,
+        second_form: f.second,
         shape_operator: shape,
         k1,
         k2,
         d1,
-        d2: cross(n, d1),
-        mean: 0.5 * (w00 + w11),
+        d2: cross(f.n, d1),
+        mean: 0.5 * (f.w00 + f.w11),
         gaussian: k1 * k2,
-        area_element: area,
+        area_element: f.area,
         regularity: Regularity::Regular,
     })
+}
+
+/// The normal and curvatures of [`regular_geometry`] without the directions, the forms and
+/// the shape operator (what a tessellation stores): the same operations, so the same bits.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Curvatures {
+    pub normal: [f64; 3],
+    pub k1: f64,
+    pub k2: f64,
+    pub mean: f64,
+    pub gaussian: f64,
+}
+
+/// [`Curvatures`] at a regular point; `None` at a singular one (where
+/// [`regular_geometry`] is `None`).
+#[inline]
+pub(crate) fn regular_curvatures(d: &SurfaceDerivatives) -> Option<Curvatures> {
+    let f = Frame::new(d)?;
+    let (k1, k2) = eigenvalues(f.w00, f.w01, f.w11);
+    Some(Curvatures {
+        normal: f.n,
+        k1,
+        k2,
+        mean: 0.5 * (f.w00 + f.w11),
+        gaussian: k1 * k2,
+    })
+}
+
+/// What [`regular_geometry`] derives from the derivatives before the principal directions.
+struct Frame {
+    n: [f64; 3],
+    e1: [f64; 3],
+    e2: [f64; 3],
+    area: f64,
+    first: [[f64; 2]; 2],
+    second: [[f64; 2]; 2],
+    /// II in the orthonormal frame `(e1, e2)`: `[[w00, w01], [w01, w11]]`.
+    w00: f64,
+    w01: f64,
+    w11: f64,
+}
+
+impl Frame {
+    #[inline]
+    fn new(d: &SurfaceDerivatives) -> Option<Self> {
+        let c = cross(d.du, d.dv);
+        let area = norm(c);
+        let (lu, lv) = (norm(d.du), norm(d.dv));
+        let scale2 = lu.max(lv) * lu.max(lv);
+        // Written so that a NaN anywhere makes the point singular.
+        let regular = area > 1e-12 * scale2 && area.is_finite();
+        if !regular {
+            return None;
+        }
+        let n = scale(c, 1.0 / area);
+        let (e, f, g) = (lu * lu, dot(d.du, d.dv), lv * lv);
+        let (l, m, nn) = (-dot(d.duu, n), -dot(d.duv, n), -dot(d.dvv, n));
+        // II in the orthonormal frame e1 = S_u/|S_u|, e2 = n × e1: W = J⁻ᵀ II J⁻¹ with
+        // J = [[|S_u|, S_v·e1], [0, S_v·e2]].
+        let e1 = scale(d.du, 1.0 / lu);
+        let e2 = cross(n, e1);
+        let (a12, a22) = (dot(d.dv, e1), dot(d.dv, e2));
+        let (p, q, r) = (1.0 / lu, -a12 / (lu * a22), 1.0 / a22);
+        Some(Self {
+            n,
+            e1,
+            e2,
+            area,
+            first: [[e, f], [f, g]],
+            second: [[l, m], [m, nn]],
+            w00: l * p * p,
+            w01: p * (l * q + m * r),
+            w11: q * (l * q + m * r) + r * (m * q + nn * r),
+        })
+    }
+}
+
+/// Eigenvalues `k1 ≥ k2` of the symmetric `[[a, b], [b, c]]`.
+#[inline]
+fn eigenvalues(a: f64, b: f64, c: f64) -> (f64, f64) {
+    let h = 0.5 * (a + c);
+    let d = hypot(0.5 * (a - c), b);
+    (h + d, h - d)
+}
+
+/// `√(x² + y²)`: directly where the squares can neither overflow nor lose precision to
+/// underflow (within ~1 ulp, as `f64::hypot`), scaled by the larger magnitude otherwise,
+/// and `f64::hypot`'s rules for infinities and NaN. The libm call `f64::hypot` makes was a
+/// tenth of a patch network's tessellation time.
+#[inline]
+fn hypot(x: f64, y: f64) -> f64 {
+    let m = x.abs().max(y.abs());
+    // m = 0 also when one of x, y is NaN and the other 0: the sum keeps the NaN.
+    if (1e-150..1e150).contains(&m) || m == 0.0 {
+        (x * x + y * y).sqrt()
+    } else if m.is_finite() {
+        let (p, q) = (x / m, y / m);
+        m * (p * p + q * q).sqrt()
+    } else {
+        x.hypot(y)
+    }
 }
 
 /// Eigenvalues `k1 ≥ k2` of the symmetric `[[a, b], [b, c]]` and the unit eigenvector of
 /// `k1` in the frame `(e1, e2)`.
 fn principal(a: f64, b: f64, c: f64, e1: [f64; 3], e2: [f64; 3]) -> (f64, f64, [f64; 3]) {
-    let h = 0.5 * (a + c);
-    let d = (0.5 * (a - c)).hypot(b);
-    let (k1, k2) = (h + d, h - d);
+    let (k1, k2) = eigenvalues(a, b, c);
     // The eigenvector angle θ = ½ atan2(2b, a − c); at an umbilic (d = 0) θ = 0: e1.
     let theta = 0.5 * (2.0 * b).atan2(a - c);
     let (s, co) = theta.sin_cos();
@@ -367,4 +463,33 @@ pub fn known_geometry(
     g.gaussian = k1 * k2;
     g.regularity = Regularity::ExactLimit;
     g
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `hypot` agrees with `f64::hypot` to an ulp at every scale, and on the edge values.
+    #[test]
+    fn hypot_matches_libm() {
+        let mut rng = egregium_testkit::Rng(14);
+        for _ in 0..200_000 {
+            let e = rng.below(600) as i32 - 300;
+            let x = rng.range(-0.5, 0.5) * 10f64.powi(e);
+            let y = rng.range(-0.5, 0.5) * 10f64.powi(e + rng.below(7) as i32 - 3);
+            let (a, b) = (hypot(x, y), x.hypot(y));
+            assert!(
+                (a - b).abs() <= 2.0 * f64::EPSILON * b,
+                "{x:e} {y:e}: {a:e} {b:e}"
+            );
+        }
+        assert_eq!(hypot(0.0, 0.0), 0.0);
+        assert_eq!(hypot(-3.0, 4.0), 5.0);
+        assert!(hypot(f64::NAN, 0.0).is_nan() && hypot(0.0, f64::NAN).is_nan());
+        assert!(hypot(f64::NAN, 1.0).is_nan());
+        assert_eq!(hypot(f64::INFINITY, f64::NAN), f64::INFINITY);
+        assert_eq!(hypot(f64::MAX, f64::MAX), f64::INFINITY);
+        assert_eq!(hypot(1e300, 1e300), 1e300 * 2f64.sqrt());
+        assert!(hypot(5e-324, 5e-324) > 0.0);
+    }
 }

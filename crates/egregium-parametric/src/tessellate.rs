@@ -51,25 +51,30 @@ pub struct Tessellation {
 impl Tessellation {
     /// The exact per-vertex values of one of [`SCALAR_NAMES`], or `None` for another name.
     pub fn scalar(&self, name: &str) -> Option<&[f64]> {
-        self.soup
-            .attributes
-            .extra_vertex
-            .iter()
-            .find(|p| p.name == name)
-            .and_then(|p| match &p.data {
-                PropertyData::Scalar { values, .. } => Some(values.as_slice()),
-                PropertyData::List { .. } => None,
-            })
+        scalar_of(&self.soup, name)
     }
 
     /// The exact unit normals.
     pub fn normals(&self) -> &[[f64; 3]] {
-        self.soup
-            .attributes
-            .vertex_normals
-            .as_deref()
-            .unwrap_or(&[])
+        normals_of(&self.soup)
     }
+}
+
+/// The vertex normals of a soup (empty without).
+pub(crate) fn normals_of(soup: &PolygonSoup) -> &[[f64; 3]] {
+    soup.attributes.vertex_normals.as_deref().unwrap_or(&[])
+}
+
+/// The f64 vertex property `name` of a soup, if it has one.
+pub(crate) fn scalar_of<'a>(soup: &'a PolygonSoup, name: &str) -> Option<&'a [f64]> {
+    soup.attributes
+        .extra_vertex
+        .iter()
+        .find(|p| p.name == name)
+        .and_then(|p| match &p.data {
+            PropertyData::Scalar { values, .. } => Some(values.as_slice()),
+            PropertyData::List { .. } => None,
+        })
 }
 
 /// Checks a grid's cell counts: ≥ 1 (≥ 3 along a periodic direction, so that the welded

@@ -3,8 +3,8 @@
 
 use egregium_core::diagnose;
 use egregium_parametric::{
-    BezierPatch, CubicBasis, DomainEdge, Error, NetworkOptions, PatchNetwork, Regularity, read_bpt,
-    read_bpt_file, write_bpt,
+    BezierPatch, CubicBasis, DomainEdge, Error, NetworkOptions, PatchNetwork, Regularity,
+    VertexAttributes, read_bpt, read_bpt_file, write_bpt,
 };
 
 fn teapot_text() -> String {
@@ -262,4 +262,86 @@ fn shared_teapot_is_ours_without_signs() {
         !c.ambiguous.is_empty(),
         "the sign-less teapot's patches coincide in pairs"
     );
+}
+
+/// The tessellation's attributes are each vertex's exact geometry, bit for bit what
+/// `PatchNetwork::geometry` gives at its patch and parameters (the grid evaluation sums the
+/// same products in the same order as the pointwise one), and interior vertices lie at the
+/// evaluated point: for the teapot in both bases and for a network of other degrees.
+#[test]
+fn tessellation_attributes_are_the_pointwise_geometry() {
+    let patches = read_bpt(&teapot_text()).unwrap();
+    // Two patches of degrees (2, 3) and (4, 1), sharing no edge.
+    let mut rng = egregium_testkit::Rng(14);
+    let mut net_of = |deg: [usize; 2], dx: f64| {
+        let n = (deg[0] + 1) * (deg[1] + 1);
+        let control = (0..n)
+            .map(|k| {
+                let (i, j) = (k / (deg[1] + 1), k % (deg[1] + 1));
+                [i as f64 + dx, j as f64, rng.range(-1.0, 1.0)]
+            })
+            .collect();
+        BezierPatch::new(deg, control).unwrap()
+    };
+    let general = vec![net_of([2, 3], 0.0), net_of([4, 1], 10.0)];
+    let bspline = NetworkOptions {
+        basis: CubicBasis::BSpline,
+        ..Default::default()
+    };
+    for (net, steps) in [
+        (teapot(), 9),
+        (PatchNetwork::new(patches, bspline).unwrap(), 5),
+        (
+            PatchNetwork::new(general, NetworkOptions::default()).unwrap(),
+            7,
+        ),
+    ] {
+        let m = net.tessellate(steps).unwrap();
+        let normals = m.normals();
+        let scalar = |name: &str| m.scalar(name).unwrap();
+        let (k1, k2, h, k) = (
+            scalar("k1"),
+            scalar("k2"),
+            scalar("mean"),
+            scalar("gaussian"),
+        );
+        let mut interior = 0;
+        for (v, &(patch, [u, w])) in m.origin.iter().enumerate() {
+            let g = net.geometry(patch as usize, u, w);
+            let same = |a: f64, b: f64| a.to_bits() == b.to_bits();
+            assert_eq!(normals[v], g.normal, "vertex {v}");
+            assert!(
+                same(k1[v], g.k1)
+                    && same(k2[v], g.k2)
+                    && same(h[v], g.mean)
+                    && same(k[v], g.gaussian),
+                "vertex {v}: {} {} {} {} against {g:?}",
+                k1[v],
+                k2[v],
+                h[v],
+                k[v]
+            );
+            if u > 0.0 && u < 1.0 && w > 0.0 && w < 1.0 {
+                assert_eq!(m.soup.positions[v], g.point, "vertex {v}");
+                interior += 1;
+            }
+        }
+        assert!(interior >= (steps - 1) * (steps - 1), "{interior}");
+        // Fewer attributes: the same mesh.
+        for (attrs, with_normals) in [
+            (VertexAttributes::Normals, true),
+            (VertexAttributes::None, false),
+        ] {
+            let n = net.tessellate_with(steps, attrs).unwrap();
+            assert_eq!(n.soup.positions, m.soup.positions, "{attrs:?}");
+            assert_eq!(
+                (&n.soup.indices, &n.soup.offsets),
+                (&m.soup.indices, &m.soup.offsets)
+            );
+            assert_eq!((&n.origin, &n.face_patch), (&m.origin, &m.face_patch));
+            assert!(n.soup.attributes.extra_vertex.is_empty());
+            let want = with_normals.then(|| normals.to_vec());
+            assert_eq!(n.soup.attributes.vertex_normals, want, "{attrs:?}");
+        }
+    }
 }
