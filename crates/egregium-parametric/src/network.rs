@@ -277,6 +277,19 @@ impl PatchNetwork {
         self.piece(k).surface().geometry(u, v)
     }
 
+    /// The network with every patch's orientation reversed: `u` and `v` exchanged
+    /// ([`BezierPatch::transposed`]), so that every normal `S_u × S_v` turns over and with
+    /// it the sign of the second fundamental form and the mean curvature (the teapot's
+    /// patches face inwards: its flipped network has outward normals). The surface, its
+    /// shared edges and their continuity are the same.
+    pub fn flipped(&self) -> Self {
+        Self {
+            patches: self.patches.iter().map(BezierPatch::transposed).collect(),
+            opts: self.opts,
+            tol: self.tol,
+        }
+    }
+
     /// The basis the nets are read in.
     pub fn basis(&self) -> CubicBasis {
         self.opts.basis

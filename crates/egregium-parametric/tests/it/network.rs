@@ -345,3 +345,49 @@ fn tessellation_attributes_are_the_pointwise_geometry() {
         }
     }
 }
+
+/// The teapot's patches face inwards (negative signed volume, negative mean curvature on the
+/// convex body); the flipped network is the same surface facing outwards, with the same
+/// edge structure and continuity and the opposite mean curvature at the same points.
+#[test]
+fn flipping_turns_the_teapot_outward() {
+    let net = teapot();
+    let flipped = net.flipped();
+    let (a, b) = (net.tessellate(8).unwrap(), flipped.tessellate(8).unwrap());
+    // Signed volume about the origin: the same triangles, wound the other way (the mesh is
+    // open, so a diagnosis's volume, taken about another point, would differ).
+    let volume = |m: &egregium_parametric::NetworkMesh| -> f64 {
+        m.soup
+            .polygons()
+            .map(|t| {
+                let [p, q, r] = [0, 1, 2].map(|k| m.soup.positions[t[k] as usize]);
+                let cross = [
+                    q[1] * r[2] - q[2] * r[1],
+                    q[2] * r[0] - q[0] * r[2],
+                    q[0] * r[1] - q[1] * r[0],
+                ];
+                (p[0] * cross[0] + p[1] * cross[1] + p[2] * cross[2]) / 6.0
+            })
+            .sum()
+    };
+    let (va, vb) = (volume(&a), volume(&b));
+    assert!(
+        va < -20.0 && (va + vb).abs() < 1e-12 * va.abs(),
+        "{va} {vb}"
+    );
+    let (ca, cb) = (net.continuity(), flipped.continuity());
+    assert_eq!(
+        (ca.shared.len(), ca.open.len(), ca.collapsed.len()),
+        (cb.shared.len(), cb.open.len(), cb.collapsed.len())
+    );
+    assert_eq!(ca.c0_max_gap, cb.c0_max_gap);
+    // A point of the body (patch 4) at (u, v) is the flipped patch's (v, u).
+    let (g, h) = (net.geometry(4, 0.3, 0.6), flipped.geometry(4, 0.6, 0.3));
+    // Summed in the other order: equal to rounding.
+    assert!(
+        (0..3).all(|k| (g.point[k] - h.point[k]).abs() < 1e-14),
+        "{g:?} {h:?}"
+    );
+    assert!(g.mean < 0.0 && (g.mean + h.mean).abs() < 1e-12 * g.mean.abs());
+    assert!((g.gaussian - h.gaussian).abs() < 1e-12 * g.gaussian.abs());
+}
