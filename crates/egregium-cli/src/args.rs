@@ -113,6 +113,37 @@ pub enum Command {
     /// (symmetric meshes). L is positive semi-definite, so λ ≥ 0; each connected component
     /// has its own zero eigenvalue. With -o the M-orthonormal eigenvectors are written as CSV.
     Spectrum(crate::spectrum_cmd::SpectrumArgs),
+    /// A built-in parametric curve: its Frenet frame, curvature, torsion and arc length at
+    /// one parameter (--t), or samples equally spaced in arc length as CSV (--samples).
+    ///
+    /// κ = |r′×r″|/|r′|³, τ = (r′×r″)·r‴/|r′×r″|², T = r′/|r′|, B = (r′×r″)/|r′×r″|,
+    /// N = B×T (towards the centre of curvature); arc_length is measured from the start of
+    /// the domain (adaptive Gauss–Kronrod, 1e-13 relative). Where κ = 0 to rounding (a line,
+    /// an inflection) N, B and τ are undefined: JSON `null`, CSV `nan`, and κ is exactly 0.
+    Curve(crate::parametric_cmds::CurveArgs),
+    /// A built-in parametric surface: its exact differential geometry at (u, v) (--uv), or
+    /// its tessellation on a parameter grid with the exact normals and curvatures (--grid).
+    ///
+    /// n = (S_u × S_v)/|S_u × S_v| (outward on the closed surfaces), I = [[E, F], [F, G]],
+    /// II = [[L, M], [M, N]] with L = −S_uu·n (a sphere has H = +1/r), the shape operator
+    /// I⁻¹ II, k1 ≥ k2 with unit 3D directions d1, d2, mean = (k1 + k2)/2, gaussian = k1 k2.
+    /// Where the parametrisation is singular (sphere poles, the cone apex) `regularity`
+    /// says so and the values are the documented limits: the shape operator is `null` (I is
+    /// singular), and at the cone apex, which has no tangent plane, the curvatures,
+    /// directions and second form are `null` too. Closed surfaces come out welded at their
+    /// seams and poles (a sphere or torus is watertight).
+    Surface(crate::parametric_cmds::SurfaceArgs),
+    /// Tessellate a `.bpt` patch network (Newell's teapot format) into one welded,
+    /// crack-free mesh, and report its edge structure and continuity.
+    ///
+    /// Every patch is sampled on the same (N+1)² grid, shared edges get the same points,
+    /// coincident boundary vertices are merged, collapsed edges (the teapot's lid and
+    /// bottom centres) give no degenerate triangle. The report: counts, watertightness and
+    /// boundary loops, surface area and bounding box of the mesh, and across the patches'
+    /// shared edges the largest C⁰ gap, tangent-plane (G¹) angle and C¹ jump, with the
+    /// numbers of shared, open (boundary), collapsed and ambiguous (non-manifold) edges.
+    /// With -o it prints one line unless --json is given.
+    Patches(crate::parametric_cmds::PatchesArgs),
 }
 
 /// Arguments of `egregium info`.

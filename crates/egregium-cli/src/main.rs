@@ -7,7 +7,7 @@
 //!
 //! Layout: one module per command or family of commands (`commands` for info and convert,
 //! `analyze`, `*_cmd`, `*_cmds`), which import only the modules that belong to no command
-//! (`input`, the one loader; `report`, `numbers`, `stats`, `curvature_summary`,
+//! (`input`, the one loader; `parametric_input`, the one reader of `--param` and `.bpt`; `report`, `numbers`, `stats`, `curvature_summary`,
 //! `progress`), never each other, so that every command reads and prints the same way.
 
 mod analyze;
@@ -19,6 +19,8 @@ mod geodesic_cmd;
 mod geometry_cmds;
 mod input;
 mod numbers;
+mod parametric_cmds;
+mod parametric_input;
 mod progress;
 mod render_cmd;
 mod report;
@@ -68,6 +70,9 @@ fn run(cli: Cli, out: &mut dyn Write) -> anyhow::Result<()> {
         Some(Command::Render(a)) => render_cmd::render(&a, out),
         Some(Command::Geodesic(a)) => geodesic_cmd::geodesic(&a, out),
         Some(Command::Spectrum(a)) => spectrum_cmd::spectrum_cmd(&a, out),
+        Some(Command::Curve(a)) => parametric_cmds::curve(&a, out),
+        Some(Command::Surface(a)) => parametric_cmds::surface(&a, out),
+        Some(Command::Patches(a)) => parametric_cmds::patches(&a, out),
         None => analyze::analyze(&AnalyzeArgs::default(), out),
     }
 }

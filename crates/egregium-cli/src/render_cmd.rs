@@ -10,18 +10,44 @@ use egregium_render::{
     View, Wireframe,
 };
 
+use egregium::core::PolygonSoup;
+use egregium_parametric::catalog::{surface_by_name, surface_spec};
+use egregium_parametric::{VertexAttributes, tessellate};
+
 use crate::input::{Input, ReadArgs, non_finite};
+use crate::parametric_input::{
+    BasisArg, Param, as_pairs, describe, is_bpt, parse_param, read_network, resolved,
+};
 
 /// Arguments of `egregium render`.
 #[derive(Debug, Args)]
 pub struct RenderArgs {
-    /// The mesh file (.obj, .ply, .stl, .off).
-    pub file: PathBuf,
+    /// The mesh file (.obj, .ply, .stl, .off), or a `.bpt` patch file (tessellated at a rate
+    /// fitted to the picture).
+    #[arg(required_unless_present = "surface")]
+    pub file: Option<PathBuf>,
+    /// Draw a built-in parametric surface instead of a file (`egregium surface --help` lists
+    /// them), tessellated on a parameter grid fitted to the picture.
+    #[arg(long, value_name = "NAME", conflicts_with = "file")]
+    pub surface: Option<String>,
+    /// A parameter of --surface as NAME=VALUE (repeat the option, or separate by commas).
+    #[arg(long = "param", value_name = "K=V", value_parser = parse_param,
+          value_delimiter = ',', allow_hyphen_values = true, conflicts_with = "file")]
+    pub params: Vec<Param>,
+    /// How the nets of a `.bpt` file are read.
+    #[arg(long, value_enum, default_value_t = BasisArg::Bezier)]
+    pub basis: BasisArg,
+    /// Reverse the orientation of a `.bpt` file's patches, as `egregium patches --flip`
+    /// does (the teapot's face inwards: flipped, its convex body has mean curvature > 0).
+    #[arg(long, conflicts_with = "surface")]
+    pub flip: bool,
     /// The PNG file to write (replaced if it exists).
     #[arg(short, long, value_name = "OUT.png")]
     pub output: PathBuf,
     /// Colour the surface by a per-vertex field: `gaussian`, `mean`, `k1` or `k2` curvature
-    /// (computed as `egregium curvature` does), `geodesic` (with `--source`), or `CSV:COLUMN`, the column named COLUMN of a CSV
+    /// (computed as `egregium curvature` does; for a `.bpt` file or --surface the exact values
+    /// at the vertices, grey where undefined, as at the cone apex), `geodesic` (with
+    /// `--source`), or `CSV:COLUMN`, the column named COLUMN of a CSV
     /// file with a header row and one row per vertex in loading order (empty or `nan` cells
     /// are drawn grey). Signed fields get the diverging map centred at zero.
     #[arg(long, value_name = "gaussian|mean|k1|k2|geodesic|CSV:COLUMN")]
@@ -63,9 +89,10 @@ pub struct RenderArgs {
     #[arg(long, value_name = "robust|full|pLOW,pHIGH|MIN,MAX", value_parser = parse_range,
           default_value = "robust", allow_hyphen_values = true, requires = "scalar")]
     pub range: ScalarRange,
-    /// Which axis points up.
-    #[arg(long, value_enum, default_value_t = UpArg::Y)]
-    pub up: UpArg,
+    /// Which axis points up (default: y for mesh files; z for `.bpt` files and --surface,
+    /// whose axes are z: the teapot stands on z = 0, the torus lies in the xy plane).
+    #[arg(long, value_enum)]
+    pub up: Option<UpArg>,
     /// Samples per pixel along each axis (anti-aliasing), 1 to 8.
     #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u32).range(1..=8))]
     pub supersample: u32,
@@ -264,19 +291,174 @@ fn parse_range(s: &str) -> Result<ScalarRange, String> {
     Err(expected())
 }
 
+/// What is drawn: a mesh as read, or a tessellated `.bpt` file or built-in surface with its
+/// exact curvatures.
+struct Drawn {
+    /// The name in messages: the file, or the surface with its parameters.
+    name: String,
+    /// How it was tessellated (`64 steps per patch edge`), for parametric sources.
+    rate: Option<String>,
+    soup: PolygonSoup,
+    /// Whether `soup` holds the exact `k1 k2 mean gaussian` (parametric sources).
+    exact: bool,
+}
+
+/// The picture's pixel count along its shorter side (one panel's, for a turntable).
+fn picture_side(opts: &RenderOptions) -> f64 {
+    let (w, h) = opts.size;
+    let w = match opts.view {
+        View::Turntable { views, .. } => w / views.max(1),
+        _ => w,
+    };
+    f64::from(w.min(h).max(1))
+}
+
+/// Cells per parameter direction so that a cell is about [`CELL_PIXELS`] pixels on the
+/// picture: `length / (CELL_PIXELS · pixel)`, the pixel being the sampled bounding-box
+/// diagonal over the picture's shorter side (framing fits the projected box inside it).
+fn cells_for(length: f64, diagonal: f64, side: f64) -> usize {
+    let pixel = diagonal / side;
+    let n = (length / (CELL_PIXELS * pixel)).ceil();
+    if n.is_finite() { n as usize } else { 0 }
+}
+
+/// The target size of a tessellation cell in pixels: small enough that silhouettes and
+/// colour gradients look smooth, large enough that a picture's mesh stays small.
+const CELL_PIXELS: f64 = 4.0;
+/// The most vertices a fitted tessellation gets (2²², ~0.5 GB with the exact attributes),
+/// whatever the picture size.
+const MAX_FITTED_VERTICES: usize = 1 << 22;
+
+/// The lengths of the longest `u` line and `v` line of `point` on `[u0, u1] × [v0, v1]`
+/// (9 lines each way, 33 points each) and the diagonal of the sampled points' box.
+fn sampled_extent(point: impl Fn(f64, f64) -> [f64; 3], u: [f64; 2], v: [f64; 2]) -> [f64; 3] {
+    const LINES: usize = 9;
+    const POINTS: usize = 33;
+    let at = |r: [f64; 2], k: usize, n: usize| r[0] + (r[1] - r[0]) * k as f64 / (n - 1) as f64;
+    let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+    let (mut lu, mut lv) = (0.0f64, 0.0f64);
+    for a in 0..LINES {
+        let (mut su, mut sv) = (0.0, 0.0);
+        let (mut pu, mut pv): (Option<[f64; 3]>, Option<[f64; 3]>) = (None, None);
+        for b in 0..POINTS {
+            let p = point(at(u, b, POINTS), at(v, a, LINES));
+            let q = point(at(u, a, LINES), at(v, b, POINTS));
+            for x in [p, q] {
+                for c in 0..3 {
+                    lo[c] = lo[c].min(x[c]);
+                    hi[c] = hi[c].max(x[c]);
+                }
+            }
+            let dist = |x: [f64; 3], y: [f64; 3]| {
+                ((x[0] - y[0]).powi(2) + (x[1] - y[1]).powi(2) + (x[2] - y[2]).powi(2)).sqrt()
+            };
+            su += pu.map_or(0.0, |o| dist(o, p));
+            sv += pv.map_or(0.0, |o| dist(o, q));
+            (pu, pv) = (Some(p), Some(q));
+        }
+        lu = lu.max(su);
+        lv = lv.max(sv);
+    }
+    let d = ((hi[0] - lo[0]).powi(2) + (hi[1] - lo[1]).powi(2) + (hi[2] - lo[2]).powi(2)).sqrt();
+    [lu, lv, d]
+}
+
+/// A `.bpt` file tessellated with one rate for all patches (so shared edges match), fitted
+/// to the picture: the longest patch edge line gets about one cell per [`CELL_PIXELS`].
+fn drawn_patches(
+    args: &RenderArgs,
+    path: &Path,
+    opts: &RenderOptions,
+    exact: bool,
+) -> Result<Drawn> {
+    let name = path.display().to_string();
+    let mut net = read_network(path, args.basis)?;
+    if args.flip {
+        net = net.flipped();
+    }
+    let k = net.patches().len();
+    if k == 0 {
+        bail!("{name}: the file has no patches");
+    }
+    let extents: Vec<[f64; 3]> = (0..k)
+        .map(|p| sampled_extent(|u, v| net.geometry(p, u, v).point, [0.0, 1.0], [0.0, 1.0]))
+        .collect();
+    let longest = extents.iter().map(|e| e[0].max(e[1])).fold(0.0, f64::max);
+    // The network's box: its control points' (Bézier and B-spline patches lie in the
+    // convex hull of their nets), at most slightly larger than the surface's.
+    let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+    for c in net.patches().iter().flat_map(|p| p.control()) {
+        for a in 0..3 {
+            lo[a] = lo[a].min(c[a]);
+            hi[a] = hi[a].max(c[a]);
+        }
+    }
+    let diagonal =
+        ((hi[0] - lo[0]).powi(2) + (hi[1] - lo[1]).powi(2) + (hi[2] - lo[2]).powi(2)).sqrt();
+    let mut steps = cells_for(longest, diagonal, picture_side(opts)).clamp(4, 256);
+    while steps > 1 && (steps + 1) * (steps + 1) * k > MAX_FITTED_VERTICES {
+        steps -= 1;
+    }
+    let attrs = if exact {
+        VertexAttributes::Exact
+    } else {
+        VertexAttributes::None
+    };
+    let mesh = net
+        .tessellate_with(steps, attrs)
+        .with_context(|| name.clone())?;
+    Ok(Drawn {
+        name,
+        rate: Some(format!("{steps} steps per patch edge")),
+        soup: mesh.soup,
+        exact,
+    })
+}
+
+/// A built-in surface on a parameter grid fitted to the picture: about one cell per
+/// [`CELL_PIXELS`] along its longest `u` and `v` lines.
+fn drawn_surface(args: &RenderArgs, name: &str, opts: &RenderOptions) -> Result<Drawn> {
+    let s = surface_by_name(name, &as_pairs(&args.params))?;
+    let spec = surface_spec(name).context("surface spec")?;
+    let label = format!(
+        "{} ({})",
+        spec.name,
+        describe(&resolved(spec, &args.params))
+    );
+    let d = s.domain();
+    let [lu, lv, diagonal] = sampled_extent(|u, v| s.point(u, v), d.u, d.v);
+    let side = picture_side(opts);
+    let min = |periodic: bool| if periodic { 3 } else { 1 };
+    let mut nu = cells_for(lu, diagonal, side).clamp(min(d.periodic_u).max(8), 2048);
+    let mut nv = cells_for(lv, diagonal, side).clamp(min(d.periodic_v).max(8), 2048);
+    while (nu + 1) * (nv + 1) > MAX_FITTED_VERTICES {
+        (nu, nv) = (nu * 9 / 10, nv * 9 / 10);
+    }
+    let t = tessellate(s.as_ref(), nu, nv).with_context(|| label.clone())?;
+    Ok(Drawn {
+        name: label,
+        rate: Some(format!("{nu}x{nv} grid")),
+        soup: t.soup,
+        exact: true,
+    })
+}
+
+/// The exact per-vertex values `name` of a parametric tessellation.
+fn exact_values(soup: &PolygonSoup, name: &str) -> Result<Vec<f64>> {
+    soup.attributes
+        .extra_vertex
+        .iter()
+        .find(|p| p.name == name)
+        .and_then(|p| match &p.data {
+            egregium::core::PropertyData::Scalar { values, .. } => Some(values.clone()),
+            egregium::core::PropertyData::List { .. } => None,
+        })
+        .with_context(|| format!("no exact {name} values"))
+}
+
 /// `egregium render`.
 pub fn render(args: &RenderArgs, out: &mut dyn Write) -> Result<()> {
     let scalar_spec = args.scalar.as_deref().map(scalar_source).transpose()?;
-    let input = Input::read(&args.file, &args.read, non_finite(args.keep_non_finite))?;
-    let name = &input.name;
-    let soup = &input.loaded.soup;
-    let scalar = match &scalar_spec {
-        Some(source) => Some(ScalarField {
-            values: scalar_values(source, soup, name, &args.source)?,
-            range: args.range,
-        }),
-        None => None,
-    };
     let view = match args.view {
         ViewArg::Front => View::Front,
         ViewArg::Side => View::Side,
@@ -291,6 +473,47 @@ pub fn render(args: &RenderArgs, out: &mut dyn Write) -> Result<()> {
         View::Turntable { views, .. } => (256 * views, 256),
         _ => (1024, 768),
     });
+    let framing = RenderOptions {
+        size,
+        view,
+        ..RenderOptions::default()
+    };
+    let curvature = matches!(
+        scalar_spec,
+        Some(Scalar::Gaussian | Scalar::Mean | Scalar::K1 | Scalar::K2)
+    );
+    let drawn = match (&args.file, &args.surface) {
+        (Some(path), _) if args.read.format.is_none() && is_bpt(path) => {
+            drawn_patches(args, path, &framing, curvature)?
+        }
+        (Some(path), _) => {
+            let input = Input::read(path, &args.read, non_finite(args.keep_non_finite))?;
+            Drawn {
+                name: input.name,
+                rate: None,
+                soup: input.loaded.soup,
+                exact: false,
+            }
+        }
+        (None, Some(name)) => drawn_surface(args, name, &framing)?,
+        (None, None) => bail!("render needs a FILE or --surface NAME"),
+    };
+    let name = &drawn.name;
+    let soup = &drawn.soup;
+    let scalar = match &scalar_spec {
+        Some(source) => Some(ScalarField {
+            values: match source {
+                Scalar::Gaussian if drawn.exact => exact_values(soup, "gaussian")?,
+                Scalar::Mean if drawn.exact => exact_values(soup, "mean")?,
+                Scalar::K1 if drawn.exact => exact_values(soup, "k1")?,
+                Scalar::K2 if drawn.exact => exact_values(soup, "k2")?,
+                _ => scalar_values(source, soup, name, &args.source)?,
+            },
+            range: args.range,
+        }),
+        None => None,
+    };
+    let parametric = drawn.rate.is_some();
     let opts = RenderOptions {
         size,
         view,
@@ -300,8 +523,10 @@ pub fn render(args: &RenderArgs, out: &mut dyn Write) -> Result<()> {
             Projection::Orthographic
         },
         up: match args.up {
-            UpArg::Y => UpAxis::Y,
-            UpArg::Z => UpAxis::Z,
+            Some(UpArg::Y) => UpAxis::Y,
+            Some(UpArg::Z) => UpAxis::Z,
+            None if parametric => UpAxis::Z,
+            None => UpAxis::Y,
         },
         shading: if args.flat {
             Shading::Flat
@@ -336,9 +561,13 @@ pub fn render(args: &RenderArgs, out: &mut dyn Write) -> Result<()> {
              non-collinear corners); wrote a blank picture"
         );
     }
+    let rate = drawn
+        .rate
+        .as_ref()
+        .map_or(String::new(), |r| format!(" ({r})"));
     write!(
         out,
-        "{name} -> {}: {}x{}, {} of {} triangles drawn",
+        "{name}{rate} -> {}: {}x{}, {} of {} triangles drawn",
         args.output.display(),
         image.width(),
         image.height(),

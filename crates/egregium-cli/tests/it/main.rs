@@ -4,15 +4,18 @@
 mod analyze;
 mod basics;
 mod convert;
+mod curve;
 mod energy;
 mod errors;
 mod geodesic;
 mod geometry;
 mod info;
+mod patches;
 mod reading;
 mod render;
 mod shape;
 mod spectrum;
+mod surface;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -163,4 +166,25 @@ pub fn assert_near(a: &Value, b: f64, tol: f64, what: &str) {
         .as_f64()
         .unwrap_or_else(|| panic!("{what}: not a number: {a}"));
     assert!((x - b).abs() <= tol, "{what}: {x} != {b} (tol {tol})");
+}
+
+/// The one stderr line of a run that failed with status 2 (`egregium: …`).
+#[track_caller]
+pub fn error_line(r: Run) -> String {
+    let r = r.failure();
+    let lines = r.stderr_lines();
+    assert_eq!(lines.len(), 1, "{r:#?}");
+    assert!(lines[0].starts_with("egregium: "), "{r:#?}");
+    lines[0].to_owned()
+}
+
+/// A numeric CSV file: checks its header and returns the rows.
+#[track_caller]
+pub fn csv_rows(path: &Path, header: &str) -> Vec<Vec<f64>> {
+    let csv = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut lines = csv.lines();
+    assert_eq!(lines.next(), Some(header), "{}", path.display());
+    lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect()
 }

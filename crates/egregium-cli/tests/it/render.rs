@@ -284,3 +284,109 @@ fn named_curvature_fields_match_the_curvature_csv() {
         );
     }
 }
+
+/// `render` draws a `.bpt` file and a built-in surface directly, tessellated at a rate
+/// fitted to the picture, coloured by the exact curvatures.
+#[test]
+fn renders_patches_and_surfaces_with_exact_curvatures() {
+    let t = TempDir::new("render-parametric");
+    let teapot = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../egregium-parametric/tests/data/teapot.bpt")
+        .display()
+        .to_string();
+    let run = |args: &[&str]| egregium(t.dir(), args.iter().copied()).success();
+    let small = run(&[
+        "render", &teapot, "--flip", "-o", "s.png", "--size", "160x120", "--scalar", "mean",
+    ]);
+    let big = run(&[
+        "render", &teapot, "--flip", "-o", "b.png", "--size", "640x480", "--scalar", "mean",
+    ]);
+    // The rate follows the picture: 4 steps at the least, more on a larger picture.
+    let steps = |r: &crate::Run| -> usize {
+        let s = r.stdout.split(" steps per patch edge").next().unwrap();
+        s.rsplit('(').next().unwrap().parse().unwrap()
+    };
+    let (a, b) = (steps(&small), steps(&big));
+    assert!(a >= 4 && b >= 3 * a, "{a} {b}: {small:#?}");
+    assert!(
+        big.stdout.contains(&format!(
+            "{} of {} triangles drawn",
+            32 * 2 * b * b - 8 * b,
+            32 * 2 * b * b - 8 * b
+        )),
+        "{big:#?}"
+    );
+    let img = picture(&t, "b.png");
+    assert_eq!((img.width(), img.height()), (640, 480));
+    assert!(drawn(&img) > 640 * 480 / 5, "{}", drawn(&img));
+    // The torus's K, exact: its range is that of cos v / (r (R + r cos v)) on the grid.
+    let r = run(&[
+        "render",
+        "--surface",
+        "torus",
+        "--param",
+        "R=2",
+        "-o",
+        "k.png",
+        "--scalar",
+        "gaussian",
+        "--range",
+        "full",
+        "--size",
+        "320x240",
+    ]);
+    assert!(r.stdout.starts_with("torus (R = 2, r = 0.4) ("), "{r:#?}");
+    let range = r.stdout.split("diverging ").nth(1).unwrap();
+    let hi: f64 = range
+        .split(" to ")
+        .nth(1)
+        .unwrap()
+        .trim()
+        .split(',')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    // |K| is largest on the inner equator: 1/(0.4 · 1.6) = 1.5625 (the grid may miss it).
+    assert!(hi <= 1.5625 + 1e-12 && hi > 1.5, "{r:#?}");
+    // The cone's apex has no curvature: grey.
+    let r = run(&[
+        "render",
+        "--surface",
+        "cone",
+        "-o",
+        "c.png",
+        "--scalar",
+        "mean",
+        "--size",
+        "120x90",
+    ]);
+    assert!(
+        r.stdout.contains("1 vertices without a value (grey)"),
+        "{r:#?}"
+    );
+    // Errors: a FILE and --surface, neither, --param without --surface, an unknown name.
+    egregium(
+        t.dir(),
+        ["render", &teapot, "--surface", "torus", "-o", "x.png"],
+    )
+    .failure();
+    egregium(t.dir(), ["render", "-o", "x.png"]).failure();
+    egregium(
+        t.dir(),
+        ["render", "--surface", "torus", "--flip", "-o", "x.png"],
+    )
+    .failure();
+    egregium(
+        t.dir(),
+        ["render", &teapot, "--param", "r=1", "-o", "x.png"],
+    )
+    .failure();
+    let r = egregium(t.dir(), ["render", "--surface", "tours", "-o", "x.png"]).failure();
+    assert!(
+        r.stderr
+            .starts_with("egregium: unknown surface `tours`; valid names:"),
+        "{r:#?}"
+    );
+    assert!(!t.path("x.png").exists());
+}
