@@ -238,10 +238,10 @@ pub(crate) fn push_i64(out: &mut Vec<u8>, v: i64) {
 /// Appends an unsigned integer in decimal.
 #[inline]
 pub(crate) fn push_u64(out: &mut Vec<u8>, v: u64) {
-    // Two digits at a time from a table into a fixed buffer, left-aligned, appended whole
-    // and cut back: a copy of constant length compiles to a few moves, where a copy of the
-    // number's own length is a `memcpy` call (together the calls and the digit-by-digit
-    // division were a third of the OBJ writer's instructions on large meshes).
+    // Two digits at a time from a table, appended as a fixed-length chunk and cut back: a
+    // copy of constant length compiles to a few moves, where a copy of the number's own
+    // length is a `memcpy` call (together the calls and the digit-by-digit division were a
+    // third of the OBJ writer's instructions on large meshes).
     const PAIRS: [u8; 200] = {
         let mut t = [0u8; 200];
         let mut k = 0;
@@ -252,9 +252,10 @@ pub(crate) fn push_u64(out: &mut Vec<u8>, v: u64) {
         }
         t
     };
-    let n = v.checked_ilog10().map_or(1, |d| d as usize + 1);
-    let mut tmp = [0u8; 20];
-    let (mut i, mut x) = (n, v);
+    // Right-aligned at 20 in a 40-byte buffer, so that the digits and whatever follows
+    // them make one fixed 20-byte copy from a variable start.
+    let mut tmp = [0u8; 40];
+    let (mut i, mut x) = (20, v);
     while x >= 100 {
         let r = (x % 100) as usize * 2;
         x /= 100;
@@ -264,14 +265,17 @@ pub(crate) fn push_u64(out: &mut Vec<u8>, v: u64) {
     }
     if x >= 10 {
         let r = x as usize * 2;
-        tmp[i - 2] = PAIRS[r];
-        tmp[i - 1] = PAIRS[r + 1];
+        i -= 2;
+        tmp[i] = PAIRS[r];
+        tmp[i + 1] = PAIRS[r + 1];
     } else {
-        tmp[i - 1] = b'0' + x as u8;
+        i -= 1;
+        tmp[i] = b'0' + x as u8;
     }
     let len = out.len();
-    out.extend_from_slice(&tmp);
-    out.truncate(len + n);
+    let chunk: &[u8; 20] = tmp[i..i + 20].try_into().unwrap_or(&[0; 20]);
+    out.extend_from_slice(chunk);
+    out.truncate(len + 20 - i);
 }
 
 #[cfg(test)]
