@@ -487,6 +487,12 @@ pub fn render(args: &RenderArgs, out: &mut dyn Write) -> Result<()> {
             drawn_patches(args, path, &framing, curvature)?
         }
         (Some(path), _) => {
+            if args.flip || args.basis != BasisArg::Bezier {
+                bail!(
+                    "{}: --flip and --basis are for .bpt patch files",
+                    path.display()
+                );
+            }
             let input = Input::read(path, &args.read, non_finite(args.keep_non_finite))?;
             Drawn {
                 name: input.name,

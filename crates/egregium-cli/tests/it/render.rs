@@ -382,6 +382,12 @@ fn renders_patches_and_surfaces_with_exact_curvatures() {
         ["render", &teapot, "--param", "r=1", "-o", "x.png"],
     )
     .failure();
+    let r = egregium(t.dir(), ["render", &spot(), "--flip", "-o", "x.png"]).failure();
+    assert!(
+        r.stderr
+            .ends_with(": --flip and --basis are for .bpt patch files\n"),
+        "{r:#?}"
+    );
     let r = egregium(t.dir(), ["render", "--surface", "tours", "-o", "x.png"]).failure();
     assert!(
         r.stderr
