@@ -242,7 +242,7 @@ pub(crate) fn push_u64(out: &mut Vec<u8>, v: u64) {
     // copy of constant length compiles to a few moves, where a copy of the number's own
     // length is a `memcpy` call (together the calls and the digit-by-digit division were a
     // third of the OBJ writer's instructions on large meshes).
-    const PAIRS: [u8; 200] = {
+    static PAIRS: [u8; 200] = {
         let mut t = [0u8; 200];
         let mut k = 0;
         while k < 100 {
@@ -252,27 +252,45 @@ pub(crate) fn push_u64(out: &mut Vec<u8>, v: u64) {
         }
         t
     };
+    let pair = |k: u32| {
+        let k = k as usize * 2;
+        [PAIRS[k], PAIRS[k + 1]]
+    };
+    let len = out.len();
+    if v < 100_000_000 {
+        // Up to 8 digits (every index a mesh file holds): two independent halves of four,
+        // each two pairs, so the divisions do not wait on one another (the digit chain of
+        // one division after another made this call latency-bound).
+        let v = v as u32;
+        let (hi, lo) = (v / 10_000, v % 10_000);
+        let [a, b, c, d] = [hi / 100, hi % 100, lo / 100, lo % 100].map(pair);
+        // The eight digits as one little-endian word, most significant first; its last n
+        // bytes are the number: shifted down to the start, appended whole, cut back.
+        let word = u64::from_le_bytes([a[0], a[1], b[0], b[1], c[0], c[1], d[0], d[1]]);
+        let n = 1 + [10, 100, 1_000, 10_000, 100_000, 1_000_000, 10_000_000]
+            .iter()
+            .map(|&p| usize::from(v >= p))
+            .sum::<usize>();
+        out.extend_from_slice(&(word >> ((8 - n) * 8)).to_le_bytes());
+        out.truncate(len + n);
+        return;
+    }
     // Right-aligned at 20 in a 40-byte buffer, so that the digits and whatever follows
     // them make one fixed 20-byte copy from a variable start.
     let mut tmp = [0u8; 40];
     let (mut i, mut x) = (20, v);
     while x >= 100 {
-        let r = (x % 100) as usize * 2;
-        x /= 100;
         i -= 2;
-        tmp[i] = PAIRS[r];
-        tmp[i + 1] = PAIRS[r + 1];
+        [tmp[i], tmp[i + 1]] = pair((x % 100) as u32);
+        x /= 100;
     }
     if x >= 10 {
-        let r = x as usize * 2;
         i -= 2;
-        tmp[i] = PAIRS[r];
-        tmp[i + 1] = PAIRS[r + 1];
+        [tmp[i], tmp[i + 1]] = pair(x as u32);
     } else {
         i -= 1;
         tmp[i] = b'0' + x as u8;
     }
-    let len = out.len();
     let chunk: &[u8; 20] = tmp[i..i + 20].try_into().unwrap_or(&[0; 20]);
     out.extend_from_slice(chunk);
     out.truncate(len + 20 - i);

@@ -516,6 +516,7 @@ impl PatchNetwork {
         let mut normals = Vec::with_capacity(cap(want_normals));
         let mut scalars: [Vec<f64>; 4] =
             std::array::from_fn(|_| Vec::with_capacity(cap(want_curvatures)));
+        let ts: Vec<f64> = (0..side).map(|i| lerp01(i, steps)).collect();
         for (k, e) in edges.iter().enumerate() {
             let piece = self.piece(k);
             let eval = tables.patch(&piece, &self.patches[k]);
@@ -525,7 +526,7 @@ impl PatchNetwork {
                     if root[g] as usize != g {
                         continue;
                     }
-                    let (u, v) = (lerp01(i, steps), lerp01(j, steps));
+                    let (u, v) = (ts[i], ts[j]);
                     let n = mesh.origin.len() as u32;
                     id[g] = n;
                     let on_edge = i == 0 || j == 0 || i == steps || j == steps;
@@ -565,22 +566,32 @@ impl PatchNetwork {
                 }
             }
         }
+        // The vertex ids of two grid rows at a time, each looked up once.
+        let (mut lower, mut upper) = (vec![0u32; side], vec![0u32; side]);
         for k in 0..self.patches.len() {
-            let vid = |i: usize, j: usize| id[root[k * per + i * side + j] as usize];
+            let row = |i: usize, ids: &mut [u32]| {
+                for (j, x) in ids.iter_mut().enumerate() {
+                    *x = id[root[k * per + i * side + j] as usize];
+                }
+            };
+            row(0, &mut lower);
             for i in 0..steps {
+                row(i + 1, &mut upper);
                 for j in 0..steps {
-                    let (a, b, c, d) = (vid(i, j), vid(i + 1, j), vid(i + 1, j + 1), vid(i, j + 1));
+                    let (a, b, c, d) = (lower[j], upper[j], upper[j + 1], lower[j + 1]);
                     for tri in [[a, b, c], [a, c, d]] {
                         if tri[0] != tri[1] && tri[1] != tri[2] && tri[0] != tri[2] {
                             // `push_polygon` without the call: at most 3 · 2²⁵ corners
                             // (2 triangles per cell, cells < MAX_GRID_VERTICES).
                             mesh.soup.indices.extend_from_slice(&tri);
                             mesh.soup.offsets.push(mesh.soup.indices.len() as u32);
-                            mesh.face_patch.push(k as u32);
                         }
                     }
                 }
+                std::mem::swap(&mut lower, &mut upper);
             }
+            let n_faces = mesh.soup.offsets.len() - 1;
+            mesh.face_patch.resize(n_faces, k as u32);
         }
         if want_normals {
             mesh.soup.attributes.vertex_normals = Some(normals);
@@ -833,10 +844,15 @@ fn near_pairs(points: &[[f64; 3]], tol: f64) -> Vec<(usize, usize)> {
             p.map(|x| (if x == 0.0 { 0.0 } else { x }).to_bits() as i64)
         }
     };
-    let mut order: Vec<([i64; 3], usize)> = points
+    // Tuples, not arrays: their comparison inlines (the sort and the searches are most of
+    // the cost). u32 indices: the callers pass at most MAX_GRID_VERTICES points.
+    let mut order: Vec<((i64, i64, i64), u32)> = points
         .iter()
         .enumerate()
-        .map(|(i, p)| (key(p), i))
+        .map(|(i, p)| {
+            let [x, y, z] = key(p);
+            ((x, y, z), i as u32)
+        })
         .collect();
     order.sort_unstable();
     let mut out = Vec::new();
@@ -862,13 +878,14 @@ fn near_pairs(points: &[[f64; 3]], tol: f64) -> Vec<(usize, usize)> {
         let ((xs, nx), (ys, ny), (zs, nz)) = (cells(0), cells(1), cells(2));
         for &cx in &xs[..nx] {
             for &cy in &ys[..ny] {
-                let lo = [cx, cy, zs[0]];
-                let hi = [cx, cy, zs[nz - 1]];
+                let lo = (cx, cy, zs[0]);
+                let hi = (cx, cy, zs[nz - 1]);
                 let start = order.partition_point(|(c, _)| *c < lo);
                 for &(c, j) in &order[start..] {
                     if c > hi {
                         break;
                     }
+                    let j = j as usize;
                     if j > i && (0..3).all(|a| (points[j][a] - p[a]).abs() <= tol) {
                         out.push((i, j));
                     }
