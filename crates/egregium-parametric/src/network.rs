@@ -39,8 +39,8 @@
 //! the curvatures come from these derivatives by [`crate::surface::regular_geometry`]'s own
 //! arithmetic (singular points fall back to [`Surface::geometry`]). The weld sorts the
 //! boundary points by grid cell instead of hashing them. [`PatchNetwork::tessellate_with`]
-//! leaves out the attributes that are not wanted (positions only cost a fifth of the
-//! exact geometry).
+//! leaves out the attributes that are not wanted (positions only: 10 ms for the teapot at
+//! 64 steps, against 25 ms with the exact geometry; BENCHMARKS.md).
 
 use egregium_core::PolygonSoup;
 
