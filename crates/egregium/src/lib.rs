@@ -3,7 +3,9 @@
 //! This facade re-exports the workspace crates: [`core`] (ids, polygon soups, half-edge
 //! meshes, topology diagnosis), [`io`] (OBJ, PLY, STL, OFF), [`geom`] (normals, Laplacians,
 //! curvatures, gradient and divergence, spectra, geodesics), [`shape`] (normalization,
-//! symmetry, alignment, deformation energies) and [`render`] (pictures).
+//! symmetry, alignment, deformation energies), [`render`] (pictures) and [`parametric`]
+//! (parametric curves and surfaces with exact differential geometry, patches, `.bpt`
+//! networks).
 //! `use egregium::prelude::*` brings the everyday types into scope.
 //!
 //! ```
@@ -49,6 +51,27 @@
 //! # Ok::<(), egregium::Error>(())
 //! ```
 //!
+//! Parametric surfaces and patch networks, with their exact differential geometry:
+//!
+//! ```
+//! use egregium::parametric::catalog::surface_by_name;
+//! use egregium::parametric::{NetworkOptions, PatchNetwork, read_bpt_file, tessellate};
+//!
+//! let torus = surface_by_name("torus", &[("R", 2.0), ("r", 0.5)])?;
+//! let g = torus.geometry(0.3, 1.1); // forms, shape operator, k1 ≥ k2, directions, H, K
+//! let want = 1.1f64.cos() / (0.5 * (2.0 + 0.5 * 1.1f64.cos()));
+//! assert!((g.gaussian - want).abs() < 1e-12);
+//! let t = tessellate(torus.as_ref(), 64, 24)?; // welded, exact curvatures per vertex
+//! assert_eq!(t.soup.n_vertices(), 64 * 24);
+//!
+//! let teapot = std::path::Path::new("../egregium-parametric/tests/data/teapot.bpt");
+//! let net = PatchNetwork::new(read_bpt_file(teapot)?, NetworkOptions::default())?.flipped();
+//! assert_eq!(net.continuity().shared.len(), 52);
+//! let mesh = net.tessellate(8)?; // one crack-free mesh, outward normals once flipped
+//! assert_eq!(mesh.soup.n_faces(), 32 * 2 * 64 - 8 * 8);
+//! # Ok::<(), egregium::Error>(())
+//! ```
+//!
 //! Runnable programs for everyday tasks are in `crates/egregium/examples/`
 //! (`cargo run --release -p egregium --example curvature_csv`, and `geodesic`,
 //! `eigenfunctions`, `symmetry_planes`, `picture`).
@@ -56,6 +79,7 @@
 pub use egregium_core as core;
 pub use egregium_geom as geom;
 pub use egregium_io as io;
+pub use egregium_parametric as parametric;
 pub use egregium_render as render;
 pub use egregium_shape as shape;
 
@@ -80,6 +104,9 @@ pub enum Error {
     /// A picture (egregium-render).
     #[error(transparent)]
     Render(#[from] egregium_render::Error),
+    /// A parametric curve, surface, patch or `.bpt` file (egregium-parametric).
+    #[error(transparent)]
+    Parametric(#[from] egregium_parametric::Error),
     /// The operating system, for files a program writes itself (CSV, reports).
     #[error(transparent)]
     Os(#[from] std::io::Error),
