@@ -3,8 +3,8 @@
 
 use egregium_core::diagnose;
 use egregium_parametric::{
-    BezierPatch, CubicBasis, DomainEdge, Error, NetworkOptions, PatchNetwork, Regularity, read_bpt,
-    read_bpt_file, write_bpt,
+    BezierPatch, CubicBasis, DomainEdge, Error, NetworkOptions, PatchNetwork, Regularity,
+    VertexAttributes, read_bpt, read_bpt_file, write_bpt,
 };
 
 fn teapot_text() -> String {
@@ -262,4 +262,132 @@ fn shared_teapot_is_ours_without_signs() {
         !c.ambiguous.is_empty(),
         "the sign-less teapot's patches coincide in pairs"
     );
+}
+
+/// The tessellation's attributes are each vertex's exact geometry, bit for bit what
+/// `PatchNetwork::geometry` gives at its patch and parameters (the grid evaluation sums the
+/// same products in the same order as the pointwise one), and interior vertices lie at the
+/// evaluated point: for the teapot in both bases and for a network of other degrees.
+#[test]
+fn tessellation_attributes_are_the_pointwise_geometry() {
+    let patches = read_bpt(&teapot_text()).unwrap();
+    // Two patches of degrees (2, 3) and (4, 1), sharing no edge.
+    let mut rng = egregium_testkit::Rng(14);
+    let mut net_of = |deg: [usize; 2], dx: f64| {
+        let n = (deg[0] + 1) * (deg[1] + 1);
+        let control = (0..n)
+            .map(|k| {
+                let (i, j) = (k / (deg[1] + 1), k % (deg[1] + 1));
+                [i as f64 + dx, j as f64, rng.range(-1.0, 1.0)]
+            })
+            .collect();
+        BezierPatch::new(deg, control).unwrap()
+    };
+    let general = vec![net_of([2, 3], 0.0), net_of([4, 1], 10.0)];
+    let bspline = NetworkOptions {
+        basis: CubicBasis::BSpline,
+        ..Default::default()
+    };
+    for (net, steps) in [
+        (teapot(), 9),
+        (PatchNetwork::new(patches, bspline).unwrap(), 5),
+        (
+            PatchNetwork::new(general, NetworkOptions::default()).unwrap(),
+            7,
+        ),
+    ] {
+        let m = net.tessellate(steps).unwrap();
+        let normals = m.normals();
+        let scalar = |name: &str| m.scalar(name).unwrap();
+        let (k1, k2, h, k) = (
+            scalar("k1"),
+            scalar("k2"),
+            scalar("mean"),
+            scalar("gaussian"),
+        );
+        let mut interior = 0;
+        for (v, &(patch, [u, w])) in m.origin.iter().enumerate() {
+            let g = net.geometry(patch as usize, u, w);
+            let same = |a: f64, b: f64| a.to_bits() == b.to_bits();
+            assert_eq!(normals[v], g.normal, "vertex {v}");
+            assert!(
+                same(k1[v], g.k1)
+                    && same(k2[v], g.k2)
+                    && same(h[v], g.mean)
+                    && same(k[v], g.gaussian),
+                "vertex {v}: {} {} {} {} against {g:?}",
+                k1[v],
+                k2[v],
+                h[v],
+                k[v]
+            );
+            if u > 0.0 && u < 1.0 && w > 0.0 && w < 1.0 {
+                assert_eq!(m.soup.positions[v], g.point, "vertex {v}");
+                interior += 1;
+            }
+        }
+        assert!(interior >= (steps - 1) * (steps - 1), "{interior}");
+        // Fewer attributes: the same mesh.
+        for (attrs, with_normals) in [
+            (VertexAttributes::Normals, true),
+            (VertexAttributes::None, false),
+        ] {
+            let n = net.tessellate_with(steps, attrs).unwrap();
+            assert_eq!(n.soup.positions, m.soup.positions, "{attrs:?}");
+            assert_eq!(
+                (&n.soup.indices, &n.soup.offsets),
+                (&m.soup.indices, &m.soup.offsets)
+            );
+            assert_eq!((&n.origin, &n.face_patch), (&m.origin, &m.face_patch));
+            assert!(n.soup.attributes.extra_vertex.is_empty());
+            let want = with_normals.then(|| normals.to_vec());
+            assert_eq!(n.soup.attributes.vertex_normals, want, "{attrs:?}");
+        }
+    }
+}
+
+/// The teapot's patches face inwards (negative signed volume, negative mean curvature on the
+/// convex body); the flipped network is the same surface facing outwards, with the same
+/// edge structure and continuity and the opposite mean curvature at the same points.
+#[test]
+fn flipping_turns_the_teapot_outward() {
+    let net = teapot();
+    let flipped = net.flipped();
+    let (a, b) = (net.tessellate(8).unwrap(), flipped.tessellate(8).unwrap());
+    // Signed volume about the origin: the same triangles, wound the other way (the mesh is
+    // open, so a diagnosis's volume, taken about another point, would differ).
+    let volume = |m: &egregium_parametric::NetworkMesh| -> f64 {
+        m.soup
+            .polygons()
+            .map(|t| {
+                let [p, q, r] = [0, 1, 2].map(|k| m.soup.positions[t[k] as usize]);
+                let cross = [
+                    q[1] * r[2] - q[2] * r[1],
+                    q[2] * r[0] - q[0] * r[2],
+                    q[0] * r[1] - q[1] * r[0],
+                ];
+                (p[0] * cross[0] + p[1] * cross[1] + p[2] * cross[2]) / 6.0
+            })
+            .sum()
+    };
+    let (va, vb) = (volume(&a), volume(&b));
+    assert!(
+        va < -20.0 && (va + vb).abs() < 1e-12 * va.abs(),
+        "{va} {vb}"
+    );
+    let (ca, cb) = (net.continuity(), flipped.continuity());
+    assert_eq!(
+        (ca.shared.len(), ca.open.len(), ca.collapsed.len()),
+        (cb.shared.len(), cb.open.len(), cb.collapsed.len())
+    );
+    assert_eq!(ca.c0_max_gap, cb.c0_max_gap);
+    // A point of the body (patch 4) at (u, v) is the flipped patch's (v, u).
+    let (g, h) = (net.geometry(4, 0.3, 0.6), flipped.geometry(4, 0.6, 0.3));
+    // Summed in the other order: equal to rounding.
+    assert!(
+        (0..3).all(|k| (g.point[k] - h.point[k]).abs() < 1e-14),
+        "{g:?} {h:?}"
+    );
+    assert!(g.mean < 0.0 && (g.mean + h.mean).abs() < 1e-12 * g.mean.abs());
+    assert!((g.gaussian - h.gaussian).abs() < 1e-12 * g.gaussian.abs());
 }
