@@ -338,6 +338,61 @@ mod tests {
         }
     }
 
+    /// The edge values of the layout, one by one against ryu (what the writer wrote before
+    /// Żmij): every power of ten and its neighbours one and two ulps away (the switches
+    /// between fixed and exponent notation sit at 1e-5 and 1e16), every integer of 1 to 17
+    /// digits with its neighbours, the subnormals and the extremes, both signs.
+    #[test]
+    fn zmij_matches_ryu_at_the_layout_edges() {
+        let mut values = vec![
+            0.0,
+            f64::MIN_POSITIVE,
+            f64::MAX,
+            f64::EPSILON,
+            5e-324,
+            1e-323,
+            2.225073858507201e-308, // largest subnormal
+            9007199254740992.0,     // 2^53
+            9007199254740993.0,
+            9999999999999998.0,
+            99999999999999990.0,
+            123456789012345680.0,
+            1.7976931348623155e308,
+        ];
+        let step = |x: f64, k: i64| f64::from_bits((x.to_bits() as i64 + k) as u64);
+        for e in -325..=308 {
+            let p: f64 = format!("1e{e}").parse().unwrap();
+            for k in -2..=2 {
+                values.push(step(p, k));
+            }
+            for m in [2.0, 5.0, 9.0, 9.5, 9.99, 1.5] {
+                values.push(m * p);
+            }
+        }
+        let mut n = 1.0f64;
+        for _ in 0..17 {
+            n *= 10.0;
+            for x in [n - 1.0, n, n + 1.0, n / 3.0, (n / 7.0).round()] {
+                values.push(x);
+            }
+        }
+        for bits in 1..2000u64 {
+            values.push(f64::from_bits(bits)); // subnormals
+            values.push(f64::from_bits(0x7fef_ffff_ffff_ffff - bits)); // near MAX
+        }
+        for x in values.clone() {
+            values.push(-x);
+        }
+        for x in values.into_iter().filter(|x| x.is_finite()) {
+            let mut a = ryu::Buffer::new();
+            let r = a.format_finite(x);
+            let mut out = Vec::new();
+            push_f64(&mut out, x);
+            let want = r.strip_suffix(".0").unwrap_or(r);
+            assert_eq!(String::from_utf8(out).unwrap(), want, "{x:e}");
+        }
+    }
+
     #[test]
     fn integers_print_as_decimal() {
         let mut cases = vec![
