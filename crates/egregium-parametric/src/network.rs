@@ -8,8 +8,9 @@
 //! **shared** when their 17 sample points coincide within the tolerance, in the same or the
 //! reversed direction; every other edge is **open**. The tolerance is `1e-9` of the
 //! network's bounding-box diagonal by default ([`NetworkOptions::tolerance`]). Candidate
-//! pairs are the edges whose midpoints fall in neighbouring cells of a hash grid of the
-//! tolerance's size, so matching is linear in the number of edges, not quadratic.
+//! pairs are the edges whose midpoints fall in neighbouring cells of a sorted grid of the
+//! tolerance's size, so matching is O(n log n) in the number of edges, not quadratic (an
+//! edge with more than 64 candidates is ambiguous: [`Continuity::ambiguous`]).
 //!
 //! # Continuity across a shared edge
 //! At the 17 samples: the **C⁰ gap** `|S_a − S_b|`; the **G¹ angle** between the tangent
@@ -24,8 +25,9 @@
 //! rate along shared edges. A Bézier patch's boundary points are evaluated from the edge's
 //! own control polygon (de Casteljau) in a canonical direction, so two patches sharing that
 //! polygon produce bit-identical points; then the boundary vertices of all patches within
-//! the tolerance are merged into the first of them (union–find over the same hash grid), and
-//! triangles whose corners merged (at collapsed edges) are left out. So a network whose
+//! the tolerance are merged into the first of them (bit-identical ones by sorting, the
+//! others by union–find over the same sorted grid), and triangles whose corners merged (at
+//! collapsed edges) are left out. So a network whose
 //! patches share edges exactly comes out without cracks, and a collapsed edge gives a fan
 //! of `steps` triangles and no degenerate one. Triangles of cell `(i, j)` are
 //! `(a, b, c), (a, c, d)` as in [`crate::tessellate()`], so each patch keeps its own
@@ -55,6 +57,10 @@ use crate::vec::{axpy, dot, norm, sub};
 
 /// Samples per edge for matching and continuity.
 const EDGE_SAMPLES: usize = 17;
+
+/// The most other edge midpoints near one edge's that are compared with it; an edge with
+/// more is ambiguous (a pile of overlapping patches). A manifold network has one.
+const CROWD: usize = 64;
 
 /// The four edges in index order.
 const EDGES: [DomainEdge; 4] = [
@@ -136,7 +142,9 @@ pub struct Continuity {
     /// Edges collapsed to a point.
     pub collapsed: Vec<PatchEdge>,
     /// Edges matching more than one other edge (non-manifold), each listed once; they take
-    /// part in the pairs found first.
+    /// part in the pairs found first. An edge whose midpoint has more than 64 other edges'
+    /// midpoints within the tolerance (a pile of overlapping patches) is ambiguous, and
+    /// open, without being compared: so the matching stays linear on any file.
     pub ambiguous: Vec<PatchEdge>,
     /// The largest C⁰ gap over the shared edges (0 when none).
     pub c0_max_gap: f64,
@@ -339,8 +347,11 @@ impl PatchNetwork {
         };
         let mids: Vec<[f64; 3]> = samples.iter().map(|(_, p)| p[EDGE_SAMPLES / 2]).collect();
         let mut partner: Vec<Option<usize>> = vec![None; samples.len()];
-        let mut ambiguous = vec![false; samples.len()];
-        for (i, j) in near_pairs(&mids, self.tol) {
+        // A midpoint with more than CROWD others within the tolerance is a pile of
+        // overlapping patches: ambiguous, not compared (linear time on any file).
+        let (pairs, crowded) = near_pairs(&mids, self.tol, CROWD, usize::MAX);
+        let mut ambiguous = crowded;
+        for (i, j) in pairs.unwrap_or_default() {
             let (a, b) = (&samples[i].1, &samples[j].1);
             let rev = if close(a, b, false) {
                 false
@@ -440,7 +451,11 @@ impl PatchNetwork {
     ///
     /// # Errors
     /// [`Error::InvalidCount`] when `steps` is 0 or the patches would have more than
-    /// [`MAX_GRID_VERTICES`] grid vertices in all.
+    /// [`MAX_GRID_VERTICES`] grid vertices in all; [`Error::InvalidControl`] when distinct
+    /// boundary points are piled within the tolerance so densely that welding them would
+    /// compare more than `2²⁸ + 64 n` pairs (`n` distinct boundary points: patches
+    /// perturbed at rounding level on top of one another; bit-identical points, as at
+    /// shared and collapsed Bézier edges or repeated patches, are merged without it).
     pub fn tessellate(&self, steps: usize) -> Result<NetworkMesh, Error> {
         self.tessellate_with(steps, VertexAttributes::Exact)
     }
@@ -487,7 +502,7 @@ impl PatchNetwork {
                 }
             }
         }
-        let root = weld(n_grid, &boundary, &bpos, self.tol);
+        let root = weld(n_grid, &boundary, &bpos, self.tol)?;
         // 2. The roots in grid order: position, exact normal and curvatures. The basis is
         //    tabulated once per grid (per degree), each patch's net contracted along v once
         //    per column, so a point costs a few small dot products.
@@ -657,8 +672,15 @@ fn boundary_point(
 
 /// For each of `n` grid points, the first grid point it is welded to: the `boundary` points
 /// (at `pos`) within `tol` of each other in every coordinate merged by union–find, every
-/// other point its own.
-fn weld(n: usize, boundary: &[u32], pos: &[[f64; 3]], tol: f64) -> Vec<u32> {
+/// other point its own. Bit-identical points (most of the coincident ones: shared edges of
+/// Bézier nets, collapsed edges, repeated patches) are merged first by sorting, so that the
+/// near-pair search sees each position once.
+///
+/// # Errors
+/// [`Error::InvalidControl`] when the distinct boundary points are piled so densely within
+/// the tolerance that the search would compare more than `2²⁸ + 64 n` pairs (an
+/// adversarial pile of patches perturbed at rounding level; no real network comes near).
+fn weld(n: usize, boundary: &[u32], pos: &[[f64; 3]], tol: f64) -> Result<Vec<u32>, Error> {
     let mut parent: Vec<u32> = (0..n as u32).collect();
     fn find(p: &mut [u32], mut x: u32) -> u32 {
         while p[x as usize] != x {
@@ -667,19 +689,45 @@ fn weld(n: usize, boundary: &[u32], pos: &[[f64; 3]], tol: f64) -> Vec<u32> {
         }
         x
     }
-    for (a, b) in near_pairs(pos, tol) {
-        let (ri, rj) = (
-            find(&mut parent, boundary[a]),
-            find(&mut parent, boundary[b]),
-        );
+    let union = |parent: &mut [u32], a: u32, b: u32| {
+        let (ri, rj) = (find(parent, a), find(parent, b));
         let (lo, hi) = (ri.min(rj), ri.max(rj));
         parent[hi as usize] = lo;
+    };
+    // Exact duplicates: sorted by their bits (−0 as +0), each run joined to its first.
+    let bits = |p: &[f64; 3]| p.map(|x| (if x == 0.0 { 0.0 } else { x }).to_bits());
+    let mut order: Vec<u32> = (0..boundary.len() as u32).collect();
+    order.sort_unstable_by_key(|&k| bits(&pos[k as usize]));
+    let mut reps = Vec::new();
+    for (r, &k) in order.iter().enumerate() {
+        let k = k as usize;
+        if r > 0 && bits(&pos[k]) == bits(&pos[order[r - 1] as usize]) {
+            let first = boundary[reps.last().copied().unwrap_or(k)];
+            union(&mut parent, first, boundary[k]);
+        } else {
+            reps.push(k);
+        }
+    }
+    let rep_pos: Vec<[f64; 3]> = reps.iter().map(|&k| pos[k]).collect();
+    let budget = (1usize << 28).saturating_add(64usize.saturating_mul(reps.len()));
+    let (pairs, _) = near_pairs(&rep_pos, tol, usize::MAX, budget);
+    let Some(pairs) = pairs else {
+        return Err(Error::InvalidControl {
+            object: "patch network",
+            reason: format!(
+                "the patches' boundary points are piled up within the tolerance {tol:e} \
+                 (more than {budget} near pairs to compare): overlapping patches"
+            ),
+        });
+    };
+    for (a, b) in pairs {
+        union(&mut parent, boundary[reps[a]], boundary[reps[b]]);
     }
     for &b in boundary {
         let r = find(&mut parent, b);
         parent[b as usize] = r;
     }
-    parent
+    Ok(parent)
 }
 
 /// The basis values of one grid's parameters `t_i = i/steps`, tabulated once and shared by
@@ -831,15 +879,31 @@ impl PatchGrid<'_> {
 /// index between those of `p − 2·tol` and `p + 2·tol`: at most three values per axis
 /// (one or two but where the coordinates' precision is coarser than the tolerance), and a
 /// point is within `2·tol` of a cell face in an axis with probability 1/2, so about 3.4
-/// cells are searched per point: O(n log n) in all, no allocation per cell.
-fn near_pairs(points: &[[f64; 3]], tol: f64) -> Vec<(usize, usize)> {
+/// cells are searched per point: O(n log n) in all, no allocation per cell. The cells are
+/// counted from the points' smallest coordinates, so that they never saturate.
+///
+/// The work is bounded for piles of points: a point that would be compared with more than
+/// `per_point` others is **crowded** (second value; its pairs are left out), and once more
+/// than `budget` comparisons are made in all the search stops (first value `None`).
+fn near_pairs(
+    points: &[[f64; 3]],
+    tol: f64,
+    per_point: usize,
+    budget: usize,
+) -> (Option<Vec<(usize, usize)>>, Vec<bool>) {
     let cell = 8.0 * tol;
-    // Saturating float-to-int casts: huge coordinates share the extreme cells.
-    // Truncation is monotone like floor (cell 0 is twice as wide) and needs no libm call.
-    let index = |x: f64| (x / cell) as i64;
+    let mut lo = [f64::INFINITY; 3];
+    for p in points {
+        for a in 0..3 {
+            lo[a] = lo[a].min(p[a]);
+        }
+    }
+    // Offsets from the smallest coordinates are ≥ 0, so truncation is floor; saturating
+    // float-to-int casts only where a coordinate is more than 2⁶³ cells from the smallest.
+    let index = |x: f64, a: usize| ((x - lo[a]) / cell) as i64;
     let key = |p: &[f64; 3]| -> [i64; 3] {
         if tol > 0.0 {
-            p.map(index)
+            [index(p[0], 0), index(p[1], 1), index(p[2], 2)]
         } else {
             p.map(|x| (if x == 0.0 { 0.0 } else { x }).to_bits() as i64)
         }
@@ -856,12 +920,15 @@ fn near_pairs(points: &[[f64; 3]], tol: f64) -> Vec<(usize, usize)> {
         .collect();
     order.sort_unstable();
     let mut out = Vec::new();
+    let mut crowded = vec![false; points.len()];
+    let mut mine = Vec::new();
+    let mut spent = 0usize;
     for (i, p) in points.iter().enumerate() {
         let k = key(p);
         // The cells each axis must search: those of p − 2·tol, p and p + 2·tol.
         let cells = |a: usize| -> ([i64; 3], usize) {
             if tol > 0.0 {
-                let mut c = [index(p[a] - 2.0 * tol), k[a], index(p[a] + 2.0 * tol)];
+                let mut c = [index(p[a] - 2.0 * tol, a), k[a], index(p[a] + 2.0 * tol, a)];
                 c.sort_unstable();
                 let mut n = 1;
                 for t in 1..3 {
@@ -876,7 +943,9 @@ fn near_pairs(points: &[[f64; 3]], tol: f64) -> Vec<(usize, usize)> {
             }
         };
         let ((xs, nx), (ys, ny), (zs, nz)) = (cells(0), cells(1), cells(2));
-        for &cx in &xs[..nx] {
+        mine.clear();
+        let mut seen = 0usize;
+        'cells: for &cx in &xs[..nx] {
             for &cy in &ys[..ny] {
                 let lo = (cx, cy, zs[0]);
                 let hi = (cx, cy, zs[nz - 1]);
@@ -886,15 +955,30 @@ fn near_pairs(points: &[[f64; 3]], tol: f64) -> Vec<(usize, usize)> {
                         break;
                     }
                     let j = j as usize;
+                    if j == i {
+                        continue;
+                    }
+                    seen += 1;
+                    spent += 1;
+                    if seen > per_point {
+                        crowded[i] = true;
+                        break 'cells;
+                    }
+                    if spent > budget {
+                        return (None, crowded);
+                    }
                     if j > i && (0..3).all(|a| (points[j][a] - p[a]).abs() <= tol) {
-                        out.push((i, j));
+                        mine.push(j);
                     }
                 }
             }
         }
+        if !crowded[i] {
+            mine.sort_unstable();
+            out.extend(mine.iter().map(|&j| (i, j)));
+        }
     }
-    out.sort_unstable();
-    out
+    (Some(out), crowded)
 }
 
 /// `k / n`, exactly 1 at `k = n`.
@@ -932,7 +1016,9 @@ mod tests {
                     }
                 }
             }
-            let found = near_pairs(&pts, t);
+            let (found, crowded) = near_pairs(&pts, t, usize::MAX, usize::MAX);
+            let found = found.unwrap();
+            assert!(!crowded.contains(&true));
             assert_eq!(found, brute, "tol {t}");
             // Every cluster holds a duplicated point; with tol > 0 its others pair up too.
             assert!(
@@ -940,6 +1026,32 @@ mod tests {
                 "{}",
                 found.len()
             );
+            // Far from the origin the cells, counted from the smallest coordinates, do not
+            // saturate (before, every point beyond 2⁶³ cells shared one extreme cell).
+            let far: Vec<[f64; 3]> = pts.iter().map(|p| p.map(|x| x + 1e12)).collect();
+            let mut brute = Vec::new();
+            for i in 0..far.len() {
+                for j in i + 1..far.len() {
+                    if (0..3).all(|a| (far[j][a] - far[i][a]).abs() <= t) {
+                        brute.push((i, j));
+                    }
+                }
+            }
+            assert_eq!(
+                near_pairs(&far, t, usize::MAX, usize::MAX).0.unwrap(),
+                brute
+            );
         }
+        // A pile: each point has 999 others in reach, more than 64: all crowded, no pairs;
+        // with a budget of 10⁴ comparisons the search stops.
+        let pile = vec![[0.5; 3]; 1000];
+        let (pairs, crowded) = near_pairs(&pile, tol, 64, usize::MAX);
+        assert_eq!(pairs, Some(vec![]));
+        assert!(crowded.iter().all(|&c| c));
+        assert_eq!(near_pairs(&pile, tol, usize::MAX, 10_000).0, None);
+        assert_eq!(
+            near_pairs(&pile, tol, 999, usize::MAX).0.unwrap().len(),
+            999 * 500
+        );
     }
 }

@@ -391,3 +391,41 @@ fn flipping_turns_the_teapot_outward() {
     assert!(g.mean < 0.0 && (g.mean + h.mean).abs() < 1e-12 * g.mean.abs());
     assert!((g.gaussian - h.gaussian).abs() < 1e-12 * g.gaussian.abs());
 }
+
+/// Piles of coincident patches (a small file repeating one patch, or patches collapsed to a
+/// point) weld and report in time linear in their size: before, every pair of coincident
+/// boundary points was listed (an 84 kB file of 3000 point patches took > 13 GB and did not
+/// finish in 30 s; 2000 copies of one patch 2 GB and 5 s). Identical boundary points are
+/// merged before the near-pair search; an edge midpoint with more than 64 others within
+/// the tolerance is ambiguous without being compared further.
+#[test]
+fn piles_of_coincident_patches_are_linear() {
+    let mut text = String::from("3000\n");
+    for _ in 0..3000 {
+        text.push_str("1 1\n0 0 0\n0 0 0\n0 0 0\n0 0 0\n");
+    }
+    let net = PatchNetwork::new(read_bpt(&text).unwrap(), NetworkOptions::default()).unwrap();
+    let start = std::time::Instant::now();
+    let mesh = net.tessellate(16).unwrap();
+    // The boundaries merge into one point; the interiors stay each patch's own.
+    assert_eq!(mesh.soup.n_vertices(), 1 + 3000 * 15 * 15);
+    let c = net.continuity();
+    assert_eq!((c.collapsed.len(), c.shared.len()), (12_000, 0));
+
+    let one = teapot().patches()[0].clone();
+    let copies = vec![one; 2000];
+    let net = PatchNetwork::new(copies, NetworkOptions::default()).unwrap();
+    let mesh = net.tessellate(16).unwrap();
+    // One patch's grid: the copies' boundary points merge, their interiors are their own.
+    assert_eq!(mesh.soup.n_vertices(), 17 * 17 + 1999 * 15 * 15);
+    let c = net.continuity();
+    // Every edge matches 1999 others: all ambiguous, none paired, so all open.
+    assert_eq!(
+        (c.ambiguous.len(), c.open.len(), c.shared.len()),
+        (8000, 8000, 0)
+    );
+    // Both cases take well under a second in release builds; 10 s leaves room for a debug
+    // build on a loaded machine while still failing the quadratic version by far.
+    let t = start.elapsed().as_secs_f64();
+    assert!(t < 10.0, "{t} s");
+}
