@@ -108,10 +108,33 @@ impl Curve for Polyline {
     }
 
     /// Exact: the sum of the edge lengths between `a` and `b` (partial edges included;
-    /// the tolerances are not needed, the error is 0).
+    /// the tolerances are not needed, the error is 0). An open polyline has no length
+    /// outside its domain (the parameter is clamped there); a closed one counts whole laps
+    /// at once, so the work is at most two laps' edges whatever the parameters.
     fn arc_length_with(&self, a: f64, b: f64, _opts: &QuadratureOptions) -> Quadrature {
         let (lo, hi, sign) = if b < a { (b, a, -1.0) } else { (a, b, 1.0) };
-        let mut s = 0.0;
+        let m = self.n_edges() as f64;
+        let (mut s, lo, hi) = if self.closed {
+            // Whole laps, then the rest from `lo`'s place on the loop.
+            let laps = ((hi - lo) / m).floor();
+            let start = lo.rem_euclid(m);
+            let rest = ((hi - lo) - laps * m).clamp(0.0, m);
+            let lap: f64 = (0..self.points.len())
+                .map(|i| {
+                    norm(sub(
+                        self.points[(i + 1) % self.points.len()],
+                        self.points[i],
+                    ))
+                })
+                .sum();
+            (
+                if laps > 0.0 { laps * lap } else { 0.0 },
+                start,
+                start + rest,
+            )
+        } else {
+            (0.0, lo.clamp(0.0, m), hi.clamp(0.0, m))
+        };
         let mut t = lo;
         let mut evaluations = 0;
         while t < hi {
@@ -148,7 +171,14 @@ mod tests {
         }
         assert_eq!(sq.length(), 4.0);
         assert_eq!(sq.arc_length(0.5, 2.25), 1.75);
-        let open = Polyline::new(p, false).unwrap();
+        // Laps of the closed square, whatever the size of the parameters (no long loop).
+        assert_eq!(sq.arc_length(0.5, 8.5), 8.0);
+        assert_eq!(sq.arc_length(1e16, 1e16 + 4.0), 4.0);
+        assert!(sq.arc_length(0.0, 1e300).is_finite());
+        // An open polyline has no length beyond its ends.
+        let open = Polyline::new(p.clone(), false).unwrap();
+        assert_eq!(open.arc_length(-5.0, 1e300), 3.0);
+        let open = Polyline::new(p.clone(), false).unwrap();
         let k = open.discrete_curvature();
         assert_eq!((k[0], k[3]), (None, None));
         assert_eq!(open.length(), 3.0);
