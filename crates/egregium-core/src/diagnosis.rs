@@ -761,7 +761,7 @@ fn triangles_fast(soup: &PolygonSoup) -> Option<Diagnosis> {
         tally.twice_consistent,
         edge_len,
     );
-    vertex_pass(&mut d, pos, |v| referenced[v] != 0);
+    vertex_pass(&mut d, pos, &mut referenced);
     Some(d)
 }
 
@@ -1035,7 +1035,7 @@ impl<'s> Diagnoser<'s> {
             self.d.n_faces_invalid = nf;
             self.d.is_edge_manifold = true;
             self.d.is_vertex_manifold = true;
-            vertex_pass(&mut self.d, &soup.positions, |_| false);
+            vertex_pass(&mut self.d, &soup.positions, &mut vec![0; nv]);
             self.d.n_unreferenced_vertices = nv;
             return self.d;
         }
@@ -1258,7 +1258,8 @@ impl<'s> Diagnoser<'s> {
         self.d.n_referenced_vertices = referenced.iter().filter(|&&r| r).count();
         finish_topology(&mut self.d, n_part, twice_used, twice_consistent, edge_len);
         self.d.n_duplicate_faces = self.duplicate_faces();
-        vertex_pass(&mut self.d, &soup.positions, |v| referenced[v]);
+        let mut marks: Vec<u32> = referenced.iter().map(|&r| u32::from(r)).collect();
+        vertex_pass(&mut self.d, &soup.positions, &mut marks);
         self.d
     }
 
@@ -1327,25 +1328,29 @@ impl<'s> Diagnoser<'s> {
 }
 
 /// Vertex measures: non-finite coordinates, duplicate positions, and the bounding box of the
-/// referenced vertices (`referenced(v)`) with finite coordinates.
+/// referenced vertices (`marks[v] != 0`) with finite coordinates. `marks` (one entry per
+/// vertex) is overwritten: it holds each vertex's filter slot between the two passes.
 ///
 /// Duplicate positions: no hash table over all vertices and no sort. One pass over the
 /// vertices marks, in a filter of eight (at least) slots per vertex with two bits each
 /// (seen once, seen again) addressed by a hash of the coordinates, which slots were hit
-/// more than once; a second pass lists the vertices in those slots (a duplicate, or one
-/// of the ~1/16 that share a slot by chance), and only they go into an exact hash table
-/// sized for them. The filter takes 2 MiB for a million vertices and stays in cache where
-/// a table of all vertices would not.
-fn vertex_pass(d: &mut Diagnosis, pos: &[[f64; 3]], referenced: impl Fn(usize) -> bool) {
+/// more than once, and keeps each vertex's slot in `marks`; a second pass over the slots
+/// (not the positions again) lists the vertices in those slots (a duplicate, or one of the
+/// ~1/16 that share a slot by chance), and only they go into an exact hash table sized for
+/// them. The filter takes 2 MiB for a million vertices and stays in cache where a table of
+/// all vertices would not.
+fn vertex_pass(d: &mut Diagnosis, pos: &[[f64; 3]], marks: &mut [u32]) {
+    debug_assert_eq!(marks.len(), pos.len());
     let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
     let mut any = false;
-    // at least 32 slots (one word), else 8 per vertex rounded up to a power of two
-    let bits = (pos.len().next_power_of_two().trailing_zeros() + 3).max(5);
-    let slot = |h: u64| (h >> (64 - bits)) as usize;
+    // at least 32 slots (one word), else 8 per vertex rounded up to a power of two, at
+    // most 2^32 (a slot fits in `marks`)
+    let bits = (pos.len().next_power_of_two().trailing_zeros() + 3).clamp(5, 32);
+    let slot = |h: u64| (h >> (64 - bits)) as u32;
     let mut seen = vec![0u64; 1 << (bits - 5)];
-    for (v, x) in pos.iter().enumerate() {
+    for (x, m) in pos.iter().zip(marks.iter_mut()) {
         let hash = if x[0].is_finite() && x[1].is_finite() && x[2].is_finite() {
-            if referenced(v) {
+            if *m != 0 {
                 any = true;
                 // finite: `<` is the minimum (no NaN to propagate)
                 for d in 0..3 {
@@ -1356,20 +1361,23 @@ fn vertex_pass(d: &mut Diagnosis, pos: &[[f64; 3]], referenced: impl Fn(usize) -
             position_hash(x)
         } else {
             d.n_nonfinite_vertices += 1;
-            match position_key(x) {
-                Some(_) => position_hash(x),
-                None => continue,
+            let hash = position_hash(x);
+            if position_key(x).is_none() {
+                // a NaN equals nothing: its slot is not marked (the table skips it too)
+                *m = slot(hash);
+                continue;
             }
+            hash
         };
         let s = slot(hash);
-        let (w, b) = (s >> 5, 2 * (s & 31));
+        *m = s;
+        let (w, b) = ((s >> 5) as usize, 2 * (s & 31));
         // bit `b`: seen once; bit `b + 1`: seen again
         seen[w] |= (1 | (seen[w] >> b & 1) << 1) << b;
     }
     let mut hits: Vec<u32> = Vec::new();
-    for (v, x) in (0u32..).zip(pos) {
-        let s = slot(position_hash(x));
-        if seen[s >> 5] >> (2 * (s & 31) + 1) & 1 != 0 {
+    for (v, &s) in (0u32..).zip(marks.iter()) {
+        if seen[(s >> 5) as usize] >> (2 * (s & 31) + 1) & 1 != 0 {
             hits.push(v);
         }
     }
