@@ -62,6 +62,7 @@
 //! part.
 
 use std::collections::BTreeMap;
+use std::mem::MaybeUninit;
 
 use crate::PolygonSoup;
 use crate::sum::Sum;
@@ -563,7 +564,7 @@ fn face_pass(
     pos: &[[f64; 3]],
     origin: [f64; 3],
     fill: &mut [u32],
-    bucket: &mut [[u32; 2]],
+    bucket: &mut [MaybeUninit<[u32; 2]>],
 ) -> FaceSums {
     let o = origin;
     let mut sums = [Sum::default(); 6];
@@ -573,7 +574,7 @@ fn face_pass(
         for &[a, b, c] in block {
             for (v, corner) in [(a, [b, c]), (b, [c, a]), (c, [a, b])] {
                 let e = &mut fill[v as usize];
-                bucket[*e as usize] = corner;
+                bucket[*e as usize].write(corner);
                 *e += 1;
             }
             let (pa, pb, pc) = (pos[a as usize], pos[b as usize], pos[c as usize]);
@@ -683,14 +684,23 @@ fn triangles_fast(soup: &PolygonSoup) -> Option<Diagnosis> {
     }
     // the corners by vertex; `end[v]` moves from the start to the end of `v`'s bucket
     // (8 entries past the last bucket, so that every bucket starts an 8-entry window)
-    let mut bucket = vec![[0u32; 2]; idx.len() + 8];
-    let faces = face_pass(
-        tris,
-        pos,
-        bbox_centre(sampled.into_iter()),
-        &mut end,
-        &mut bucket,
-    );
+    // Not zeroed: every entry is written before it is read (on memory that an earlier
+    // allocation left, zeroing 25.8 MB for igea_loop1 took 2.1 ms, ~5 % of a diagnosis)
+    let mut bucket: Vec<[u32; 2]> = Vec::with_capacity(idx.len() + 8);
+    let spare = &mut bucket.spare_capacity_mut()[..idx.len() + 8];
+    let faces = face_pass(tris, pos, bbox_centre(sampled.into_iter()), &mut end, spare);
+    for x in &mut spare[idx.len()..] {
+        x.write([0; 2]);
+    }
+    // SAFETY: the first `idx.len()` entries are initialised: `corner_counts` counted each
+    // vertex's corners in `tris`, `end[v]` started at the sum of the counts of the vertices
+    // before `v`, and `face_pass` wrote `spare[end[v]]` and advanced `end[v]` once for each
+    // corner of `v` in the same `tris`, so the entries written for the vertices in order
+    // are `0, 1, …, idx.len() − 1`, each once; the 8 after them were written just above.
+    #[allow(unsafe_code)]
+    unsafe {
+        bucket.set_len(idx.len() + 8);
+    }
     let [area2, vol6, cx, cy, cz, edge_len2] = faces.sums;
     let area2 = area2.value();
     d.surface_area = area2 / 2.0;
@@ -761,7 +771,7 @@ fn triangles_fast(soup: &PolygonSoup) -> Option<Diagnosis> {
         tally.twice_consistent,
         edge_len,
     );
-    vertex_pass(&mut d, pos, |v| referenced[v] != 0);
+    vertex_pass(&mut d, pos, &mut referenced);
     Some(d)
 }
 
@@ -1035,7 +1045,7 @@ impl<'s> Diagnoser<'s> {
             self.d.n_faces_invalid = nf;
             self.d.is_edge_manifold = true;
             self.d.is_vertex_manifold = true;
-            vertex_pass(&mut self.d, &soup.positions, |_| false);
+            vertex_pass(&mut self.d, &soup.positions, &mut vec![0; nv]);
             self.d.n_unreferenced_vertices = nv;
             return self.d;
         }
@@ -1258,7 +1268,8 @@ impl<'s> Diagnoser<'s> {
         self.d.n_referenced_vertices = referenced.iter().filter(|&&r| r).count();
         finish_topology(&mut self.d, n_part, twice_used, twice_consistent, edge_len);
         self.d.n_duplicate_faces = self.duplicate_faces();
-        vertex_pass(&mut self.d, &soup.positions, |v| referenced[v]);
+        let mut marks: Vec<u32> = referenced.iter().map(|&r| u32::from(r)).collect();
+        vertex_pass(&mut self.d, &soup.positions, &mut marks);
         self.d
     }
 
@@ -1327,25 +1338,29 @@ impl<'s> Diagnoser<'s> {
 }
 
 /// Vertex measures: non-finite coordinates, duplicate positions, and the bounding box of the
-/// referenced vertices (`referenced(v)`) with finite coordinates.
+/// referenced vertices (`marks[v] != 0`) with finite coordinates. `marks` (one entry per
+/// vertex) is overwritten: it holds each vertex's filter slot between the two passes.
 ///
 /// Duplicate positions: no hash table over all vertices and no sort. One pass over the
 /// vertices marks, in a filter of eight (at least) slots per vertex with two bits each
 /// (seen once, seen again) addressed by a hash of the coordinates, which slots were hit
-/// more than once; a second pass lists the vertices in those slots (a duplicate, or one
-/// of the ~1/16 that share a slot by chance), and only they go into an exact hash table
-/// sized for them. The filter takes 2 MiB for a million vertices and stays in cache where
-/// a table of all vertices would not.
-fn vertex_pass(d: &mut Diagnosis, pos: &[[f64; 3]], referenced: impl Fn(usize) -> bool) {
+/// more than once, and keeps each vertex's slot in `marks`; a second pass over the slots
+/// (not the positions again) lists the vertices in those slots (a duplicate, or one of the
+/// ~1/16 that share a slot by chance), and only they go into an exact hash table sized for
+/// them. The filter takes 2 MiB for a million vertices and stays in cache where a table of
+/// all vertices would not.
+fn vertex_pass(d: &mut Diagnosis, pos: &[[f64; 3]], marks: &mut [u32]) {
+    debug_assert_eq!(marks.len(), pos.len());
     let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
     let mut any = false;
-    // at least 32 slots (one word), else 8 per vertex rounded up to a power of two
-    let bits = (pos.len().next_power_of_two().trailing_zeros() + 3).max(5);
-    let slot = |h: u64| (h >> (64 - bits)) as usize;
+    // at least 32 slots (one word), else 8 per vertex rounded up to a power of two, at
+    // most 2^32 (a slot fits in `marks`)
+    let bits = (pos.len().next_power_of_two().trailing_zeros() + 3).clamp(5, 32);
+    let slot = |h: u64| (h >> (64 - bits)) as u32;
     let mut seen = vec![0u64; 1 << (bits - 5)];
-    for (v, x) in pos.iter().enumerate() {
+    for (x, m) in pos.iter().zip(marks.iter_mut()) {
         let hash = if x[0].is_finite() && x[1].is_finite() && x[2].is_finite() {
-            if referenced(v) {
+            if *m != 0 {
                 any = true;
                 // finite: `<` is the minimum (no NaN to propagate)
                 for d in 0..3 {
@@ -1356,20 +1371,23 @@ fn vertex_pass(d: &mut Diagnosis, pos: &[[f64; 3]], referenced: impl Fn(usize) -
             position_hash(x)
         } else {
             d.n_nonfinite_vertices += 1;
-            match position_key(x) {
-                Some(_) => position_hash(x),
-                None => continue,
+            let hash = position_hash(x);
+            if position_key(x).is_none() {
+                // a NaN equals nothing: its slot is not marked (the table skips it too)
+                *m = slot(hash);
+                continue;
             }
+            hash
         };
         let s = slot(hash);
-        let (w, b) = (s >> 5, 2 * (s & 31));
+        *m = s;
+        let (w, b) = ((s >> 5) as usize, 2 * (s & 31));
         // bit `b`: seen once; bit `b + 1`: seen again
         seen[w] |= (1 | (seen[w] >> b & 1) << 1) << b;
     }
     let mut hits: Vec<u32> = Vec::new();
-    for (v, x) in (0u32..).zip(pos) {
-        let s = slot(position_hash(x));
-        if seen[s >> 5] >> (2 * (s & 31) + 1) & 1 != 0 {
+    for (v, &s) in (0u32..).zip(marks.iter()) {
+        if seen[(s >> 5) as usize] >> (2 * (s & 31) + 1) & 1 != 0 {
             hits.push(v);
         }
     }
