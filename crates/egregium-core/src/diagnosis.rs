@@ -62,7 +62,6 @@
 //! part.
 
 use std::collections::BTreeMap;
-use std::mem::MaybeUninit;
 
 use crate::PolygonSoup;
 use crate::sum::Sum;
@@ -564,7 +563,7 @@ fn face_pass(
     pos: &[[f64; 3]],
     origin: [f64; 3],
     fill: &mut [u32],
-    bucket: &mut [MaybeUninit<[u32; 2]>],
+    bucket: &mut [[u32; 2]],
 ) -> FaceSums {
     let o = origin;
     let mut sums = [Sum::default(); 6];
@@ -574,7 +573,7 @@ fn face_pass(
         for &[a, b, c] in block {
             for (v, corner) in [(a, [b, c]), (b, [c, a]), (c, [a, b])] {
                 let e = &mut fill[v as usize];
-                bucket[*e as usize].write(corner);
+                bucket[*e as usize] = corner;
                 *e += 1;
             }
             let (pa, pb, pc) = (pos[a as usize], pos[b as usize], pos[c as usize]);
@@ -684,23 +683,14 @@ fn triangles_fast(soup: &PolygonSoup) -> Option<Diagnosis> {
     }
     // the corners by vertex; `end[v]` moves from the start to the end of `v`'s bucket
     // (8 entries past the last bucket, so that every bucket starts an 8-entry window)
-    // Not zeroed: every entry is written before it is read (on memory that an earlier
-    // allocation left, zeroing 25.8 MB for igea_loop1 took 2.1 ms, ~5 % of a diagnosis)
-    let mut bucket: Vec<[u32; 2]> = Vec::with_capacity(idx.len() + 8);
-    let spare = &mut bucket.spare_capacity_mut()[..idx.len() + 8];
-    let faces = face_pass(tris, pos, bbox_centre(sampled.into_iter()), &mut end, spare);
-    for x in &mut spare[idx.len()..] {
-        x.write([0; 2]);
-    }
-    // SAFETY: the first `idx.len()` entries are initialised: `corner_counts` counted each
-    // vertex's corners in `tris`, `end[v]` started at the sum of the counts of the vertices
-    // before `v`, and `face_pass` wrote `spare[end[v]]` and advanced `end[v]` once for each
-    // corner of `v` in the same `tris`, so the entries written for the vertices in order
-    // are `0, 1, …, idx.len() − 1`, each once; the 8 after them were written just above.
-    #[allow(unsafe_code)]
-    unsafe {
-        bucket.set_len(idx.len() + 8);
-    }
+    let mut bucket = vec![[0u32; 2]; idx.len() + 8];
+    let faces = face_pass(
+        tris,
+        pos,
+        bbox_centre(sampled.into_iter()),
+        &mut end,
+        &mut bucket,
+    );
     let [area2, vol6, cx, cy, cz, edge_len2] = faces.sums;
     let area2 = area2.value();
     d.surface_area = area2 / 2.0;
