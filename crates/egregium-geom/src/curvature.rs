@@ -57,6 +57,18 @@ pub enum Undefined {
     ZeroArea,
 }
 
+impl Undefined {
+    /// Why vertex `v`, which has no area, has no pointwise value: no face, or only faces
+    /// of zero area.
+    pub(crate) fn of_arealess(mesh: &egregium_core::SurfaceMesh, v: VertexId) -> Self {
+        if mesh.is_isolated(v) {
+            Self::Isolated
+        } else {
+            Self::ZeroArea
+        }
+    }
+}
+
 /// Where the normal of a vertex's mean curvature came from, when not from the
 /// area-weighted normal (see the module documentation; later variants are later
 /// fallbacks).
@@ -377,12 +389,7 @@ fn combined_curvatures(geom: &Geometry<'_>) -> Curvatures {
         } else {
             out.gaussian.push(f64::NAN);
             out.mean.push(f64::NAN);
-            let why = if mesh.is_isolated(id) {
-                Undefined::Isolated
-            } else {
-                Undefined::ZeroArea
-            };
-            out.undefined.push((id, why));
+            out.undefined.push((id, Undefined::of_arealess(mesh, id)));
         }
     }
     out

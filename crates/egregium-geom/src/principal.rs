@@ -114,6 +114,20 @@ pub struct PrincipalCurvatures {
     pub no_direction: Vec<VertexId>,
 }
 
+impl PrincipalCurvatures {
+    /// Empty, with room for `n` vertices.
+    fn with_capacity(n: usize) -> Self {
+        Self {
+            k1: Vec::with_capacity(n),
+            k2: Vec::with_capacity(n),
+            d1: Vec::with_capacity(n),
+            d2: Vec::with_capacity(n),
+            undefined: Vec::new(),
+            no_direction: Vec::new(),
+        }
+    }
+}
+
 /// Per-vertex accumulator: the weighted shape operator in the vertex frame and the weight.
 #[derive(Clone, Copy, Default)]
 struct Acc {
@@ -259,14 +273,7 @@ fn combine_fans(
         }
     }
     let mesh = geom.mesh();
-    let mut out = PrincipalCurvatures {
-        k1: Vec::with_capacity(n),
-        k2: Vec::with_capacity(n),
-        d1: Vec::with_capacity(n),
-        d2: Vec::with_capacity(n),
-        undefined: Vec::new(),
-        no_direction: Vec::new(),
-    };
+    let mut out = PrincipalCurvatures::with_capacity(n);
     for (v, s) in sum.iter().enumerate() {
         let id = VertexId(v as u32);
         if s[2] > 0.0 {
@@ -275,12 +282,7 @@ fn combine_fans(
         } else {
             out.k1.push(f64::NAN);
             out.k2.push(f64::NAN);
-            let why = if mesh.is_isolated(id) {
-                Undefined::Isolated
-            } else {
-                Undefined::ZeroArea
-            };
-            out.undefined.push((id, why));
+            out.undefined.push((id, Undefined::of_arealess(mesh, id)));
         }
         match best[v] {
             Some((_, f)) => {
@@ -445,14 +447,7 @@ fn max_normals(geom: &Geometry<'_>, degenerate: &[bool]) -> Vec<[f64; 3]> {
 /// fallback of the module conventions or is listed as undefined.
 fn finish(geom: &Geometry<'_>, normals: &[[f64; 3]], acc: &[Acc]) -> PrincipalCurvatures {
     let n = acc.len();
-    let mut out = PrincipalCurvatures {
-        k1: Vec::with_capacity(n),
-        k2: Vec::with_capacity(n),
-        d1: Vec::with_capacity(n),
-        d2: Vec::with_capacity(n),
-        undefined: Vec::new(),
-        no_direction: Vec::new(),
-    };
+    let mut out = PrincipalCurvatures::with_capacity(n);
     let mut defects = None;
     let mesh = geom.mesh();
     let area = geom.vertex_areas(MassKind::MixedVoronoi);

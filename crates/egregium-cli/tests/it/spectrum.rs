@@ -13,6 +13,17 @@ fn eigenvalues(j: &Value) -> Vec<f64> {
         .collect()
 }
 
+/// The eigenvalues of `tests/data/reference/geom/NAME` (one per line after a header).
+fn reference_eigenvalues(name: &str) -> Vec<f64> {
+    let csv = test_data().join("reference/geom").join(name);
+    std::fs::read_to_string(&csv)
+        .unwrap_or_else(|e| panic!("{}: {e}", csv.display()))
+        .lines()
+        .skip(1)
+        .map(|l| l.parse().unwrap())
+        .collect()
+}
+
 /// `egregium spectrum spot.obj --k 4 --json` with `extra` options, parsed.
 fn spot_json(test: &str, extra: &[&str]) -> Value {
     let t = TempDir::new(test);
@@ -56,13 +67,7 @@ fn full_mass_matches_scipy() {
     let v = eigenvalues(&j);
     // scipy eigsh on libigl's cotmatrix and FULL massmatrix (the reference the geom tests
     // read, made by make_full_mass_reference.py).
-    let csv = test_data().join("reference/geom/full_mass_eigs_spot.csv");
-    let scipy: Vec<f64> = std::fs::read_to_string(&csv)
-        .unwrap()
-        .lines()
-        .skip(1)
-        .map(|l| l.parse().unwrap())
-        .collect();
+    let scipy = reference_eigenvalues("full_mass_eigs_spot.csv");
     assert!(v[0].abs() < 1e-9);
     assert_eq!(v.len(), 4);
     for (a, b) in v[1..].iter().zip(&scipy[1..]) {
@@ -133,13 +138,7 @@ fn robust_laplacian_on_a_cube_and_bad_requests() {
 fn cow_uses_the_file_operator_unless_split() {
     let t = TempDir::new("spectrum-cow");
     let cow = test_data().join("cow.obj");
-    let csv = test_data().join("reference/geom/operators_cow_eigs.csv");
-    let scipy: Vec<f64> = std::fs::read_to_string(&csv)
-        .unwrap()
-        .lines()
-        .skip(1)
-        .map(|l| l.parse().unwrap())
-        .collect();
+    let scipy = reference_eigenvalues("operators_cow_eigs.csv");
     let run = |extra: &[&str]| {
         let mut args: Vec<&std::ffi::OsStr> = vec!["spectrum".as_ref(), cow.as_os_str()];
         for a in ["--k", "4", "--json", "-o", "phi.csv"].iter().chain(extra) {
