@@ -252,17 +252,19 @@ impl UnionFind {
 
     /// Joins the set of root `r` with that of `x`; returns the root of the joined set and
     /// counts in `joins` whether they were two sets.
+    ///
+    /// Without a branch on the data where `x` is a root or a root's child (the common
+    /// case: the loop of `find` would end after one step or two, a guess the CPU misses
+    /// about as often as it makes it).
     #[inline]
     fn join(&mut self, r: u32, x: u32, joins: &mut usize) -> u32 {
-        let rx = self.find(x);
+        let p = self.parent[x as usize];
+        let g = self.parent[p as usize];
+        let rx = if g == p { p } else { self.find(g) };
         *joins += usize::from(rx != r);
-        if rx < r {
-            self.parent[r as usize] = rx;
-            rx
-        } else {
-            self.parent[rx as usize] = r;
-            r
-        }
+        let (lo, hi) = (rx.min(r), rx.max(r));
+        self.parent[hi as usize] = lo;
+        lo
     }
 
     #[inline]
@@ -570,7 +572,15 @@ fn face_pass(
     let mut zero_area = 0usize;
     for block in tris.chunks(BLOCK) {
         let mut s = [0.0f64; 6];
+        // The square roots' long latency is hidden by taking them one triangle late: each
+        // iteration starts the roots of the previous triangle's squares, computes this
+        // triangle's, and only then adds the previous one's terms (the same terms in the
+        // same order as without the delay; the first "previous" triangle is all zeros,
+        // which adds nothing).
+        let mut late = Late::default();
         for &[a, b, c] in block {
+            let [dbl, l_ab] = sqrt2(late.squares[0]);
+            let [l_bc, l_ca] = sqrt2(late.squares[1]);
             for (v, corner) in [(a, [b, c]), (b, [c, a]), (c, [a, b])] {
                 let e = &mut fill[v as usize];
                 bucket[*e as usize] = corner;
@@ -590,21 +600,43 @@ fn face_pass(
             // `|pc − pa|` are those of `q` and `r`
             let ab = [pa[0] - pb[0], pa[1] - pb[1], pa[2] - pb[2]];
             let sq = |e: [f64; 3]| (e[0] * e[0] + e[1] * e[1]) + e[2] * e[2];
-            // four square roots in two instructions (one takes as long as the other)
-            let [dbl, l_ab] = sqrt2([dsq, sq(ab)]);
-            let [l_bc, l_ca] = sqrt2([sq(q), sq(r)]);
-            s[0] += dbl;
             s[1] += x * (((pa[0] - o[0]) + (pb[0] - o[0])) + (pc[0] - o[0]));
-            for d in 0..3 {
-                s[2 + d] += dbl * ((pa[d] + pb[d]) + pc[d]);
-            }
-            s[5] += (l_ab + l_bc) + l_ca;
+            late.add_to(&mut s, dbl, (l_ab + l_bc) + l_ca);
+            late = Late {
+                squares: [[dsq, sq(ab)], [sq(q), sq(r)]],
+                corner_sum: [0, 1, 2].map(|d| (pa[d] + pb[d]) + pc[d]),
+            };
         }
+        let [dbl, l_ab] = sqrt2(late.squares[0]);
+        let [l_bc, l_ca] = sqrt2(late.squares[1]);
+        late.add_to(&mut s, dbl, (l_ab + l_bc) + l_ca);
         for (t, x) in sums.iter_mut().zip(s) {
             t.add(x);
         }
     }
     FaceSums { sums, zero_area }
+}
+
+/// A triangle of the face pass whose square roots are pending (see [`face_pass`]).
+#[derive(Default)]
+struct Late {
+    /// The squares of twice the area and of the edges `ab`; of `bc` and `ca`.
+    squares: [[f64; 2]; 2],
+    /// `a + b + c`.
+    corner_sum: [f64; 3],
+}
+
+impl Late {
+    /// Adds the triangle's terms but the volume's to the block's sums `s`, given the
+    /// roots: twice the area, the sum of the edge lengths.
+    #[inline(always)]
+    fn add_to(&self, s: &mut [f64; 6], dbl: f64, edges: f64) {
+        s[0] += dbl;
+        for d in 0..3 {
+            s[2 + d] += dbl * self.corner_sum[d];
+        }
+        s[5] += edges;
+    }
 }
 
 /// The square roots of two numbers, in one SSE2 instruction on x86-64 (the compiler does
@@ -682,8 +714,11 @@ fn triangles_fast(soup: &PolygonSoup) -> Option<Diagnosis> {
         (*e, acc) = (acc, acc + *e);
     }
     // the corners by vertex; `end[v]` moves from the start to the end of `v`'s bucket
-    // (8 entries past the last bucket, so that every bucket starts an 8-entry window)
-    let mut bucket = vec![[0u32; 2]; idx.len() + 8];
+    // (8 entries past the last bucket, so that every bucket starts an 8-entry window);
+    // 8 bytes a corner in fresh memory, advised for huge pages: the first diagnosis of a
+    // process (the CLI's only one) would otherwise take ~6 k page faults here
+    let mut bucket = crate::pages::with_huge_capacity(idx.len() + 8);
+    bucket.resize(idx.len() + 8, [0u32; 2]);
     let faces = face_pass(
         tris,
         pos,
@@ -919,26 +954,29 @@ fn closed_fan<const N: usize>(corners: &[[u32; 2]]) -> bool {
 /// once each way.
 #[inline]
 fn closed_fan_8(window: &[[u32; 2]; 8], k: usize) -> bool {
-    let mut link = [8u8; 16]; // 8: linked to no face (and 8 links to itself)
-    fan_links_8(window, k, &mut link);
-    let (mut j, mut steps) = (link[0], 1);
+    // the links in one register, a nibble each (nibble 8 is 8: no face links to itself),
+    // so that each step of the walk is a shift and a mask, not a load from memory
+    let link = fan_links_8(window, k) | 8 << 32;
+    let (mut j, mut steps) = (link & 15, 1);
     while j != 0 && steps < k {
-        j = link[usize::from(j & 15)];
+        j = link >> (4 * j) & 15;
         steps += 1;
     }
     j == 0 && steps == k
 }
 
-/// For each of the first `k` ≤ 8 faces `i` of `window`, `link[i]` = the first of those
-/// faces whose next vertex is face `i`'s previous vertex, or 8 where there is none.
+/// For each of the first `k` ≤ 8 faces `i` of `window`, in nibble `i` of the result: the
+/// first of those faces whose next vertex is face `i`'s previous vertex, or 8 where there
+/// is none (the nibbles from `k` on are 0).
 #[cfg(target_arch = "x86_64")]
 #[inline]
-fn fan_links_8(window: &[[u32; 2]; 8], k: usize, link: &mut [u8; 16]) {
+fn fan_links_8(window: &[[u32; 2]; 8], k: usize) -> u64 {
     use std::arch::x86_64::{
         _mm_cmpeq_epi32, _mm_cmplt_epi32, _mm_movemask_epi8, _mm_or_si128, _mm_packs_epi32,
         _mm_set_epi32, _mm_set1_epi32,
     };
     let n = |i: usize| window[i][0] as i32;
+    let mut link = 0u64;
     // SAFETY: these intrinsics compute on registers only (no pointer, no memory access),
     // and SSE2, the one target feature they need, is part of the x86-64 baseline (every
     // x86-64 CPU has it; `target_arch = "x86_64"` implies `target_feature = "sse2"`).
@@ -954,25 +992,28 @@ fn fan_links_8(window: &[[u32; 2]; 8], k: usize, link: &mut [u8; 16]) {
             _mm_set_epi32(n(7), n(6), n(5), n(4)),
             _mm_cmplt_epi32(kk, _mm_set_epi32(7, 6, 5, 4)),
         );
-        for (l, c) in link.iter_mut().zip(&window[..k]) {
+        for (i, c) in window[..k].iter().enumerate() {
             let p = _mm_set1_epi32(c[1] as i32);
             // bits 2j and 2j + 1 set where face j's next vertex is this face's previous one
             let eq = _mm_packs_epi32(_mm_cmpeq_epi32(lo, p), _mm_cmpeq_epi32(hi, p));
             let mask = _mm_movemask_epi8(eq) as u32 | 1 << 16;
-            *l = (mask.trailing_zeros() / 2) as u8;
+            link |= u64::from(mask.trailing_zeros() / 2) << (4 * i);
         }
     }
+    link
 }
 
-/// For each of the first `k` ≤ 8 faces `i` of `window`, `link[i]` = the first of those
-/// faces whose next vertex is face `i`'s previous vertex, or 8 where there is none.
+/// For each of the first `k` ≤ 8 faces `i` of `window`, in nibble `i` of the result: the
+/// first of those faces whose next vertex is face `i`'s previous vertex, or 8 where there
+/// is none (the nibbles from `k` on are 0).
 #[cfg(not(target_arch = "x86_64"))]
 #[inline]
-fn fan_links_8(window: &[[u32; 2]; 8], k: usize, link: &mut [u8; 16]) {
+fn fan_links_8(window: &[[u32; 2]; 8], k: usize) -> u64 {
     let faces = &window[..k];
-    for (l, c) in link.iter_mut().zip(faces) {
-        *l = faces.iter().position(|d| d[0] == c[1]).unwrap_or(8) as u8;
-    }
+    faces.iter().enumerate().fold(0, |link, (i, c)| {
+        let j = faces.iter().position(|d| d[0] == c[1]).unwrap_or(8);
+        link | (j as u64) << (4 * i)
+    })
 }
 
 /// Faces whose smallest corner is `v` and whose other two corners (as a set) are those of

@@ -30,6 +30,7 @@ pub mod attributes;
 pub mod diagnosis;
 pub mod error;
 pub mod ids;
+pub mod pages;
 pub mod rng;
 pub mod soup;
 pub mod sum;

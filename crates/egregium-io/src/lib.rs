@@ -31,7 +31,6 @@ pub mod error;
 mod finite;
 pub mod obj;
 pub mod off;
-mod pages;
 pub mod ply;
 pub mod stl;
 mod text;
@@ -222,7 +221,7 @@ fn read_file(path: &Path) -> std::io::Result<Vec<u8>> {
         .ok()
         .and_then(|n| bytes.try_reserve_exact(n.saturating_add(1)).ok())
         .ok_or(std::io::ErrorKind::OutOfMemory)?;
-    pages::advise_huge_pages(&mut bytes);
+    egregium_core::pages::advise_huge_pages(&mut bytes);
     file.read_to_end(&mut bytes)?;
     Ok(bytes)
 }

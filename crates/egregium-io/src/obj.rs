@@ -113,7 +113,7 @@
 use std::collections::HashMap;
 use std::io::Write;
 
-use crate::pages::{push_huge, with_huge_capacity};
+use egregium_core::pages::{push_huge, with_huge_capacity};
 use egregium_core::{Attributes, CornerAttribute, FaceLabels, SubdivisionTags};
 
 use crate::error::{Location, STRICT_HINT, Warning, WarningKind};

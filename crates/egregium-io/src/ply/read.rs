@@ -6,7 +6,7 @@
 //! at a time). Everything else goes through a generic row reader over a [`Source`], which
 //! is the same code for ASCII and binary.
 
-use crate::pages::{advise_huge_pages, push_huge};
+use egregium_core::pages::{advise_huge_pages, push_huge};
 use egregium_core::{
     Attributes, Element, Layout, PolygonSoup, Property, PropertyData, ScalarType, ScalarTypes,
 };

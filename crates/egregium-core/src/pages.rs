@@ -1,9 +1,10 @@
-//! Huge pages for the readers' large arrays, which are written once, front to back: the file
-//! buffer of [`read`](crate::read) and the PLY and OBJ readers' position, offset and index
-//! arrays. Crate-private: the advice pays in these arrays in a one-shot `egregium` process
-//! (BENCHMARKS.md, "Huge-page advice: where it pays"), and nowhere else was it shown to.
+//! Huge pages for large arrays written once into fresh memory: the file buffer of
+//! `egregium_io::read`, the PLY and OBJ readers' position, offset and index arrays, and
+//! the corner buckets of [`diagnose`](crate::diagnose). Used where the advice was measured
+//! to pay in a one-shot `egregium` process (BENCHMARKS.md, "Huge-page advice: where it
+//! pays", and the diagnosis's fourth round), and nowhere else.
 //!
-//! A reader writes each of these arrays once into fresh memory, which Linux hands out one
+//! Each of these arrays is written once into fresh memory, which Linux hands out one
 //! 4 KiB page per fault; on this project's VM a fault costs 1.4–5 µs, and the file buffer
 //! and soup of `igea_loop1.ply` (1 M triangles) are ~10 k pages. Backed by 2 MiB transparent
 //! huge pages, they are a few dozen.
@@ -33,7 +34,7 @@
 /// aligned huge page, one under 4 MiB may hold none: those are left alone (no system call).
 /// Pages outside the allocation are never advised; the advice outlives `v` (see the
 /// [module](self) docs). Off Linux this does nothing.
-pub(crate) fn advise_huge_pages<T>(v: &mut Vec<T>) {
+pub fn advise_huge_pages<T>(v: &mut Vec<T>) {
     #[cfg(target_os = "linux")]
     {
         const HUGE: usize = 2 << 20;
@@ -62,7 +63,7 @@ pub(crate) fn advise_huge_pages<T>(v: &mut Vec<T>) {
 /// An empty vector with room for `n` elements, that room advised with [`advise_huge_pages`]
 /// (for arrays filled by pushes, whose length is known or estimated up front; an estimate
 /// that may fall short wants [`push_huge`]). Its capacity is `n`, as `Vec::with_capacity`.
-pub(crate) fn with_huge_capacity<T>(n: usize) -> Vec<T> {
+pub fn with_huge_capacity<T>(n: usize) -> Vec<T> {
     let mut v = Vec::with_capacity(n);
     advise_huge_pages(&mut v);
     v
@@ -78,7 +79,7 @@ pub(crate) fn with_huge_capacity<T>(n: usize) -> Vec<T> {
 ///
 /// As `Vec::push`, if the new capacity exceeds `isize::MAX` bytes.
 #[inline]
-pub(crate) fn push_huge<T>(v: &mut Vec<T>, x: T) {
+pub fn push_huge<T>(v: &mut Vec<T>, x: T) {
     if v.len() == v.capacity() {
         grow_huge(v);
     }
