@@ -3,9 +3,10 @@
 //! This facade re-exports the workspace crates: [`core`] (ids, polygon soups, half-edge
 //! meshes, topology diagnosis), [`io`] (OBJ, PLY, STL, OFF), [`geom`] (normals, Laplacians,
 //! curvatures, gradient and divergence, spectra, geodesics), [`shape`] (normalization,
-//! symmetry, alignment, deformation energies), [`render`] (pictures) and [`parametric`]
+//! symmetry, alignment, deformation energies), [`render`] (pictures), [`parametric`]
 //! (parametric curves and surfaces with exact differential geometry, patches, `.bpt`
-//! networks).
+//! networks) and [`subdivision`] (Loop, Catmull–Clark, bilinear and midpoint refinement
+//! with OpenSubdiv's creases, corners and boundary rules).
 //! `use egregium::prelude::*` brings the everyday types into scope.
 //!
 //! ```
@@ -82,6 +83,7 @@ pub use egregium_io as io;
 pub use egregium_parametric as parametric;
 pub use egregium_render as render;
 pub use egregium_shape as shape;
+pub use egregium_subdivision as subdivision;
 
 /// Any error of the workspace's crates, so that one `?` works across reading, geometry,
 /// shape analysis and pictures. Each variant is the crate's own error, unchanged (its
@@ -107,6 +109,10 @@ pub enum Error {
     /// A parametric curve, surface, patch or `.bpt` file (egregium-parametric).
     #[error(transparent)]
     Parametric(#[from] egregium_parametric::Error),
+    /// Subdivision: a bad tag, a face a scheme cannot refine, an output past the size cap
+    /// (egregium-subdivision).
+    #[error(transparent)]
+    Subdivision(#[from] egregium_subdivision::Error),
     /// The operating system, for files a program writes itself (CSV, reports).
     #[error(transparent)]
     Os(#[from] std::io::Error),

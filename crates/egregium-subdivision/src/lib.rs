@@ -1,0 +1,45 @@
+//! Subdivision surfaces (issue 15): Loop, Catmull–Clark, bilinear and midpoint refinement
+//! of a [`PolygonSoup`](egregium_core::PolygonSoup), with boundaries, infinitely sharp and
+//! semi-sharp creases (integer and fractional sharpness, uniform or Chaikin), sharp and
+//! semi-sharp corners, holes and the `interpolateboundary` modes as OpenSubdiv defines them,
+//! read from the OBJ `t` tags ([`Tags`]) and written back.
+//!
+//! ```
+//! use egregium_core::PolygonSoup;
+//! use egregium_subdivision::{Scheme, SubdivideOptions, subdivide};
+//!
+//! // A tetrahedron, two Loop levels: 4 + 6 vertices, then + 24 edges; 4 · 4² faces.
+//! let p = vec![[1.0, 1.0, 1.0], [1.0, -1.0, -1.0], [-1.0, 1.0, -1.0], [-1.0, -1.0, 1.0]];
+//! let tet = PolygonSoup::from_triangles(p, &[[0, 1, 2], [0, 2, 3], [0, 3, 1], [1, 3, 2]]);
+//! let opts = SubdivideOptions { levels: 2, ..Default::default() };
+//! let s = subdivide(&tet, Scheme::Loop, &opts)?;
+//! assert_eq!((s.soup.n_vertices(), s.soup.n_faces()), (34, 64));
+//! assert_eq!(s.report.n_boundary_edges, 0);
+//! // the first four vertices are the tetrahedron's, moved by the vertex rule
+//! assert!(s.soup.positions[0][0] < 1.0);
+//! # Ok::<(), egregium_subdivision::Error>(())
+//! ```
+//!
+//! The vertex and face order of every level, the rules and the treatment of non-manifold
+//! input are pinned in [`subdivide`](mod@subdivide); the tags in [`tags`]; the edge order
+//! below.
+//!
+//! # Edge order
+//! Faces in order, each face's corners in order; corner `c` starts the edge from its
+//! vertex to the next corner's (the last corner's to the first's). An edge is numbered
+//! when one of its sides is first met, and its endpoints are kept in that direction.
+//!
+//! Not built yet (issue 15): limit positions and normals, Stam evaluation, √3, modified
+//! butterfly, Doo–Sabin, face-varying data.
+
+pub mod error;
+pub mod subdivide;
+pub mod tags;
+mod topology;
+
+pub use error::Error;
+pub use subdivide::{
+    DEFAULT_MAX_FACES, LevelCounts, LoopWeights, Report, Scheme, SubdivideOptions, Subdivision,
+    subdivide, subdivide_with_tags,
+};
+pub use tags::{BoundaryInterpolation, Corner, Crease, CreaseMethod, SHARPNESS_INFINITE, Tags};

@@ -1,0 +1,81 @@
+//! Every OpenSubdiv regression shape of ../shared/data/subdivision/opensubdiv subdivides two
+//! levels under its own scheme (the file name's prefix) without error, with the counts the
+//! refinement predicts.
+
+use egregium_subdivision::{Scheme, SubdivideOptions, subdivide};
+
+#[test]
+fn every_opensubdiv_shape_subdivides_two_levels() {
+    let Some(shared) = egregium_testkit::shared_data() else {
+        return;
+    };
+    let dir = shared.join("subdivision").join("opensubdiv");
+    let mut paths: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "obj"))
+        .collect();
+    paths.sort();
+    assert_eq!(
+        paths.len(),
+        122,
+        "OpenSubdiv's shapes: 87 catmark, 31 loop, 4 bilinear"
+    );
+    let (mut nonmanifold, mut ignored) = (0, 0);
+    for path in &paths {
+        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+        let scheme = if name.starts_with("catmark_") {
+            Scheme::CatmullClark
+        } else if name.starts_with("loop_") {
+            Scheme::Loop
+        } else if name.starts_with("bilinear_") {
+            Scheme::Bilinear
+        } else {
+            panic!("{name}: no scheme");
+        };
+        let soup = crate::load(path);
+        let opts = SubdivideOptions {
+            levels: 2,
+            ..Default::default()
+        };
+        let s = subdivide(&soup, scheme, &opts).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let r = &s.report;
+        nonmanifold += usize::from(
+            r.n_nonmanifold_edges + r.n_nonmanifold_vertices + r.n_inconsistent_edges > 0,
+        );
+        ignored += usize::from(!r.ignored_tags.is_empty());
+        // the counts of each level follow from the one before
+        for w in s.levels.windows(2) {
+            let (a, b) = (w[0], w[1]);
+            assert_eq!(
+                b.n_vertices,
+                a.n_vertices
+                    + a.n_edges.unwrap()
+                    + if scheme == Scheme::Loop { 0 } else { a.n_faces },
+                "{name}"
+            );
+        }
+        assert!(
+            s.soup.positions.iter().flatten().all(|x| x.is_finite()),
+            "{name}"
+        );
+        assert!(s.soup.validate().is_ok(), "{name}");
+        if r.n_holes == 0 {
+            let f0 = soup.n_faces();
+            let want = if scheme == Scheme::Loop {
+                16 * f0
+            } else {
+                4 * soup.n_corners()
+            };
+            assert_eq!(s.soup.n_faces(), want, "{name}");
+        }
+    }
+    eprintln!(
+        "{} shapes: {nonmanifold} with non-manifold elements, {ignored} with tags not honoured",
+        paths.len()
+    );
+    assert!(
+        nonmanifold >= 8,
+        "the catmark_nonman_* and loop_nonman_* shapes"
+    );
+}
