@@ -144,6 +144,16 @@ pub enum Command {
     /// numbers of shared, open (boundary), collapsed and ambiguous (non-manifold) edges.
     /// With -o it prints one line unless --json is given.
     Patches(crate::parametric_cmds::PatchesArgs),
+    /// Subdivide a mesh: Loop, Catmull–Clark, bilinear or midpoint refinement with
+    /// OpenSubdiv's creases, corners, holes and boundary rules read from the OBJ `t` tags.
+    ///
+    /// Each level keeps the previous level's vertices first, in order, then one edge point
+    /// per edge (edges numbered by first appearance in face order), then (Catmull–Clark,
+    /// bilinear) one face point per face. Boundary and non-manifold edges are infinitely
+    /// sharp creases, vertices where faces meet only at a point are corners. The remaining
+    /// creases and corners are written back as tags into an OBJ OUT. A level count whose
+    /// output would pass --max-faces is an error before anything is computed.
+    Subdivide(crate::subdivide_cmd::SubdivideArgs),
 }
 
 /// Arguments of `egregium info`.

@@ -27,6 +27,7 @@ mod report;
 mod shape_cmds;
 mod spectrum_cmd;
 mod stats;
+mod subdivide_cmd;
 
 use std::io::{self, BufWriter, Write};
 use std::process::ExitCode;
@@ -73,6 +74,7 @@ fn run(cli: Cli, out: &mut dyn Write) -> anyhow::Result<()> {
         Some(Command::Curve(a)) => parametric_cmds::curve(&a, out),
         Some(Command::Surface(a)) => parametric_cmds::surface(&a, out),
         Some(Command::Patches(a)) => parametric_cmds::patches(&a, out),
+        Some(Command::Subdivide(a)) => subdivide_cmd::subdivide_cmd(&a, out),
         None => analyze::analyze(&AnalyzeArgs::default(), out),
     }
 }

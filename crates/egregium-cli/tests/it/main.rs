@@ -15,6 +15,7 @@ mod reading;
 mod render;
 mod shape;
 mod spectrum;
+mod subdivide;
 mod surface;
 
 use std::path::{Path, PathBuf};

@@ -1,0 +1,235 @@
+//! `egregium subdivide`: refine a mesh under a subdivision scheme and write it.
+
+use std::collections::BTreeMap;
+use std::io::{self, Write};
+use std::path::PathBuf;
+
+use anyhow::{Context, Result, bail};
+use clap::{Args, ValueEnum};
+use egregium::core::diagnosis::diagnose;
+use egregium::io::{Format, WriteOptions};
+use egregium_subdivision::{
+    DEFAULT_MAX_FACES, LoopWeights, Scheme, SubdivideOptions, Subdivision, subdivide,
+};
+use serde::Serialize;
+
+use crate::input::{Input, ReadArgs, non_finite};
+
+/// Arguments of `egregium subdivide`.
+#[derive(Debug, Args)]
+pub struct SubdivideArgs {
+    /// The mesh file (.obj, .ply, .stl, .off); OBJ `t crease`, `t corner`,
+    /// `t interpolateboundary`, `t creasemethod` and `t hole` tags are honoured.
+    pub file: PathBuf,
+    #[command(flatten)]
+    pub read: ReadArgs,
+    /// The scheme. `loop` and `midpoint` take triangles only; `catmull-clark` and
+    /// `bilinear` any polygons (one quad per corner). `sqrt3`, `butterfly` and `doo-sabin`
+    /// are not built yet.
+    #[arg(long, value_enum)]
+    pub scheme: SchemeArg,
+    /// Levels of refinement.
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    pub levels: u32,
+    /// Move the last level's vertices onto the limit surface (not built yet).
+    #[arg(long)]
+    pub limit: bool,
+    /// The Loop scheme's smooth vertex weight: `loop` (Loop's β, as OpenSubdiv) or `warren`
+    /// (3/(8n), as libigl).
+    #[arg(long, value_enum, default_value_t = WeightsArg::Loop)]
+    pub loop_weights: WeightsArg,
+    /// Most faces the last level may have.
+    #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_FACES)]
+    pub max_faces: usize,
+    /// The mesh file to write (format by extension; crease and corner tags only in OBJ).
+    #[arg(short, long, value_name = "OUT")]
+    pub output: PathBuf,
+    /// Print the counts as pretty JSON: `scheme`, `levels`, `n_vertices`, `n_faces`,
+    /// `polygon_sides_histogram`, `n_creases`, `n_corners`, `n_nonmanifold_edges`,
+    /// `n_nonmanifold_vertices` (of the input) and `output` (`n_vertices`, `n_faces`).
+    #[arg(long)]
+    pub json: bool,
+    /// Keep NaN and infinite coordinates (with a warning) instead of failing on them.
+    #[arg(long)]
+    pub keep_non_finite: bool,
+}
+
+/// A scheme named on the command line.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum SchemeArg {
+    /// Loop (triangles).
+    Loop,
+    /// Catmull–Clark (any polygons).
+    CatmullClark,
+    /// Bilinear (any polygons, linear).
+    Bilinear,
+    /// Midpoint (triangles, linear).
+    Midpoint,
+    /// Kobbelt's √3 (not built yet).
+    Sqrt3,
+    /// Modified butterfly (not built yet).
+    Butterfly,
+    /// Doo–Sabin (not built yet).
+    DooSabin,
+}
+
+/// A Loop weight named on the command line.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum WeightsArg {
+    /// Loop's β.
+    Loop,
+    /// Warren's 3/(8n).
+    Warren,
+}
+
+/// What `--json` prints: the input's counts, then the output's.
+#[derive(Serialize)]
+struct SubdivideReport {
+    scheme: &'static str,
+    levels: u32,
+    n_vertices: usize,
+    n_faces: usize,
+    polygon_sides_histogram: BTreeMap<usize, usize>,
+    n_creases: usize,
+    n_corners: usize,
+    n_nonmanifold_edges: usize,
+    n_nonmanifold_vertices: usize,
+    output: OutputCounts,
+}
+
+#[derive(Serialize)]
+struct OutputCounts {
+    n_vertices: usize,
+    n_faces: usize,
+}
+
+/// `egregium subdivide`.
+pub fn subdivide_cmd(args: &SubdivideArgs, out: &mut dyn Write) -> Result<()> {
+    let scheme = match args.scheme {
+        SchemeArg::Loop => Scheme::Loop,
+        SchemeArg::CatmullClark => Scheme::CatmullClark,
+        SchemeArg::Bilinear => Scheme::Bilinear,
+        SchemeArg::Midpoint => Scheme::Midpoint,
+        SchemeArg::Sqrt3 | SchemeArg::Butterfly | SchemeArg::DooSabin => bail!(
+            "the {} scheme is not built yet (issue 15); built: loop, catmull-clark, bilinear, midpoint",
+            args.scheme
+                .to_possible_value()
+                .map_or_else(String::new, |v| v.get_name().to_owned())
+        ),
+    };
+    if args.limit {
+        bail!(
+            "--limit (limit positions from the eigenanalysis masks) is not built yet (issue 15); leave it out for the control points of the last level"
+        );
+    }
+    // the output format first: a bad extension fails before any work
+    let format = Format::from_path(&args.output)?;
+    let input = Input::read(&args.file, &args.read, non_finite(args.keep_non_finite))?;
+    let soup = &input.loaded.soup;
+    let opts = SubdivideOptions {
+        levels: args.levels,
+        loop_weights: match args.loop_weights {
+            WeightsArg::Loop => LoopWeights::Loop,
+            WeightsArg::Warren => LoopWeights::Warren,
+        },
+        max_faces: args.max_faces,
+    };
+    let s = subdivide(soup, scheme, &opts).with_context(|| input.name.clone())?;
+    warn_report(&input.name, &s, soup);
+    let mut err = io::stderr().lock();
+    for what in egregium::io::dropped_by(format, &s.soup) {
+        let _ = writeln!(err, "egregium: warning: {}: {what}", args.output.display());
+    }
+    drop(err);
+    egregium::io::write(&args.output, &s.soup, &WriteOptions::default())?;
+    if args.json {
+        let d = diagnose(soup);
+        let report = SubdivideReport {
+            scheme: scheme.name(),
+            levels: args.levels,
+            n_vertices: soup.n_vertices(),
+            n_faces: soup.n_faces(),
+            polygon_sides_histogram: sides(soup),
+            n_creases: s.report.n_creases,
+            n_corners: s.report.n_corners,
+            n_nonmanifold_edges: d.n_nonmanifold_edges,
+            n_nonmanifold_vertices: d.n_nonmanifold_vertices,
+            output: OutputCounts {
+                n_vertices: s.soup.n_vertices(),
+                n_faces: s.soup.n_faces(),
+            },
+        };
+        writeln!(out, "{}", serde_json::to_string_pretty(&report)?)?;
+    } else {
+        writeln!(
+            out,
+            "{} -> {}: {}, {} level(s): {} -> {} vertices, {} -> {} faces",
+            input.name,
+            args.output.display(),
+            scheme.name(),
+            args.levels,
+            soup.n_vertices(),
+            s.soup.n_vertices(),
+            soup.n_faces(),
+            s.soup.n_faces()
+        )?;
+    }
+    Ok(())
+}
+
+/// Faces by number of corners.
+fn sides(soup: &egregium::core::PolygonSoup) -> BTreeMap<usize, usize> {
+    let mut h = BTreeMap::new();
+    for w in soup.offsets.windows(2) {
+        *h.entry((w[1] - w[0]) as usize).or_insert(0) += 1;
+    }
+    h
+}
+
+/// Says on stderr what the input held that the schemes treat specially or ignore.
+fn warn_report(name: &str, s: &Subdivision, soup: &egregium::core::PolygonSoup) {
+    let r = &s.report;
+    let mut notes = Vec::new();
+    let mut note = |n: usize, what: &str| {
+        if n > 0 {
+            notes.push(format!("{n} {what}"));
+        }
+    };
+    note(
+        r.n_nonmanifold_edges,
+        "edge(s) of more than two faces (made infinitely sharp creases)",
+    );
+    note(
+        r.n_inconsistent_edges,
+        "edge(s) between faces wound against each other (made infinitely sharp creases)",
+    );
+    note(
+        r.n_nonmanifold_vertices,
+        "vertex(es) where faces meet only at the vertex (made infinitely sharp corners)",
+    );
+    note(
+        r.n_unmatched_creases,
+        "crease tag(s) naming two vertices that share no edge (not honoured)",
+    );
+    let mut err = io::stderr().lock();
+    for n in notes {
+        let _ = writeln!(err, "egregium: warning: {name}: {n}");
+    }
+    for (tag, n) in &r.ignored_tags {
+        let _ = writeln!(
+            err,
+            "egregium: warning: {name}: {n} `t {tag}` tag(s) not honoured"
+        );
+    }
+    let a = &soup.attributes;
+    if a.corner_texcoords.is_some()
+        || a.corner_normals.is_some()
+        || a.vertex_colors.is_some()
+        || a.vertex_normals.is_some()
+    {
+        let _ = writeln!(
+            err,
+            "egregium: warning: {name}: normals, colours and texture coordinates are not carried through subdivision (face-varying data is not built yet)"
+        );
+    }
+}

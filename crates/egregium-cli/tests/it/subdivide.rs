@@ -1,0 +1,171 @@
+//! `egregium subdivide`: the JSON keys, the counts and the tags written back, the vertex
+//! order, the errors of schemes not built, of --limit, of the size cap and of bad faces.
+
+use crate::{CUBE_OBJ, TempDir, egregium, error_line};
+
+/// The cube with its four top edges infinitely sharp, a semi-sharp bottom edge and a corner.
+fn creased_cube() -> String {
+    format!("{CUBE_OBJ}t crease 5/1/0 4 5 6 7 4 10\nt crease 2/1/0 0 1 2.5\nt corner 1/1/0 3 1.5\n")
+}
+
+#[test]
+fn json_has_the_issues_keys_and_counts() {
+    let t = TempDir::new("subdivide-json");
+    std::fs::write(t.dir().join("cube.obj"), creased_cube()).unwrap();
+    let r = egregium(
+        t.dir(),
+        [
+            "subdivide",
+            "cube.obj",
+            "--scheme",
+            "catmull-clark",
+            "--levels",
+            "2",
+            "-o",
+            "out.obj",
+            "--json",
+        ],
+    )
+    .success();
+    let j = r.json();
+    // the top-level keys, in the order printed
+    let keys: Vec<&str> = r
+        .stdout
+        .lines()
+        .filter(|l| l.starts_with("  \""))
+        .map(|l| l.trim().split('"').nth(1).unwrap())
+        .collect();
+    assert_eq!(
+        keys,
+        [
+            "scheme",
+            "levels",
+            "n_vertices",
+            "n_faces",
+            "polygon_sides_histogram",
+            "n_creases",
+            "n_corners",
+            "n_nonmanifold_edges",
+            "n_nonmanifold_vertices",
+            "output"
+        ]
+    );
+    assert_eq!(j["scheme"], "catmull-clark");
+    assert_eq!(j["n_creases"], 5);
+    assert_eq!(j["n_corners"], 1);
+    assert_eq!(j["polygon_sides_histogram"]["4"], 6);
+    // V: 8 → 8 + 12 + 6 = 26 → 26 + 48 + 24 = 98; F: 6 → 24 → 96
+    assert_eq!(j["output"]["n_vertices"], 98);
+    assert_eq!(j["output"]["n_faces"], 96);
+    // the tags go on at the new level: 4 infinite edges → 16 halves of halves, the 2.5 edge
+    // → 4 of sharpness 0.5, the corner (1.5 → 0.5 → gone)
+    let text = std::fs::read_to_string(t.dir().join("out.obj")).unwrap();
+    let tags: Vec<&str> = text.lines().filter(|l| l.starts_with("t ")).collect();
+    assert_eq!(
+        tags.iter().filter(|l| l.ends_with(" 10")).count(),
+        16,
+        "{tags:?}"
+    );
+    assert_eq!(
+        tags.iter().filter(|l| l.ends_with(" 0.5")).count(),
+        4,
+        "{tags:?}"
+    );
+    assert!(!tags.iter().any(|l| l.starts_with("t corner")), "{tags:?}");
+    // and the file reads back with 98 vertices, the cube's 8 first and unmoved on the sharp top
+    let info = egregium(t.dir(), ["info", "out.obj", "--json"])
+        .success()
+        .json();
+    assert_eq!(info["n_vertices"], 98);
+    assert_eq!(info["is_watertight"], true);
+}
+
+#[test]
+fn human_line_and_vertex_order() {
+    let t = TempDir::new("subdivide-text");
+    std::fs::write(t.dir().join("cube.obj"), CUBE_OBJ).unwrap();
+    let r = egregium(
+        t.dir(),
+        [
+            "subdivide",
+            "cube.obj",
+            "--scheme",
+            "bilinear",
+            "-o",
+            "out.obj",
+        ],
+    )
+    .success();
+    assert_eq!(
+        r.stdout.trim(),
+        "cube.obj -> out.obj: bilinear, 1 level(s): 8 -> 26 vertices, 6 -> 24 faces"
+    );
+    let text = std::fs::read_to_string(t.dir().join("out.obj")).unwrap();
+    let v: Vec<&str> = text.lines().filter(|l| l.starts_with("v ")).collect();
+    // the cube's vertices first, then the edge point of its first edge (1-4 in the file:
+    // (0,0,0)–(0,1,0)), the face points last (the first face's centre)
+    assert_eq!(v[0], "v 0 0 0");
+    assert_eq!(v[8], "v 0 0.5 0");
+    assert_eq!(v[20], "v 0.5 0.5 0");
+}
+
+#[test]
+fn errors_are_one_clear_line() {
+    let t = TempDir::new("subdivide-errors");
+    std::fs::write(t.dir().join("cube.obj"), CUBE_OBJ).unwrap();
+    for (args, want) in [
+        (
+            vec!["--scheme", "sqrt3"],
+            "egregium: the sqrt3 scheme is not built yet (issue 15); built: loop, catmull-clark, bilinear, midpoint",
+        ),
+        (
+            vec!["--scheme", "loop"],
+            "egregium: cube.obj: face 0 has 4 corners; the loop scheme subdivides triangles only",
+        ),
+        (
+            vec!["--scheme", "catmull-clark", "--levels", "12"],
+            "egregium: cube.obj: 12 level(s) of catmull-clark subdivision: level 12 would already make 100663296 faces and 100663298 vertices, more than the cap of 67108864 faces (SubdivideOptions::max_faces)",
+        ),
+    ] {
+        let mut a = vec!["subdivide", "cube.obj", "-o", "out.obj"];
+        a.extend(args);
+        assert_eq!(error_line(egregium(t.dir(), &a)), want);
+        assert!(!t.dir().join("out.obj").exists());
+    }
+    let limit = error_line(egregium(
+        t.dir(),
+        [
+            "subdivide",
+            "cube.obj",
+            "--scheme",
+            "catmull-clark",
+            "--limit",
+            "-o",
+            "out.obj",
+        ],
+    ));
+    assert!(
+        limit.contains("--limit") && limit.contains("not built yet"),
+        "{limit}"
+    );
+    std::fs::write(
+        t.dir().join("bad.obj"),
+        format!("{CUBE_OBJ}t crease 2/1/0 0 99 1\n"),
+    )
+    .unwrap();
+    let bad = error_line(egregium(
+        t.dir(),
+        [
+            "subdivide",
+            "bad.obj",
+            "--scheme",
+            "bilinear",
+            "-o",
+            "out.obj",
+        ],
+    ));
+    assert_eq!(
+        bad,
+        "egregium: bad.obj: subdivision tag 0 (`crease`): vertex 99 is out of range (the mesh has 8)"
+    );
+}
