@@ -32,6 +32,8 @@ mod finite;
 pub mod obj;
 pub mod off;
 mod pages;
+/// Large one-shot arrays backed by transparent huge pages (the readers' own advice).
+pub use pages::with_huge_capacity;
 pub mod ply;
 pub mod stl;
 mod text;

@@ -1,7 +1,9 @@
 //! Huge pages for the readers' large arrays, which are written once, front to back: the file
 //! buffer of [`read`](crate::read) and the PLY and OBJ readers' position, offset and index
-//! arrays. Crate-private: the advice pays in these arrays in a one-shot `egregium` process
-//! (BENCHMARKS.md, "Huge-page advice: where it pays"), and nowhere else was it shown to.
+//! arrays. The advice pays in these arrays in a one-shot `egregium` process (BENCHMARKS.md,
+//! "Huge-page advice: where it pays") and in egregium-subdivision's level arrays (written
+//! once, tens of MB each; BENCHMARKS.md, "Subdivision"), which reach it through the one
+//! public entry, [`with_huge_capacity`]; the rest stays crate-private.
 //!
 //! A reader writes each of these arrays once into fresh memory, which Linux hands out one
 //! 4 KiB page per fault; on this project's VM a fault costs 1.4–5 µs, and the file buffer
@@ -59,10 +61,12 @@ pub(crate) fn advise_huge_pages<T>(v: &mut Vec<T>) {
     let _ = v;
 }
 
-/// An empty vector with room for `n` elements, that room advised with [`advise_huge_pages`]
-/// (for arrays filled by pushes, whose length is known or estimated up front; an estimate
-/// that may fall short wants [`push_huge`]). Its capacity is `n`, as `Vec::with_capacity`.
-pub(crate) fn with_huge_capacity<T>(n: usize) -> Vec<T> {
+/// An empty vector with room for `n` elements, that room advised for transparent huge pages
+/// on Linux (`madvise(MADV_HUGEPAGE)` on its 2 MiB-aligned part, before any page is
+/// touched; a hint that changes no value, nothing elsewhere), for large arrays filled once
+/// whose length is known or estimated up front (within this crate an estimate that may
+/// fall short grows through `push_huge`). Its capacity is `n`, as `Vec::with_capacity`.
+pub fn with_huge_capacity<T>(n: usize) -> Vec<T> {
     let mut v = Vec::with_capacity(n);
     advise_huge_pages(&mut v);
     v

@@ -48,7 +48,7 @@ use egregium_core::PolygonSoup;
 
 use crate::error::Error;
 use crate::tags::{BoundaryInterpolation, Corner, Crease, CreaseMethod, Tags};
-use crate::topology::{EdgeTable, Faces};
+use crate::topology::{EdgeTable, Faces, filled, find};
 
 /// The refinement schemes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -212,9 +212,10 @@ pub fn subdivide_with_tags(
         indices: Cow::Borrowed(&soup.indices),
         offsets: Cow::Borrowed(&soup.offsets),
     };
-    let table = EdgeTable::new(&faces, n);
+    // the edge lookup is needed only to place the creases on the edges
+    let (table, fans) = EdgeTable::build(&faces, n, true, !tags.creases.is_empty());
     predict(&table, &faces, n, scheme, opts)?;
-    let (report, forced) = examine(&faces, &table, n, tags);
+    let (report, forced) = examine(&faces, &table, n, tags, fans.unwrap_or_default());
     let mut holes = Vec::new();
     if !tags.holes.is_empty() || tags.boundary == BoundaryInterpolation::None {
         holes = vec![false; faces.n_faces()];
@@ -453,15 +454,21 @@ fn dedup_corners(corners: &[Corner], n: usize) -> Vec<Corner> {
 }
 
 /// The input's topology: counts for the report, and the vertices made corners.
-fn examine(faces: &Faces<'_>, t: &EdgeTable, n: usize, tags: &Tags) -> (Report, Vec<u32>) {
+fn examine(
+    faces: &Faces<'_>,
+    t: &EdgeTable,
+    n: usize,
+    tags: &Tags,
+    mut parent: Vec<u64>,
+) -> (Report, Vec<u32>) {
     let mut r = Report::default();
     let mut deg = vec![0u32; n];
     for (e, &[a, b]) in t.verts.iter().enumerate() {
         deg[a as usize] += 1;
         deg[b as usize] += 1;
-        match t.n_sides[e] {
+        match t.n_sides(e) {
             1 => r.n_boundary_edges += 1,
-            2 if t.inconsistent[e] => r.n_inconsistent_edges += 1,
+            2 if t.inconsistent(e) => r.n_inconsistent_edges += 1,
             2 => {}
             _ => r.n_nonmanifold_edges += 1,
         }
@@ -475,33 +482,13 @@ fn examine(faces: &Faces<'_>, t: &EdgeTable, n: usize, tags: &Tags) -> (Report, 
     r.n_faces_repeated_index = (0..faces.n_faces())
         .filter(|&f| has_repeat(faces.face(f)))
         .count();
-    // fans: union the corners at each vertex across every edge they share
+    // fans: the corners' trees (joined across the edges they share) at each vertex
     let nc = faces.indices.len();
-    let mut parent: Vec<u32> = (0..nc as u32).collect();
     const NONE: u32 = u32::MAX;
-    let mut first = vec![[NONE; 2]; t.n_edges()];
-    for w in faces.offsets.windows(2) {
-        let (s, end) = (w[0] as usize, w[1] as usize);
-        for c in s..end {
-            let cn = if c + 1 == end { s } else { c + 1 };
-            let e = t.edge_of_corner[c] as usize;
-            let [c0, c0n] = first[e];
-            if c0 == NONE {
-                first[e] = [c as u32, cn as u32];
-            } else if faces.indices[c] == faces.indices[c0 as usize] {
-                unite(&mut parent, c as u32, c0);
-                unite(&mut parent, cn as u32, c0n);
-            } else {
-                unite(&mut parent, c as u32, c0n);
-                unite(&mut parent, cn as u32, c0);
-            }
-        }
-    }
-    drop(first);
     let mut root_at = vec![NONE; n];
     let mut bowtie = vec![false; n];
     for c in 0..nc {
-        let root = find(&mut parent, c as u32);
+        let root = find(&mut parent, c as u64) as u32;
         let v = faces.indices[c] as usize;
         if root_at[v] == NONE {
             root_at[v] = root;
@@ -514,7 +501,7 @@ fn examine(faces: &Faces<'_>, t: &EdgeTable, n: usize, tags: &Tags) -> (Report, 
         // a vertex of one face with two boundary edges at it
         let mut n_boundary = vec![0u8; n];
         for (e, &[a, b]) in t.verts.iter().enumerate() {
-            if t.n_sides[e] == 1 {
+            if t.n_sides(e) == 1 {
                 n_boundary[a as usize] = n_boundary[a as usize].saturating_add(1);
                 n_boundary[b as usize] = n_boundary[b as usize].saturating_add(1);
             }
@@ -539,27 +526,11 @@ fn has_repeat(p: &[u32]) -> bool {
     }
 }
 
-fn find(parent: &mut [u32], mut x: u32) -> u32 {
-    while parent[x as usize] != x {
-        let p = parent[parent[x as usize] as usize];
-        parent[x as usize] = p;
-        x = p;
-    }
-    x
-}
-
-fn unite(parent: &mut [u32], a: u32, b: u32) {
-    let (ra, rb) = (find(parent, a), find(parent, b));
-    if ra != rb {
-        parent[ra.max(rb) as usize] = ra.min(rb);
-    }
-}
-
 /// `interpolateboundary 0`: the faces with a vertex on a boundary edge are holes.
 fn boundary_faces_are_holes(faces: &Faces<'_>, t: &EdgeTable, n: usize, holes: &mut [bool]) {
     let mut on_boundary = vec![false; n];
     for (e, &[a, b]) in t.verts.iter().enumerate() {
-        if t.n_sides[e] == 1 {
+        if t.n_sides(e) == 1 {
             on_boundary[a as usize] = true;
             on_boundary[b as usize] = true;
         }
@@ -633,20 +604,12 @@ fn vertex_rule(s_v: f64, n_sharp: u32) -> VertexRule {
     }
 }
 
-/// Per-vertex sums the vertex rules read.
-#[derive(Clone, Copy, Default)]
-struct Acc {
-    /// Σ of the other endpoints of the incident edges.
-    nbr: [f64; 3],
-    /// Σ of the other endpoints of the incident sharp edges.
-    sharp: [f64; 3],
-    deg: u32,
-    n_sharp: u32,
-}
-
 /// Per-vertex sums of the semi-sharp transition (only when a finite sharpness is present).
 #[derive(Clone, Copy, Default)]
 struct Semi {
+    /// Σ of the other endpoints of all incident edges (the smooth rule a vertex may blend
+    /// into).
+    nbr: [f64; 3],
     /// Σ of the other endpoints of the edges still sharp after this level.
     child_sharp: [f64; 3],
     n_child_sharp: u32,
@@ -724,7 +687,7 @@ fn refine(level: &Level<'_>, t: &EdgeTable, rules: &Rules) -> (Level<'static>, u
     let (nv, ne, nf) = (p.len(), t.n_edges(), faces.n_faces());
     let quads = !rules.scheme.triangles_only();
     let n_out = nv + ne + if quads { nf } else { 0 };
-    let mut out = vec![[0.0f64; 3]; n_out];
+    let mut out = filled(n_out, [0.0f64; 3]);
 
     // sharpness of this level's edges: tagged, and infinite where the topology says so
     let (tagged, n_matched) = tag_sharpness(&level.creases, t);
@@ -752,11 +715,19 @@ fn refine(level: &Level<'_>, t: &EdgeTable, rules: &Rules) -> (Level<'static>, u
         || level.corners.iter().any(|c| c.sharpness.is_finite());
 
     let smooth = rules.scheme.smooth();
-    let mut acc = if smooth {
-        vec![Acc::default(); nv]
-    } else {
-        Vec::new()
-    };
+    // per vertex: incident edges, incident sharp edges; the sum its rule reads is gathered
+    // in its own output slot: all neighbours, or only the sharp ones where there are two or
+    // more (the crease and corner rules read no other)
+    let mut counts = filled(if smooth { nv } else { 0 }, [0u32; 2]);
+    if smooth {
+        for e in 0..ne {
+            if sharpness(e) > 0.0 {
+                for v in t.verts[e] {
+                    counts[v as usize][1] += 1;
+                }
+            }
+        }
+    }
     // Σ and count of the face points around each vertex (Catmull–Clark)
     let mut fsum = if rules.scheme == Scheme::CatmullClark {
         vec![([0.0f64; 3], 0u32); nv]
@@ -839,12 +810,13 @@ fn refine(level: &Level<'_>, t: &EdgeTable, rules: &Rules) -> (Level<'static>, u
         }
         if smooth {
             for (v, other) in [(a, pb), (b, pa)] {
-                let x = &mut acc[v as usize];
-                add(&mut x.nbr, other);
-                x.deg += 1;
-                if s > 0.0 {
-                    add(&mut x.sharp, other);
-                    x.n_sharp += 1;
+                let c = &mut counts[v as usize];
+                c[0] += 1;
+                if s > 0.0 || c[1] < 2 {
+                    add(&mut out[v as usize], other);
+                }
+                if let Some(m) = semi.get_mut(v as usize) {
+                    add(&mut m.nbr, other);
                 }
             }
         }
@@ -889,19 +861,19 @@ fn refine(level: &Level<'_>, t: &EdgeTable, rules: &Rules) -> (Level<'static>, u
     // vertex loop
     if smooth {
         for v in 0..nv {
-            let x = &acc[v];
+            let [deg, n_sharp] = counts[v];
             let pv = p[v];
             let s_v = vsharp.get(v).copied().unwrap_or(0.0);
-            let eval = |rule: VertexRule, sharp_sum: [f64; 3]| -> [f64; 3] {
+            let eval = |rule: VertexRule, sum: [f64; 3]| -> [f64; 3] {
                 match rule {
                     VertexRule::Corner => pv,
-                    VertexRule::Crease => lin2(0.75, pv, 0.125, sharp_sum),
-                    VertexRule::Smooth if x.deg == 0 => pv,
-                    VertexRule::Smooth => smooth_vertex(rules, pv, x, fsum.get(v)),
+                    VertexRule::Crease => lin2(0.75, pv, 0.125, sum),
+                    VertexRule::Smooth if deg == 0 => pv,
+                    VertexRule::Smooth => smooth_vertex(rules, pv, deg, sum, fsum.get(v)),
                 }
             };
-            let parent = vertex_rule(s_v, x.n_sharp);
-            let pos = eval(parent, x.sharp);
+            let parent = vertex_rule(s_v, n_sharp);
+            let pos = eval(parent, out[v]);
             out[v] = match semi.get(v) {
                 Some(m) if parent != VertexRule::Smooth => {
                     let cs_v = decrement(s_v);
@@ -919,7 +891,12 @@ fn refine(level: &Level<'_>, t: &EdgeTable, rules: &Rules) -> (Level<'static>, u
                         } else {
                             (sum / f64::from(n)).clamp(0.0, 1.0)
                         };
-                        lin2(w, pos, 1.0 - w, eval(child, m.child_sharp))
+                        let sum = if child == VertexRule::Smooth {
+                            m.nbr
+                        } else {
+                            m.child_sharp
+                        };
+                        lin2(w, pos, 1.0 - w, eval(child, sum))
                     }
                 }
                 _ => pos,
@@ -930,13 +907,13 @@ fn refine(level: &Level<'_>, t: &EdgeTable, rules: &Rules) -> (Level<'static>, u
     }
 
     // faces of the next level
-    let mut indices: Vec<u32> = Vec::with_capacity(if quads {
+    let mut indices: Vec<u32> = egregium_io::with_huge_capacity(if quads {
         4 * faces.indices.len()
     } else {
         12 * nf
     });
     let mut offsets: Vec<u32> =
-        Vec::with_capacity(if quads { faces.indices.len() } else { 4 * nf } + 1);
+        egregium_io::with_huge_capacity(if quads { faces.indices.len() } else { 4 * nf } + 1);
     offsets.push(0);
     let eoc = &t.edge_of_corner;
     if quads {
@@ -1005,8 +982,14 @@ fn refine(level: &Level<'_>, t: &EdgeTable, rules: &Rules) -> (Level<'static>, u
 }
 
 #[inline]
-fn smooth_vertex(rules: &Rules, pv: [f64; 3], x: &Acc, fsum: Option<&([f64; 3], u32)>) -> [f64; 3] {
-    let n = f64::from(x.deg);
+fn smooth_vertex(
+    rules: &Rules,
+    pv: [f64; 3],
+    deg: u32,
+    nbr: [f64; 3],
+    fsum: Option<&([f64; 3], u32)>,
+) -> [f64; 3] {
+    let n = f64::from(deg);
     match rules.scheme {
         Scheme::CatmullClark => {
             // ((n − 2) v + ē + f̄) / n, ē and f̄ the means of the neighbours and face points
@@ -1016,14 +999,14 @@ fn smooth_vertex(rules: &Rules, pv: [f64; 3], x: &Acc, fsum: Option<&([f64; 3], 
             let vw = (n - 2.0) / n;
             let ew = 1.0 / (n * n);
             [
-                vw * pv[0] + ew * x.nbr[0] + fw * fs[0],
-                vw * pv[1] + ew * x.nbr[1] + fw * fs[1],
-                vw * pv[2] + ew * x.nbr[2] + fw * fs[2],
+                vw * pv[0] + ew * nbr[0] + fw * fs[0],
+                vw * pv[1] + ew * nbr[1] + fw * fs[1],
+                vw * pv[2] + ew * nbr[2] + fw * fs[2],
             ]
         }
         _ => {
-            let beta = loop_beta(x.deg, rules.weights);
-            lin2(1.0 - n * beta, pv, beta, x.nbr)
+            let beta = loop_beta(deg, rules.weights);
+            lin2(1.0 - n * beta, pv, beta, nbr)
         }
     }
 }

@@ -13,6 +13,11 @@
 
 use std::borrow::Cow;
 
+/// Face sides of an edge are counted up to this (any count above 2 means the same).
+const MAX_SIDES: u8 = 0x7f;
+/// The flag of an edge between faces wound against each other.
+const INCONSISTENT: u8 = 0x80;
+
 /// A polygon list as flat arrays (the soup's `indices` and `offsets`), borrowed from the
 /// input at level 0.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -38,11 +43,10 @@ pub(crate) struct EdgeTable {
     pub edge_of_corner: Vec<u32>,
     /// Per edge: its endpoints, in the direction of its first half-edge.
     pub verts: Vec<[u32; 2]>,
-    /// Per edge: how many half-edges (face sides) it has; 1 on the boundary.
-    pub n_sides: Vec<u32>,
-    /// Per edge: whether two of its half-edges run the same way (faces wound against each
-    /// other across it).
-    pub inconsistent: Vec<bool>,
+    /// Per edge: how many half-edges (face sides) it has (1 on the boundary; counted up to
+    /// [`MAX_SIDES`]) in the low bits, and [`INCONSISTENT`]: two of its half-edges run the
+    /// same way (faces wound against each other across it).
+    sides: Vec<u8>,
     /// Per vertex: where its bucket starts in `bucket` (`n_vertices + 1` entries).
     bucket_start: Vec<u32>,
     /// Half-edges by smaller vertex, each `other << 32 | corner`, sorted within a bucket.
@@ -52,24 +56,38 @@ pub(crate) struct EdgeTable {
 impl EdgeTable {
     /// Builds the table of `faces` over `n_vertices` vertices (every index in range).
     pub fn new(faces: &Faces, n_vertices: usize) -> Self {
+        Self::build(faces, n_vertices, false, true).0
+    }
+
+    /// Builds the table and, with `fans`, a union–find forest over the corners in which
+    /// two corners at one vertex are joined when their faces share an edge at it: the trees
+    /// at a vertex are its fans (a bowtie vertex has more than one). Found while the edges
+    /// are numbered, so it costs no pass of its own. Without `lookup` the forest reuses the
+    /// memory [`find`](Self::find) needs, which then finds nothing.
+    pub fn build(
+        faces: &Faces,
+        n_vertices: usize,
+        fans: bool,
+        lookup: bool,
+    ) -> (Self, Option<Vec<u64>>) {
         let n_corners = faces.indices.len();
         // 1. count half-edges per smaller vertex
         let mut bucket_start = vec![0u32; n_vertices + 1];
-        for_each_half_edge(faces, |_, a, b| bucket_start[a.min(b) as usize + 1] += 1);
+        for_each_half_edge(faces, |_, _, a, b| bucket_start[a.min(b) as usize + 1] += 1);
         for v in 0..n_vertices {
             bucket_start[v + 1] += bucket_start[v];
         }
         // 2. fill the buckets in corner order
         let mut fill: Vec<u32> = bucket_start[..n_vertices].to_vec();
-        let mut bucket = vec![0u64; n_corners];
-        for_each_half_edge(faces, |c, a, b| {
+        let mut bucket = filled(n_corners, 0u64);
+        for_each_half_edge(faces, |c, _, a, b| {
             let slot = &mut fill[a.min(b) as usize];
             bucket[*slot as usize] = (u64::from(a.max(b)) << 32) | c as u64;
             *slot += 1;
         });
         drop(fill);
         // 3. within a bucket, equal neighbours are one edge; its first corner represents it
-        let mut rep = vec![0u32; n_corners];
+        let mut rep = filled(n_corners, 0u32);
         for v in 0..n_vertices {
             let s = &mut bucket[bucket_start[v] as usize..bucket_start[v + 1] as usize];
             if s.len() > 1 {
@@ -88,35 +106,67 @@ impl EdgeTable {
             }
         }
         // 4. number the edges by first appearance, in place: rep[c] < c is already numbered
-        let mut verts = Vec::with_capacity(n_corners / 2 + 1);
-        let mut n_sides = Vec::with_capacity(n_corners / 2 + 1);
-        let mut inconsistent = Vec::with_capacity(n_corners / 2 + 1);
-        for_each_half_edge(faces, |c, a, b| {
+        let mut verts = egregium_io::with_huge_capacity(n_corners / 2 + 1);
+        let mut sides: Vec<u8> = egregium_io::with_huge_capacity(n_corners / 2 + 1);
+        // per edge, the corner after its first half-edge's (fans only)
+        let mut first_next: Vec<u32> = Vec::new();
+        let mut parent: Vec<u64> = Vec::new();
+        if fans {
+            first_next = egregium_io::with_huge_capacity(n_corners / 2 + 1);
+            if lookup {
+                parent = egregium_io::with_huge_capacity(n_corners);
+                parent.extend(0..n_corners as u64);
+            } else {
+                // the buckets are read no more: their memory, already in place, holds it
+                parent = std::mem::take(&mut bucket);
+                for (i, x) in parent.iter_mut().enumerate() {
+                    *x = i as u64;
+                }
+            }
+        }
+        for_each_half_edge(faces, |c, cn, a, b| {
             let r = rep[c] as usize;
             if r == c {
                 let e = verts.len() as u32;
                 rep[c] = e;
                 verts.push([a, b]);
-                n_sides.push(1);
-                inconsistent.push(false);
+                sides.push(1);
+                if fans {
+                    first_next.push(cn as u32);
+                }
             } else {
                 let e = rep[r];
                 rep[c] = e;
                 let e = e as usize;
-                n_sides[e] += 1;
-                if verts[e][0] == a && verts[e][0] != verts[e][1] {
-                    inconsistent[e] = true;
+                let x = &mut sides[e];
+                if *x & MAX_SIDES < MAX_SIDES {
+                    *x += 1;
+                }
+                let same_way = verts[e][0] == a;
+                if same_way && verts[e][0] != verts[e][1] {
+                    *x |= INCONSISTENT;
+                }
+                if fans {
+                    let (r, rn) = (r as u64, u64::from(first_next[e]));
+                    let (c, cn) = (c as u64, cn as u64);
+                    if same_way {
+                        unite(&mut parent, c, r);
+                        unite(&mut parent, cn, rn);
+                    } else {
+                        unite(&mut parent, c, rn);
+                        unite(&mut parent, cn, r);
+                    }
                 }
             }
         });
-        Self {
+        let table = Self {
             edge_of_corner: rep,
             verts,
-            n_sides,
-            inconsistent,
+            sides,
             bucket_start,
             bucket,
-        }
+        };
+        (table, fans.then_some(parent))
     }
 
     /// Number of edges.
@@ -127,6 +177,9 @@ impl EdgeTable {
     /// The edge between `a` and `b`, if there is one (both in range).
     pub fn find(&self, a: u32, b: u32) -> Option<u32> {
         let (lo, hi) = (a.min(b) as usize, u64::from(a.max(b)));
+        if self.bucket.is_empty() {
+            return None;
+        }
         let s = &self.bucket[self.bucket_start[lo] as usize..self.bucket_start[lo + 1] as usize];
         let i = s.partition_point(|&x| x >> 32 < hi);
         (i < s.len() && s[i] >> 32 == hi).then(|| self.edge_of_corner[s[i] as u32 as usize])
@@ -136,20 +189,63 @@ impl EdgeTable {
     /// faces, or between faces wound against each other.
     #[inline]
     pub fn is_topologically_sharp(&self, e: usize) -> bool {
-        self.n_sides[e] != 2 || self.inconsistent[e]
+        self.sides[e] != 2
+    }
+
+    /// How many face sides edge `e` has (counted up to 127).
+    #[inline]
+    pub fn n_sides(&self, e: usize) -> u32 {
+        u32::from(self.sides[e] & MAX_SIDES)
+    }
+
+    /// Whether two sides of edge `e` run the same way.
+    #[inline]
+    pub fn inconsistent(&self, e: usize) -> bool {
+        self.sides[e] & INCONSISTENT != 0
     }
 }
 
-/// Calls `f(corner, vertex, next vertex)` for every corner in order.
+/// `n` copies of `x` in memory advised for transparent huge pages (this crate's large
+/// arrays are written once, front to back or scattered: 4 KiB page faults were most of a
+/// level's time on the dev VM; BENCHMARKS.md).
+pub(crate) fn filled<T: Clone>(n: usize, x: T) -> Vec<T> {
+    let mut v = egregium_io::with_huge_capacity(n);
+    v.resize(n, x);
+    v
+}
+
+/// Calls `f(corner, next corner, vertex, next vertex)` for every corner in order.
 #[inline]
-fn for_each_half_edge(faces: &Faces, mut f: impl FnMut(usize, u32, u32)) {
+fn for_each_half_edge(faces: &Faces, mut f: impl FnMut(usize, usize, u32, u32)) {
     for w in faces.offsets.windows(2) {
         let (s, e) = (w[0] as usize, w[1] as usize);
         let p = &faces.indices[s..e];
         for (k, &a) in p.iter().enumerate() {
-            let b = if k + 1 == p.len() { p[0] } else { p[k + 1] };
-            f(s + k, a, b);
+            let (kn, b) = if k + 1 == p.len() {
+                (0, p[0])
+            } else {
+                (k + 1, p[k + 1])
+            };
+            f(s + k, s + kn, a, b);
         }
+    }
+}
+
+/// The root of `x`'s tree (with path halving).
+pub(crate) fn find(parent: &mut [u64], mut x: u64) -> u64 {
+    while parent[x as usize] != x {
+        let p = parent[parent[x as usize] as usize];
+        parent[x as usize] = p;
+        x = p;
+    }
+    x
+}
+
+/// Joins the trees of `a` and `b` (the smaller root becomes the root).
+fn unite(parent: &mut [u64], a: u64, b: u64) {
+    let (ra, rb) = (find(parent, a), find(parent, b));
+    if ra != rb {
+        parent[ra.max(rb) as usize] = ra.min(rb);
     }
 }
 
@@ -176,8 +272,9 @@ mod tests {
         let t = EdgeTable::new(&f, 4);
         assert_eq!(t.verts, vec![[0, 1], [1, 2], [2, 0], [1, 3], [3, 2]]);
         assert_eq!(t.edge_of_corner, vec![0, 1, 2, 1, 3, 4]);
-        assert_eq!(t.n_sides, vec![1, 2, 1, 1, 1]);
-        assert_eq!(t.inconsistent, vec![false; 5]);
+        let sides: Vec<u32> = (0..5).map(|e| t.n_sides(e)).collect();
+        assert_eq!(sides, vec![1, 2, 1, 1, 1]);
+        assert!((0..5).all(|e| !t.inconsistent(e)));
         assert_eq!(t.find(2, 1), Some(1));
         assert_eq!(t.find(0, 3), None);
     }
@@ -188,9 +285,10 @@ mod tests {
         let t = EdgeTable::new(&f, 6);
         let e12 = t.find(1, 2).unwrap() as usize;
         let e01 = t.find(0, 1).unwrap() as usize;
-        assert_eq!(t.n_sides[e12], 3);
+        assert_eq!(t.n_sides(e12), 3);
         assert!(t.is_topologically_sharp(e12));
-        assert_eq!(t.n_sides[e01], 2);
-        assert!(t.inconsistent[e01]);
+        assert_eq!(t.n_sides(e01), 2);
+        assert!(t.inconsistent(e01));
+        assert!(t.is_topologically_sharp(e01));
     }
 }
