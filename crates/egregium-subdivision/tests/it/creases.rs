@@ -250,3 +250,76 @@ fn two_levels_equal_one_level_written_read_and_refined() {
     let plain = subdivide(&cube, Scheme::CatmullClark, &levels(2)).unwrap();
     assert_ne!(plain.soup.positions, two.soup.positions);
 }
+
+#[test]
+fn loop_crease_and_semi_sharp_rules_by_hand() {
+    // the octahedron with the equator 0-2-1-3 infinitely sharp and edge 0-4 at sharpness ½
+    let oct = egregium_testkit::octahedron();
+    let mut tags = Tags::default();
+    for (a, b) in [(0, 2), (2, 1), (1, 3), (3, 0)] {
+        tags.creases.push(Crease {
+            edge: [a, b],
+            sharpness: f64::INFINITY,
+        });
+    }
+    tags.creases.push(Crease {
+        edge: [0, 4],
+        sharpness: 0.5,
+    });
+    let s = subdivide_with_tags(&oct, &tags, Scheme::Loop, &levels(1)).unwrap();
+    let p = &oct.positions;
+    // vertex 2: two sharp edges, the crease rule ¾v + ⅛(p0 + p1) = ¾(0,1,0) + ⅛·0
+    assert_eq!(s.soup.positions[2], [0.0, 0.75, 0.0]);
+    // vertex 0: three sharp edges (two infinite, one ½): the corner rule, and at the next
+    // level two (0-4 is smooth), the crease rule: ½ corner + ½ crease
+    let crease0 = [0, 1, 2].map(|i| 0.75 * p[0][i] + 0.125 * (p[2][i] + p[3][i]));
+    let want = [0, 1, 2].map(|i| 0.5 * p[0][i] + 0.5 * crease0[i]);
+    assert!(
+        dist(s.soup.positions[0], want) <= 1e-15,
+        "{:?}",
+        s.soup.positions[0]
+    );
+    // edge 0-2 (edge 0, vertex 6) is sharp: the midpoint; edge 0-4 (the third side of the
+    // first face (0,2,4), edge 2, vertex 8): ½ smooth + ½ midpoint, the smooth point
+    // ⅜(p0 + p4) + ⅛(p2 + p3)
+    assert_eq!(s.soup.positions[6], [0.5, 0.5, 0.0]);
+    let smooth = [0, 1, 2].map(|i| 0.375 * (p[0][i] + p[4][i]) + 0.125 * (p[2][i] + p[3][i]));
+    let mid = [0.5, 0.0, 0.5];
+    let want = [0, 1, 2].map(|i| 0.5 * smooth[i] + 0.5 * mid[i]);
+    assert!(
+        dist(s.soup.positions[8], want) <= 1e-15,
+        "{:?}",
+        s.soup.positions[8]
+    );
+}
+
+#[test]
+fn zero_levels_return_the_input() {
+    let cube = cube_quads();
+    let tags = Tags {
+        creases: vec![
+            Crease {
+                edge: [0, 1],
+                sharpness: 3.0,
+            },
+            Crease {
+                edge: [0, 6],
+                sharpness: 1.0,
+            },
+        ],
+        ..Default::default()
+    };
+    let s = subdivide_with_tags(&cube, &tags, Scheme::CatmullClark, &levels(0)).unwrap();
+    assert_eq!(s.soup.positions, cube.positions);
+    assert_eq!(s.soup.indices, cube.indices);
+    // the crease on an edge, oriented as the edge (first met as face 0's side 1 → 0); the
+    // pair that is no edge left out
+    assert_eq!(
+        s.tags.creases,
+        vec![Crease {
+            edge: [1, 0],
+            sharpness: 3.0
+        }]
+    );
+    assert_eq!((s.report.n_creases, s.report.n_unmatched_creases), (1, 1));
+}

@@ -44,6 +44,34 @@ fn every_opensubdiv_shape_subdivides_two_levels() {
             r.n_nonmanifold_edges + r.n_nonmanifold_vertices + r.n_inconsistent_edges > 0,
         );
         ignored += usize::from(!r.ignored_tags.is_empty());
+        let special = r.n_nonmanifold_edges
+            + r.n_nonmanifold_vertices
+            + r.n_inconsistent_edges
+            + r.n_unmatched_creases
+            + r.n_isolated_vertices
+            + r.n_holes
+            + r.n_faces_repeated_index;
+        if special > 0 || !r.ignored_tags.is_empty() {
+            eprintln!(
+                "{name}: {} non-manifold edges, {} wound against, {} bowtie vertices, {} isolated, {} repeated-index faces, {} holes, {} unmatched creases, max valence {}, not honoured {:?}",
+                r.n_nonmanifold_edges,
+                r.n_inconsistent_edges,
+                r.n_nonmanifold_vertices,
+                r.n_isolated_vertices,
+                r.n_faces_repeated_index,
+                r.n_holes,
+                r.n_unmatched_creases,
+                r.max_valence,
+                r.ignored_tags
+            );
+        }
+        // every crease tag of a shape names an edge of it
+        let tagged = soup
+            .attributes
+            .subdivision_tags
+            .iter()
+            .any(|t| t.name == "crease");
+        assert_eq!(tagged, r.n_creases > 0, "{name}");
         // the counts of each level follow from the one before
         for w in s.levels.windows(2) {
             let (a, b) = (w[0], w[1]);
