@@ -101,7 +101,8 @@ pub const DEFAULT_MAX_FACES: usize = 1 << 26;
 /// How to subdivide.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SubdivideOptions {
-    /// Levels of refinement (0 returns the input's faces and positions).
+    /// Levels of refinement (0 returns the input's faces and positions; so does any count
+    /// for a soup without faces).
     pub levels: u32,
     /// The Loop scheme's smooth vertex weight.
     pub loop_weights: LoopWeights,
@@ -244,7 +245,10 @@ pub fn subdivide_with_tags(
         n_faces: level.faces.n_faces(),
     }];
     let mut table = Some(table);
-    for k in 0..opts.levels {
+    // without faces nothing changes from level to level: the input is the answer (and a
+    // level count of billions costs nothing)
+    let levels = if soup.n_faces() == 0 { 0 } else { opts.levels };
+    for k in 0..levels {
         let t = match table.take() {
             Some(t) => t,
             None => EdgeTable::new(&level.faces, level.positions.len()),
@@ -269,7 +273,7 @@ pub fn subdivide_with_tags(
             n_faces: level.faces.n_faces(),
         });
     }
-    if opts.levels == 0 {
+    if levels == 0 {
         // the creases as the tags gave them, resolved against the input's edges
         let t = table
             .take()
@@ -415,7 +419,8 @@ fn predict(
         faces.indices.len() as u128,
     );
     let cap = opts.max_faces.min(u32::MAX as usize / 4) as u128;
-    for level in 1..=opts.levels {
+    // faces grow 4× a level at least: past the cap within ~16 levels, or none to refine
+    for level in (1..=opts.levels).take_while(|_| faces.n_faces() > 0) {
         (v, e, f, c) = if scheme.triangles_only() {
             (v + e, 2 * e + 3 * f, 4 * f, 12 * f)
         } else {

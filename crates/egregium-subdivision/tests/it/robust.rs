@@ -203,3 +203,14 @@ fn random_soups_never_panic() {
         }
     }
 }
+
+#[test]
+fn a_soup_without_faces_takes_any_level_count_at_once() {
+    let points = PolygonSoup::from_triangles(vec![[1.0, 2.0, 3.0]; 4], &[]);
+    let t = std::time::Instant::now();
+    let s = subdivide(&points, Scheme::CatmullClark, &levels(u32::MAX)).unwrap();
+    assert!(t.elapsed().as_secs_f64() < 1.0);
+    assert_eq!(s.soup.positions, points.positions);
+    assert_eq!((s.soup.n_faces(), s.levels.len()), (0, 1));
+    assert_eq!(s.report.n_isolated_vertices, 4);
+}
