@@ -73,6 +73,30 @@
 //! # Ok::<(), egregium::Error>(())
 //! ```
 //!
+//! Subdivision surfaces, with OpenSubdiv's creases read from the OBJ `t` tags:
+//!
+//! ```
+//! use egregium::subdivision::{Scheme, SubdivideOptions, subdivide};
+//!
+//! // The unit cube with its top square an infinitely sharp crease, two Catmull–Clark levels.
+//! let cube = egregium::io::read_bytes(
+//!     b"v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n\
+//!       f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 4 8 7 3\nf 1 5 8 4\nf 2 3 7 6\n\
+//!       t crease 5/1/0 4 5 6 7 4 10\n",
+//!     egregium::io::Format::Obj,
+//!     &Default::default(),
+//! )?
+//! .soup;
+//! let opts = SubdivideOptions { levels: 2, ..Default::default() };
+//! let s = subdivide(&cube, Scheme::CatmullClark, &opts)?;
+//! assert_eq!((s.soup.n_vertices(), s.soup.n_faces()), (98, 96));
+//! assert_eq!(s.report.n_creases, 4);
+//! // the crease stays in the plane z = 1; its children are written back as tags
+//! assert_eq!(s.soup.positions[4][2], 1.0);
+//! assert_eq!(s.tags.creases.len(), 16);
+//! # Ok::<(), egregium::Error>(())
+//! ```
+//!
 //! Runnable programs for everyday tasks are in `crates/egregium/examples/`
 //! (`cargo run --release -p egregium --example curvature_csv`, and `geodesic`,
 //! `eigenfunctions`, `symmetry_planes`, `picture`).
