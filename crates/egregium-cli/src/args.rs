@@ -151,8 +151,9 @@ pub enum Command {
     /// per edge (edges numbered by first appearance in face order), then (Catmull–Clark,
     /// bilinear) one face point per face. Boundary and non-manifold edges are infinitely
     /// sharp creases, vertices where faces meet only at a point are corners. The remaining
-    /// creases and corners are written back as tags into an OBJ OUT. A level count whose
-    /// output would pass --max-faces is an error before anything is computed.
+    /// creases and corners are written back as tags into an OBJ OUT; --limit moves the last
+    /// level onto the limit surface. A level count whose output would pass --max-faces is an
+    /// error before anything is computed.
     Subdivide(crate::subdivide_cmd::SubdivideArgs),
 }
 

@@ -9,7 +9,7 @@ use clap::{Args, ValueEnum};
 use egregium::core::diagnosis::diagnose;
 use egregium::io::{Format, WriteOptions};
 use egregium_subdivision::{
-    DEFAULT_MAX_FACES, LoopWeights, Scheme, SubdivideOptions, Subdivision, subdivide,
+    DEFAULT_MAX_FACES, LoopWeights, Positions, Scheme, SubdivideOptions, Subdivision, subdivide,
 };
 use serde::Serialize;
 
@@ -31,7 +31,9 @@ pub struct SubdivideArgs {
     /// Levels of refinement.
     #[arg(long, value_name = "N", default_value_t = 1)]
     pub levels: u32,
-    /// Move the last level's vertices onto the limit surface (not built yet).
+    /// Move the last level's vertices onto the limit surface (the schemes' limit masks:
+    /// smooth, crease and corner vertices; an error while a semi-sharp sharpness is left, or
+    /// for Catmull–Clark at level 0 on a face that is not a quad).
     #[arg(long)]
     pub limit: bool,
     /// The Loop scheme's smooth vertex weight: `loop` (Loop's β, as OpenSubdiv) or `warren`
@@ -117,11 +119,6 @@ pub fn subdivide_cmd(args: &SubdivideArgs, out: &mut dyn Write) -> Result<()> {
                 .map_or_else(String::new, |v| v.get_name().to_owned())
         ),
     };
-    if args.limit {
-        bail!(
-            "--limit (limit positions from the eigenanalysis masks) is not built yet (issue 15); leave it out for the control points of the last level"
-        );
-    }
     // the output format first: a bad extension fails before any work
     let format = Format::from_path(&args.output)?;
     let input = Input::read(&args.file, &args.read, non_finite(args.keep_non_finite))?;
@@ -133,6 +130,11 @@ pub fn subdivide_cmd(args: &SubdivideArgs, out: &mut dyn Write) -> Result<()> {
             WeightsArg::Warren => LoopWeights::Warren,
         },
         max_faces: args.max_faces,
+        positions: if args.limit {
+            Positions::Limit
+        } else {
+            Positions::Control
+        },
     };
     let s = subdivide(soup, scheme, &opts).with_context(|| input.name.clone())?;
     warn_report(&input.name, &s, soup);

@@ -60,6 +60,9 @@ pub enum Error {
         /// The cap.
         cap: usize,
     },
+    /// Limit positions that the masks built so far cannot give.
+    #[error("no limit positions: {0}")]
+    NoLimit(String),
     /// A scheme that is named but not built yet.
     #[error("the {0} scheme is not implemented yet")]
     NotImplemented(&'static str),

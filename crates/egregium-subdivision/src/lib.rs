@@ -29,17 +29,20 @@
 //! vertex to the next corner's (the last corner's to the first's). An edge is numbered
 //! when one of its sides is first met, and its endpoints are kept in that direction.
 //!
-//! Not built yet (issue 15): limit positions and normals, Stam evaluation, √3, modified
+//! [`Positions::Limit`] moves the last level onto the limit surface ([`limit`]).
+//!
+//! Not built yet (issue 15): limit tangents and normals, Stam evaluation, √3, modified
 //! butterfly, Doo–Sabin, face-varying data.
 
 pub mod error;
+pub mod limit;
 pub mod subdivide;
 pub mod tags;
 mod topology;
 
 pub use error::Error;
 pub use subdivide::{
-    DEFAULT_MAX_FACES, LevelCounts, LoopWeights, Report, Scheme, SubdivideOptions, Subdivision,
-    subdivide, subdivide_with_tags,
+    DEFAULT_MAX_FACES, LevelCounts, LoopWeights, Positions, Report, Scheme, SubdivideOptions,
+    Subdivision, subdivide, subdivide_with_tags,
 };
 pub use tags::{BoundaryInterpolation, Corner, Crease, CreaseMethod, SHARPNESS_INFINITE, Tags};

@@ -108,6 +108,19 @@ pub struct SubdivideOptions {
     pub loop_weights: LoopWeights,
     /// Most faces the last level may have; checked before any level is computed.
     pub max_faces: usize,
+    /// The positions of the last level's vertices.
+    pub positions: Positions,
+}
+
+/// Which positions the last level's vertices get.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Positions {
+    /// The control points the rules give.
+    #[default]
+    Control,
+    /// Their limit positions ([`limit`](crate::limit)): the last level's vertices moved onto
+    /// the limit surface.
+    Limit,
 }
 
 impl Default for SubdivideOptions {
@@ -116,6 +129,7 @@ impl Default for SubdivideOptions {
             levels: 1,
             loop_weights: LoopWeights::default(),
             max_faces: DEFAULT_MAX_FACES,
+            positions: Positions::Control,
         }
     }
 }
@@ -282,6 +296,18 @@ pub fn subdivide_with_tags(
         report.n_creases = sharp.iter().filter(|&&s| s > 0.0).count();
         report.n_unmatched_creases = level.creases.len() - matched(&level.creases, &t);
         level.creases = creases_of(&sharp, &t);
+    }
+    if opts.positions == Positions::Limit {
+        let limit = crate::limit::limit_positions(
+            &level.positions,
+            &level.faces,
+            &level.creases,
+            &level.corners,
+            &level.forced,
+            scheme,
+            opts.loop_weights,
+        )?;
+        level.positions = Cow::Owned(limit);
     }
     let out_tags = Tags {
         creases: level.creases,
@@ -651,7 +677,7 @@ fn mid(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
     ]
 }
 
-fn loop_beta(n: u32, w: LoopWeights) -> f64 {
+pub(crate) fn loop_beta(n: u32, w: LoopWeights) -> f64 {
     let nf = f64::from(n);
     match w {
         LoopWeights::Loop => {

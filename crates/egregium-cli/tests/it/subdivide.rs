@@ -1,5 +1,6 @@
 //! `egregium subdivide`: the JSON keys, the counts and the tags written back, the vertex
-//! order, the errors of schemes not built, of --limit, of the size cap and of bad faces.
+//! order, --limit, the errors of schemes not built, of --limit, of the size cap and of bad
+//! faces.
 
 use crate::{CUBE_OBJ, TempDir, egregium, error_line};
 
@@ -132,11 +133,13 @@ fn errors_are_one_clear_line() {
         assert_eq!(error_line(egregium(t.dir(), &a)), want);
         assert!(!t.dir().join("out.obj").exists());
     }
+    // --limit while a semi-sharp crease is left
+    std::fs::write(t.dir().join("semi.obj"), creased_cube()).unwrap();
     let limit = error_line(egregium(
         t.dir(),
         [
             "subdivide",
-            "cube.obj",
+            "semi.obj",
             "--scheme",
             "catmull-clark",
             "--limit",
@@ -145,7 +148,7 @@ fn errors_are_one_clear_line() {
         ],
     ));
     assert!(
-        limit.contains("--limit") && limit.contains("not built yet"),
+        limit.contains("no limit positions") && limit.contains("semi-sharp"),
         "{limit}"
     );
     std::fs::write(
@@ -168,4 +171,39 @@ fn errors_are_one_clear_line() {
         bad,
         "egregium: bad.obj: subdivision tag 0 (`crease`): vertex 99 is out of range (the mesh has 8)"
     );
+}
+
+#[test]
+fn limit_moves_the_vertices_onto_the_limit_surface() {
+    let t = TempDir::new("subdivide-limit");
+    std::fs::write(t.dir().join("cube.obj"), CUBE_OBJ).unwrap();
+    egregium(
+        t.dir(),
+        [
+            "subdivide",
+            "cube.obj",
+            "--scheme",
+            "catmull-clark",
+            "--limit",
+            "-o",
+            "out.obj",
+        ],
+    )
+    .success();
+    let text = std::fs::read_to_string(t.dir().join("out.obj")).unwrap();
+    let v0: Vec<f64> = text
+        .lines()
+        .find(|l| l.starts_with("v "))
+        .unwrap()
+        .split_whitespace()
+        .skip(1)
+        .map(|x| x.parse().unwrap())
+        .collect();
+    // level 1's corner v = (2/9)(1,1,1), valence 3, its neighbours the edge points
+    // (1/2,1/8,1/8) and the like (Σ = (3/4)(1,1,1)), the quads' opposite corners the face
+    // points (Σ = (1,1,1)): Halstead's (n²v + 4Σe + Σd)/(n(n + 5)) = (2 + 3 + 1)/24 = 1/4,
+    // where the control point is 2/9
+    for x in v0 {
+        assert!((x - 0.25).abs() < 1e-15, "{x}");
+    }
 }

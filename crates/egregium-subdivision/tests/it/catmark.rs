@@ -7,7 +7,7 @@ use egregium_subdivision::{
 };
 use egregium_testkit::cube_quads;
 
-use crate::dist;
+use crate::{dist, pentagon_fan};
 
 fn one(levels: u32) -> SubdivideOptions {
     SubdivideOptions {
@@ -78,28 +78,9 @@ fn tetrahedron_one_level_by_hand() {
     assert!(s.soup.polygons().all(|q| q.len() == 4));
 }
 
-/// Five quads around vertex 0 (valence 5, interior); ring vertices 1..=5 on the unit
-/// circle, outer corners 6..=10 on the circle of radius 2, centre lifted to z = 1.
-fn pentagon_fan() -> PolygonSoup {
-    let mut p = vec![[0.0, 0.0, 1.0]];
-    let t = std::f64::consts::TAU / 5.0;
-    for i in 0..5 {
-        let a = t * i as f64;
-        p.push([a.cos(), a.sin(), 0.0]);
-    }
-    for i in 0..5 {
-        let a = t * (i as f64 + 0.5);
-        p.push([2.0 * a.cos(), 2.0 * a.sin(), 0.0]);
-    }
-    let quads: Vec<[u32; 4]> = (0..5u32)
-        .map(|i| [0, 1 + i, 6 + i, 1 + (i + 1) % 5])
-        .collect();
-    PolygonSoup::from_polygons(p, &quads)
-}
-
 #[test]
 fn extraordinary_vertex_by_hand() {
-    let soup = pentagon_fan();
+    let soup = pentagon_fan(0.0);
     let s = subdivide(&soup, Scheme::CatmullClark, &one(1)).unwrap();
     // the ring and the outer corners sum to zero, so v' = 3/5 c + (5c/4)/25 = 13/20 c
     assert_at(s.soup.positions[0], [0.0, 0.0, 0.65], "valence-5 vertex");

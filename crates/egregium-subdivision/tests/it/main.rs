@@ -5,6 +5,7 @@
 mod catmark;
 mod creases;
 mod libigl;
+mod limit;
 mod opensubdiv;
 mod robust;
 
@@ -43,4 +44,24 @@ pub fn bbox_diagonal(p: &[[f64; 3]]) -> f64 {
 /// Largest coordinate difference between two points.
 pub fn dist(a: [f64; 3], b: [f64; 3]) -> f64 {
     (0..3).map(|i| (a[i] - b[i]).abs()).fold(0.0, f64::max)
+}
+
+/// Five quads around vertex 0 (valence 5, interior); ring vertices 1..=5 on the unit
+/// circle at heights `bump·sin i`, outer corners 6..=10 on the circle of radius 2, the
+/// centre lifted to z = 1.
+pub fn pentagon_fan(bump: f64) -> PolygonSoup {
+    let mut p = vec![[0.0, 0.0, 1.0]];
+    let t = std::f64::consts::TAU / 5.0;
+    for i in 0..5 {
+        let a = t * i as f64;
+        p.push([a.cos(), a.sin(), bump * (i as f64).sin()]);
+    }
+    for i in 0..5 {
+        let a = t * (i as f64 + 0.5);
+        p.push([2.0 * a.cos(), 2.0 * a.sin(), 0.0]);
+    }
+    let quads: Vec<[u32; 4]> = (0..5u32)
+        .map(|i| [0, 1 + i, 6 + i, 1 + (i + 1) % 5])
+        .collect();
+    PolygonSoup::from_polygons(p, &quads)
 }
