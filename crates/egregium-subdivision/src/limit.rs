@@ -7,6 +7,13 @@
 //! | smooth (≤ 1 sharp edge), valence n | `(ε v + Σ vᵢ)/(ε + n)`, `ε = 3/(8β)` | `(n² v + 4 Σ eᵢ + Σ dᵢ)/(n(n + 5))`, `dᵢ` the quads' opposite corners |
 //! | crease (2 sharp edges to a, b) | `(a + 4v + b)/6`, the cubic B-spline's | the same |
 //! | corner (≥ 3 sharp edges, or a sharp vertex) | `v` | `v` |
+//! | dart (1 sharp edge) | the limit of the dart's own local subdivision matrix | the same |
+//!
+//! A dart's one sharp edge changes its ring's edge points, so neither the smooth mask nor a
+//! closed form serves: its mask is the vertex's row of `Sᵏ` for the dart's local
+//! subdivision matrix `S` (Loop: the vertex and its ring; Catmull–Clark: the vertex, its
+//! ring and the quads' opposite corners), iterated until it stops changing (the error
+//! falls as the subdominant eigenvalue, ≤ 0.7, per step; 200 steps), once per valence.
 //!
 //! Bilinear and midpoint are linear: their limit is the control mesh. Every sharpness left
 //! must be infinite (a semi-sharp crease or corner changes its rule in a later level: an
@@ -101,11 +108,31 @@ pub(crate) fn limit_positions(
         }
     }
     let mut out = Vec::with_capacity(nv);
+    let darts: Vec<usize> = (0..nv)
+        .filter(|&v| !corner[v] && counts[v][1] == 1 && counts[v][0] > 1)
+        .collect();
+    let dart_rings = rings(faces, &darts, &t, &sharp, scheme)?;
+    let mut masks: std::collections::BTreeMap<usize, Vec<f64>> = Default::default();
+    let mut next_dart = 0;
     for v in 0..nv {
         let [deg, n_sharp] = counts[v];
         let pv = p[v];
         let x = if corner[v] || n_sharp > 2 || deg == 0 {
             pv
+        } else if next_dart < darts.len() && darts[next_dart] == v {
+            let ring = &dart_rings[next_dart];
+            next_dart += 1;
+            let n = deg as usize;
+            let mask = masks
+                .entry(n)
+                .or_insert_with(|| dart_mask(n, scheme, weights));
+            let mut x = [0.0; 3];
+            for (w, &u) in mask.iter().zip(std::iter::once(&(v as u32)).chain(ring)) {
+                for i in 0..3 {
+                    x[i] += w * p[u as usize][i];
+                }
+            }
+            x
         } else if n_sharp == 2 {
             let s = sharp_sum[v];
             [0, 1, 2].map(|i| (4.0 * pv[i] + s[i]) / 6.0)
@@ -125,4 +152,148 @@ pub(crate) fn limit_positions(
         out.push(x);
     }
     Ok(out)
+}
+
+/// For each dart, its ring in order from its sharp neighbour (Loop: the n neighbours;
+/// Catmull–Clark: the n neighbours, then the n quads' opposite corners, quad i between
+/// neighbours i and i + 1).
+fn rings(
+    faces: &Faces<'_>,
+    darts: &[usize],
+    t: &EdgeTable,
+    sharp: &[bool],
+    scheme: Scheme,
+) -> Result<Vec<Vec<u32>>, Error> {
+    if darts.is_empty() {
+        return Ok(Vec::new());
+    }
+    let mut slot = std::collections::HashMap::new();
+    for (i, &v) in darts.iter().enumerate() {
+        slot.insert(v as u32, i);
+    }
+    // per dart: (neighbour after v, the opposite corner, neighbour before v) per face
+    let mut sides: Vec<Vec<[u32; 3]>> = vec![Vec::new(); darts.len()];
+    for f in 0..faces.n_faces() {
+        let q = faces.face(f);
+        for (k, v) in q.iter().enumerate() {
+            if let Some(&i) = slot.get(v) {
+                let k1 = q[(k + 1) % q.len()];
+                let km = q[(k + q.len() - 1) % q.len()];
+                if scheme == Scheme::CatmullClark && q.len() != 4 {
+                    return Err(Error::NoLimit(format!(
+                        "vertex {v} has a face that is not a quad; the Catmull–Clark limit mask needs one level first"
+                    )));
+                }
+                let opposite = if q.len() == 4 {
+                    q[(k + 2) % 4]
+                } else {
+                    u32::MAX
+                };
+                sides[i].push([k1, opposite, km]);
+            }
+        }
+    }
+    let mut out = Vec::with_capacity(darts.len());
+    for (i, &v) in darts.iter().enumerate() {
+        let s = &sides[i];
+        let n = s.len();
+        // the sharp neighbour
+        let start = s
+            .iter()
+            .map(|x| x[0])
+            .find(|&u| t.find(v as u32, u).is_some_and(|e| sharp[e as usize]));
+        let bad = || {
+            Error::NoLimit(format!(
+                "vertex {v} (a dart) has no single cycle of faces around it"
+            ))
+        };
+        let Some(mut u) = start else {
+            return Err(bad());
+        };
+        let (mut ring, mut opposite) = (Vec::with_capacity(n), Vec::with_capacity(n));
+        for _ in 0..n {
+            // the face whose side after v is u goes on to the neighbour before v in it
+            let side = s.iter().find(|x| x[0] == u).ok_or_else(bad)?;
+            ring.push(u);
+            opposite.push(side[1]);
+            u = side[2];
+        }
+        if u != ring[0] {
+            return Err(bad());
+        }
+        if scheme == Scheme::CatmullClark {
+            ring.extend(opposite);
+        }
+        out.push(ring);
+    }
+    Ok(out)
+}
+
+/// The limit mask of a dart of valence `n` whose sharp edge goes to ring vertex 0: weights
+/// of the vertex, then of its ring as [`rings`] orders it.
+fn dart_mask(n: usize, scheme: Scheme, weights: LoopWeights) -> Vec<f64> {
+    let size = if scheme == Scheme::Loop {
+        1 + n
+    } else {
+        1 + 2 * n
+    };
+    let mut r = vec![0.0; size];
+    r[0] = 1.0;
+    let nf = n as f64;
+    for _ in 0..200 {
+        let mut o = vec![0.0; size];
+        // o = r S: each new point's weight spread over the old points it is made of
+        let put = |o: &mut [f64], w: f64, terms: &[(usize, f64)]| {
+            for &(j, c) in terms {
+                o[j] += w * c;
+            }
+        };
+        if scheme == Scheme::Loop {
+            let beta = loop_beta(n as u32, weights);
+            put(&mut o, r[0], &[(0, 1.0 - nf * beta)]);
+            for i in 0..n {
+                put(&mut o, r[0], &[(1 + i, beta)]);
+            }
+            put(&mut o, r[1], &[(0, 0.5), (1, 0.5)]);
+            for i in 1..n {
+                let (a, b) = (1 + (i + n - 1) % n, 1 + (i + 1) % n);
+                put(
+                    &mut o,
+                    r[1 + i],
+                    &[(0, 0.375), (1 + i, 0.375), (a, 0.125), (b, 0.125)],
+                );
+            }
+        } else {
+            let e = |i: usize| 1 + i % n;
+            let d = |i: usize| 1 + n + i % n;
+            // face point i = (v + e_i + d_i + e_{i+1}) / 4
+            let face = |i: usize, w: f64| {
+                [
+                    (0, w / 4.0),
+                    (e(i), w / 4.0),
+                    (d(i), w / 4.0),
+                    (e(i + 1), w / 4.0),
+                ]
+            };
+            // v' = (n−2)/n v + Σe/n² + ΣF/n²
+            put(&mut o, r[0], &[(0, (nf - 2.0) / nf)]);
+            for i in 0..n {
+                put(&mut o, r[0], &[(e(i), 1.0 / (nf * nf))]);
+                put(&mut o, r[0], &face(i, 1.0 / (nf * nf)));
+            }
+            // e_0' = (v + e_0)/2; e_i' = (v + e_i + F_{i−1} + F_i)/4
+            put(&mut o, r[e(0)], &[(0, 0.5), (e(0), 0.5)]);
+            for i in 1..n {
+                put(&mut o, r[e(i)], &[(0, 0.25), (e(i), 0.25)]);
+                put(&mut o, r[e(i)], &face(i + n - 1, 0.25));
+                put(&mut o, r[e(i)], &face(i, 0.25));
+            }
+            // d_i' = F_i
+            for i in 0..n {
+                put(&mut o, r[d(i)], &face(i, 1.0));
+            }
+        }
+        r = o;
+    }
+    r
 }

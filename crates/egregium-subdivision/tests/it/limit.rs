@@ -83,44 +83,92 @@ fn limit_positions_are_where_deep_subdivision_goes() {
         &[[0, 1, 2], [0, 2, 3], [0, 3, 1], [1, 3, 2]],
     );
     let grid = egregium_testkit::grid(3, 2); // open, boundary corners
-    for (name, soup, tags, scheme) in [
-        ("octahedron, Loop", &oct, &none, Scheme::Loop),
-        ("tetrahedron, Loop", &tet, &none, Scheme::Loop),
-        ("grid, Loop (boundary)", &grid, &none, Scheme::Loop),
+    // one infinitely sharp edge 0-4: both ends are darts
+    let dart = Tags {
+        creases: vec![Crease {
+            edge: [0, 4],
+            sharpness: f64::INFINITY,
+        }],
+        ..Default::default()
+    };
+    let dart_cc = Tags {
+        creases: vec![Crease {
+            edge: [0, 1],
+            sharpness: f64::INFINITY,
+        }],
+        ..Default::default()
+    };
+    // (…, how much the error must shrink over the last two levels, its bound after 8)
+    for (name, soup, tags, scheme, shrink, bound) in [
+        ("octahedron, Loop", &oct, &none, Scheme::Loop, 6.0, 4e-6),
+        ("tetrahedron, Loop", &tet, &none, Scheme::Loop, 6.0, 4e-6),
+        (
+            "octahedron with two darts, Loop",
+            &oct,
+            &dart,
+            Scheme::Loop,
+            3.0,
+            1e-4,
+        ),
+        (
+            "grid, Loop (boundary)",
+            &grid,
+            &none,
+            Scheme::Loop,
+            6.0,
+            4e-6,
+        ),
+        (
+            "cube with two darts, Catmull–Clark",
+            &cube_quads(),
+            &dart_cc,
+            Scheme::CatmullClark,
+            3.0,
+            1e-4,
+        ),
         (
             "cube, Catmull–Clark",
             &cube_quads(),
             &none,
             Scheme::CatmullClark,
+            6.0,
+            4e-6,
         ),
         (
             "cube with a sharp top, Catmull–Clark",
             &cube_quads(),
             &top,
             Scheme::CatmullClark,
+            6.0,
+            4e-6,
         ),
         (
             "valence-5 fan, Catmull–Clark (boundary)",
             &pentagon_fan(0.3),
             &none,
             Scheme::CatmullClark,
+            6.0,
+            4e-6,
         ),
         (
             "tetrahedron, Catmull–Clark",
             &tet,
             &none,
             Scheme::CatmullClark,
+            6.0,
+            4e-6,
         ),
     ] {
         let [moved, six, eight, control] = check(name, soup, tags, scheme);
         // rounding of two levels of sums
         assert!(moved < 1e-14, "{name}: {moved:e}");
         // λ = 1/4 (the curvature modes) gives 1/16 over two levels, the valence-5 boundary
-        // fan's slowest mode ~1/8
-        assert!(eight < six / 6.0, "{name}: {six:e} then {eight:e}");
-        // the issue asks 1e-6 after 8 levels from level 1's distance: 1.8e-7 to 3.8e-6 here
-        // (a level-2 start would be 4× closer but 16× the work)
-        assert!(eight < 4e-6, "{name}: {eight:e}");
+        // fan's slowest mode ~1/10; at a dart the sharp edge's midpoint rule adds a mode of
+        // λ = 1/2 in which the dart itself moves (1/4 over two levels; 1/4.9 measured)
+        assert!(eight < six / shrink, "{name}: {six:e} then {eight:e}");
+        // the issue asks 1e-6 after 8 levels from level 1's distance: 1.8e-7 to 3.8e-6 here,
+        // 6.1e-5 near the darts (a level-2 start would be 4× closer but 16× the work)
+        assert!(eight < bound, "{name}: {eight:e}");
         assert!(control > 1e-2, "{name}: {control:e}");
     }
 }
