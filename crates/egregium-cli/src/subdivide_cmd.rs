@@ -231,7 +231,7 @@ fn warn_report(name: &str, s: &Subdivision, soup: &egregium::core::PolygonSoup) 
     {
         let _ = writeln!(
             err,
-            "egregium: warning: {name}: normals, colours and texture coordinates are not carried through subdivision (face-varying data is not built yet)"
+            "egregium: warning: {name}: vertex normals and colours and the corners' normals and texture coordinates are not carried through subdivision (face-varying data is not built yet)"
         );
     }
 }

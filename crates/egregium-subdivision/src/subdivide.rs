@@ -179,8 +179,9 @@ pub struct LevelCounts {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Subdivision {
     /// The last level: positions in the documented vertex order, faces in the documented
-    /// face order (hole faces left out), the remaining creases and corners as tags (other
-    /// attributes of the input are not carried).
+    /// face order (hole faces left out), the remaining creases and corners as tags; each
+    /// face has its input face's groups, object, material and colour (`mtllib` names kept).
+    /// Vertex and corner attributes (normals, colours, texture coordinates) are not carried.
     pub soup: PolygonSoup,
     /// The tags of the last level (creases and corners with their remaining sharpness).
     pub tags: Tags,
@@ -251,6 +252,11 @@ pub fn subdivide_with_tags(
         corners: dedup_corners(&tags.corners, n),
         forced,
         holes,
+        origin: if has_face_attributes(soup) {
+            (0..soup.n_faces() as u32).collect()
+        } else {
+            Vec::new()
+        },
     };
     report.n_corners = level.corners.len();
     let mut counts = vec![LevelCounts {
@@ -323,6 +329,15 @@ pub fn subdivide_with_tags(
         positions: level.positions.into_owned(),
         ..PolygonSoup::new()
     };
+    // the faces left (holes out) and the input face each comes from
+    let kept: Vec<u32> = if level.origin.is_empty() {
+        Vec::new()
+    } else {
+        (0..level.faces.n_faces())
+            .filter(|&f| !level.holes.get(f).copied().unwrap_or(false))
+            .map(|f| level.origin[f])
+            .collect()
+    };
     if level.holes.is_empty() {
         out.indices = level.faces.indices.into_owned();
         out.offsets = level.faces.offsets.into_owned();
@@ -333,6 +348,7 @@ pub fn subdivide_with_tags(
             }
         }
     }
+    carry_face_attributes(soup, &kept, &mut out);
     out.attributes.subdivision_tags = out_tags.to_subdivision_tags();
     Ok(Subdivision {
         soup: out,
@@ -340,6 +356,56 @@ pub fn subdivide_with_tags(
         report,
         levels: counts,
     })
+}
+
+/// Per-face values of a level passed to the children of each face (empty stays empty).
+fn inherit<T: Copy>(per_face: &[T], faces: &Faces<'_>, quads: bool) -> Vec<T> {
+    if per_face.is_empty() {
+        Vec::new()
+    } else if quads {
+        let mut h = Vec::with_capacity(faces.indices.len());
+        for (f, &x) in per_face.iter().enumerate() {
+            h.extend(std::iter::repeat_n(x, faces.face(f).len()));
+        }
+        h
+    } else {
+        per_face.iter().flat_map(|&x| [x; 4]).collect()
+    }
+}
+
+/// Whether the soup has per-face attributes the children of a face inherit.
+fn has_face_attributes(soup: &PolygonSoup) -> bool {
+    let a = &soup.attributes;
+    a.face_groups.is_some()
+        || a.face_objects.is_some()
+        || a.face_materials.is_some()
+        || a.face_colors.is_some()
+}
+
+/// The input's face labels (`o`, `g`, `usemtl`) and face colours, each output face taking
+/// its input face's (`kept[f]`).
+fn carry_face_attributes(soup: &PolygonSoup, kept: &[u32], out: &mut PolygonSoup) {
+    let a = &soup.attributes;
+    // (an attribute of another length than the faces, which no reader makes, is left out)
+    let n = soup.n_faces();
+    let labels = |l: &Option<egregium_core::FaceLabels>| {
+        l.as_ref()
+            .filter(|l| l.labels.len() == n)
+            .map(|l| egregium_core::FaceLabels {
+                names: l.names.clone(),
+                labels: kept.iter().map(|&f| l.labels[f as usize]).collect(),
+            })
+    };
+    let b = &mut out.attributes;
+    b.face_groups = labels(&a.face_groups);
+    b.face_objects = labels(&a.face_objects);
+    b.face_materials = labels(&a.face_materials);
+    b.face_colors = a
+        .face_colors
+        .as_ref()
+        .filter(|c| c.len() == n)
+        .map(|c| kept.iter().map(|&f| c[f as usize]).collect());
+    b.material_libraries = a.material_libraries.clone();
 }
 
 /// One level: positions, faces, and the sharpness the next refinement reads.
@@ -355,6 +421,9 @@ struct Level<'a> {
     forced: Vec<u32>,
     /// Per face: whether it is a hole (empty when none is).
     holes: Vec<bool>,
+    /// Per face: the input face it comes from (empty when the input has no per-face
+    /// attribute to carry).
+    origin: Vec<u32>,
 }
 
 struct Rules {
@@ -976,17 +1045,8 @@ fn refine(level: &Level<'_>, t: &EdgeTable, rules: &Rules) -> (Level<'static>, u
         offsets.extend((1..=4 * nf as u32).map(|i| 3 * i));
     }
 
-    let holes = if level.holes.is_empty() {
-        Vec::new()
-    } else if quads {
-        let mut h = Vec::with_capacity(faces.indices.len());
-        for f in 0..nf {
-            h.extend(std::iter::repeat_n(level.holes[f], faces.face(f).len()));
-        }
-        h
-    } else {
-        level.holes.iter().flat_map(|&h| [h; 4]).collect()
-    };
+    let holes = inherit(&level.holes, faces, quads);
+    let origin = inherit(&level.origin, faces, quads);
     let corners = level
         .corners
         .iter()
@@ -1008,6 +1068,7 @@ fn refine(level: &Level<'_>, t: &EdgeTable, rules: &Rules) -> (Level<'static>, u
         corners,
         forced: level.forced.clone(),
         holes,
+        origin,
     };
     (next_level, n_creases, level.creases.len() - n_matched)
 }

@@ -323,3 +323,24 @@ fn zero_levels_return_the_input() {
     );
     assert_eq!((s.report.n_creases, s.report.n_unmatched_creases), (1, 1));
 }
+
+#[test]
+fn faces_keep_their_groups_and_materials() {
+    let obj = b"v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n\
+        g bottom\nusemtl red\nf 1 4 3 2\ng top\nf 5 6 7 8\nusemtl blue\nf 1 2 6 5\nf 4 8 7 3\nf 1 5 8 4\nf 2 3 7 6\n\
+        t hole 1/0/0 2\n";
+    let soup = egregium_io::read_bytes(obj, egregium_io::Format::Obj, &Default::default())
+        .unwrap()
+        .soup;
+    let s = subdivide(&soup, Scheme::CatmullClark, &levels(2)).unwrap();
+    // 6 faces less the hole, 16 children each
+    assert_eq!(s.soup.n_faces(), 80);
+    let g = s.soup.attributes.face_groups.as_ref().unwrap();
+    let m = s.soup.attributes.face_materials.as_ref().unwrap();
+    assert_eq!(g.labels.len(), 80);
+    assert!((0..16).all(|f| g.name(f) == Some("bottom") && m.name(f) == Some("red")));
+    assert!((16..32).all(|f| g.name(f) == Some("top") && m.name(f) == Some("red")));
+    // the hole (face 2) is left out: face 3's children follow face 1's
+    assert!((32..80).all(|f| g.name(f) == Some("top") && m.name(f) == Some("blue")));
+    assert!(s.soup.validate().is_ok());
+}
