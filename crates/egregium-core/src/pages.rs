@@ -1,8 +1,9 @@
 //! Huge pages for large arrays written once into fresh memory: the file buffer of
-//! `egregium_io::read`, the PLY and OBJ readers' position, offset and index arrays, and
-//! the corner buckets of [`diagnose`](crate::diagnose). Used where the advice was measured
-//! to pay in a one-shot `egregium` process (BENCHMARKS.md, "Huge-page advice: where it
-//! pays", and the diagnosis's fourth round), and nowhere else.
+//! `egregium_io::read`, the PLY and OBJ readers' position, offset and index arrays, the
+//! corner buckets of [`diagnose`](crate::diagnose), and egregium-subdivision's level arrays
+//! (tens of MB each). Used where the advice was measured to pay in a one-shot `egregium`
+//! process (BENCHMARKS.md, "Huge-page advice: where it pays", the diagnosis's fourth round
+//! and "Subdivision"), and nowhere else.
 //!
 //! Each of these arrays is written once into fresh memory, which Linux hands out one
 //! 4 KiB page per fault; on this project's VM a fault costs 1.4–5 µs, and the file buffer

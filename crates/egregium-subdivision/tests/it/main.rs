@@ -1,0 +1,67 @@
+//! The integration tests of egregium-subdivision: libigl's Loop on closed and open meshes,
+//! hand-computed Catmull–Clark stencils, creases and corners, bad input, and every
+//! OpenSubdiv regression shape of ../shared.
+
+mod catmark;
+mod creases;
+mod libigl;
+mod limit;
+mod opensubdiv;
+mod robust;
+
+use std::path::PathBuf;
+
+use egregium_core::PolygonSoup;
+
+/// `tests/data/NAME` of this crate.
+pub fn data(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests")
+        .join("data")
+        .join(name)
+}
+
+/// Reads a mesh file.
+pub fn load(path: &std::path::Path) -> PolygonSoup {
+    egregium_io::read(path)
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+        .soup
+}
+
+/// Diagonal of the bounding box.
+pub fn bbox_diagonal(p: &[[f64; 3]]) -> f64 {
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for q in p {
+        for i in 0..3 {
+            lo[i] = lo[i].min(q[i]);
+            hi[i] = hi[i].max(q[i]);
+        }
+    }
+    (0..3).map(|i| (hi[i] - lo[i]).powi(2)).sum::<f64>().sqrt()
+}
+
+/// Largest coordinate difference between two points.
+pub fn dist(a: [f64; 3], b: [f64; 3]) -> f64 {
+    (0..3).map(|i| (a[i] - b[i]).abs()).fold(0.0, f64::max)
+}
+
+/// Five quads around vertex 0 (valence 5, interior); ring vertices 1..=5 on the unit
+/// circle at heights `bump·sin i`, outer corners 6..=10 on the circle of radius 2, the
+/// centre lifted to z = 1.
+pub fn pentagon_fan(bump: f64) -> PolygonSoup {
+    let mut p = vec![[0.0, 0.0, 1.0]];
+    let t = std::f64::consts::TAU / 5.0;
+    for i in 0..5 {
+        let a = t * i as f64;
+        p.push([a.cos(), a.sin(), bump * (i as f64).sin()]);
+    }
+    for i in 0..5 {
+        let a = t * (i as f64 + 0.5);
+        p.push([2.0 * a.cos(), 2.0 * a.sin(), 0.0]);
+    }
+    let quads: Vec<[u32; 4]> = (0..5u32)
+        .map(|i| [0, 1 + i, 6 + i, 1 + (i + 1) % 5])
+        .collect();
+    PolygonSoup::from_polygons(p, &quads)
+}
