@@ -5,7 +5,8 @@
 //! curvatures, gradient and divergence, spectra, geodesics), [`shape`] (normalization,
 //! symmetry, alignment, deformation energies), [`render`] (pictures) and [`parametric`]
 //! (parametric curves and surfaces with exact differential geometry, patches, `.bpt`
-//! networks).
+//! networks) and [`spatial`] (the k-d tree and the triangle BVH: nearest neighbours,
+//! closest points, watertight ray casting).
 //! `use egregium::prelude::*` brings the everyday types into scope.
 //!
 //! ```
@@ -82,6 +83,7 @@ pub use egregium_io as io;
 pub use egregium_parametric as parametric;
 pub use egregium_render as render;
 pub use egregium_shape as shape;
+pub use egregium_spatial as spatial;
 
 /// Any error of the workspace's crates, so that one `?` works across reading, geometry,
 /// shape analysis and pictures. Each variant is the crate's own error, unchanged (its
@@ -107,6 +109,9 @@ pub enum Error {
     /// A parametric curve, surface, patch or `.bpt` file (egregium-parametric).
     #[error(transparent)]
     Parametric(#[from] egregium_parametric::Error),
+    /// A spatial index or its queries (egregium-spatial).
+    #[error(transparent)]
+    Spatial(#[from] egregium_spatial::Error),
     /// The operating system, for files a program writes itself (CSV, reports).
     #[error(transparent)]
     Os(#[from] std::io::Error),
@@ -118,7 +123,7 @@ pub type Result<T, E = Error> = std::result::Result<T, E>;
 /// The everyday types and functions: `use egregium::prelude::*;` reaches reading and
 /// writing, the soup and the half-edge mesh, the diagnosis, [`Geometry`](geom::Geometry)
 /// and its operators, curvatures, geodesics, the Laplace spectrum, normalization,
-/// symmetry and pictures, and the one [`Error`].
+/// symmetry, pictures, the spatial indices, and the one [`Error`].
 pub mod prelude {
     pub use crate::{Error, Result};
     pub use egregium_core::diagnosis::{Diagnosis, diagnose};
@@ -134,4 +139,5 @@ pub mod prelude {
     pub use egregium_shape::{
         Normalization, NormalizeOptions, Symmetry, SymmetryOptions, normalize, symmetry,
     };
+    pub use egregium_spatial::{KdTree, Ray, TriangleBvh};
 }
