@@ -2,11 +2,12 @@
 
 use crate::ray::Ray;
 
-/// `1 + 2γ₃` with `γₙ = nε/(1 − nε)` (Pharr, Jakob & Humphreys, *PBRT* 3rd ed. §3.9.2;
-/// Ize 2013): the factor by which the slab test widens a box's exit distance so that
-/// rounding in `(bound − origin) · (1/direction)` never loses a point on the box's surface.
-const EXIT_WIDENING: f64 =
-    1.0 + 2.0 * (3.0 * f64::EPSILON * 0.5) / (1.0 - 3.0 * f64::EPSILON * 0.5);
+/// `2γ₃` with `γₙ = nε/(1 − nε)` (Pharr, Jakob & Humphreys, *PBRT* 3rd ed. §3.9.2;
+/// Ize 2013): the relative amount by which the slab test widens a box's exit distance so
+/// that rounding in `(bound − origin) · (1/direction)` never loses a point on the box's
+/// surface.
+pub(crate) const EXIT_SLACK: f64 =
+    2.0 * (3.0 * f64::EPSILON * 0.5) / (1.0 - 3.0 * f64::EPSILON * 0.5);
 
 /// `a` when it is below `b`, else `b` (so a NaN `a` gives `b`): one `minsd`, where
 /// `f64::min`'s NaN rule costs several instructions in the build's and the rays' inner loops.
@@ -156,7 +157,7 @@ impl Aabb {
     ///
     /// Robust by construction: an axis along which the direction is zero (the [`Ray`] flushes
     /// subnormal components to zero) only asks whether the origin lies in that slab, so no
-    /// `0 · ∞` and no NaN arises; the exit distance is widened by `1 + 2γ₃` so that a point
+    /// `0 · ∞` and no NaN arises; the exit distance is widened by `2γ₃` of its magnitude so that a point
     /// on the box's surface (a triangle's edge lying on its node's face) is never lost to
     /// rounding. Touching counts as a hit (`t0 = t1`). O(1).
     #[inline]
@@ -164,18 +165,22 @@ impl Aabb {
         let (mut t0, mut t1) = (t_min, t_max);
         for i in 0..3 {
             let o = ray.origin[i];
-            let inv = ray.inv_direction[i];
-            if inv.is_infinite() {
+            if ray.parallel[i] {
                 if o < self.min[i] || o > self.max[i] {
                     return None;
                 }
                 continue;
             }
-            let a = (self.min[i] - o) * inv;
-            let b = (self.max[i] - o) * inv;
-            let (near, far) = if a <= b { (a, b) } else { (b, a) };
-            t0 = max(near, t0);
-            t1 = min(far * EXIT_WIDENING, t1);
+            // the slab's entry and exit planes, by the sign of the direction
+            let (enter, exit) = if ray.negative[i] {
+                (self.max[i], self.min[i])
+            } else {
+                (self.min[i], self.max[i])
+            };
+            let inv = ray.inv_direction[i];
+            let far = (exit - o) * inv;
+            t0 = max((enter - o) * inv, t0);
+            t1 = min(far + far.abs() * EXIT_SLACK, t1);
         }
         (t0 <= t1).then_some((t0, t1))
     }
@@ -199,7 +204,7 @@ mod tests {
         let r = Ray::new([-1.0, 0.5, 0.5], [1.0, 0.0, 0.0]).unwrap();
         let (t0, t1) = a.ray_interval(&r, 0.0, f64::INFINITY).unwrap();
         assert_eq!(t0, 1.0);
-        assert!(t1 >= 2.0 && t1 - 2.0 < 1e-14); // widened by 1 + 2γ₃, never narrowed
+        assert!(t1 >= 2.0 && t1 - 2.0 < 1e-14); // widened by 2γ₃, never narrowed
         // the origin exactly on a slab boundary of a zero-direction axis: inside
         let r = Ray::new([-1.0, 1.0, 0.0], [1.0, 0.0, -0.0]).unwrap();
         assert!(a.ray_interval(&r, 0.0, f64::INFINITY).is_some());

@@ -10,13 +10,14 @@
 //! `MAX_DEPTH + 32` whatever the input and the queries' fixed stacks cannot overflow.
 //! O(n log n) time, iterative (no recursion).
 //!
-//! Layout: one flat array of 64-byte nodes (one cache line), each holding the boxes of
-//! its two children, so that one load tests both; the boxes are stored in `f32` rounded
-//! *outwards* (every `f64` point of the child's box stays inside), and the tests run in
-//! `f64` on them, so pruning stays conservative and results exact. Nodes are in
-//! depth-first order; the primitives' ids are permuted into leaf order, and
-//! [`TriangleBvh`] copies the triangles' corners into that order too, so a leaf's
-//! triangles are contiguous in memory.
+//! Layout: the binary tree is collapsed into 4-wide nodes of 128 bytes (two cache
+//! lines), each holding the boxes of up to four children side by side, so that one fetch
+//! tests four boxes in a loop the compiler vectorizes and a query descends half the levels
+//! of the binary tree. The boxes are stored in `f32` rounded *outwards* (every `f64` point
+//! of the child's box stays inside) and tested in `f64`, so pruning stays conservative and
+//! results exact. Nodes are in depth-first order; the primitives' ids are permuted into
+//! leaf order, and [`TriangleBvh`] copies the triangles' corners into that order too, so a
+//! leaf's triangles are contiguous in memory.
 
 use crate::aabb::Aabb;
 use crate::error::{Error, Result, check_count};
@@ -33,8 +34,9 @@ const LONGEST_AXIS_ONLY: usize = 1 << 12;
 pub const MAX_DEPTH: usize = 64;
 /// The relative slack after `t_max` within which the ray traversal still enters boxes.
 const RAY_SLACK: f64 = 1e-9;
-/// The traversal stack: deeper than any tree the build makes (`MAX_DEPTH + 32 + 1`).
-const STACK: usize = 128;
+/// The traversal stack: a packed node defers at most three children, and no tree the
+/// build makes is deeper than `MAX_DEPTH + 32` levels.
+const STACK: usize = 3 * (MAX_DEPTH + 33) + 1;
 
 /// A node of the binary tree the build makes: a leaf when `count > 0` (slots
 /// `first..first + count`), else internal with its left child next in the array and its
@@ -54,24 +56,96 @@ struct Child {
     count: u32,
 }
 
-/// A packed internal node: the outward-rounded `f32` boxes of its two children and where
-/// they are. 64 bytes, one cache line.
+/// Lanes of a packed node.
+const WIDTH: usize = 4;
+
+/// The `count` of an unused lane of a packed node (lanes are filled from the first).
+const UNUSED: u32 = u32::MAX;
+
+/// A packed internal node: the outward-rounded `f32` boxes of up to four children and
+/// where they are (the binary tree collapsed two levels at a time, Wald et al. 2008's
+/// "getting rid of packets" BVH4). 128 bytes, two adjacent cache lines: a ray or a query
+/// tests four boxes per memory fetch, with half the levels of the binary tree.
 #[derive(Clone, Copy, Debug)]
 #[repr(C, align(64))]
 struct Wide {
-    min: [[f32; 3]; 2],
-    max: [[f32; 3]; 2],
-    child: [Child; 2],
+    /// `min[axis][lane]`: lanes side by side, so the four box tests vectorize.
+    min: [[f32; WIDTH]; 3],
+    max: [[f32; WIDTH]; 3],
+    child: [Child; WIDTH],
 }
 
 impl Wide {
+    /// The number of used lanes.
+    #[inline(always)]
+    fn len(&self) -> usize {
+        self.child.iter().take_while(|c| c.count != UNUSED).count()
+    }
+
     /// Child `c`'s box in `f64` (exact conversion of the rounded-out `f32` bounds).
     #[inline(always)]
     fn bounds(&self, c: usize) -> Aabb {
         Aabb {
-            min: self.min[c].map(f64::from),
-            max: self.max[c].map(f64::from),
+            min: std::array::from_fn(|a| f64::from(self.min[a][c])),
+            max: std::array::from_fn(|a| f64::from(self.max[a][c])),
         }
+    }
+
+    /// The lanes' [`Aabb::distance_squared`] from `q`, bit for bit (the same operations in
+    /// the same order), four at once.
+    // lanes indexed side by side in several arrays: the form the compiler vectorizes
+    #[allow(clippy::needless_range_loop)]
+    #[inline(always)]
+    fn distances(&self, q: [f64; 3]) -> [f64; WIDTH] {
+        let mut d = [[0f64; WIDTH]; 3];
+        for a in 0..3 {
+            for l in 0..WIDTH {
+                let (lo, hi) = (f64::from(self.min[a][l]), f64::from(self.max[a][l]));
+                d[a][l] = if q[a] < lo {
+                    lo - q[a]
+                } else if q[a] > hi {
+                    q[a] - hi
+                } else {
+                    0.0
+                };
+            }
+        }
+        std::array::from_fn(|l| d[0][l] * d[0][l] + d[1][l] * d[1][l] + d[2][l] * d[2][l])
+    }
+
+    /// The lanes' entry parameters of [`Aabb::ray_interval`], four at once, NaN where the
+    /// ray misses the box in `[t_min, t_max]`.
+    // lanes indexed side by side in several arrays: the form the compiler vectorizes
+    #[allow(clippy::needless_range_loop)]
+    #[inline(always)]
+    fn entries(&self, ray: &Ray, t_min: f64, t_max: f64) -> [f64; WIDTH] {
+        let mut t0 = [t_min; WIDTH];
+        let mut t1 = [t_max; WIDTH];
+        for a in 0..3 {
+            let o = ray.origin[a];
+            if ray.parallel[a] {
+                for l in 0..WIDTH {
+                    if o < f64::from(self.min[a][l]) || o > f64::from(self.max[a][l]) {
+                        t0[l] = f64::NAN;
+                    }
+                }
+                continue;
+            }
+            let (enter, exit) = if ray.negative[a] {
+                (&self.max[a], &self.min[a])
+            } else {
+                (&self.min[a], &self.max[a])
+            };
+            let inv = ray.inv_direction[a];
+            for l in 0..WIDTH {
+                let near = (f64::from(enter[l]) - o) * inv;
+                let far = (f64::from(exit[l]) - o) * inv;
+                t0[l] = if near > t0[l] { near } else { t0[l] };
+                let far = far + far.abs() * crate::aabb::EXIT_SLACK;
+                t1[l] = if far < t1[l] { far } else { t1[l] };
+            }
+        }
+        std::array::from_fn(|l| if t0[l] <= t1[l] { t0[l] } else { f64::NAN })
     }
 }
 
@@ -190,7 +264,7 @@ impl Bvh {
         self.root.map_or(Aabb::EMPTY, |r| r.0)
     }
 
-    /// The number of internal nodes (at most `n − 1`; each holds its two children's boxes).
+    /// The number of packed nodes (each holds up to four children's boxes; fewer than n).
     pub fn n_nodes(&self) -> usize {
         self.nodes.len()
     }
@@ -311,7 +385,7 @@ impl Bvh {
                 }
             } else {
                 let w = &self.nodes[c.link as usize];
-                for k in 0..2 {
+                for k in 0..w.len() {
                     if keep(&w.bounds(k)) {
                         let ch = w.child[k];
                         if ch.count > 0 {
@@ -340,12 +414,11 @@ impl Bvh {
     /// is pruned only when its box's squared distance is strictly above the bound.
     pub(crate) fn visit_nearest(&self, q: [f64; 3], bound: f64, leaf: impl FnMut(usize) -> f64) {
         let mut leaf = leaf;
+        let Some((root, _)) = self.root else { return };
         self.visit_ordered(
             bound,
-            |b, bound| {
-                let d = b.distance_squared(q);
-                (d <= bound).then_some(d)
-            },
+            Some(root.distance_squared(q)),
+            |w, _| w.distances(q),
             |d, bound| d <= bound,
             |s, _| leaf(s),
         );
@@ -368,30 +441,33 @@ impl Bvh {
         // Boxes are entered up to `RAY_SLACK · |t_max|` after t_max: a hit at t_max on a
         // box's surface (a shared vertex, a tie) is not lost to the rounding of the entry.
         let slack = |t: f64| t + RAY_SLACK * t.abs();
+        let Some((root, _)) = self.root else { return };
         self.visit_ordered(
             t_max,
-            |b, t_max| b.ray_interval(ray, t_min, slack(t_max)).map(|i| i.0),
+            root.ray_interval(ray, t_min, slack(t_max)).map(|i| i.0),
+            |w, t_max| w.entries(ray, t_min, slack(t_max)),
             |t, t_max| t <= slack(t_max),
             leaf,
         );
     }
 
-    /// The ordered traversal both of the above are: `key(box, bound)` is a child's key
-    /// (box distance, entry `t`) or `None` when the bound prunes it; children are visited
-    /// in increasing key, leaves as soon as they are met; `still(key, bound)` re-checks a
-    /// deferred node against the bound when it is popped; `leaf(slot, bound)` returns the
-    /// new bound.
+    /// The ordered traversal both of the above are: `root_key` is the root box's key (box
+    /// distance, entry `t`; `None` for a miss), `keys(node, bound)` its lanes' keys (NaN for
+    /// a miss); children are visited in increasing key, leaves as soon as they are met;
+    /// `still(key, bound)` says whether a key is within the bound, when a node is met and
+    /// again when a deferred one is popped; `leaf(slot, bound)` returns the new bound.
     fn visit_ordered(
         &self,
         mut bound: f64,
-        key: impl Fn(&Aabb, f64) -> Option<f64>,
+        root_key: Option<f64>,
+        keys: impl Fn(&Wide, f64) -> [f64; WIDTH],
         still: impl Fn(f64, f64) -> bool,
         mut leaf: impl FnMut(usize, f64) -> f64,
     ) {
-        let Some((bounds, root)) = self.root else {
+        let Some((_, root)) = self.root else {
             return;
         };
-        if key(&bounds, bound).is_none() {
+        if !root_key.is_some_and(|k| still(k, bound)) {
             return;
         }
         if root.count > 0 {
@@ -405,15 +481,25 @@ impl Bvh {
         let mut node = root.link as usize;
         loop {
             let w = &self.nodes[node];
-            let keys = [key(&w.bounds(0), bound), key(&w.bounds(1), bound)];
-            let first = match keys {
-                [Some(a), Some(b)] => usize::from(b < a),
-                [None, _] => 1,
-                _ => 0,
-            };
+            // the lanes the bound keeps, sorted by key (insertion; at most four)
+            let mut hits = [(0f64, 0usize); WIDTH];
+            let mut n = 0;
+            let ks = keys(w, bound);
+            for (k, &kk) in ks.iter().enumerate().take(w.len()) {
+                if still(kk, bound) {
+                    let mut at = n;
+                    while at > 0 && hits[at - 1].0 > kk {
+                        hits[at] = hits[at - 1];
+                        at -= 1;
+                    }
+                    hits[at] = (kk, k);
+                    n += 1;
+                }
+            }
             let mut next = None;
-            for k in [first, 1 - first] {
-                let Some(kk) = keys[k] else { continue };
+            let mut deferred = [(0u32, 0f64); WIDTH];
+            let mut nd = 0;
+            for &(kk, k) in &hits[..n] {
                 if !still(kk, bound) {
                     continue;
                 }
@@ -425,9 +511,14 @@ impl Bvh {
                 } else if next.is_none() {
                     next = Some(ch.link as usize);
                 } else {
-                    stack[sp] = (ch.link, kk);
-                    sp += 1;
+                    deferred[nd] = (ch.link, kk);
+                    nd += 1;
                 }
+            }
+            // the nearer deferred child on top
+            for &d in deferred[..nd].iter().rev() {
+                stack[sp] = d;
+                sp += 1;
             }
             if let Some(n) = next {
                 node = n;
@@ -447,55 +538,86 @@ impl Bvh {
     }
 }
 
-/// Packs the binary tree into [`Wide`] nodes (internal nodes only, depth-first), with the
-/// root's exact box, and counts the levels.
+/// Packs the binary tree into [`Wide`] nodes (internal nodes only, depth-first): each
+/// takes the children of a binary node and, while it has fewer than four, opens its
+/// internal child of largest area. Returns the nodes, the root's exact box and where it
+/// is, and the binary tree's number of levels.
 fn pack(tree: &[Node]) -> (Vec<Wide>, Option<(Aabb, Child)>, usize) {
     let Some(root) = tree.first() else {
         return (Vec::new(), None, 0);
     };
-    // the packed index of every internal node of the tree, in order
-    let mut packed = vec![u32::MAX; tree.len()];
-    let mut k = 0u32;
-    for (i, n) in tree.iter().enumerate() {
-        if n.count == 0 {
-            packed[i] = k;
-            k += 1;
-        }
-    }
-    let child = |i: usize| {
-        let n = &tree[i];
-        if n.count > 0 {
-            Child {
-                link: n.first,
-                count: n.count,
-            }
-        } else {
-            Child {
-                link: packed[i],
-                count: 0,
-            }
-        }
-    };
-    let mut nodes = Vec::with_capacity(k as usize);
     let mut level = vec![0usize; tree.len()];
     level[0] = 1;
     let mut depth = 1;
     for (i, n) in tree.iter().enumerate() {
         depth = depth.max(level[i]);
-        if n.count > 0 {
-            continue;
+        if n.count == 0 {
+            level[i + 1] = level[i] + 1;
+            level[n.first as usize] = level[i] + 1;
         }
-        let kids = [i + 1, n.first as usize];
-        level[kids[0]] = level[i] + 1;
-        level[kids[1]] = level[i] + 1;
-        let b = kids.map(|c| tree[c].bounds);
-        nodes.push(Wide {
-            min: b.map(|b| b.min.map(down)),
-            max: b.map(|b| b.max.map(up)),
-            child: kids.map(child),
-        });
     }
-    (nodes, Some((root.bounds, child(0))), depth)
+    if root.count > 0 {
+        let leaf = Child {
+            link: root.first,
+            count: root.count,
+        };
+        return (Vec::new(), Some((root.bounds, leaf)), depth);
+    }
+    let mut nodes: Vec<Wide> = Vec::with_capacity(tree.len() / 3 + 1);
+    // (binary node to pack, (packed parent, lane) to point at it)
+    let mut todo: Vec<(usize, Option<(usize, usize)>)> = vec![(0, None)];
+    while let Some((b, parent)) = todo.pop() {
+        let me = nodes.len();
+        if let Some((p, lane)) = parent {
+            nodes[p].child[lane].link = me as u32;
+        }
+        let kids_of = |i: usize| [i + 1, tree[i].first as usize];
+        let mut kids: Vec<usize> = kids_of(b).to_vec();
+        while kids.len() < WIDTH {
+            let open = kids
+                .iter()
+                .enumerate()
+                .filter(|(_, k)| tree[**k].count == 0)
+                .max_by(|a, b| {
+                    tree[*a.1]
+                        .bounds
+                        .half_area()
+                        .total_cmp(&tree[*b.1].bounds.half_area())
+                });
+            let Some((at, &k)) = open else { break };
+            let [l, r] = kids_of(k);
+            kids[at] = l;
+            kids.insert(at + 1, r);
+        }
+        let mut w = Wide {
+            min: [[f32::INFINITY; WIDTH]; 3],
+            max: [[f32::NEG_INFINITY; WIDTH]; 3],
+            child: [Child {
+                link: 0,
+                count: UNUSED,
+            }; WIDTH],
+        };
+        for (lane, &k) in kids.iter().enumerate() {
+            let n = &tree[k];
+            for a in 0..3 {
+                w.min[a][lane] = down(n.bounds.min[a]);
+                w.max[a][lane] = up(n.bounds.max[a]);
+            }
+            w.child[lane] = Child {
+                link: if n.count > 0 { n.first } else { 0 },
+                count: n.count,
+            };
+        }
+        nodes.push(w);
+        // depth-first: the first lane's subtree right after this node
+        for (lane, &k) in kids.iter().enumerate().rev() {
+            if tree[k].count == 0 {
+                todo.push((k, Some((me, lane))));
+            }
+        }
+    }
+    let root_child = Child { link: 0, count: 0 };
+    (nodes, Some((root.bounds, root_child)), depth)
 }
 
 /// One bin of the SAH: the primitives' box and their number.
@@ -779,8 +901,9 @@ impl TriangleBvh {
     /// triple indexes `positions`; faces are numbered by their place in `triangles`).
     /// Degenerate triangles (repeated indices, zero area) are kept: their closest points
     /// are those of their edges and rays never hit them. Vertices no triangle uses are not
-    /// looked at. O(n log n) time; memory 72 bytes of corners per triangle plus at most
-    /// `2n − 1` nodes of 56 bytes.
+    /// looked at. O(n log n) time; memory about 150 bytes per triangle (72 of corners, 48
+    /// of box, 4 of id, ~25 of nodes: 1.07 M triangles hold 200 k nodes of 128 bytes), and
+    /// ~180 more per triangle while building.
     ///
     /// # Errors
     /// [`Error::IndexOutOfRange`] for an index past the last vertex; [`Error::NonFinite`]

@@ -18,6 +18,11 @@ pub struct Ray {
     pub direction: [f64; 3],
     /// `1 / direction`, `±∞` on the axes where the direction is zero.
     pub inv_direction: [f64; 3],
+    /// Per axis: the direction is zero there (the slab test asks only whether the origin
+    /// is in the slab).
+    pub(crate) parallel: [bool; 3],
+    /// Per axis: the direction is negative there (the slab is entered at its max).
+    pub(crate) negative: [bool; 3],
     /// The watertight test's axes `[kx, ky, kz]`.
     pub(crate) k: [usize; 3],
     /// The watertight test's shear `[Sx, Sy, Sz]`.
@@ -61,6 +66,8 @@ impl Ray {
             origin,
             direction: d,
             inv_direction: d.map(|c| 1.0 / c),
+            parallel: d.map(|c| c == 0.0),
+            negative: d.map(|c| c < 0.0),
             k: [kx, ky, kz],
             shear: [d[kx] / d[kz], d[ky] / d[kz], 1.0 / d[kz]],
         })
