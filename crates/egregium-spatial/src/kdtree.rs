@@ -135,6 +135,22 @@ impl KdTree {
         self.k_nearest(q, 1).pop()
     }
 
+    /// [`nearest`](Self::nearest) among the points at distance at most `r` (squared
+    /// distance ≤ `r · r`): `None` when there is none, for a negative or NaN `r` or a
+    /// non-finite query. The bound prunes the search, so queries far from every point are
+    /// cheap (a narrow band, a matching radius).
+    pub fn nearest_within(&self, q: [f64; 3], r: f64) -> Option<Neighbour> {
+        if r.is_nan() || r < 0.0 || self.is_empty() || !q.iter().all(|c| c.is_finite()) {
+            return None;
+        }
+        let mut c = Bounded {
+            r2: r * r,
+            best: None,
+        };
+        self.search(q, 0, self.len(), [0.0; 3], &mut c);
+        c.best
+    }
+
     /// The `min(k, n)` nearest points to `q`, sorted by squared distance and then by index
     /// (deterministic, and equal to a brute-force scan sorted the same way). Empty for
     /// `k = 0` or a non-finite query. O(k log n) expected; O(n log k) at worst.
@@ -404,6 +420,33 @@ impl Collector for Heap {
             && Neighbour::before(d, i, top.0, top.1)
         {
             *top = Cand(d, i);
+        }
+    }
+}
+
+/// The nearest within a squared radius.
+struct Bounded {
+    r2: f64,
+    best: Option<Neighbour>,
+}
+
+impl Collector for Bounded {
+    #[inline]
+    fn worst(&self) -> f64 {
+        self.best.map_or(self.r2, |b| b.distance_squared)
+    }
+
+    #[inline]
+    fn offer(&mut self, d: f64, i: u32) {
+        let better = match self.best {
+            None => d <= self.r2,
+            Some(b) => Neighbour::before(d, i, b.distance_squared, b.index),
+        };
+        if better {
+            self.best = Some(Neighbour {
+                index: i,
+                distance_squared: d,
+            });
         }
     }
 }

@@ -152,7 +152,10 @@ pub struct TriangleHit {
 /// swapped, so a ray through an edge shared by two triangles sees the same value, negated,
 /// in both. A zero edge function counts as inside, so such a ray hits both triangles (and
 /// every triangle around a vertex it passes through); it never slips between them. A ray
-/// in the triangle's plane (`U + V + W = 0`, degenerate triangles included) misses. O(1),
+/// in the triangle's plane (`U + V + W = 0`, degenerate triangles included) misses; where
+/// `U + V + W` is within rounding of zero (below 1e-9 of the sum of its terms' magnitudes:
+/// the ray nearly in the plane), a hit is kept only if its point lies in the triangle's box,
+/// so that rounding noise never makes a hit beside the triangle. O(1),
 /// NaN-free for finite inputs (overflow at |coordinates| near 1e308 gives a miss).
 #[inline]
 pub fn ray_triangle(
@@ -183,9 +186,31 @@ pub fn ray_triangle(
     if det == 0.0 || det.is_nan() {
         return None;
     }
-    let t = (u * (sz * pa[kz]) + v * (sz * pb[kz]) + w * (sz * pc[kz])) / det;
+    // `+ 0.0` turns a −0 into +0, so that equal hits compare equal under any order
+    let t = (u * (sz * pa[kz]) + v * (sz * pb[kz]) + w * (sz * pc[kz])) / det + 0.0;
     if !(t >= t_min && t <= t_max) {
         return None;
+    }
+    // A determinant within rounding of zero: the ray lies (nearly) in the triangle's
+    // plane, where the projection collapses the triangle to a segment through the ray and
+    // U, V, W are noise. Keep the hit only if its point is in the triangle's box (up to
+    // 1e-9 of the magnitudes): a ray in the plane that passes beside the triangle misses.
+    let mag = (cx * by).abs()
+        + (cy * bx).abs()
+        + (ax * cy).abs()
+        + (ay * cx).abs()
+        + (bx * ay).abs()
+        + (by * ax).abs();
+    if det.abs() <= 1e-9 * mag {
+        let p = ray.at(t);
+        for i in 0..3 {
+            let lo = a[i].min(b[i]).min(c[i]);
+            let hi = a[i].max(b[i]).max(c[i]);
+            let pad = 1e-9 * ((hi - lo) + p[i].abs() + o[i].abs());
+            if p[i] < lo - pad || p[i] > hi + pad {
+                return None;
+            }
+        }
     }
     Some(TriangleHit {
         t,

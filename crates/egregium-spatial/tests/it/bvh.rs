@@ -348,3 +348,28 @@ fn random_point_clouds_of_tiny_triangles() {
     }
     assert!(distance_squared(p[0], p[1]) > 0.0);
 }
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(300))]
+
+    /// Small soups on a coarse lattice: shared vertices and edges, coplanar and degenerate
+    /// triangles, queries on the lattice too, so distances tie all the time.
+    #[test]
+    fn any_lattice_soup_equals_brute_force(
+        pts in proptest::collection::vec(proptest::array::uniform3(-2i8..=2), 3..40),
+        tris in proptest::collection::vec(proptest::array::uniform3(0u32..40), 1..60),
+        q in proptest::array::uniform3(-6i8..=6),
+        d in proptest::array::uniform3(-3i8..=3),
+    ) {
+        let p: Vec<[f64; 3]> = pts.iter().map(|x| x.map(f64::from)).collect();
+        let t: Vec<[u32; 3]> = tris.iter().map(|x| x.map(|v| v % p.len() as u32)).collect();
+        let q = q.map(|c| f64::from(c) * 0.5);
+        let bvh = TriangleBvh::new(&p, &t).unwrap();
+        proptest::prop_assert_eq!(bvh.closest_point(q), brute_closest(&p, &t, q));
+        if let Ok(ray) = Ray::new(q, d.map(f64::from)) {
+            let want = brute_hits(&p, &t, &ray);
+            proptest::prop_assert_eq!(bvh.first_hit(&ray), want.first().copied());
+            proptest::prop_assert_eq!(bvh.all_hits(&ray), want);
+        }
+    }
+}

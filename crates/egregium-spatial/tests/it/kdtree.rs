@@ -36,6 +36,11 @@ fn check(tree: &KdTree, points: &[[f64; 3]], q: [f64; 3], ks: &[usize], radii: &
         );
     }
     for &r in radii {
+        assert_eq!(
+            tree.nearest_within(q, r),
+            all.first().copied().filter(|n| n.distance_squared <= r * r),
+            "nearest within {r} of {q:?}"
+        );
         let want: Vec<Neighbour> = all
             .iter()
             .copied()
@@ -225,6 +230,9 @@ fn non_finite_input_is_an_error_or_has_no_answer() {
     }
     // radii: negative and NaN find nothing, ∞ finds all
     assert!(tree.within_radius([0.0; 3], -1.0).is_empty());
+    assert!(tree.nearest_within([0.0; 3], -1.0).is_none());
+    assert!(tree.nearest_within([0.0; 3], f64::NAN).is_none());
+    assert!(tree.nearest_within([f64::NAN; 3], 1.0).is_none());
     assert!(tree.within_radius([0.0; 3], f64::NAN).is_empty());
     assert_eq!(tree.within_radius([0.0; 3], f64::INFINITY).len(), 10);
     let e = tree
