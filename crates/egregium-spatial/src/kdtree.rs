@@ -241,8 +241,11 @@ impl KdTree {
             what: "neighbours (queries × k)",
             count: usize::MAX,
         })?;
-        let mut indices = Vec::with_capacity(total);
-        let mut distances_squared = Vec::with_capacity(total);
+        // Reserve at most 16 Mi rows up front: a batch asking for more grows as it is
+        // answered instead of claiming it all before the first query.
+        let reserve = total.min(1 << 24);
+        let mut indices = Vec::with_capacity(reserve);
+        let mut distances_squared = Vec::with_capacity(reserve);
         let mut row = Vec::with_capacity(k);
         for &q in queries {
             self.k_nearest_into(q, k, &mut row);
