@@ -5,8 +5,9 @@
 //! curvatures, gradient and divergence, spectra, geodesics), [`shape`] (normalization,
 //! symmetry, alignment, deformation energies), [`render`] (pictures), [`parametric`]
 //! (parametric curves and surfaces with exact differential geometry, patches, `.bpt`
-//! networks) and [`subdivision`] (Loop, Catmull–Clark, bilinear and midpoint refinement
-//! with OpenSubdiv's creases, corners and boundary rules).
+//! networks), [`subdivision`] (Loop, Catmull–Clark, bilinear and midpoint refinement
+//! with OpenSubdiv's creases, corners and boundary rules) and [`spatial`] (the k-d tree and
+//! the triangle BVH: nearest neighbours, closest points, watertight ray casting).
 //! `use egregium::prelude::*` brings the everyday types into scope.
 //!
 //! ```
@@ -108,6 +109,7 @@ pub use egregium_parametric as parametric;
 pub use egregium_render as render;
 pub use egregium_shape as shape;
 pub use egregium_subdivision as subdivision;
+pub use egregium_spatial as spatial;
 
 /// Any error of the workspace's crates, so that one `?` works across reading, geometry,
 /// shape analysis and pictures. Each variant is the crate's own error, unchanged (its
@@ -137,6 +139,9 @@ pub enum Error {
     /// (egregium-subdivision).
     #[error(transparent)]
     Subdivision(#[from] egregium_subdivision::Error),
+    /// A spatial index or its queries (egregium-spatial).
+    #[error(transparent)]
+    Spatial(#[from] egregium_spatial::Error),
     /// The operating system, for files a program writes itself (CSV, reports).
     #[error(transparent)]
     Os(#[from] std::io::Error),
@@ -148,7 +153,7 @@ pub type Result<T, E = Error> = std::result::Result<T, E>;
 /// The everyday types and functions: `use egregium::prelude::*;` reaches reading and
 /// writing, the soup and the half-edge mesh, the diagnosis, [`Geometry`](geom::Geometry)
 /// and its operators, curvatures, geodesics, the Laplace spectrum, normalization,
-/// symmetry and pictures, and the one [`Error`].
+/// symmetry, pictures, the spatial indices, and the one [`Error`].
 pub mod prelude {
     pub use crate::{Error, Result};
     pub use egregium_core::diagnosis::{Diagnosis, diagnose};
@@ -164,4 +169,5 @@ pub mod prelude {
     pub use egregium_shape::{
         Normalization, NormalizeOptions, Symmetry, SymmetryOptions, normalize, symmetry,
     };
+    pub use egregium_spatial::{KdTree, Ray, TriangleBvh};
 }
