@@ -117,7 +117,7 @@ use crate::pages::{push_huge, with_huge_capacity};
 use egregium_core::{Attributes, CornerAttribute, FaceLabels, SubdivisionTags};
 
 use crate::error::{Location, STRICT_HINT, Warning, WarningKind};
-use crate::text::{is_space, push_f64, push_u64, show, strip_bom};
+use crate::text::{SpacedInts, is_space, push_f64, push_u64, show, strip_bom};
 use crate::{
     Encoding, Error, Format, Loaded, NonFinite, ParseError, PolygonSoup, ReadOptions, Strictness,
     WriteOptions,
@@ -1483,47 +1483,70 @@ pub fn write(w: &mut dyn Write, soup: &PolygonSoup, opts: &WriteOptions) -> Resu
             (None, None) => NONE,
         }
     };
-    let mut current = [NONE; 3];
-    for f in 0..soup.n_faces() {
-        for (k, (kw, labels)) in label_kinds.iter().enumerate() {
-            let Some(l) = labels else { continue };
-            let label = l.labels[f];
-            if label == current[k] {
-                continue;
+    // Plain `f a b c` lines (no labels, no `vt` / `vn` indices): the corners from a table of
+    // the vertex numbers' text, each converted once.
+    let plain = label_kinds.iter().all(|(_, l)| l.is_none())
+        && a.corner_texcoords.is_none()
+        && a.vertex_texcoords.is_none()
+        && a.corner_normals.is_none()
+        && a.vertex_normals.is_none();
+    let numbers = if plain && soup.n_faces() > 0 {
+        SpacedInts::new(1, soup.n_vertices())
+    } else {
+        None
+    };
+    if let Some(numbers) = &numbers {
+        for w in soup.offsets.windows(2) {
+            out.push(b'f');
+            for &v in &soup.indices[w[0] as usize..w[1] as usize] {
+                numbers.push(&mut out, v as usize);
             }
-            let Some(name) = l.names.get(label as usize) else {
-                return Err(unsupported(format!(
-                    "face {f} has no `{kw}` label (or one out of range) after faces that have one; OBJ cannot end a `{kw}`"
-                )));
-            };
-            out.extend_from_slice(kw.as_bytes());
-            if !name.is_empty() {
+            out.push(b'\n');
+            flush(&mut out, false)?;
+        }
+    } else {
+        let mut current = [NONE; 3];
+        for f in 0..soup.n_faces() {
+            for (k, (kw, labels)) in label_kinds.iter().enumerate() {
+                let Some(l) = labels else { continue };
+                let label = l.labels[f];
+                if label == current[k] {
+                    continue;
+                }
+                let Some(name) = l.names.get(label as usize) else {
+                    return Err(unsupported(format!(
+                        "face {f} has no `{kw}` label (or one out of range) after faces that have one; OBJ cannot end a `{kw}`"
+                    )));
+                };
+                out.extend_from_slice(kw.as_bytes());
+                if !name.is_empty() {
+                    out.push(b' ');
+                }
+                push_name(&mut out, name);
+                current[k] = label;
+            }
+            out.push(b'f');
+            let (s, e) = (soup.offsets[f] as usize, soup.offsets[f + 1] as usize);
+            for c in s..e {
+                let v = soup.indices[c];
                 out.push(b' ');
-            }
-            push_name(&mut out, name);
-            current[k] = label;
-        }
-        out.push(b'f');
-        let (s, e) = (soup.offsets[f] as usize, soup.offsets[f + 1] as usize);
-        for c in s..e {
-            let v = soup.indices[c];
-            out.push(b' ');
-            push_u64(&mut out, v as u64 + 1);
-            let t = tex_of(c, v);
-            let n = normal_of(c, v);
-            if t != NONE || n != NONE {
-                out.push(b'/');
-                if t != NONE {
-                    push_u64(&mut out, t as u64 + 1);
-                }
-                if n != NONE {
+                push_u64(&mut out, v as u64 + 1);
+                let t = tex_of(c, v);
+                let n = normal_of(c, v);
+                if t != NONE || n != NONE {
                     out.push(b'/');
-                    push_u64(&mut out, n as u64 + 1);
+                    if t != NONE {
+                        push_u64(&mut out, t as u64 + 1);
+                    }
+                    if n != NONE {
+                        out.push(b'/');
+                        push_u64(&mut out, n as u64 + 1);
+                    }
                 }
             }
+            out.push(b'\n');
+            flush(&mut out, false)?;
         }
-        out.push(b'\n');
-        flush(&mut out, false)?;
     }
     // Tags after the faces, as OpenSubdiv writes them (their place in the file carries no
     // meaning; their order does).
@@ -2517,6 +2540,41 @@ mod tests {
         assert_eq!(text, b"\n");
         let back = crate::read_bytes(&text, Format::Obj, &ReadOptions::default()).unwrap();
         assert_eq!(back.soup, l.soup);
+    }
+
+    /// Plain faces (their corners from the table of numbers) and labelled ones (converted
+    /// corner by corner) write the same `f` lines, at every change of digit count.
+    #[test]
+    fn plain_and_labelled_faces_write_the_same_corners() {
+        let n = 10_050u32;
+        let positions = vec![[0.5, -1.0, 2.0]; n as usize];
+        let mut faces = vec![];
+        for v in [0, 8, 9, 98, 99, 998, 999, 9_998, 9_999, n - 3] {
+            faces.push([v, v + 1, v + 2]);
+        }
+        let mut soup = PolygonSoup::from_triangles(positions, &faces);
+        soup.push_polygon(&[0, 9, 99, 999, 9_999]);
+        let lines = |text: &[u8]| -> Vec<String> {
+            String::from_utf8(text.to_vec())
+                .unwrap()
+                .lines()
+                .filter(|l| l.starts_with("f "))
+                .map(str::to_owned)
+                .collect()
+        };
+        let want: Vec<String> = soup
+            .polygons()
+            .map(|p| {
+                let corners: Vec<String> = p.iter().map(|v| (v + 1).to_string()).collect();
+                format!("f {}", corners.join(" "))
+            })
+            .collect();
+        assert_eq!(lines(&write_vec(&soup)), want);
+        soup.attributes.face_groups = Some(FaceLabels {
+            labels: vec![0; soup.n_faces()],
+            names: vec!["g0".into()],
+        });
+        assert_eq!(lines(&write_vec(&soup)), want);
     }
 
     #[test]

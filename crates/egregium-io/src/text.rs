@@ -192,7 +192,7 @@ pub(crate) fn push_f64(out: &mut Vec<u8>, x: f64) {
                 out.push(b'e');
                 out.extend_from_slice(e.as_bytes());
             }
-            None => out.extend_from_slice(s.as_bytes()),
+            None => extend_short(out, s.as_bytes()),
         }
     } else if x.is_nan() {
         out.extend_from_slice(b"nan");
@@ -200,6 +200,37 @@ pub(crate) fn push_f64(out: &mut Vec<u8>, x: f64) {
         out.extend_from_slice(b"inf");
     } else {
         out.extend_from_slice(b"-inf");
+    }
+}
+
+/// Appends `b` as `extend_from_slice` does, with at most two copies of a fixed length
+/// (overlapping where `b` is shorter than both) for the lengths of a number's text, up to
+/// 24 bytes: a copy of `b`'s own length is a `memcpy` call, which was a tenth of
+/// [`push_f64`]'s instructions.
+#[inline]
+fn extend_short(out: &mut Vec<u8>, b: &[u8]) {
+    let (start, n) = (out.len(), b.len());
+    if n > 24 {
+        out.extend_from_slice(b);
+        return;
+    }
+    out.extend_from_slice(&[0; 24]);
+    out.truncate(start + n);
+    let dst = &mut out[start..];
+    match n {
+        16.. => {
+            dst[..16].copy_from_slice(&b[..16]);
+            dst[n - 16..].copy_from_slice(&b[n - 16..]);
+        }
+        8.. => {
+            dst[..8].copy_from_slice(&b[..8]);
+            dst[n - 8..].copy_from_slice(&b[n - 8..]);
+        }
+        4.. => {
+            dst[..4].copy_from_slice(&b[..4]);
+            dst[n - 4..].copy_from_slice(&b[n - 4..]);
+        }
+        _ => dst.copy_from_slice(b),
     }
 }
 
@@ -296,6 +327,67 @@ pub(crate) fn push_u64(out: &mut Vec<u8>, v: u64) {
     out.truncate(len + 20 - i);
 }
 
+/// The decimal text of the integers `first, first + 1, …, first + n − 1`, each after a
+/// space, tabulated once: a mesh writer appends a face corner as one copy of 8 bytes
+/// instead of converting its index again at every corner (each vertex of a triangle mesh is
+/// a corner of about six faces; the conversions were a third of the OBJ writer's
+/// instructions on the 64-step teapot). A space and at most seven digits fill the 8 bytes,
+/// so only numbers below 10⁷ are tabulated. The table holds 8 bytes per number, a third of
+/// the positions' 24.
+pub(crate) struct SpacedInts(Vec<u64>);
+
+impl SpacedInts {
+    /// The table of `first..first + n`, or `None` when the last of them has more than seven
+    /// digits.
+    pub(crate) fn new(first: u64, n: usize) -> Option<Self> {
+        let end = first.checked_add(n as u64)?;
+        if first >= 10_000_000 || end > 10_000_000 {
+            return None;
+        }
+        let mut words = Vec::with_capacity(n);
+        // The word of `first`, then each next one by a decimal increment of the last (most
+        // carries stop at the last digit).
+        let mut text = vec![b' '];
+        push_u64(&mut text, first);
+        let mut word = [0u8; 8];
+        word[..text.len()].copy_from_slice(&text);
+        let mut last = text.len() - 1;
+        for k in 0..n {
+            if k > 0 {
+                let mut i = last;
+                while word[i] == b'9' {
+                    word[i] = b'0';
+                    i -= 1;
+                }
+                if i == 0 {
+                    // All nines: one digit more (below 10⁷, so it stays within the word).
+                    word[1] = b'1';
+                    last += 1;
+                    word[last] = b'0';
+                } else {
+                    word[i] += 1;
+                }
+            }
+            words.push(u64::from_le_bytes(word));
+        }
+        Some(Self(words))
+    }
+
+    /// Appends a space and the text of `first + i`.
+    ///
+    /// # Panics
+    /// If `i` is not below the table's `n`.
+    #[inline(always)]
+    pub(crate) fn push(&self, out: &mut Vec<u8>, i: usize) {
+        let word = self.0[i];
+        // The text's bytes are all non-zero, the rest of the word zero.
+        let n = 8 - (word.leading_zeros() / 8) as usize;
+        let len = out.len();
+        out.extend_from_slice(&word.to_le_bytes());
+        out.truncate(len + n);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -390,6 +482,36 @@ mod tests {
             push_f64(&mut out, x);
             let want = r.strip_suffix(".0").unwrap_or(r);
             assert_eq!(String::from_utf8(out).unwrap(), want, "{x:e}");
+        }
+    }
+
+    /// The table writes what `push_u64` writes, after a space, at both ends of every
+    /// length of seven digits and less; past seven digits there is no table.
+    #[test]
+    fn tabulated_integers_print_as_decimal() {
+        for (first, n) in [(0, 1200), (1, 1000), (9_999_000, 1000), (99_990, 20)] {
+            let t = SpacedInts::new(first, n).unwrap();
+            for i in 0..n {
+                let mut out = b"x".to_vec();
+                t.push(&mut out, i);
+                assert_eq!(out, format!("x {}", first + i as u64).into_bytes());
+            }
+        }
+        assert!(SpacedInts::new(9_999_000, 1001).is_none());
+        assert!(SpacedInts::new(u64::MAX, 2).is_none());
+        assert!(SpacedInts::new(0, 0).is_some());
+        assert!(SpacedInts::new(10_000_000, 0).is_none());
+    }
+
+    /// `extend_short` appends what `extend_from_slice` does at every length.
+    #[test]
+    fn short_copies_append_the_bytes() {
+        let src: Vec<u8> = (b'a'..=b'z').chain(b'A'..=b'H').collect();
+        for n in 0..=src.len() {
+            let mut out = b"xyz".to_vec();
+            extend_short(&mut out, &src[..n]);
+            assert_eq!(out[..3], *b"xyz");
+            assert_eq!(out[3..], src[..n], "{n}");
         }
     }
 
