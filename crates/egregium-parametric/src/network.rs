@@ -44,6 +44,8 @@
 //! leaves out the attributes that are not wanted (positions only: 10 ms for the teapot at
 //! 64 steps, against 25 ms with the exact geometry; BENCHMARKS.md).
 
+use std::sync::OnceLock;
+
 use egregium_core::PolygonSoup;
 
 use crate::bezier::{BezierPatch, BicubicPatch, bernstein, casteljau, tensor};
@@ -155,21 +157,82 @@ pub struct Continuity {
 }
 
 /// A tessellated network: the welded soup with the exact attributes (as
-/// [`crate::Tessellation`]), and where each vertex came from.
-#[derive(Clone, Debug, PartialEq)]
+/// [`crate::Tessellation`]), and where each vertex and triangle came from.
+///
+/// Where they came from is kept as the weld's map of grid points and each patch's count
+/// of triangles, and spelt out per vertex ([`origin`](Self::origin)) and per triangle
+/// ([`face_patch`](Self::face_patch)) on first use: as lists built with the mesh they
+/// were a third of its memory (24 + 4 bytes a vertex and a triangle), fresh pages that a
+/// one-shot `egregium patches -o t.obj` paid for and never read.
+#[derive(Clone, Debug)]
 pub struct NetworkMesh {
     /// Triangles, positions, exact normals and `k1`, `k2`, `mean`, `gaussian`.
     pub soup: PolygonSoup,
-    /// The patch and `(u, v)` each vertex was evaluated at (the first patch that produced
-    /// it).
-    pub origin: Vec<(u32, [f64; 2])>,
-    /// The patch of each triangle.
-    pub face_patch: Vec<u32>,
     /// The vertices whose geometry is not regular, ascending, with how it was obtained.
     pub irregular: Vec<(u32, Regularity)>,
+    /// Cells along every patch edge.
+    steps: usize,
+    /// For each grid point (patch by patch, row by row), the first grid point it is welded
+    /// to; the vertices are the points welded to themselves, in this order.
+    root: Vec<u32>,
+    /// The number of triangles of patches `0..=k`, for each `k`.
+    patch_ends: Vec<u32>,
+    origin: OnceLock<Vec<(u32, [f64; 2])>>,
+    face_patch: OnceLock<Vec<u32>>,
+}
+
+/// Equal when the soups, the irregular vertices and where the vertices and triangles came
+/// from are (whether or not [`NetworkMesh::origin`] and [`NetworkMesh::face_patch`] have
+/// been asked for).
+impl PartialEq for NetworkMesh {
+    fn eq(&self, other: &Self) -> bool {
+        (
+            &self.soup,
+            &self.irregular,
+            self.steps,
+            &self.root,
+            &self.patch_ends,
+        ) == (
+            &other.soup,
+            &other.irregular,
+            other.steps,
+            &other.root,
+            &other.patch_ends,
+        )
+    }
 }
 
 impl NetworkMesh {
+    /// The patch and `(u, v)` each vertex was evaluated at (the first patch that produced
+    /// it), computed on the first call.
+    pub fn origin(&self) -> &[(u32, [f64; 2])] {
+        self.origin.get_or_init(|| {
+            let side = self.steps + 1;
+            let per = side * side;
+            let ts: Vec<f64> = (0..side).map(|i| lerp01(i, self.steps)).collect();
+            self.root
+                .iter()
+                .enumerate()
+                .filter(|&(g, &r)| r as usize == g)
+                .map(|(g, _)| {
+                    let (k, ij) = (g / per, g % per);
+                    ((k as u32), [ts[ij / side], ts[ij % side]])
+                })
+                .collect()
+        })
+    }
+
+    /// The patch of each triangle, computed on the first call.
+    pub fn face_patch(&self) -> &[u32] {
+        self.face_patch.get_or_init(|| {
+            let mut patch = Vec::with_capacity(self.soup.n_faces());
+            for (k, &end) in self.patch_ends.iter().enumerate() {
+                patch.resize(end as usize, k as u32);
+            }
+            patch
+        })
+    }
+
     /// The exact per-vertex values of one of [`SCALAR_NAMES`](crate::SCALAR_NAMES), or
     /// `None` for another name or when they were not computed
     /// ([`PatchNetwork::tessellate_with`]).
@@ -509,19 +572,19 @@ impl PatchNetwork {
         let mut tables = GridTables::new(self.opts.basis, steps);
         let n_roots = (0..n_grid).filter(|&g| root[g] as usize == g).count();
         let mut id = vec![u32::MAX; n_grid];
+        let max_faces = self.patches.len() * 2 * steps * steps;
         let mut mesh = NetworkMesh {
             soup: PolygonSoup::new(),
-            origin: Vec::with_capacity(n_roots),
-            face_patch: Vec::with_capacity(self.patches.len() * 2 * steps * steps),
             irregular: Vec::new(),
+            steps,
+            root: Vec::new(),
+            patch_ends: Vec::with_capacity(self.patches.len()),
+            origin: OnceLock::new(),
+            face_patch: OnceLock::new(),
         };
         mesh.soup.positions.reserve_exact(n_roots);
-        mesh.soup
-            .indices
-            .reserve_exact(3 * mesh.face_patch.capacity());
-        mesh.soup
-            .offsets
-            .reserve_exact(mesh.face_patch.capacity() + 1);
+        mesh.soup.indices.reserve_exact(3 * max_faces);
+        mesh.soup.offsets.reserve_exact(max_faces + 1);
         let (want_normals, want_curvatures) = match attributes {
             VertexAttributes::Exact => (true, true),
             VertexAttributes::Normals => (true, false),
@@ -542,7 +605,7 @@ impl PatchNetwork {
                         continue;
                     }
                     let (u, v) = (ts[i], ts[j]);
-                    let n = mesh.origin.len() as u32;
+                    let n = mesh.soup.positions.len() as u32;
                     id[g] = n;
                     let on_edge = i == 0 || j == 0 || i == steps || j == steps;
                     let point = if want_normals {
@@ -577,7 +640,6 @@ impl PatchNetwork {
                         point
                     };
                     mesh.soup.positions.push(p);
-                    mesh.origin.push((k as u32, [u, v]));
                 }
             }
         }
@@ -605,9 +667,9 @@ impl PatchNetwork {
                 }
                 std::mem::swap(&mut lower, &mut upper);
             }
-            let n_faces = mesh.soup.offsets.len() - 1;
-            mesh.face_patch.resize(n_faces, k as u32);
+            mesh.patch_ends.push((mesh.soup.offsets.len() - 1) as u32);
         }
+        mesh.root = root;
         if want_normals {
             mesh.soup.attributes.vertex_normals = Some(normals);
         }

@@ -181,7 +181,28 @@ fn teapot_tessellates_into_one_crack_free_mesh() {
         );
         assert!(d.is_edge_manifold && d.is_winding_consistent, "{d:?}");
         assert_eq!((d.n_boundary_edges, d.n_boundary_loops), (16 * n, 6));
-        assert_eq!(m.face_patch.len(), m.soup.n_faces());
+        // The triangles patch by patch: 2n² a patch, n fewer where an edge collapses (the
+        // lid's and the bottom's four each); an interior vertex lies on its faces' patch.
+        let fp = m.face_patch();
+        assert_eq!(fp.len(), m.soup.n_faces());
+        assert!(fp.windows(2).all(|w| w[0] <= w[1]));
+        let counts: Vec<usize> = (0..32)
+            .map(|k| fp.iter().filter(|&&p| p == k).count())
+            .collect();
+        assert!(
+            counts.iter().all(|&c| c == 2 * n * n || c == 2 * n * n - n),
+            "{counts:?}"
+        );
+        assert_eq!(counts.iter().filter(|&&c| c < 2 * n * n).count(), 8);
+        assert_eq!(m.origin().len(), m.soup.n_vertices());
+        for (f, p) in m.soup.polygons().enumerate() {
+            for &v in p {
+                let (k, [u, w]) = m.origin()[v as usize];
+                if u > 0.0 && u < 1.0 && w > 0.0 && w < 1.0 {
+                    assert_eq!(k, fp[f], "face {f}, vertex {v}");
+                }
+            }
+        }
         assert_eq!(m.irregular.len(), 2);
         for &(v, why) in &m.irregular {
             assert_eq!(why, Regularity::ApproachLimit);
@@ -306,7 +327,7 @@ fn tessellation_attributes_are_the_pointwise_geometry() {
             scalar("gaussian"),
         );
         let mut interior = 0;
-        for (v, &(patch, [u, w])) in m.origin.iter().enumerate() {
+        for (v, &(patch, [u, w])) in m.origin().iter().enumerate() {
             let g = net.geometry(patch as usize, u, w);
             let same = |a: f64, b: f64| a.to_bits() == b.to_bits();
             assert_eq!(normals[v], g.normal, "vertex {v}");
@@ -338,7 +359,7 @@ fn tessellation_attributes_are_the_pointwise_geometry() {
                 (&n.soup.indices, &n.soup.offsets),
                 (&m.soup.indices, &m.soup.offsets)
             );
-            assert_eq!((&n.origin, &n.face_patch), (&m.origin, &m.face_patch));
+            assert_eq!((n.origin(), n.face_patch()), (m.origin(), m.face_patch()));
             assert!(n.soup.attributes.extra_vertex.is_empty());
             let want = with_normals.then(|| normals.to_vec());
             assert_eq!(n.soup.attributes.vertex_normals, want, "{attrs:?}");
