@@ -756,14 +756,22 @@ fn weld(n: usize, boundary: &[u32], pos: &[[f64; 3]], tol: f64) -> Result<Vec<u3
         let (lo, hi) = (ri.min(rj), ri.max(rj));
         parent[hi as usize] = lo;
     };
-    // Exact duplicates: sorted by their bits (−0 as +0), each run joined to its first.
-    let bits = |p: &[f64; 3]| p.map(|x| (if x == 0.0 { 0.0 } else { x }).to_bits());
-    let mut order: Vec<u32> = (0..boundary.len() as u32).collect();
-    order.sort_unstable_by_key(|&k| bits(&pos[k as usize]));
+    // Exact duplicates: sorted by their bits (−0 as +0), each run joined to its first. The
+    // keys are made once and sorted as tuples with their index, as in `near_pairs` (a key
+    // made at every comparison, an array map that did not inline, was a tenth of a 64-step
+    // teapot's `patches -o t.obj`); the roots are the smallest of each class (`union`),
+    // whatever the order within a run.
+    let bits = |x: f64| (if x == 0.0 { 0.0 } else { x }).to_bits();
+    let mut order: Vec<((u64, u64, u64), u32)> = pos
+        .iter()
+        .zip(0..)
+        .map(|(p, k)| ((bits(p[0]), bits(p[1]), bits(p[2])), k))
+        .collect();
+    order.sort_unstable();
     let mut reps = Vec::new();
-    for (r, &k) in order.iter().enumerate() {
+    for (r, &(key, k)) in order.iter().enumerate() {
         let k = k as usize;
-        if r > 0 && bits(&pos[k]) == bits(&pos[order[r - 1] as usize]) {
+        if r > 0 && key == order[r - 1].0 {
             let first = boundary[reps.last().copied().unwrap_or(k)];
             union(&mut parent, first, boundary[k]);
         } else {
