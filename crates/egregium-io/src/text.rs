@@ -192,7 +192,7 @@ pub(crate) fn push_f64(out: &mut Vec<u8>, x: f64) {
                 out.push(b'e');
                 out.extend_from_slice(e.as_bytes());
             }
-            None => extend_short(out, s.as_bytes()),
+            None => out.extend_from_slice(s.as_bytes()),
         }
     } else if x.is_nan() {
         out.extend_from_slice(b"nan");
@@ -200,37 +200,6 @@ pub(crate) fn push_f64(out: &mut Vec<u8>, x: f64) {
         out.extend_from_slice(b"inf");
     } else {
         out.extend_from_slice(b"-inf");
-    }
-}
-
-/// Appends `b` as `extend_from_slice` does, with at most two copies of a fixed length
-/// (overlapping where `b` is shorter than both) for the lengths of a number's text, up to
-/// 24 bytes: a copy of `b`'s own length is a `memcpy` call, which was a tenth of
-/// [`push_f64`]'s instructions.
-#[inline]
-fn extend_short(out: &mut Vec<u8>, b: &[u8]) {
-    let (start, n) = (out.len(), b.len());
-    if n > 24 {
-        out.extend_from_slice(b);
-        return;
-    }
-    out.extend_from_slice(&[0; 24]);
-    out.truncate(start + n);
-    let dst = &mut out[start..];
-    match n {
-        16.. => {
-            dst[..16].copy_from_slice(&b[..16]);
-            dst[n - 16..].copy_from_slice(&b[n - 16..]);
-        }
-        8.. => {
-            dst[..8].copy_from_slice(&b[..8]);
-            dst[n - 8..].copy_from_slice(&b[n - 8..]);
-        }
-        4.. => {
-            dst[..4].copy_from_slice(&b[..4]);
-            dst[n - 4..].copy_from_slice(&b[n - 4..]);
-        }
-        _ => dst.copy_from_slice(b),
     }
 }
 
@@ -501,18 +470,6 @@ mod tests {
         assert!(SpacedInts::new(u64::MAX, 2).is_none());
         assert!(SpacedInts::new(0, 0).is_some());
         assert!(SpacedInts::new(10_000_000, 0).is_none());
-    }
-
-    /// `extend_short` appends what `extend_from_slice` does at every length.
-    #[test]
-    fn short_copies_append_the_bytes() {
-        let src: Vec<u8> = (b'a'..=b'z').chain(b'A'..=b'H').collect();
-        for n in 0..=src.len() {
-            let mut out = b"xyz".to_vec();
-            extend_short(&mut out, &src[..n]);
-            assert_eq!(out[..3], *b"xyz");
-            assert_eq!(out[3..], src[..n], "{n}");
-        }
     }
 
     #[test]
