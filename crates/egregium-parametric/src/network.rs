@@ -162,7 +162,7 @@ pub struct Continuity {
 /// Where they came from is kept as the weld's map of grid points and each patch's count
 /// of triangles, and spelt out per vertex ([`origin`](Self::origin)) and per triangle
 /// ([`face_patch`](Self::face_patch)) on first use: as lists built with the mesh they
-/// were a third of its memory (24 + 4 bytes a vertex and a triangle), fresh pages that a
+/// were a third of its memory (24 bytes a vertex and 4 a triangle), fresh pages that a
 /// one-shot `egregium patches -o t.obj` paid for and never read.
 #[derive(Clone, Debug)]
 pub struct NetworkMesh {
@@ -216,7 +216,7 @@ impl NetworkMesh {
                 .filter(|&(g, &r)| r as usize == g)
                 .map(|(g, _)| {
                     let (k, ij) = (g / per, g % per);
-                    ((k as u32), [ts[ij / side], ts[ij % side]])
+                    (k as u32, [ts[ij / side], ts[ij % side]])
                 })
                 .collect()
         })
