@@ -1,0 +1,303 @@
+"""egregium: representing, storing, analysing and visualising 3D shapes.
+
+NumPy arrays in and out, the work done in Rust with the GIL released (other Python
+threads run meanwhile; two threads may call egregium at once).
+
+Conventions, the same as the Rust library and the ``egregium`` CLI:
+
+- Vertices in file order, all of them (unreferenced ones kept); every per-vertex result
+  has one row per vertex of the file, in that order (NaN where a value is undefined, e.g.
+  for vertices in no face). STL is welded by exact coordinate equality, vertices numbered
+  by first appearance.
+- Polygons are kept as polygons; where triangles are needed they are fan-triangulated
+  from the first corner, (c0, c1, c2), (c0, c2, c3), ...
+- Positions are float64 (n, 3) in the file's units; lengths, areas and curvatures are in
+  those units (area: units², mean curvature: 1/units, Gaussian: 1/units²).
+- The cotangent Laplacian ``L`` is positive semi-definite,
+  ``L_ij = -1/2 (cot a_ij + cot b_ij)``, ``L_ii = -sum_j L_ij`` (libigl's ``cotmatrix`` is
+  ``-L``); the Laplace-Beltrami operator is ``-M^-1 L``.
+- With outward normals a sphere of radius r has mean curvature H = +1/r, Gaussian
+  curvature K = 1/r², principal curvatures k1 = k2 = 1/r (k1 >= k2).
+
+Every function taking a mesh accepts an :class:`egregium.Mesh` or a ``(vertices, faces)``
+pair of arrays. Errors are :class:`egregium.FileError` (an ``OSError``) and
+:class:`egregium.InputError` (a ``ValueError``), both :class:`egregium.Error`, with the
+CLI's one-line message.
+"""
+
+from __future__ import annotations
+
+from . import _egregium
+from ._egregium import HeatGeodesics, Mesh, __version__
+from ._errors import Error, FileError, InputError
+
+__all__ = [
+    "Mesh",
+    "HeatGeodesics",
+    "Error",
+    "FileError",
+    "InputError",
+    "read",
+    "write",
+    "info",
+    "curvature",
+    "vertex_normals",
+    "cotan_laplacian",
+    "mass_matrix",
+    "spectrum",
+    "graph_geodesic",
+    "heat_geodesic",
+    "harmonic",
+    "normalize",
+    "symmetry",
+    "CLASS_NAMES",
+    "__version__",
+]
+
+#: The point classes of :func:`curvature`'s ``class`` codes (index = code).
+CLASS_NAMES = ("undefined", "elliptic", "hyperbolic", "parabolic", "planar", "umbilic")
+
+
+def read(path, format=None, *, strict=False, keep_non_finite=False):
+    """Read a mesh file (OBJ, PLY, STL, OFF) as the file holds it.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file; its extension names the format unless ``format`` is given.
+    format : {"obj", "ply", "stl", "off"}, optional
+        Read as this format whatever the extension (the CLI's ``--format``).
+    strict : bool
+        Refuse, with an error naming the line, what other loaders accept and egregium
+        otherwise reads with a warning (OBJ ``vt``/``vn`` indices past the last
+        ``vt``/``vn``, PLY header lines that are no PLY keyword); the CLI's ``--strict``.
+    keep_non_finite : bool
+        Keep NaN and infinite coordinates (with a warning) instead of refusing the file.
+
+    Returns
+    -------
+    Mesh
+        Vertices in file order, all of them; polygons as stored. The reader's warnings
+        are issued as ``UserWarning`` and kept in ``mesh.warnings``.
+
+    Raises
+    ------
+    FileError
+        The file cannot be opened or read.
+    InputError
+        Unknown extension or format, or malformed contents (the message names the file
+        and the line or byte).
+    """
+    return _egregium.read(path, format, strict, keep_non_finite)
+
+
+def write(mesh, path, format=None, *, encoding=None):
+    """Write a mesh file; vertex and face order are kept, so read -> write -> read is exact
+    on everything both formats hold.
+
+    Parameters
+    ----------
+    mesh : Mesh or (vertices, faces)
+    path : str or os.PathLike
+        Replaced if it exists (written under a temporary name, then renamed: a failed
+        write leaves no partial file).
+    format : {"obj", "ply", "stl", "off"}, optional
+        Write as this format whatever the extension.
+    encoding : {"ascii", "binary", "binary-big-endian"}, optional
+        PLY and STL: binary little-endian by default; OBJ and OFF are text only.
+
+    Raises
+    ------
+    FileError
+        The file cannot be written.
+    InputError
+        Unknown format, or a mesh the format cannot hold.
+    """
+    _egregium.write(mesh, path, format, encoding)
+
+
+def info(mesh):
+    """The topology and defect diagnosis of a mesh as given (before any repair).
+
+    Returns
+    -------
+    dict
+        The keys of ``egregium info --json``, in its order: ``n_vertices``,
+        ``n_referenced_vertices``, ``n_unreferenced_vertices``, ``n_faces`` (polygons as
+        stored), ``n_triangles`` (after fan triangulation), ``polygon_sides_histogram``,
+        ``n_edges``, ``n_boundary_edges``, ``n_nonmanifold_edges``,
+        ``n_nonmanifold_vertices``, ``n_components``, ``n_boundary_loops``,
+        ``boundary_loop_lengths``, ``euler_characteristic``, ``genus`` (None unless
+        manifold and consistently wound), ``is_edge_manifold``, ``is_vertex_manifold``,
+        ``is_watertight``, ``is_winding_consistent``, ``n_faces_zero_area``,
+        ``n_faces_repeated_index``, ``n_duplicate_faces``,
+        ``n_duplicate_vertex_positions``, ``surface_area`` (units²), ``volume`` (signed,
+        units³), ``centroid_area_weighted``, ``bbox_min``, ``bbox_max``.
+    """
+    return _egregium.info(mesh)
+
+
+def curvature(mesh, *, boundary_operator="face-average"):
+    """Per-vertex curvatures, the columns of ``egregium curvature``.
+
+    Parameters
+    ----------
+    mesh : Mesh or (vertices, faces)
+    boundary_operator : {"face-average", "jet"}
+        The principal curvatures' operator at boundary vertices: the average of their
+        faces' tensors (robust on scans, the default) or the second fundamental form of
+        their cubic jet (second order on smooth surfaces, noisier on scans).
+
+    Returns
+    -------
+    dict of numpy.ndarray
+        One row per vertex of the file, NaN for vertices in no face or with zero area:
+
+        - ``gaussian`` (n,): angle defect / mixed Voronoi area, 1/units²;
+        - ``mean`` (n,): ``H = 1/2 <(M^-1 L x)_v, n_v>``, 1/units, +1/r on a sphere;
+        - ``k1``, ``k2`` (n,): principal curvatures, k1 >= k2 (Rusinkiewicz's tensor
+          fit), 1/units;
+        - ``angle_defect`` (n,): 2π - Σθ (interior), π - Σθ (boundary), radians;
+        - ``area`` (n,): mixed Voronoi area, units²;
+        - ``d1``, ``d2`` (n, 3): unit principal directions, (d1, d2, n) right-handed;
+        - ``class`` (n,) uint8: 0 undefined, 1 elliptic, 2 hyperbolic, 3 parabolic,
+          4 planar, 5 umbilic (:data:`CLASS_NAMES`).
+    """
+    return _egregium.curvature(mesh, boundary_operator)
+
+
+def vertex_normals(mesh, *, weighting="area"):
+    """Unit vertex normals, float64 (n, 3), the average of the incident faces' normals.
+
+    Parameters
+    ----------
+    weighting : {"area", "angle", "uniform"}
+        By face area (libigl's AREA, the default), by the face's angle at the vertex
+        (libigl's ANGLE, trimesh), or every face the same.
+
+    Rows are NaN for vertices without a normal (in no face, only zero-area faces, or
+    face normals that cancel). Faces are wound as stored: outward for an outward-wound
+    closed mesh.
+    """
+    return _egregium.vertex_normals(mesh, weighting)
+
+
+def _sparse(parts):
+    data, indices, indptr, shape = parts
+    try:
+        import scipy.sparse
+    except ImportError:
+        return data, indices, indptr
+    return scipy.sparse.csr_matrix((data, indices, indptr), shape=shape, copy=False)
+
+
+def cotan_laplacian(mesh):
+    """The cotangent Laplacian ``L`` (n × n), positive semi-definite.
+
+    ``L_ij = -1/2 (cot a_ij + cot b_ij)`` over the triangles' element matrices (a
+    non-manifold vertex is one vertex, as in libigl), ``L_ii = -sum_j L_ij``, so
+    ``L @ ones = 0`` and ``x @ L @ x >= 0``. It is ``-igl.cotmatrix(V, F)``. Unitless
+    (cotangents); ``-M^-1 L`` is the Laplace-Beltrami operator (1/units²).
+
+    Returns
+    -------
+    scipy.sparse.csr_matrix
+        When SciPy is installed; else the CSR triple ``(data, indices, indptr)``
+        (float64, int32, int32; int64 indices past 2^31 entries), columns ascending in
+        each row, every diagonal entry stored.
+    """
+    return _sparse(_egregium.cotan_laplacian(mesh))
+
+
+def mass_matrix(mesh, *, kind="mixed-voronoi"):
+    """The mass matrix ``M`` (n × n), units².
+
+    Parameters
+    ----------
+    kind : {"mixed-voronoi", "barycentric", "full"}
+        Lumped mixed Voronoi areas (Meyer et al. 2003, libigl's VORONOI, the default),
+        lumped barycentric areas (a third of each incident face's area), or the full
+        finite-element mass ``∫ φ_i φ_j`` (libigl's FULL, not diagonal).
+
+    Returns
+    -------
+    scipy.sparse.csr_matrix or (data, indices, indptr)
+        As :func:`cotan_laplacian`. The lumped masses sum to the surface area.
+    """
+    return _sparse(_egregium.mass_matrix(mesh, kind))
+
+
+def spectrum(mesh, k=10, *, laplacian="cotan", mass="mixed-voronoi"):
+    """The ``k`` smallest eigenpairs of ``L φ = λ M φ`` (as ``egregium spectrum``).
+
+    Parameters
+    ----------
+    k : int
+        The number of eigenpairs (at most 1000 and the number of vertices in faces).
+    laplacian : {"cotan", "robust"}
+        The mesh's cotangent Laplacian, or Sharp and Crane's robust Laplacian
+        (intrinsic Delaunay on the tufted cover) for non-manifold and badly shaped meshes.
+    mass : {"mixed-voronoi", "barycentric", "full"}
+        The mass matrix (cotan only; the robust Laplacian has its own lumped mass).
+
+    Returns
+    -------
+    (values, vectors)
+        ``values`` float64 (k,) ascending, 1/units² (0 once per connected component);
+        ``vectors`` float64 (n, k), M-orthonormal columns, NaN rows for vertices in no
+        face.
+    """
+    return _egregium.spectrum(mesh, k, laplacian, mass)
+
+
+def heat_geodesic(mesh, sources, **options):
+    """Heat-method geodesic distances from ``sources``: one-shot
+    ``HeatGeodesics(mesh, **options).distance(sources)`` (see :class:`HeatGeodesics`)."""
+    return HeatGeodesics(mesh, **options).distance(sources)
+
+
+def graph_geodesic(mesh, sources):
+    """Shortest-path distances along the mesh edges (Dijkstra) from the nearest of
+    ``sources`` (a vertex id or a sequence of them), float64 (n,), in units.
+
+    0 at the sources, ``inf`` where no source reaches (other components), NaN for
+    vertices in no face.
+    """
+    return _egregium.graph_geodesic(mesh, sources)
+
+
+def harmonic(mesh, fixed, values, k=1):
+    """k-harmonic interpolation (libigl's ``harmonic``): the function with ``values`` at
+    the ``fixed`` vertices that minimizes the Dirichlet (k = 1), Laplacian (k = 2) or
+    k = 3 energy elsewhere.
+
+    Parameters
+    ----------
+    fixed : sequence of int
+        The vertex ids with prescribed values.
+    values : array_like, (len(fixed),) or (len(fixed), c)
+        Their values; each column is solved with the same factorization.
+    k : {1, 2, 3}
+
+    Returns
+    -------
+    numpy.ndarray, (n,) or (n, c)
+        NaN on vertices in no face.
+    """
+    return _egregium.harmonic(mesh, fixed, values, k)
+
+
+def normalize(mesh):
+    """The normalization of ``egregium normalize --json`` with default options (area-
+    weighted centroid to the origin, unit surface area, principal axes with their sign
+    rules): a dict with the 4×4 ``transform`` (apply to homogeneous column vectors),
+    ``eigenvalues``, ``ambiguities``, ... Apply it with
+    ``(vertices @ T[:3, :3].T) + T[:3, 3]``."""
+    return _egregium.normalize(mesh)
+
+
+def symmetry(mesh):
+    """Reflection symmetry planes with default options, as ``egregium symmetry --json``:
+    a dict with the three principal ``planes`` (normal, offset, score), the ``center``
+    and ``sigma``."""
+    return _egregium.symmetry(mesh)

@@ -1,0 +1,104 @@
+"""Type stubs of egregium (the documentation is in the docstrings of __init__.py)."""
+
+import os
+from typing import Any, Dict, Literal, Optional, Sequence, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+_F64 = npt.NDArray[np.float64]
+_I64 = npt.NDArray[np.int64]
+_Ids = Union[int, Sequence[int], npt.NDArray[np.integer[Any]]]
+_MeshLike = Union["Mesh", Tuple[npt.ArrayLike, npt.ArrayLike]]
+_Csr = Any  # scipy.sparse.csr_matrix, or (data, indices, indptr) without SciPy
+
+CLASS_NAMES: Tuple[str, str, str, str, str, str]
+
+class Error(Exception): ...
+class FileError(Error, OSError): ...
+class InputError(Error, ValueError): ...
+
+class Mesh:
+    def __init__(
+        self,
+        vertices: npt.ArrayLike,
+        faces: npt.ArrayLike,
+        face_offsets: Optional[npt.ArrayLike] = None,
+    ) -> None: ...
+    @property
+    def vertices(self) -> _F64: ...
+    @property
+    def faces(self) -> _I64: ...
+    @property
+    def face_offsets(self) -> _I64: ...
+    @property
+    def triangles(self) -> _I64: ...
+    @property
+    def n_vertices(self) -> int: ...
+    @property
+    def n_faces(self) -> int: ...
+    @property
+    def is_triangle_mesh(self) -> bool: ...
+    @property
+    def format(self) -> Optional[Literal["obj", "ply", "stl", "off"]]: ...
+    @property
+    def warnings(self) -> list[str]: ...
+    @property
+    def attributes(self) -> Dict[str, _F64]: ...
+
+class HeatGeodesics:
+    def __init__(
+        self,
+        mesh: _MeshLike,
+        time_factor: float = 1.0,
+        boundary: Literal["average", "neumann", "dirichlet"] = "average",
+        laplacian: Literal["robust", "cotan"] = "robust",
+        poisson_shift: float = 0.0,
+    ) -> None: ...
+    def distance(self, sources: _Ids) -> _F64: ...
+    @property
+    def time_step(self) -> float: ...
+    @property
+    def n_vertices(self) -> int: ...
+
+def read(
+    path: Union[str, os.PathLike[str]],
+    format: Optional[Literal["obj", "ply", "stl", "off"]] = None,
+    *,
+    strict: bool = False,
+    keep_non_finite: bool = False,
+) -> Mesh: ...
+def write(
+    mesh: _MeshLike,
+    path: Union[str, os.PathLike[str]],
+    format: Optional[Literal["obj", "ply", "stl", "off"]] = None,
+    *,
+    encoding: Optional[Literal["ascii", "binary", "binary-big-endian"]] = None,
+) -> None: ...
+def info(mesh: _MeshLike) -> Dict[str, Any]: ...
+def curvature(
+    mesh: _MeshLike, *, boundary_operator: Literal["face-average", "jet"] = "face-average"
+) -> Dict[str, npt.NDArray[Any]]: ...
+def vertex_normals(
+    mesh: _MeshLike, *, weighting: Literal["area", "angle", "uniform"] = "area"
+) -> _F64: ...
+def cotan_laplacian(mesh: _MeshLike) -> _Csr: ...
+def mass_matrix(
+    mesh: _MeshLike, *, kind: Literal["mixed-voronoi", "barycentric", "full"] = "mixed-voronoi"
+) -> _Csr: ...
+def spectrum(
+    mesh: _MeshLike,
+    k: int = 10,
+    *,
+    laplacian: Literal["cotan", "robust"] = "cotan",
+    mass: Literal["mixed-voronoi", "barycentric", "full"] = "mixed-voronoi",
+) -> Tuple[_F64, _F64]: ...
+def heat_geodesic(mesh: _MeshLike, sources: _Ids, **options: Any) -> _F64: ...
+def graph_geodesic(mesh: _MeshLike, sources: _Ids) -> _F64: ...
+def harmonic(
+    mesh: _MeshLike, fixed: _Ids, values: npt.ArrayLike, k: int = 1
+) -> _F64: ...
+def normalize(mesh: _MeshLike) -> Dict[str, Any]: ...
+def symmetry(mesh: _MeshLike) -> Dict[str, Any]: ...
