@@ -40,6 +40,7 @@ def test_parse_error_names_file_and_line():
     assert str(path) in msg and "line" in msg and "\n" not in msg
 
 
+@pytest.mark.filterwarnings("ignore::UserWarning")  # the readers' repairs, expected here
 @pytest.mark.parametrize("path", BAD, ids=lambda p: f"{p.parent.name}/{p.name}")
 def test_bad_corpus_reads_or_raises_cleanly(path):
     try:

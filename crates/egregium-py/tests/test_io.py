@@ -1,5 +1,7 @@
 """Reading, writing and building meshes: shapes, dtypes, order, round trips."""
 
+import warnings
+
 import numpy as np
 import pytest
 
@@ -112,11 +114,24 @@ def test_unreferenced_vertices_are_kept_and_nan():
 
 def test_reader_warnings_are_kept_and_issued():
     path = DATA / "realworld" / "vn_past_end.obj"
-    with pytest.warns(UserWarning, match="normal"):
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
         m = egregium.read(path)
-    assert m.warnings and str(path) in m.warnings[0]
+    issued = [str(w.message) for w in caught if w.category is UserWarning]
+    # the CLI's lines: `FILE: message (line N)`, kept on the mesh too
+    assert issued == m.warnings and len(issued) == 2
+    assert any("normal" in w and w.endswith("(line 14)") for w in issued)
+    assert all(w.startswith(f"{path}: ") for w in issued)
     with pytest.raises(egregium.InputError, match="line 16"):
         egregium.read(path, strict=True)
+
+
+def test_stl_weld_is_a_note_not_a_warning(spot, tmp_path):
+    egregium.write(spot, tmp_path / "spot.stl")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        m = egregium.read(tmp_path / "spot.stl")
+    assert len(m.warnings) == 1 and "welded" in m.warnings[0]
 
 
 def test_attributes_as_arrays(tmp_path):
