@@ -1092,6 +1092,118 @@ impl HeatGeodesics {
     }
 }
 
+/// A picture of the mesh as `(height, width, 4)` uint8 RGBA (alpha 255).
+#[pyfunction]
+#[pyo3(signature = (mesh, scalar = None, view = "iso", size = (1024, 768), colormap = "auto",
+                    flat = false, wireframe = false, perspective = false, supersample = 3))]
+#[allow(clippy::too_many_arguments)] // the CLI's options, as keywords
+fn render<'py>(
+    py: Python<'py>,
+    mesh: &Bound<'py, PyAny>,
+    scalar: Option<&Bound<'py, PyAny>>,
+    view: &str,
+    size: (u32, u32),
+    colormap: &str,
+    flat: bool,
+    wireframe: bool,
+    perspective: bool,
+    supersample: u32,
+) -> PyResult<Bound<'py, PyAny>> {
+    use egregium::render::{ColorMap, Projection, RenderOptions, ScalarField, Shading, View};
+    let view = choice(
+        py,
+        "view",
+        view,
+        &[
+            ("front", View::Front),
+            ("side", View::Side),
+            ("top", View::Top),
+            ("iso", View::Iso),
+        ],
+    )?;
+    let colormap = choice(
+        py,
+        "colormap",
+        colormap,
+        &[
+            ("auto", ColorMap::Auto),
+            ("viridis", ColorMap::Viridis),
+            ("diverging", ColorMap::Diverging),
+        ],
+    )?;
+    if !(1..=8).contains(&supersample) {
+        return Err(input_error(
+            py,
+            format!("supersample {supersample} is not in 1..=8"),
+        ));
+    }
+    if size.0 == 0
+        || size.1 == 0
+        || size.0 > egregium::render::MAX_SIDE
+        || size.1 > egregium::render::MAX_SIDE
+    {
+        return Err(input_error(
+            py,
+            format!(
+                "size {}x{} is not within 1..={} on each side",
+                size.0,
+                size.1,
+                egregium::render::MAX_SIDE
+            ),
+        ));
+    }
+    let mesh = as_mesh(mesh)?;
+    let m = mesh.get();
+    let scalar = match scalar {
+        None => None,
+        Some(values) => {
+            let v = contiguous(values, "float64")?;
+            let v: numpy::PyReadonlyArrayDyn<'_, f64> = v.extract()?;
+            if v.shape() != [m.soup.n_vertices()] {
+                return Err(input_error(
+                    py,
+                    format!(
+                        "scalar must have shape ({},), one value per vertex, not {:?}",
+                        m.soup.n_vertices(),
+                        v.shape()
+                    ),
+                ));
+            }
+            let values = v.as_slice().map_err(|e| input_error(py, e.to_string()))?;
+            Some(ScalarField::new(values.to_vec()))
+        }
+    };
+    let opts = RenderOptions {
+        size,
+        view,
+        projection: if perspective {
+            Projection::Perspective { fov_y: 30.0 } // degrees, as `render --perspective`
+        } else {
+            Projection::Orthographic
+        },
+        shading: if flat { Shading::Flat } else { Shading::Smooth },
+        wireframe: if wireframe {
+            egregium::render::Wireframe::Polygons
+        } else {
+            egregium::render::Wireframe::None
+        },
+        scalar,
+        colormap,
+        supersample,
+        ..RenderOptions::default()
+    };
+    let (w, h, rgba) = py.detach(|| {
+        let image = egregium::render::render(&m.soup, &opts);
+        let rgba: Vec<u8> = image
+            .pixels()
+            .chunks_exact(3)
+            .flat_map(|p| [p[0], p[1], p[2], 255])
+            .collect();
+        (image.width() as usize, image.height() as usize, rgba)
+    });
+    Ok(rgba.into_pyarray(py).reshape([h, w, 4])?.into_any())
+}
+
 // ---------------------------------------------------------------------------------------
 // The module
 
@@ -1113,5 +1225,6 @@ fn _egregium(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(spectrum, m)?)?;
     m.add_function(wrap_pyfunction!(graph_geodesic, m)?)?;
     m.add_function(wrap_pyfunction!(harmonic, m)?)?;
+    m.add_function(wrap_pyfunction!(render, m)?)?;
     Ok(())
 }

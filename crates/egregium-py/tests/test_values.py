@@ -225,3 +225,65 @@ def test_polygon_meshes_are_fan_triangulated(tmp_path):
     t = egregium.Mesh(m.vertices, m.triangles)
     assert np.array_equal(egregium.curvature(m)["mean"], egregium.curvature(t)["mean"], equal_nan=True)
     assert (egregium.cotan_laplacian(m) != egregium.cotan_laplacian(t)).nnz == 0
+
+
+def test_render_is_the_cli_picture(spot, tmp_path):
+    img = egregium.render(spot, "mean", size=(320, 240))
+    assert img.shape == (240, 320, 4) and img.dtype == np.uint8
+    assert (img[..., 3] == 255).all()
+    assert (img[0, 0, :3] == 255).all()  # white background in the corner
+    assert len(np.unique(img.reshape(-1, 4), axis=0)) > 100  # a coloured surface
+    # the same pixels as `egregium render --scalar mean` (its PNG decoded by the package's
+    # own reader would need Pillow; compare with the CLI's PNG through zlib instead)
+    png = tmp_path / "mean.png"
+    run_cli("render", SPOT, "--scalar", "mean", "--size", "320x240", "-o", png)
+    assert np.array_equal(decode_png_rgb(png.read_bytes()), img[..., :3])
+    with pytest.raises(egregium.InputError, match="view"):
+        egregium.render(spot, view="back")
+    with pytest.raises(egregium.InputError, match="one value per vertex"):
+        egregium.render(spot, np.zeros(3))
+
+
+def decode_png_rgb(data):
+    """The pixels of an 8-bit RGB PNG without filters beyond the five standard ones."""
+    import struct
+    import zlib
+
+    pos, idat, width, height = 8, b"", 0, 0
+    while pos < len(data):
+        (length,) = struct.unpack(">I", data[pos : pos + 4])
+        kind = data[pos + 4 : pos + 8]
+        body = data[pos + 8 : pos + 8 + length]
+        if kind == b"IHDR":
+            width, height, depth, color = struct.unpack(">IIBB", body[:10])
+            assert depth == 8 and color == 2, (depth, color)
+        elif kind == b"IDAT":
+            idat += body
+        pos += 12 + length
+    raw = zlib.decompress(idat)
+    stride = 3 * width
+    out = np.zeros((height, stride), dtype=np.int32)
+    prev = np.zeros(stride, dtype=np.int32)
+    for y in range(height):
+        f = raw[y * (stride + 1)]
+        line = np.frombuffer(raw, dtype=np.uint8, count=stride, offset=y * (stride + 1) + 1).astype(np.int32)
+        cur = np.zeros(stride, dtype=np.int32)
+        for x in range(stride):
+            a = cur[x - 3] if x >= 3 else 0
+            b = prev[x]
+            c = prev[x - 3] if x >= 3 else 0
+            if f == 0:
+                p = 0
+            elif f == 1:
+                p = a
+            elif f == 2:
+                p = b
+            elif f == 3:
+                p = (a + b) // 2
+            else:
+                pa, pb, pc = abs(b - c), abs(a - c), abs(a + b - 2 * c)
+                p = a if pa <= pb and pa <= pc else (b if pb <= pc else c)
+            cur[x] = (line[x] + p) & 0xFF
+        out[y] = cur
+        prev = cur
+    return out.reshape(height, width, 3).astype(np.uint8)

@@ -50,6 +50,7 @@ __all__ = [
     "harmonic",
     "normalize",
     "symmetry",
+    "render",
     "CLASS_NAMES",
     "__version__",
 ]
@@ -301,3 +302,48 @@ def symmetry(mesh):
     a dict with the three principal ``planes`` (normal, offset, score), the ``center``
     and ``sigma``."""
     return _egregium.symmetry(mesh)
+
+
+def render(
+    mesh,
+    scalar=None,
+    *,
+    view="iso",
+    size=(1024, 768),
+    colormap="auto",
+    flat=False,
+    wireframe=False,
+    perspective=False,
+    supersample=3,
+):
+    """A picture of the mesh by egregium's CPU rasterizer (as ``egregium render``).
+
+    Parameters
+    ----------
+    scalar : array_like (n,) or {"mean", "gaussian", "k1", "k2"}, optional
+        Colour the surface by a per-vertex field (a name: the curvature of
+        :func:`curvature`); NaN is drawn grey. Signed fields get the diverging map
+        centred at zero, over the 2nd-98th percentile, with a colour bar.
+    view : {"iso", "front", "side", "top"}
+    size : (width, height)
+        In pixels, each 1 to 8192 (the CLI's default 1024x768).
+    colormap : {"auto", "viridis", "diverging"}
+    flat, wireframe, perspective : bool
+        Flat shading; the polygons' edges overlaid; a perspective camera (30°).
+    supersample : int
+        Samples per pixel along each axis, 1 to 8.
+
+    Returns
+    -------
+    numpy.ndarray
+        uint8 (height, width, 4), RGBA with alpha 255, row 0 at the top.
+    """
+    if isinstance(scalar, str):
+        scalar = curvature(mesh)[scalar] if scalar in ("mean", "gaussian", "k1", "k2") else _bad_scalar(scalar)
+    return _egregium.render(
+        mesh, scalar, view, tuple(size), colormap, flat, wireframe, perspective, supersample
+    )
+
+
+def _bad_scalar(name):
+    raise InputError(f"scalar {name!r} is not one of mean, gaussian, k1, k2 (or an array)")

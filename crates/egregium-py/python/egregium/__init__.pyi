@@ -102,3 +102,15 @@ def harmonic(
 ) -> _F64: ...
 def normalize(mesh: _MeshLike) -> Dict[str, Any]: ...
 def symmetry(mesh: _MeshLike) -> Dict[str, Any]: ...
+def render(
+    mesh: _MeshLike,
+    scalar: Union[None, npt.ArrayLike, Literal["mean", "gaussian", "k1", "k2"]] = None,
+    *,
+    view: Literal["iso", "front", "side", "top"] = "iso",
+    size: Tuple[int, int] = (1024, 768),
+    colormap: Literal["auto", "viridis", "diverging"] = "auto",
+    flat: bool = False,
+    wireframe: bool = False,
+    perspective: bool = False,
+    supersample: int = 3,
+) -> npt.NDArray[np.uint8]: ...
