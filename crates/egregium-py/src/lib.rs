@@ -112,7 +112,7 @@ pub struct Mesh {
     /// The reader's warnings, one line each.
     warnings: Vec<String>,
     /// The fan-triangulated half-edge mesh the geometry functions share, built once.
-    triangulated: OnceLock<Result<TriangleMesh, String>>,
+    triangulated: OnceLock<Result<TriangleMesh, geom::Error>>,
     vertices: OnceLock<Py<PyArray2<f64>>>,
     faces: OnceLock<Py<PyAny>>,
     offsets: OnceLock<Py<PyArray1<i64>>>,
@@ -133,15 +133,10 @@ impl Mesh {
 
     /// The triangle mesh, built on first use (call without the GIL).
     fn triangle_mesh(&self) -> Work<&TriangleMesh> {
-        let built = self
-            .triangulated
-            .get_or_init(|| TriangleMesh::from_soup(&self.soup).map_err(|e| e.to_string()));
-        match built {
-            Ok(tm) => Ok(tm),
-            Err(message) => Err(egregium::Error::Geometry(geom::Error::HeatInput {
-                reason: message.clone(),
-            })),
-        }
+        self.triangulated
+            .get_or_init(|| TriangleMesh::from_soup(&self.soup))
+            .as_ref()
+            .map_err(|e| e.clone().into())
     }
 
     /// Whether every polygon is a triangle (and there is at least one, or none at all).

@@ -163,3 +163,14 @@ def test_gil_is_released_during_work(spot):
         t.join()
     assert took > 0.05, took  # long enough to tell
     assert gaps[0] < 0.5 * took, (gaps[0], took)
+
+
+def test_geometry_errors_name_the_vertex_and_repeat():
+    # beyond ±1e75 areas would overflow: refused, naming the vertex (as the CLI does)
+    m = egregium.Mesh([[0, 0, 0], [1e80, 0, 0], [0, 1, 0]], [[0, 1, 2]])
+    for _ in range(2):  # the second call reuses the cached half-edge build's result
+        with pytest.raises(egregium.InputError, match="vertex 1") as e:
+            egregium.vertex_normals(m)
+        assert "\n" not in str(e.value)
+    with pytest.raises(egregium.InputError, match="vertex 1"):
+        egregium.cotan_laplacian(m)
