@@ -9,6 +9,12 @@ to the wall time), the minimum CPU time and the median minor page faults, with t
 average before and after. With --fresh the output is deleted before each run (outside the
 child's time), so that the child writes a new file instead of replacing one.
 
+The host's CPUs alternate between a fast and a slow level (~1.7× apart, switching within
+seconds), so every round starts with a probe: a fixed pure-Python loop (~5 ms at the fast
+level) timed by this process's CPU clock. A round whose probe is over 1.3× the fastest probe
+is counted as slow; the medians are printed for all rounds, then for the fast and the slow
+rounds apart.
+
     python3 bench/ab_patches.py OLD/egregium NEW/egregium [--runs 31] [--ext ply] [--fresh]
 """
 
@@ -37,6 +43,24 @@ def run_once(binary, steps, out, fresh):
     return wall, usage.ru_utime, usage.ru_stime, usage.ru_minflt
 
 
+def probe():
+    """CPU time of a fixed pure-Python loop: the host's speed level of the moment."""
+    t = time.process_time()
+    sum(i * i for i in range(60_000))
+    return time.process_time() - t
+
+
+def report(label, r):
+    """One line per binary: wall, user, system, CPU and faults of the rounds `r`."""
+    def med(i):
+        return statistics.median(x[i] for x in r) * 1e3
+    cpu = [(x[1] + x[2]) * 1e3 for x in r]
+    print(f"{label}: wall median {med(0):6.1f} ms, min {min(x[0] for x in r) * 1e3:6.1f} ms, "
+          f"max {max(x[0] for x in r) * 1e3:6.1f} ms; user {med(1):5.1f} ms, system "
+          f"{med(2):5.1f} ms, CPU median {statistics.median(cpu):5.1f} ms, min "
+          f"{min(cpu):5.1f} ms; {statistics.median(x[3] for x in r):.0f} page faults")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("binaries", nargs="+")
@@ -51,17 +75,21 @@ def main():
         results = {b: [] for b in args.binaries}
         for b in args.binaries:
             run_once(b, args.steps, out, args.fresh)
+        probes = []
         for _ in range(args.runs):
+            probes.append(probe())
             for b in args.binaries:
                 results[b].append(run_once(b, args.steps, out, args.fresh))
+        fast = min(probes)
+        slow = [p > 1.3 * fast for p in probes]
+        print(f"probe: fastest {fast * 1e3:.1f} ms, median {statistics.median(probes) * 1e3:.1f} "
+              f"ms; {sum(slow)} of {len(probes)} rounds slow (probe > 1.3× the fastest)")
         for b, r in results.items():
-            def med(i):
-                return statistics.median(x[i] for x in r) * 1e3
-            cpu = [(x[1] + x[2]) * 1e3 for x in r]
-            print(f"{b}: wall median {med(0):6.1f} ms, min {min(x[0] for x in r) * 1e3:6.1f} ms; "
-                  f"user {med(1):5.1f} ms, system {med(2):5.1f} ms, CPU median "
-                  f"{statistics.median(cpu):5.1f} ms, min {min(cpu):5.1f} ms; "
-                  f"{statistics.median(x[3] for x in r):.0f} page faults")
+            report(f"{b} all", r)
+            for name, want in [("fast", False), ("slow", True)]:
+                part = [x for x, s in zip(r, slow) if s == want]
+                if part:
+                    report(f"{b} {name} ({len(part)})", part)
         print(f"load average after: {os.getloadavg()[0]:.2f}")
 
 

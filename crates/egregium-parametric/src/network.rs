@@ -47,6 +47,7 @@
 use std::sync::OnceLock;
 
 use egregium_core::PolygonSoup;
+use egregium_core::pages::with_huge_capacity;
 
 use crate::bezier::{BezierPatch, BicubicPatch, bernstein, casteljau, tensor};
 use crate::cubic::{CubicBasis, power_rows, row_times};
@@ -582,18 +583,22 @@ impl PatchNetwork {
             origin: OnceLock::new(),
             face_patch: OnceLock::new(),
         };
-        mesh.soup.positions.reserve_exact(n_roots);
-        mesh.soup.indices.reserve_exact(3 * max_faces);
-        mesh.soup.offsets.reserve_exact(max_faces + 1);
+        // The mesh's arrays are written once into fresh memory (at 64 steps the teapot's
+        // positions and corners are 3.1 MB each, ~770 pages of 4 KiB): most of each in a
+        // few 2 MiB huge pages where the kernel has them (BENCHMARKS.md, the teapot's third
+        // round: −1 100 page faults for `patches -o t.obj`, −1 900 for `-o t.ply`).
+        mesh.soup.positions = fresh_array(n_roots);
+        mesh.soup.indices = fresh_array(3 * max_faces);
+        mesh.soup.offsets = fresh_array(max_faces + 1);
+        mesh.soup.offsets.push(0);
         let (want_normals, want_curvatures) = match attributes {
             VertexAttributes::Exact => (true, true),
             VertexAttributes::Normals => (true, false),
             VertexAttributes::None => (false, false),
         };
         let cap = |want: bool| if want { n_roots } else { 0 };
-        let mut normals = Vec::with_capacity(cap(want_normals));
-        let mut scalars: [Vec<f64>; 4] =
-            std::array::from_fn(|_| Vec::with_capacity(cap(want_curvatures)));
+        let mut normals = fresh_array(cap(want_normals));
+        let mut scalars: [Vec<f64>; 4] = std::array::from_fn(|_| fresh_array(cap(want_curvatures)));
         let ts: Vec<f64> = (0..side).map(|i| lerp01(i, steps)).collect();
         for (k, e) in edges.iter().enumerate() {
             let piece = self.piece(k);
@@ -713,6 +718,22 @@ impl PatchNetwork {
                 .collect()
         }))
     }
+}
+
+/// An empty vector for `n` elements written once into fresh memory. Of 1 MiB or more, its
+/// capacity is `n` plus 2 MiB, advised with [`with_huge_capacity`]: only the 2 MiB-aligned
+/// blocks of an allocation can be huge pages, and the padding puts all of the data past its
+/// first 2 MiB boundary in them (without it a 3 MB array holds one such block half the
+/// time, none otherwise). The padding is address space only: past the last 2 MiB block the
+/// data touches it is never faulted in, and that block is backed whole (up to 2 MiB − 4 KiB
+/// more resident memory than 4 KiB pages, per array).
+fn fresh_array<T>(n: usize) -> Vec<T> {
+    const HUGE: usize = 2 << 20;
+    let size = size_of::<T>().max(1);
+    if n.saturating_mul(size) < HUGE / 2 {
+        return Vec::with_capacity(n);
+    }
+    with_huge_capacity(n.saturating_add(HUGE / size))
 }
 
 /// The position of boundary grid point `(i, j)` of a patch: from its canonical edge curves
