@@ -405,6 +405,25 @@ fn plan<'a>(soup: &'a PolygonSoup) -> Result<Vec<WElem<'a>>, Error> {
 trait Enc {
     fn value(out: &mut Vec<u8>, ty: ScalarType, v: f64);
     fn end_row(out: &mut Vec<u8>);
+    /// A polygon's corner list: its length as `ct`, then its vertex indices as `it`.
+    #[inline]
+    fn corners(out: &mut Vec<u8>, ct: ScalarType, it: ScalarType, poly: &[u32]) {
+        corners_by_value::<Self>(out, ct, it, poly);
+    }
+}
+
+/// [`Enc::corners`] value by value.
+#[inline]
+fn corners_by_value<E: Enc + ?Sized>(
+    out: &mut Vec<u8>,
+    ct: ScalarType,
+    it: ScalarType,
+    poly: &[u32],
+) {
+    E::value(out, ct, poly.len() as f64);
+    for &i in poly {
+        E::value(out, it, f64::from(i));
+    }
 }
 
 struct Ascii;
@@ -442,7 +461,7 @@ macro_rules! put {
 }
 
 impl<const BE: bool> Enc for Bin<BE> {
-    #[inline]
+    #[inline(always)]
     fn value(out: &mut Vec<u8>, ty: ScalarType, v: f64) {
         // Integer values were checked to fit (or produced in range) before writing.
         match ty {
@@ -459,6 +478,33 @@ impl<const BE: bool> Enc for Bin<BE> {
 
     #[inline]
     fn end_row(_out: &mut Vec<u8>) {}
+
+    /// The common case of a binary face list (a `uchar` count and `int` or `uint` indices)
+    /// as whole integers, without the round trip through `f64` of [`Enc::value`]: the same
+    /// bytes (the indices were checked to fit; out of range both saturate). On the 64-step
+    /// teapot's 262 k triangles, −13 M instructions (BENCHMARKS.md, the teapot's third
+    /// round).
+    #[inline(always)]
+    fn corners(out: &mut Vec<u8>, ct: ScalarType, it: ScalarType, poly: &[u32]) {
+        let Ok(n) = u8::try_from(poly.len()) else {
+            return corners_by_value::<Self>(out, ct, it, poly);
+        };
+        match (ct, it) {
+            (ScalarType::U8, ScalarType::I32) => {
+                out.push(n);
+                for &i in poly {
+                    put!(out, BE, i32::try_from(i).unwrap_or(i32::MAX));
+                }
+            }
+            (ScalarType::U8, ScalarType::U32) => {
+                out.push(n);
+                for &i in poly {
+                    put!(out, BE, i);
+                }
+            }
+            _ => corners_by_value::<Self>(out, ct, it, poly),
+        }
+    }
 }
 
 /// Writes the rows of all elements.
@@ -498,11 +544,7 @@ fn body<E: Enc>(
                         E::value(out, ty, v);
                     }
                     (PropKind::List(ct, it), Src::Polygons) => {
-                        let poly = soup.polygon(r);
-                        E::value(out, ct, poly.len() as f64);
-                        for &i in poly {
-                            E::value(out, it, f64::from(i));
-                        }
+                        E::corners(out, ct, it, soup.polygon(r));
                     }
                     (
                         PropKind::List(ct, it),
