@@ -10,7 +10,7 @@ average before and after. With --fresh the output is deleted before each run (ou
 child's time), so that the child writes a new file instead of replacing one.
 
 The host's CPUs alternate between a fast and a slow level (~1.7× apart, switching within
-seconds), so every round starts with a probe: a fixed pure-Python loop (~5 ms at the fast
+seconds), so every round starts with a probe: a fixed pure-Python loop (~3.5 ms at the fast
 level) timed by this process's CPU clock. A round whose probe is over 1.3× the fastest probe
 is counted as slow; the medians are printed for all rounds, then for the fast and the slow
 rounds apart.

@@ -1,9 +1,10 @@
 //! Huge pages for large arrays written once into fresh memory: the file buffer of
 //! `egregium_io::read`, the PLY and OBJ readers' position, offset and index arrays, the
-//! corner buckets of [`diagnose`](crate::diagnose), and egregium-subdivision's level arrays
-//! (tens of MB each). Used where the advice was measured to pay in a one-shot `egregium`
-//! process (BENCHMARKS.md, "Huge-page advice: where it pays", the diagnosis's fourth round
-//! and "Subdivision"), and nowhere else.
+//! corner buckets of [`diagnose`](crate::diagnose), egregium-subdivision's level arrays
+//! (tens of MB each) and egregium-parametric's tessellated patch networks (a few MB each).
+//! Used where the advice was measured to pay in a one-shot `egregium` process
+//! (BENCHMARKS.md, "Huge-page advice: where it pays", the diagnosis's fourth round,
+//! "Subdivision" and the teapot's third round), and nowhere else.
 //!
 //! Each of these arrays is written once into fresh memory, which Linux hands out one
 //! 4 KiB page per fault; on this project's VM a fault costs 1.4–5 µs, and the file buffer
