@@ -24,6 +24,10 @@ impl std::fmt::Display for Which {
 #[derive(Debug, Error, Clone, PartialEq)]
 #[non_exhaustive]
 pub enum Error {
+    /// The spatial index over the symmetry measure's samples could not be built (more than
+    /// `u32::MAX` samples; the samples are finite by then).
+    #[error(transparent)]
+    Spatial(#[from] egregium_spatial::Error),
     /// The soup's offsets or indices are malformed (see
     /// [`PolygonSoup::validate`](egregium_core::PolygonSoup::validate)).
     #[error("invalid polygon soup: {0}")]

@@ -27,7 +27,6 @@
 
 pub mod energy;
 pub mod error;
-mod kdtree;
 pub mod linalg;
 pub mod measure;
 pub mod normalize;

@@ -63,11 +63,11 @@
 use egregium_core::PolygonSoup;
 
 use crate::error::Error;
-use crate::kdtree::KdTree;
 use crate::linalg::{
     Mat3, add, any_perpendicular, cross, dot, norm, normalized, scale, sub, symmetric_eigen,
 };
 use crate::sample::{SurfaceSamples, sample_surface};
+use egregium_spatial::KdTree;
 
 /// A plane `{x : normal · x = offset}`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -282,7 +282,7 @@ impl SymmetryMeasure {
         }
         let spread = |k: usize| -> Vec<usize> { (0..k.min(m)).map(|i| i * m / k.min(m)).collect() };
         Ok(Self {
-            tree: KdTree::new(&samples.points),
+            tree: KdTree::new(&samples.points)?,
             queries: spread(opts.queries),
             votes: spread(opts.vote_samples),
             disc: (samples.area / m as f64).sqrt(),
@@ -330,7 +330,7 @@ impl SymmetryMeasure {
     #[inline]
     fn residual(&self, q: [f64; 3], sigma: f64) -> Option<([f64; 3], [f64; 3], f64)> {
         let reach = CUTOFF * sigma + self.disc;
-        let (j, _) = self.tree.nearest_within(q, reach * reach)?;
+        let j = self.tree.nearest_within(q, reach)?.index as usize;
         let (y, m) = (self.samples.points[j], self.samples.normals[j]);
         let e = sub(q, y);
         let h = dot(e, m);
