@@ -155,6 +155,14 @@ pub enum Command {
     /// level onto the limit surface. A level count whose output would pass --max-faces is an
     /// error before anything is computed.
     Subdivide(crate::subdivide_cmd::SubdivideArgs),
+    /// Polygonize an implicit surface described by a JSON SPEC (sphere, quadric, torus,
+    /// ellipsoid, box, metaballs, union / intersection / difference, each with an optional
+    /// transform) by marching cubes on an N³ grid.
+    ///
+    /// The output is watertight and edge-manifold wherever the surface stays inside the
+    /// grid's box (ambiguous faces resolved by the asymptotic decider, one vertex per crossed
+    /// grid edge). A malformed SPEC is one error naming its JSON path.
+    Implicit(crate::implicit_cmd::ImplicitArgs),
 }
 
 /// Arguments of `egregium info`.

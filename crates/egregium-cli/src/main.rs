@@ -17,6 +17,7 @@ mod curvature_summary;
 mod energy_cmd;
 mod geodesic_cmd;
 mod geometry_cmds;
+mod implicit_cmd;
 mod input;
 mod numbers;
 mod parametric_cmds;
@@ -75,6 +76,7 @@ fn run(cli: Cli, out: &mut dyn Write) -> anyhow::Result<()> {
         Some(Command::Surface(a)) => parametric_cmds::surface(&a, out),
         Some(Command::Patches(a)) => parametric_cmds::patches(&a, out),
         Some(Command::Subdivide(a)) => subdivide_cmd::subdivide_cmd(&a, out),
+        Some(Command::Implicit(a)) => implicit_cmd::implicit(&a, out),
         None => analyze::analyze(&AnalyzeArgs::default(), out),
     }
 }

@@ -6,8 +6,10 @@
 //! symmetry, alignment, deformation energies), [`render`] (pictures), [`parametric`]
 //! (parametric curves and surfaces with exact differential geometry, patches, `.bpt`
 //! networks), [`subdivision`] (Loop, Catmull–Clark, bilinear and midpoint refinement
-//! with OpenSubdiv's creases, corners and boundary rules) and [`spatial`] (the k-d tree and
-//! the triangle BVH: nearest neighbours, closest points, watertight ray casting).
+//! with OpenSubdiv's creases, corners and boundary rules), [`spatial`] (the k-d tree and
+//! the triangle BVH: nearest neighbours, closest points, watertight ray casting) and
+//! [`implicit`] (implicit surfaces: quadrics, metaballs, CSG, level-set curvature, marching
+//! cubes, ray casting).
 //! `use egregium::prelude::*` brings the everyday types into scope.
 //!
 //! ```
@@ -98,12 +100,27 @@
 //! # Ok::<(), egregium::Error>(())
 //! ```
 //!
+//! Implicit surfaces, polygonized into closed manifolds:
+//!
+//! ```
+//! use egregium::implicit::{GridOptions, Implicit, Torus, curvature, polygonize};
+//!
+//! let torus = Torus::new(1.0, 0.4)?;
+//! let c = curvature(&torus, [0.0, 1.4, 0.0]).unwrap(); // outer equator: k1 = 1/r, k2 = 1/(R + r)
+//! assert!((c.k1 - 2.5).abs() < 1e-12 && (c.k2 - 1.0 / 1.4).abs() < 1e-12);
+//! let mesh = polygonize(&torus, [[-1.5; 3], [1.5; 3]], [64; 3], &GridOptions::default())?;
+//! let d = egregium::core::diagnose(&mesh);
+//! assert!(d.is_watertight && d.is_edge_manifold && d.genus == Some(1));
+//! # Ok::<(), egregium::Error>(())
+//! ```
+//!
 //! Runnable programs for everyday tasks are in `crates/egregium/examples/`
 //! (`cargo run --release -p egregium --example curvature_csv`, and `geodesic`,
 //! `eigenfunctions`, `symmetry_planes`, `picture`).
 
 pub use egregium_core as core;
 pub use egregium_geom as geom;
+pub use egregium_implicit as implicit;
 pub use egregium_io as io;
 pub use egregium_parametric as parametric;
 pub use egregium_render as render;
@@ -142,6 +159,9 @@ pub enum Error {
     /// A spatial index or its queries (egregium-spatial).
     #[error(transparent)]
     Spatial(#[from] egregium_spatial::Error),
+    /// An implicit field, grid or polygonization (egregium-implicit).
+    #[error(transparent)]
+    Implicit(#[from] egregium_implicit::Error),
     /// The operating system, for files a program writes itself (CSV, reports).
     #[error(transparent)]
     Os(#[from] std::io::Error),

@@ -9,6 +9,7 @@ mod energy;
 mod errors;
 mod geodesic;
 mod geometry;
+mod implicit;
 mod info;
 mod patches;
 mod reading;
