@@ -5,7 +5,7 @@ points over [-1.5, 1.5]^3 (the same values as egregium's Grid::sample); the grid
 precomputed, only marching_cubes(vol, level=0) is timed (best and median of 10 runs), and the
 vertex/face counts printed beside egregium's for the same grid.
 
-Run with the peers venv: ~/.cache/peers-venv/bin/python bench/implicit_peers.py, interleaved
+Run with the peers venv: ~/.cache/peers-venv/bin/python bench/implicit_peers.py [SIZES...], interleaved
 with `cargo bench -p egregium-implicit --bench marching_cubes` (BENCHMARKS.md).
 """
 import sys
@@ -25,7 +25,9 @@ def grid(n):
     return q * q - 4.0 * R * R * xy
 
 
-for n in [64, 128, 256]:
+SIZES = [int(a) for a in sys.argv[1:]] or [64, 128, 256]
+
+for n in SIZES:
     vol = grid(n)
     times = []
     for _ in range(10):
