@@ -387,6 +387,7 @@ fn random_fields_closed_by_the_grid_boundary_give_watertight_manifolds() {
     // noise makes every ambiguous face and cell configuration appear; positive values on
     // the boundary close the surface inside the grid, so it must be watertight
     let mut rng = Rng(3);
+    let mut centres = 0;
     for trial in 0..40 {
         let n = 6 + trial % 5;
         let mut values = vec![0.0; n * n * n];
@@ -402,6 +403,21 @@ fn random_fields_closed_by_the_grid_boundary_give_watertight_manifolds() {
                 }
             }
         }
+        // one vertex per crossed grid edge, plus one per tunnel loop fanned about a centre
+        let mut crossed = 0;
+        for k in 0..n {
+            for j in 0..n {
+                for i in 0..n {
+                    let a = values[i + n * (j + n * k)] < 0.0;
+                    for (di, dj, dk) in [(1, 0, 0), (0, 1, 0), (0, 0, 1)] {
+                        let (x, y, z) = (i + di, j + dj, k + dk);
+                        if x < n && y < n && z < n && a != (values[x + n * (y + n * z)] < 0.0) {
+                            crossed += 1;
+                        }
+                    }
+                }
+            }
+        }
         let g = Grid::from_values([[0.0; 3], [1.0; 3]], [n; 3], values).unwrap();
         let soup = marching_cubes(&g);
         let d = diagnose(&soup);
@@ -410,7 +426,11 @@ fn random_fields_closed_by_the_grid_boundary_give_watertight_manifolds() {
             "trial {trial}: {d:?}"
         );
         assert!(d.volume > 0.0);
+        assert!(soup.n_vertices() >= crossed);
+        centres += soup.n_vertices() - crossed;
     }
+    // the tunnel fallback ran (the test covers it)
+    assert!(centres > 0);
     // open surfaces (noise up to the boundary) stay edge-manifold and oriented
     for trial in 0..20 {
         let n = 7;
