@@ -42,26 +42,7 @@ fn loop_igea_loop1(b: Bencher) {
 #[divan::bench(sample_count = 20)]
 fn catmull_clark_two_levels_30k_quads(b: Bencher) {
     // a torus of 200 × 150 quads
-    let (n, m) = (200u32, 150u32);
-    let mut p = Vec::new();
-    for j in 0..m {
-        for i in 0..n {
-            let (u, v) = (
-                std::f64::consts::TAU * f64::from(i) / f64::from(n),
-                std::f64::consts::TAU * f64::from(j) / f64::from(m),
-            );
-            p.push([
-                (2.0 + v.cos()) * u.cos(),
-                (2.0 + v.cos()) * u.sin(),
-                v.sin(),
-            ]);
-        }
-    }
-    let id = |i: u32, j: u32| (j % m) * n + (i % n);
-    let quads: Vec<[u32; 4]> = (0..m)
-        .flat_map(|j| (0..n).map(move |i| [id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)]))
-        .collect();
-    let soup = PolygonSoup::from_polygons(p, &quads);
+    let soup = egregium_testkit::torus_quads(200, 150);
     let opts = SubdivideOptions {
         levels: 2,
         ..Default::default()

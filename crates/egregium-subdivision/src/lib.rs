@@ -28,6 +28,9 @@
 //! Faces in order, each face's corners in order; corner `c` starts the edge from its
 //! vertex to the next corner's (the last corner's to the first's). An edge is numbered
 //! when one of its sides is first met, and its endpoints are kept in that direction.
+//! The edges of levels after the first are derived from the parent level's (each child edge
+//! is half of a parent edge or joins an edge point to a face point or to another edge
+//! point), not searched for, and numbered in this same order.
 //!
 //! [`Positions::Limit`] moves the last level onto the limit surface ([`limit`]).
 //!

@@ -286,6 +286,18 @@ pub fn subdivide_with_tags(
         if let Some(last) = counts.last_mut() {
             last.n_edges = Some(t.n_edges());
         }
+        // the next level's edges derived from these, without a search (a face naming a
+        // vertex twice would give two child edges on one vertex pair: such input is
+        // searched level by level)
+        if k + 1 < levels && report.n_faces_repeated_index == 0 {
+            let quads = !scheme.triangles_only();
+            let d = t.derive(&level.faces, &next.faces, quads);
+            table = Some(if next.creases.is_empty() {
+                d
+            } else {
+                d.with_lookup(next.positions.len())
+            });
+        }
         level = next;
         counts.push(LevelCounts {
             n_vertices: level.positions.len(),

@@ -49,8 +49,11 @@ pub(crate) struct EdgeTable {
     sides: Vec<u8>,
     /// Per vertex: where its bucket starts in `bucket` (`n_vertices + 1` entries).
     bucket_start: Vec<u32>,
-    /// Half-edges by smaller vertex, each `other << 32 | corner`, sorted within a bucket.
+    /// Half-edges by smaller vertex, each `other << 32 | corner`, sorted within a bucket
+    /// (for a derived table: edges, each `other << 32 | edge`, built on demand).
     bucket: Vec<u64>,
+    /// Whether `bucket` holds edges (a derived table) rather than corners.
+    bucket_edges: bool,
 }
 
 impl EdgeTable {
@@ -165,6 +168,7 @@ impl EdgeTable {
             sides,
             bucket_start,
             bucket,
+            bucket_edges: false,
         };
         (table, fans.then_some(parent))
     }
@@ -182,7 +186,130 @@ impl EdgeTable {
         }
         let s = &self.bucket[self.bucket_start[lo] as usize..self.bucket_start[lo + 1] as usize];
         let i = s.partition_point(|&x| x >> 32 < hi);
-        (i < s.len() && s[i] >> 32 == hi).then(|| self.edge_of_corner[s[i] as u32 as usize])
+        (i < s.len() && s[i] >> 32 == hi).then(|| {
+            if self.bucket_edges {
+                s[i] as u32
+            } else {
+                self.edge_of_corner[s[i] as u32 as usize]
+            }
+        })
+    }
+
+    /// The table of `child`, the faces a refinement makes from `faces` (this table's
+    /// faces, none of them naming a vertex twice), derived
+    /// without a search: the same table [`new`](Self::new) gives (same numbers, same
+    /// directions, same sides and flags), in two passes over the child's corners.
+    ///
+    /// Every child edge is half of a parent edge or joins an edge point to a face point
+    /// (quad split, `quads`) or to another edge point of the same triangle (Loop split),
+    /// so each child corner's edge is known from its parent corner: first in a provisional
+    /// numbering (`2e` and `2e + 1` the halves of parent edge `e` at its first and second
+    /// endpoint, each with the parent's sides and flags; then, quad split, `2E + c` the edge
+    /// from the edge point of parent corner `c`'s edge to its face's point; Loop split,
+    /// `2E + 3f + k` the edge from edge point `k` to edge point `k − 1` (mod 3) of triangle
+    /// `f`; these have two sides), then renumbered by first appearance.
+    ///
+    /// The lookup [`find`](Self::find) needs is built by [`with_lookup`](Self::with_lookup).
+    pub fn derive(&self, faces: &Faces, child: &Faces, quads: bool) -> Self {
+        let ne = self.n_edges();
+        let nc = faces.indices.len();
+        let n_child = 2 * ne + nc;
+        let base = 2 * ne as u32;
+        let eoc = &self.edge_of_corner;
+        // the child half of parent edge `e` at its endpoint `v`
+        let half = |e: u32, v: u32| 2 * e + u32::from(self.verts[e as usize][0] != v);
+        // 1. the provisional edge of every child corner
+        let mut edge_of_corner: Vec<u32> = egregium_core::pages::with_huge_capacity(4 * nc);
+        if quads {
+            for f in 0..faces.n_faces() {
+                let s = faces.offsets[f] as usize;
+                let q = faces.face(f);
+                let k = q.len();
+                for (i, &v) in q.iter().enumerate() {
+                    let prev = if i == 0 { k - 1 } else { i - 1 };
+                    // the quad (v, e_i, f, e_prev)
+                    edge_of_corner.extend_from_slice(&[
+                        half(eoc[s + i], v),
+                        base + (s + i) as u32,
+                        base + (s + prev) as u32,
+                        half(eoc[s + prev], v),
+                    ]);
+                }
+            }
+        } else {
+            for f in 0..faces.n_faces() {
+                let s = 3 * f;
+                let [v0, v1, v2] = [faces.indices[s], faces.indices[s + 1], faces.indices[s + 2]];
+                let [e0, e1, e2] = [eoc[s], eoc[s + 1], eoc[s + 2]];
+                let i = base + s as u32;
+                // (v0, e0, e2), (v1, e1, e0), (v2, e2, e1), (e0, e1, e2)
+                edge_of_corner.extend_from_slice(&[
+                    half(e0, v0),
+                    i,
+                    half(e2, v0),
+                    half(e1, v1),
+                    i + 1,
+                    half(e0, v1),
+                    half(e2, v2),
+                    i + 2,
+                    half(e1, v2),
+                    i + 1,
+                    i + 2,
+                    i,
+                ]);
+            }
+        }
+        debug_assert_eq!(edge_of_corner.len(), child.indices.len());
+        // 2. numbered by first appearance, directed by the first half-edge met
+        let mut renumber = filled(n_child, u32::MAX);
+        let mut verts: Vec<[u32; 2]> = egregium_core::pages::with_huge_capacity(n_child);
+        let mut sides: Vec<u8> = egregium_core::pages::with_huge_capacity(n_child);
+        for_each_half_edge(child, |c, _, a, b| {
+            let d = edge_of_corner[c] as usize;
+            let r = &mut renumber[d];
+            if *r == u32::MAX {
+                *r = verts.len() as u32;
+                verts.push([a, b]);
+                sides.push(if d < 2 * ne { self.sides[d / 2] } else { 2 });
+            }
+            edge_of_corner[c] = *r;
+        });
+        Self {
+            edge_of_corner,
+            verts,
+            sides,
+            bucket_start: Vec::new(),
+            bucket: Vec::new(),
+            bucket_edges: true,
+        }
+    }
+
+    /// Builds the lookup of a [derived](Self::derive) table over `n_vertices` vertices
+    /// (a no-op for a table [built](Self::build) with its lookup).
+    pub fn with_lookup(mut self, n_vertices: usize) -> Self {
+        if !self.bucket_edges || !self.bucket.is_empty() {
+            return self;
+        }
+        let mut start = vec![0u32; n_vertices + 1];
+        for &[a, b] in &self.verts {
+            start[a.min(b) as usize + 1] += 1;
+        }
+        for v in 0..n_vertices {
+            start[v + 1] += start[v];
+        }
+        let mut fill: Vec<u32> = start[..n_vertices].to_vec();
+        let mut bucket = vec![0u64; self.verts.len()];
+        for (e, &[a, b]) in self.verts.iter().enumerate() {
+            let slot = &mut fill[a.min(b) as usize];
+            bucket[*slot as usize] = (u64::from(a.max(b)) << 32) | e as u64;
+            *slot += 1;
+        }
+        for v in 0..n_vertices {
+            bucket[start[v] as usize..start[v + 1] as usize].sort_unstable();
+        }
+        self.bucket_start = start;
+        self.bucket = bucket;
+        self
     }
 
     /// Whether edge `e` is topologically sharp: on the boundary, shared by more than two
@@ -290,5 +417,64 @@ mod tests {
         assert_eq!(t.n_sides(e01), 2);
         assert!(t.inconsistent(e01));
         assert!(t.is_topologically_sharp(e01));
+    }
+
+    /// The faces a refinement makes of `f` (the order of `refine`).
+    fn child_faces(f: &Faces, t: &EdgeTable, nv: u32, quads: bool) -> Faces<'static> {
+        let eoc = &t.edge_of_corner;
+        let ne = t.n_edges() as u32;
+        let mut p: Vec<Vec<u32>> = Vec::new();
+        for fi in 0..f.n_faces() {
+            let s = f.offsets[fi] as usize;
+            let q = f.face(fi);
+            let k = q.len();
+            if quads {
+                for i in 0..k {
+                    let prev = (i + k - 1) % k;
+                    let fp = nv + ne + fi as u32;
+                    p.push(vec![q[i], nv + eoc[s + i], fp, nv + eoc[s + prev]]);
+                }
+            } else {
+                let [e0, e1, e2] = [nv + eoc[s], nv + eoc[s + 1], nv + eoc[s + 2]];
+                p.extend([
+                    vec![q[0], e0, e2],
+                    vec![q[1], e1, e0],
+                    vec![q[2], e2, e1],
+                    vec![e0, e1, e2],
+                ]);
+            }
+        }
+        let p: Vec<&[u32]> = p.iter().map(|x| x.as_slice()).collect();
+        faces(&p)
+    }
+
+    /// The derived table has the searched one's edges, corner by corner, with their sides
+    /// and flags, and the documented numbering.
+    fn check_derived(f: &Faces, nv: usize, quads: bool) {
+        let t = EdgeTable::new(f, nv);
+        let child = child_faces(f, &t, nv as u32, quads);
+        let n_child_v = nv + t.n_edges() + if quads { f.n_faces() } else { 0 };
+        let searched = EdgeTable::new(&child, n_child_v);
+        let derived = t.derive(f, &child, quads).with_lookup(n_child_v);
+        assert_eq!(derived.verts, searched.verts);
+        assert_eq!(derived.edge_of_corner, searched.edge_of_corner);
+        assert_eq!(derived.sides, searched.sides);
+        assert!(searched.sides.iter().any(|&s| s != 2));
+        for (e, &[a, b]) in derived.verts.iter().enumerate() {
+            assert_eq!(derived.find(b, a), Some(e as u32));
+        }
+        // parent edges are split: their endpoints are no child edge
+        assert_eq!(derived.find(0, 1), None);
+    }
+
+    #[test]
+    fn derived_tables_match_searched_ones() {
+        // a quad and a pentagon sharing an edge, a triangle wound against the quad, a fin
+        // (three faces on edge 1-2)
+        let f = faces(&[&[0, 1, 2, 3], &[1, 4, 5, 6, 2], &[0, 1, 7], &[1, 2, 8]]);
+        check_derived(&f, 9, true);
+        let tris = faces(&[&[0, 1, 2], &[2, 1, 3], &[1, 2, 4], &[0, 1, 5], &[3, 1, 0]]);
+        check_derived(&tris, 6, false);
+        check_derived(&tris, 6, true);
     }
 }

@@ -184,6 +184,18 @@ pub fn torus_with_radii(n: u32, m: u32, big: f64, small: f64) -> PolygonSoup {
     PolygonSoup::from_triangles(p, &f)
 }
 
+/// The torus of [`torus`] (major radius 2, minor 1, the same vertices) with its `n × m`
+/// quads kept whole, `(id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1))`.
+pub fn torus_quads(n: u32, m: u32) -> PolygonSoup {
+    let t = torus(n, m);
+    let quads: Vec<[u32; 4]> = t
+        .indices
+        .chunks_exact(6)
+        .map(|q| [q[0], q[1], q[2], q[5]])
+        .collect();
+    PolygonSoup::from_polygons(t.positions, &quads)
+}
+
 /// The keys `egregium info --json` must print (issue 2, point 5).
 pub const DIAGNOSIS_KEYS: [&str; 28] = [
     "n_vertices",
