@@ -4,7 +4,7 @@ use std::collections::BTreeMap;
 use std::io::{self, Write};
 use std::path::PathBuf;
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 use egregium::core::diagnosis::diagnose;
 use egregium::io::{Format, WriteOptions};
@@ -23,9 +23,10 @@ pub struct SubdivideArgs {
     pub file: PathBuf,
     #[command(flatten)]
     pub read: ReadArgs,
-    /// The scheme. `loop` and `midpoint` take triangles only; `catmull-clark` and
-    /// `bilinear` any polygons (one quad per corner). `sqrt3`, `butterfly` and `doo-sabin`
-    /// are not built yet.
+    /// The scheme. `loop`, `midpoint`, `sqrt3` and `butterfly` take triangles only;
+    /// `catmull-clark` and `bilinear` any polygons (one quad per corner), `doo-sabin` any
+    /// polygons (dual). `sqrt3`, `butterfly` and `doo-sabin` read no creases, corners or
+    /// holes (a warning).
     #[arg(long, value_enum)]
     pub scheme: SchemeArg,
     /// Levels of refinement.
@@ -67,11 +68,11 @@ pub enum SchemeArg {
     Bilinear,
     /// Midpoint (triangles, linear).
     Midpoint,
-    /// Kobbelt's √3 (not built yet).
+    /// Kobbelt's √3 (triangles).
     Sqrt3,
-    /// Modified butterfly (not built yet).
+    /// Modified butterfly (triangles, interpolating).
     Butterfly,
-    /// Doo–Sabin (not built yet).
+    /// Doo–Sabin (any polygons, dual).
     DooSabin,
 }
 
@@ -112,12 +113,9 @@ pub fn subdivide_cmd(args: &SubdivideArgs, out: &mut dyn Write) -> Result<()> {
         SchemeArg::CatmullClark => Scheme::CatmullClark,
         SchemeArg::Bilinear => Scheme::Bilinear,
         SchemeArg::Midpoint => Scheme::Midpoint,
-        SchemeArg::Sqrt3 | SchemeArg::Butterfly | SchemeArg::DooSabin => bail!(
-            "the {} scheme is not built yet (issue 15); built: loop, catmull-clark, bilinear, midpoint",
-            args.scheme
-                .to_possible_value()
-                .map_or_else(String::new, |v| v.get_name().to_owned())
-        ),
+        SchemeArg::Sqrt3 => Scheme::Sqrt3,
+        SchemeArg::Butterfly => Scheme::Butterfly,
+        SchemeArg::DooSabin => Scheme::DooSabin,
     };
     // the output format first: a bad extension fails before any work
     let format = Format::from_path(&args.output)?;

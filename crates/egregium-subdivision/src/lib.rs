@@ -1,4 +1,5 @@
-//! Subdivision surfaces (issue 15): Loop, Catmull–Clark, bilinear and midpoint refinement
+//! Subdivision surfaces (issue 15): Loop, Catmull–Clark, bilinear, midpoint, √3, modified
+//! butterfly and Doo–Sabin refinement
 //! of a [`PolygonSoup`](egregium_core::PolygonSoup), with boundaries, infinitely sharp and
 //! semi-sharp creases (integer and fractional sharpness, uniform or Chaikin), sharp and
 //! semi-sharp corners, holes and the `interpolateboundary` modes as OpenSubdiv defines them,
@@ -34,11 +35,15 @@
 //!
 //! [`Positions::Limit`] moves the last level onto the limit surface ([`limit`]).
 //!
-//! Not built yet (issue 15): limit tangents and normals, Stam evaluation, √3, modified
-//! butterfly, Doo–Sabin, face-varying data.
+//! √3, the modified butterfly and Doo–Sabin, with their vertex orders and rules (and what
+//! of their boundary rules is not built), are in [`schemes`].
+//!
+//! Not built yet (issue 15): limit tangents and normals, Stam evaluation, Kobbelt's √3
+//! boundary trisection, face-varying data.
 
 pub mod error;
 pub mod limit;
+pub mod schemes;
 pub mod subdivide;
 pub mod tags;
 mod topology;

@@ -62,6 +62,15 @@ pub enum Scheme {
     Bilinear,
     /// Midpoint: the Loop split with edge midpoints, vertices unmoved (libigl's `upsample`).
     Midpoint,
+    /// Kobbelt's √3 (2000): triangles, a point per face and the old edges flipped, three
+    /// triangles per triangle; approximating ([`schemes`](crate::schemes)).
+    Sqrt3,
+    /// The modified butterfly (Zorin, Schröder, Sweldens 1996): the Loop split, old vertices
+    /// kept exactly; interpolating ([`schemes`](crate::schemes)).
+    Butterfly,
+    /// Doo–Sabin (1978): any polygons, dual: a point per corner, a face per face, edge and
+    /// closed vertex fan ([`schemes`](crate::schemes)).
+    DooSabin,
 }
 
 impl Scheme {
@@ -72,11 +81,22 @@ impl Scheme {
             Scheme::CatmullClark => "catmull-clark",
             Scheme::Bilinear => "bilinear",
             Scheme::Midpoint => "midpoint",
+            Scheme::Sqrt3 => "sqrt3",
+            Scheme::Butterfly => "butterfly",
+            Scheme::DooSabin => "doo-sabin",
         }
     }
 
     fn triangles_only(self) -> bool {
-        matches!(self, Scheme::Loop | Scheme::Midpoint)
+        matches!(
+            self,
+            Scheme::Loop | Scheme::Midpoint | Scheme::Sqrt3 | Scheme::Butterfly
+        )
+    }
+
+    /// The schemes of [`schemes`](crate::schemes), which read no creases.
+    fn plain(self) -> bool {
+        matches!(self, Scheme::Sqrt3 | Scheme::Butterfly | Scheme::DooSabin)
     }
 
     fn smooth(self) -> bool {
@@ -245,6 +265,9 @@ pub fn subdivide_with_tags(
     let mut report = report;
     report.n_holes = holes.iter().filter(|&&h| h).count();
     report.ignored_tags = tags.ignored.clone();
+    if scheme.plain() {
+        return subdivide_plain(soup, tags, scheme, opts, table, report);
+    }
     let mut level = Level {
         positions: Cow::Borrowed(&soup.positions),
         faces,
@@ -361,6 +384,98 @@ pub fn subdivide_with_tags(
         }
     }
     carry_face_attributes(soup, &kept, &mut out);
+    out.attributes.subdivision_tags = out_tags.to_subdivision_tags();
+    Ok(Subdivision {
+        soup: out,
+        tags: out_tags,
+        report,
+        levels: counts,
+    })
+}
+
+/// The levels of √3, butterfly and Doo–Sabin ([`schemes`](crate::schemes)): creases,
+/// corners and holes are counted in the report and listed among its ignored tags, not
+/// honoured; face labels and colours are not carried.
+fn subdivide_plain(
+    soup: &PolygonSoup,
+    tags: &Tags,
+    scheme: Scheme,
+    opts: &SubdivideOptions,
+    table: EdgeTable,
+    mut report: Report,
+) -> Result<Subdivision, Error> {
+    if opts.positions == Positions::Limit {
+        return Err(Error::NoLimit(format!(
+            "the {} scheme has no limit masks here (loop and catmull-clark have)",
+            scheme.name()
+        )));
+    }
+    let (sharp, n_matched) = tag_sharpness(&tags.creases, &table);
+    report.n_creases = sharp.iter().filter(|&&s| s > 0.0).count();
+    report.n_unmatched_creases = tags.creases.len() - n_matched;
+    report.n_corners = dedup_corners(&tags.corners, soup.n_vertices()).len();
+    for (name, n) in [
+        ("crease", tags.creases.len()),
+        ("corner", tags.corners.len()),
+        ("hole", tags.holes.len()),
+    ] {
+        if n > 0 {
+            report.ignored_tags.push((name.to_owned(), n));
+        }
+    }
+    let mut counts = vec![LevelCounts {
+        n_vertices: soup.n_vertices(),
+        n_edges: Some(table.n_edges()),
+        n_faces: soup.n_faces(),
+    }];
+    let mut positions: Cow<'_, [[f64; 3]]> = Cow::Borrowed(&soup.positions);
+    let mut faces = Faces {
+        indices: Cow::Borrowed(&soup.indices),
+        offsets: Cow::Borrowed(&soup.offsets),
+    };
+    let mut table = Some(table);
+    let levels = if soup.n_faces() == 0 { 0 } else { opts.levels };
+    for _ in 0..levels {
+        let t = match table.take() {
+            Some(t) => t,
+            None => EdgeTable::new(&faces, positions.len()),
+        };
+        let (p, indices, offsets) = match scheme {
+            Scheme::Sqrt3 => crate::schemes::sqrt3(&positions, &faces, &t),
+            Scheme::Butterfly => crate::schemes::butterfly(&positions, &faces, &t),
+            _ => crate::schemes::doo_sabin(&positions, &faces, &t),
+        };
+        if let Some(last) = counts.last_mut() {
+            last.n_edges = Some(t.n_edges());
+        }
+        positions = Cow::Owned(p);
+        faces = Faces {
+            indices: Cow::Owned(indices),
+            offsets: Cow::Owned(offsets),
+        };
+        counts.push(LevelCounts {
+            n_vertices: positions.len(),
+            n_edges: None,
+            n_faces: faces.n_faces(),
+        });
+    }
+    let out_tags = Tags {
+        creases: Vec::new(),
+        corners: Vec::new(),
+        holes: Vec::new(),
+        boundary: tags.boundary,
+        boundary_given: tags.boundary_given,
+        crease_method: tags.crease_method,
+        ignored: report.ignored_tags.clone(),
+        carried: tags.carried.clone(),
+    };
+    let mut out = PolygonSoup {
+        positions: positions.into_owned(),
+        indices: faces.indices.into_owned(),
+        offsets: faces.offsets.into_owned(),
+        ..PolygonSoup::new()
+    };
+    out.attributes.material_libraries = soup.attributes.material_libraries.clone();
     out.attributes.subdivision_tags = out_tags.to_subdivision_tags();
     Ok(Subdivision {
         soup: out,
@@ -528,10 +643,12 @@ fn predict(
     let cap = opts.max_faces.min(u32::MAX as usize / 4) as u128;
     // faces grow 4× a level at least: past the cap within ~16 levels, or none to refine
     for level in (1..=opts.levels).take_while(|_| faces.n_faces() > 0) {
-        (v, e, f, c) = if scheme.triangles_only() {
-            (v + e, 2 * e + 3 * f, 4 * f, 12 * f)
-        } else {
-            (v + e + f, 2 * e + c, c, 4 * c)
+        (v, e, f, c) = match scheme {
+            Scheme::Sqrt3 => (v + f, e + 3 * f, 3 * f, 9 * f),
+            // at most: a face per face, edge and vertex
+            Scheme::DooSabin => (c, c + 2 * e, f + e + v, 2 * c + 4 * e),
+            _ if scheme.triangles_only() => (v + e, 2 * e + 3 * f, 4 * f, 12 * f),
+            _ => (v + e + f, 2 * e + c, c, 4 * c),
         };
         if f > cap || v > u32::MAX as u128 {
             return Err(Error::TooLarge {
@@ -1048,13 +1165,7 @@ fn refine(level: &Level<'_>, t: &EdgeTable, rules: &Rules) -> (Level<'static>, u
         let n = indices.len() as u32;
         offsets.extend((1..=n / 4).map(|i| 4 * i));
     } else {
-        let base = nv as u32;
-        for f in 0..nf {
-            let s = 3 * f;
-            let [v0, v1, v2] = [faces.indices[s], faces.indices[s + 1], faces.indices[s + 2]];
-            let [e0, e1, e2] = [base + eoc[s], base + eoc[s + 1], base + eoc[s + 2]];
-            indices.extend_from_slice(&[v0, e0, e2, v1, e1, e0, v2, e2, e1, e0, e1, e2]);
-        }
+        loop_split(faces, eoc, nv as u32, &mut indices);
         offsets.extend((1..=4 * nf as u32).map(|i| 3 * i));
     }
 
@@ -1084,6 +1195,17 @@ fn refine(level: &Level<'_>, t: &EdgeTable, rules: &Rules) -> (Level<'static>, u
         origin,
     };
     (next_level, n_creases, level.creases.len() - n_matched)
+}
+
+/// The Loop split's faces of a triangle list (edge point of edge `e` at `nv + e`), in the
+/// documented face order.
+pub(crate) fn loop_split(faces: &Faces, eoc: &[u32], nv: u32, indices: &mut Vec<u32>) {
+    for (f, tri) in faces.indices.chunks_exact(3).enumerate() {
+        let s = 3 * f;
+        let [v0, v1, v2] = [tri[0], tri[1], tri[2]];
+        let [e0, e1, e2] = [nv + eoc[s], nv + eoc[s + 1], nv + eoc[s + 2]];
+        indices.extend_from_slice(&[v0, e0, e2, v1, e1, e0, v2, e2, e1, e0, e1, e2]);
+    }
 }
 
 #[inline]

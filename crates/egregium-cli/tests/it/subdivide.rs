@@ -111,13 +111,61 @@ fn human_line_and_vertex_order() {
 }
 
 #[test]
+fn doo_sabin_and_butterfly_run_end_to_end() {
+    let t = TempDir::new("subdivide-dual");
+    std::fs::write(t.dir().join("cube.obj"), CUBE_OBJ).unwrap();
+    let r = egregium(
+        t.dir(),
+        [
+            "subdivide",
+            "cube.obj",
+            "--scheme",
+            "doo-sabin",
+            "-o",
+            "ds.obj",
+        ],
+    )
+    .success();
+    // a point per corner; a face per face, edge and vertex: 6 quads, 12 quads, 8 triangles
+    assert_eq!(
+        r.stdout.trim(),
+        "cube.obj -> ds.obj: doo-sabin, 1 level(s): 8 -> 24 vertices, 6 -> 26 faces"
+    );
+    let tet = "v 1 1 1\nv 1 -1 -1\nv -1 1 -1\nv -1 -1 1\nf 1 2 3\nf 1 3 4\nf 1 4 2\nf 2 4 3\n";
+    std::fs::write(t.dir().join("tet.obj"), tet).unwrap();
+    for (scheme, want) in [
+        ("sqrt3", "4 -> 20 vertices, 4 -> 36 faces"),
+        ("butterfly", "4 -> 34 vertices, 4 -> 64 faces"),
+    ] {
+        let r = egregium(
+            t.dir(),
+            [
+                "subdivide",
+                "tet.obj",
+                "--scheme",
+                scheme,
+                "--levels",
+                "2",
+                "-o",
+                "x.obj",
+            ],
+        )
+        .success();
+        assert!(r.stdout.trim().ends_with(want), "{scheme}: {}", r.stdout);
+    }
+    // butterfly interpolates: the tetrahedron's corners are the first four vertices
+    let text = std::fs::read_to_string(t.dir().join("x.obj")).unwrap();
+    assert!(text.lines().any(|l| l == "v 1 1 1"));
+}
+
+#[test]
 fn errors_are_one_clear_line() {
     let t = TempDir::new("subdivide-errors");
     std::fs::write(t.dir().join("cube.obj"), CUBE_OBJ).unwrap();
     for (args, want) in [
         (
             vec!["--scheme", "sqrt3"],
-            "egregium: the sqrt3 scheme is not built yet (issue 15); built: loop, catmull-clark, bilinear, midpoint",
+            "egregium: cube.obj: face 0 has 4 corners; the sqrt3 scheme subdivides triangles only",
         ),
         (
             vec!["--scheme", "loop"],

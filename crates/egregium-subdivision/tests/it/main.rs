@@ -8,6 +8,7 @@ mod libigl;
 mod limit;
 mod opensubdiv;
 mod robust;
+mod schemes;
 
 use std::path::PathBuf;
 

@@ -11,11 +11,14 @@ fn levels(levels: u32) -> SubdivideOptions {
     }
 }
 
-const ALL: [Scheme; 4] = [
+const ALL: [Scheme; 7] = [
     Scheme::Loop,
     Scheme::CatmullClark,
     Scheme::Bilinear,
     Scheme::Midpoint,
+    Scheme::Sqrt3,
+    Scheme::Butterfly,
+    Scheme::DooSabin,
 ];
 
 #[test]
@@ -160,8 +163,23 @@ fn poles_of_high_valence() {
             let s = subdivide(&soup, scheme, &levels(2)).unwrap();
             assert_eq!(s.report.max_valence, n.max(4) as usize);
             assert_eq!(s.report.n_boundary_edges, 0);
-            // the poles stay on the axis
-            assert!(s.soup.positions[0][0].abs() < 1e-15 && s.soup.positions[0][1].abs() < 1e-15);
+            // the poles stay on the axis (Doo–Sabin's pole is a face, the first vertex face
+            // of level 1, which is face F + E (5n) of level 1 and level 2: its mean is on it)
+            let pole = if scheme == Scheme::DooSabin {
+                let f = s.soup.polygons().nth(5 * n as usize).unwrap();
+                assert_eq!(f.len(), n as usize);
+                let k = f.len() as f64;
+                let m = |i: usize| {
+                    f.iter()
+                        .map(|&v| s.soup.positions[v as usize][i])
+                        .sum::<f64>()
+                        / k
+                };
+                [m(0), m(1)]
+            } else {
+                [s.soup.positions[0][0], s.soup.positions[0][1]]
+            };
+            assert!(pole[0].abs() < 1e-14 && pole[1].abs() < 1e-14, "{scheme:?}");
         }
     }
 }
@@ -196,7 +214,12 @@ fn random_soups_never_panic() {
             );
         }
         for scheme in ALL {
-            if tri || !matches!(scheme, Scheme::Loop | Scheme::Midpoint) {
+            if tri
+                || !matches!(
+                    scheme,
+                    Scheme::Loop | Scheme::Midpoint | Scheme::Sqrt3 | Scheme::Butterfly
+                )
+            {
                 let s = subdivide(&soup, scheme, &levels(2)).unwrap();
                 assert!(s.soup.validate().is_ok());
             }

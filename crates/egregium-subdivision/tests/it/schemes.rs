@@ -1,0 +1,207 @@
+//! √3, modified butterfly and Doo–Sabin on hand-computed stencils.
+
+use egregium_core::PolygonSoup;
+use egregium_subdivision::{Scheme, SubdivideOptions, subdivide};
+
+fn levels(n: u32) -> SubdivideOptions {
+    SubdivideOptions {
+        levels: n,
+        ..Default::default()
+    }
+}
+
+/// A regular triangulated grid of `n × n` squares over `[0, n]²` at height `z(x, y)`, each
+/// square split along the same diagonal: every interior vertex has valence 6.
+fn grid(n: u32, z: impl Fn(f64, f64) -> f64) -> PolygonSoup {
+    let mut p = Vec::new();
+    for j in 0..=n {
+        for i in 0..=n {
+            let (x, y) = (f64::from(i), f64::from(j));
+            p.push([x, y, z(x, y)]);
+        }
+    }
+    let id = |i: u32, j: u32| j * (n + 1) + i;
+    let mut f = Vec::new();
+    for j in 0..n {
+        for i in 0..n {
+            f.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
+            f.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
+        }
+    }
+    PolygonSoup::from_triangles(p, &f)
+}
+
+/// The vertex at `q` (exactly), if any.
+fn at(s: &PolygonSoup, q: [f64; 3]) -> Option<usize> {
+    s.positions.iter().position(|&x| x == q)
+}
+
+#[test]
+fn butterfly_keeps_old_vertices_and_reproduces_a_plane() {
+    // a tilted plane over a regular valence-6 grid: every new point lies on it, and an edge
+    // of regular endpoints gets its midpoint (the stencil is symmetric and sums to 1)
+    let plane = |x: f64, y: f64| 0.25 * x - 0.5 * y + 1.0;
+    let g = grid(6, plane);
+    let s = subdivide(&g, Scheme::Butterfly, &levels(2)).unwrap();
+    assert_eq!(&s.soup.positions[..g.n_vertices()], &g.positions[..]);
+    for p in &s.soup.positions {
+        // 1e-15: a few roundings of coordinates of size ~6
+        assert!((p[2] - plane(p[0], p[1])).abs() < 1e-14, "{p:?}");
+    }
+    let one = subdivide(&g, Scheme::Butterfly, &levels(1)).unwrap();
+    let m = [3.5, 3.0, plane(3.5, 3.0)];
+    assert!(
+        one.soup
+            .positions
+            .iter()
+            .any(|p| (0..3).all(|i| (p[i] - m[i]).abs() < 1e-15))
+    );
+}
+
+#[test]
+fn butterfly_stencil_by_hand() {
+    // a bump of height 1 at (3, 3) (squares split along (i, j)–(i+1, j+1)): the edge
+    // (3,3)–(4,3) has it as an endpoint: ½; the edges (2,3)–(3,4) and (2,2)–(3,2) have it
+    // opposite: ⅛; the edge (3,2)–(4,2) has it as a wing: −1/16
+    let g = grid(6, |x, y| if (x, y) == (3.0, 3.0) { 1.0 } else { 0.0 });
+    let s = subdivide(&g, Scheme::Butterfly, &levels(1)).unwrap();
+    let z = |x: f64, y: f64| {
+        let i = s
+            .soup
+            .positions
+            .iter()
+            .position(|p| (p[0] - x).abs() < 1e-14 && (p[1] - y).abs() < 1e-14)
+            .unwrap();
+        s.soup.positions[i][2]
+    };
+    assert_eq!(z(3.0, 3.0), 1.0);
+    assert_eq!(z(3.5, 3.0), 0.5);
+    assert_eq!(z(2.5, 3.5), 0.125);
+    assert_eq!(z(2.5, 2.0), 0.125);
+    assert_eq!(z(3.5, 2.0), -1.0 / 16.0);
+    // far from the bump, nothing moves off the plane
+    assert_eq!(z(0.5, 5.0), 0.0);
+}
+
+#[test]
+fn butterfly_extraordinary_stencil_by_hand() {
+    // an octahedron: valence 4 everywhere, so every edge point is the mean of its two
+    // endpoints' stencils ¾v + (3/8, 0, −1/8, 0) over the ring from the other end
+    let oct = egregium_testkit::octahedron();
+    let s = subdivide(&oct, Scheme::Butterfly, &levels(1)).unwrap();
+    let p = &oct.positions;
+    let n = oct.n_vertices();
+    for q in &s.soup.positions[n..] {
+        // every edge joins two unit axis points a, b; the ring of a from b is
+        // (b, c, −b, −c), of b from a (a, c', −a, −c'): the edge point is
+        // ½(¾a + ⅜b − ⅛(−b)) + ½(¾b + ⅜a − ⅛(−a)) = (5/8)(a + b)
+        let len = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2]).sqrt();
+        assert!((len - 0.625 * 2f64.sqrt()).abs() < 1e-15, "{q:?}");
+    }
+    assert_eq!(&s.soup.positions[..n], &p[..]);
+}
+
+#[test]
+fn sqrt3_counts_and_vertex_weight() {
+    // V + F vertices and 3F faces per level
+    let ico = egregium_testkit::icosphere(1, 1.0);
+    let (v, f) = (ico.n_vertices(), ico.n_faces());
+    let s = subdivide(&ico, Scheme::Sqrt3, &levels(2)).unwrap();
+    assert_eq!(s.levels[1].n_vertices, v + f);
+    assert_eq!(s.levels[1].n_faces, 3 * f);
+    assert_eq!(s.levels[2].n_vertices, v + f + 3 * f);
+    assert_eq!(s.levels[2].n_faces, 9 * f);
+    // the vertex weight on a tetrahedron (n = 3): α = (4 − 2 cos(2π/3))/9 = 5/9
+    let p = vec![
+        [1.0, 1.0, 1.0],
+        [1.0, -1.0, -1.0],
+        [-1.0, 1.0, -1.0],
+        [-1.0, -1.0, 1.0],
+    ];
+    let tet = PolygonSoup::from_triangles(p.clone(), &[[0, 1, 2], [0, 2, 3], [0, 3, 1], [1, 3, 2]]);
+    let s = subdivide(&tet, Scheme::Sqrt3, &levels(1)).unwrap();
+    let alpha = 5.0 / 9.0;
+    for (i, &got) in s.soup.positions[0].iter().enumerate() {
+        let others: f64 = p[1..].iter().map(|x| x[i]).sum();
+        let want = (1.0 - alpha) * p[0][i] + alpha / 3.0 * others;
+        assert!((got - want).abs() < 1e-15);
+    }
+    // n = 6 on a regular grid's interior vertex: α = (4 − 2·½)/9 = ⅓
+    let g = grid(4, |x, y| if (x, y) == (2.0, 2.0) { 1.0 } else { 0.0 });
+    let s = subdivide(&g, Scheme::Sqrt3, &levels(1)).unwrap();
+    let c = 2 * 5 + 2;
+    assert!((s.soup.positions[c][2] - 2.0 / 3.0).abs() < 1e-15);
+    // its face points are the centroids, in face order
+    assert_eq!(
+        s.soup.positions[g.n_vertices()],
+        [2.0 / 3.0, 1.0 / 3.0, 0.0]
+    );
+    // boundary vertices stay; every face is a triangle, consistently wound (each directed
+    // edge once)
+    assert_eq!(s.soup.positions[0], [0.0, 0.0, 0.0]);
+    let mut directed = std::collections::HashSet::new();
+    for t in s.soup.indices.chunks_exact(3) {
+        for k in 0..3 {
+            assert!(directed.insert((t[k], t[(k + 1) % 3])));
+        }
+    }
+    assert_eq!(s.soup.n_faces(), 3 * g.n_faces());
+}
+
+#[test]
+fn doo_sabin_on_a_cube() {
+    let cube = egregium_testkit::cube_quads();
+    let s = subdivide(&cube, Scheme::DooSabin, &levels(1)).unwrap();
+    assert_eq!(s.soup.n_vertices(), 24);
+    let sides: Vec<usize> = s.soup.polygons().map(<[u32]>::len).collect();
+    // face faces, edge faces, vertex faces
+    assert_eq!(&sides[..6], &[4; 6]);
+    assert_eq!(&sides[6..18], &[4; 12]);
+    assert_eq!(&sides[18..], &[3; 8]);
+    // corner i of a quad: (9 p_i + 3 p_{i±1} + p_{i+2})/16
+    let q = cube.polygons().next().unwrap();
+    let p = &cube.positions;
+    for (i, &got) in s.soup.positions[0].iter().enumerate() {
+        let want = (9.0 * p[q[0] as usize][i]
+            + 3.0 * (p[q[1] as usize][i] + p[q[3] as usize][i])
+            + p[q[2] as usize][i])
+            / 16.0;
+        assert!((got - want).abs() < 1e-15);
+    }
+    // closed and consistently wound: every directed edge once, each with its reverse
+    let mut directed = std::collections::HashSet::new();
+    for f in s.soup.polygons() {
+        for k in 0..f.len() {
+            assert!(directed.insert((f[k], f[(k + 1) % f.len()])));
+        }
+    }
+    assert!(directed.iter().all(|&(a, b)| directed.contains(&(b, a))));
+    // two levels: 24 → 96 vertices (a point per corner), V − E + F = 2 kept
+    let s2 = subdivide(&cube, Scheme::DooSabin, &levels(2)).unwrap();
+    assert_eq!(s2.soup.n_vertices(), 96);
+    let (v, f) = (s2.soup.n_vertices() as i64, s2.soup.n_faces() as i64);
+    let e = s2.soup.indices.len() as i64 / 2;
+    assert_eq!(v - e + f, 2);
+    assert!(at(&s2.soup, cube.positions[0]).is_none());
+}
+
+#[test]
+fn open_and_nonmanifold_input_runs() {
+    let finite = |s: &PolygonSoup| s.positions.iter().flatten().all(|x| x.is_finite());
+    let g = grid(3, |_, _| 0.0);
+    for scheme in [Scheme::Sqrt3, Scheme::Butterfly, Scheme::DooSabin] {
+        let s = subdivide(&g, scheme, &levels(2)).unwrap();
+        assert!(finite(&s.soup));
+        assert!(s.soup.positions.iter().all(|p| p[2] == 0.0), "{scheme:?}");
+    }
+    // a fin: three triangles on one edge (the grid's first vertices, lifted)
+    let mut fin = grid(1, |_, _| 0.0);
+    fin.positions.push([0.5, 0.5, 1.0]);
+    fin.push_polygon(&[0, 1, 4]);
+    fin.push_polygon(&[1, 0, 4]);
+    for scheme in [Scheme::Sqrt3, Scheme::Butterfly, Scheme::DooSabin] {
+        let s = subdivide(&fin, scheme, &levels(3)).unwrap();
+        assert!(finite(&s.soup));
+        assert!(s.report.n_nonmanifold_edges > 0);
+    }
+}
