@@ -1,4 +1,5 @@
-//! Subdivision surfaces (issue 15): Loop, Catmull–Clark, bilinear and midpoint refinement
+//! Subdivision surfaces (issue 15): Loop, Catmull–Clark, bilinear, midpoint, √3, modified
+//! butterfly and Doo–Sabin refinement
 //! of a [`PolygonSoup`](egregium_core::PolygonSoup), with boundaries, infinitely sharp and
 //! semi-sharp creases (integer and fractional sharpness, uniform or Chaikin), sharp and
 //! semi-sharp corners, holes and the `interpolateboundary` modes as OpenSubdiv defines them,
@@ -28,14 +29,21 @@
 //! Faces in order, each face's corners in order; corner `c` starts the edge from its
 //! vertex to the next corner's (the last corner's to the first's). An edge is numbered
 //! when one of its sides is first met, and its endpoints are kept in that direction.
+//! The edges of levels after the first are derived from the parent level's (each child edge
+//! is half of a parent edge or joins an edge point to a face point or to another edge
+//! point), not searched for, and numbered in this same order.
 //!
 //! [`Positions::Limit`] moves the last level onto the limit surface ([`limit`]).
 //!
-//! Not built yet (issue 15): limit tangents and normals, Stam evaluation, √3, modified
-//! butterfly, Doo–Sabin, face-varying data.
+//! √3, the modified butterfly and Doo–Sabin, with their vertex orders and rules (and what
+//! of their boundary rules is not built), are in [`schemes`].
+//!
+//! Not built yet (issue 15): limit tangents and normals, Stam evaluation, Kobbelt's √3
+//! boundary trisection, face-varying data.
 
 pub mod error;
 pub mod limit;
+pub mod schemes;
 pub mod subdivide;
 pub mod tags;
 mod topology;
