@@ -106,10 +106,11 @@ pub use egregium_core as core;
 pub use egregium_geom as geom;
 pub use egregium_io as io;
 pub use egregium_parametric as parametric;
+pub use egregium_points as points;
 pub use egregium_render as render;
 pub use egregium_shape as shape;
-pub use egregium_subdivision as subdivision;
 pub use egregium_spatial as spatial;
+pub use egregium_subdivision as subdivision;
 
 /// Any error of the workspace's crates, so that one `?` works across reading, geometry,
 /// shape analysis and pictures. Each variant is the crate's own error, unchanged (its

@@ -1,0 +1,55 @@
+//! Point clouds for egregium: a [`PointCloud`] with optional normals, colours and named
+//! scalar fields; reading and writing PLY, XYZ / PTS / CSV text and vertex-only OBJ
+//! ([`io`]); clouds from meshes (vertices, area-uniform and Poisson-disk samples,
+//! [`sample`]); neighbours, outlier removal and voxel downsampling ([`filter`]); PCA normals
+//! with the surface variation and their orientation toward a viewpoint or consistently over
+//! a Riemannian graph ([`normals`]). Neighbour queries all go through the k-d tree of
+//! egregium-spatial.
+//!
+//! ```
+//! use egregium_points::{NormalOptions, Neighbourhood, estimate_normals, orient_mst};
+//!
+//! // 400 points on the unit sphere (a Fibonacci spiral)
+//! let n = 400;
+//! let points: Vec<[f64; 3]> = (0..n)
+//!     .map(|i| {
+//!         let z = 1.0 - (2 * i + 1) as f64 / n as f64;
+//!         let r = (1.0 - z * z).sqrt();
+//!         let phi = i as f64 * 2.399963229728653;
+//!         [r * phi.cos(), r * phi.sin(), z]
+//!     })
+//!     .collect();
+//! let opts = NormalOptions { neighbourhood: Neighbourhood::Knn(12), ..Default::default() };
+//! let mut est = estimate_normals(&points, &opts)?;
+//! orient_mst(&points, &mut est.normals, 12)?;
+//! // the sphere's normals, outward
+//! for (p, n) in points.iter().zip(&est.normals) {
+//!     let d = p[0] * n[0] + p[1] * n[1] + p[2] * n[2];
+//!     assert!(d > 0.99, "{d}");
+//! }
+//! # Ok::<(), egregium_points::Error>(())
+//! ```
+//!
+//! Not built yet (issue 17): PCD files, depth maps and cameras, surface reconstruction
+//! (ball pivoting, alpha shapes, screened Poisson), orientation from a mesh.
+
+pub mod cloud;
+pub mod error;
+pub mod filter;
+pub mod io;
+pub mod normals;
+pub mod sample;
+mod text;
+
+pub use cloud::{PointCloud, ScalarField};
+pub use error::{Error, Result};
+pub use filter::{
+    k_nearest, radius_neighbours, radius_outliers, statistical_outliers, voxel_downsample,
+};
+pub use io::{
+    CloudFormat, CloudRead, CloudWriteOptions, read_cloud, read_cloud_bytes, write_cloud,
+};
+pub use normals::{
+    Neighbourhood, NormalOptions, Normals, Orientation, estimate_normals, orient_mst, orient_toward,
+};
+pub use sample::{PoissonDiskOptions, sample_poisson_disk, sample_uniform, vertices_cloud};

@@ -1,0 +1,361 @@
+//! Normals by principal component analysis of neighbourhoods, the surface variation, and
+//! their orientation (toward a viewpoint, or consistently over a Riemannian graph).
+
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
+use egregium_core::vec3::{dot, sub};
+use egregium_shape::linalg::symmetric_eigen;
+use egregium_spatial::{KdTree, Neighbour};
+
+use crate::error::{Error, Result};
+use crate::filter::check_radius;
+
+/// Which points make up a point's neighbourhood.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Neighbourhood {
+    /// The `k` nearest points (the point itself included, as Open3D and PCL count them).
+    Knn(usize),
+    /// Every point within this distance (the point itself included).
+    Radius(f64),
+}
+
+/// Options of [`estimate_normals`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NormalOptions {
+    /// The neighbourhood of each point.
+    pub neighbourhood: Neighbourhood,
+    /// Worker threads; 0 takes [`std::thread::available_parallelism`]. Results do not
+    /// depend on it.
+    pub threads: usize,
+}
+
+impl Default for NormalOptions {
+    fn default() -> Self {
+        Self {
+            neighbourhood: Neighbourhood::Knn(30),
+            threads: 0,
+        }
+    }
+}
+
+/// Normals of a cloud, with the surface variation of each neighbourhood.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Normals {
+    /// The unit eigenvector of the smallest eigenvalue of each neighbourhood's covariance,
+    /// with an arbitrary sign (orient them with [`orient_toward`] or [`orient_mst`]); the
+    /// zero vector where it is undetermined (see [`estimate_normals`]).
+    pub normals: Vec<[f64; 3]>,
+    /// `λ₀ / (λ₀ + λ₁ + λ₂)` with `λ₀ ≤ λ₁ ≤ λ₂` the covariance eigenvalues (Pauly et al.
+    /// 2002): 0 on a plane, 1/3 for isotropic noise; 0 where the normal is undetermined.
+    pub surface_variation: Vec<f64>,
+    /// How many normals are undetermined.
+    pub n_undetermined: usize,
+}
+
+/// The two largest eigenvalues below which a neighbourhood counts as a line or a point:
+/// `λ₁ ≤ RANK_TOL · λ₂` (the covariance's rounding error is about `ε · λ₂`, so this leaves
+/// ~10⁴ ulps of margin).
+const RANK_TOL: f64 = 1e-12;
+
+/// Normals by PCA (Hoppe et al. 1992): for each point the covariance of its neighbourhood
+/// about the neighbourhood's centroid, its eigen-decomposition by cyclic Jacobi
+/// ([`egregium_shape::linalg::symmetric_eigen`], accurate to `ε ‖C‖ / gap`), and the
+/// eigenvector of the smallest eigenvalue. A normal is *undetermined* (zero, surface
+/// variation 0, counted) when the neighbourhood has fewer than 3 points, or its points are
+/// collinear or coincide (`λ₁ ≤ 10⁻¹² λ₂`). All points coplanar is no problem: every
+/// normal is the plane's. `k` larger than the cloud takes the whole cloud.
+///
+/// Neighbours come from the k-d tree of egregium-spatial; points are split into chunks
+/// over `opts.threads` threads, each result independent of the split.
+///
+/// # Errors
+/// [`Error::Spatial`] naming the first point with a NaN or infinite coordinate;
+/// [`Error::InvalidArgument`] for `k = 0` or a radius that is not finite and positive;
+/// [`Error::Empty`] for no point.
+pub fn estimate_normals(points: &[[f64; 3]], opts: &NormalOptions) -> Result<Normals> {
+    match opts.neighbourhood {
+        Neighbourhood::Knn(0) => {
+            return Err(Error::InvalidArgument("k must be at least 1".into()));
+        }
+        Neighbourhood::Knn(_) => {}
+        Neighbourhood::Radius(r) => check_radius(r)?,
+    }
+    if points.is_empty() {
+        return Err(Error::Empty("no point to estimate normals of".into()));
+    }
+    let tree = KdTree::new(points)?;
+    let n = points.len();
+    let mut normals = vec![[0.0; 3]; n];
+    let mut variation = vec![0.0; n];
+    let threads = if opts.threads == 0 {
+        std::thread::available_parallelism().map_or(1, |t| t.get())
+    } else {
+        opts.threads
+    }
+    .clamp(1, 64);
+    // chunks of at most 4096 points, handed out round-robin: the work of neighbourhoods
+    // varies over a cloud, small chunks balance it
+    let chunk = 4096.min(n.div_ceil(threads)).max(1);
+    let work = |nrm: &mut [[f64; 3]], var: &mut [f64], start: usize| {
+        let mut buf: Vec<Neighbour> = Vec::new();
+        for (j, (nv, vv)) in nrm.iter_mut().zip(var.iter_mut()).enumerate() {
+            let p = points[start + j];
+            match opts.neighbourhood {
+                Neighbourhood::Knn(k) => tree.k_nearest_into(p, k, &mut buf),
+                Neighbourhood::Radius(r) => tree.within_radius_into(p, r, &mut buf),
+            }
+            if let Some((nn, v)) = pca_normal(points, &buf) {
+                *nv = nn;
+                *vv = v;
+            }
+        }
+    };
+    if threads == 1 {
+        work(&mut normals, &mut variation, 0);
+    } else {
+        let next = std::sync::Mutex::new(
+            normals
+                .chunks_mut(chunk)
+                .zip(variation.chunks_mut(chunk))
+                .enumerate(),
+        );
+        std::thread::scope(|s| {
+            for _ in 0..threads {
+                s.spawn(|| {
+                    loop {
+                        let item = next.lock().map(|mut it| it.next()).ok().flatten();
+                        let Some((c, (nrm, var))) = item else { break };
+                        work(nrm, var, c * chunk);
+                    }
+                });
+            }
+        });
+    }
+    let n_undetermined = normals.iter().filter(|v| **v == [0.0; 3]).count();
+    Ok(Normals {
+        normals,
+        surface_variation: variation,
+        n_undetermined,
+    })
+}
+
+/// The PCA normal and surface variation of a neighbourhood; `None` where undetermined.
+fn pca_normal(points: &[[f64; 3]], nb: &[Neighbour]) -> Option<([f64; 3], f64)> {
+    if nb.len() < 3 {
+        return None;
+    }
+    let inv = 1.0 / nb.len() as f64;
+    let mut c = [0.0; 3];
+    for q in nb {
+        let p = points[q.index as usize];
+        c = [c[0] + p[0], c[1] + p[1], c[2] + p[2]];
+    }
+    c = c.map(|x| x * inv);
+    let (mut xx, mut xy, mut xz, mut yy, mut yz, mut zz) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+    for q in nb {
+        let d = sub(points[q.index as usize], c);
+        xx += d[0] * d[0];
+        xy += d[0] * d[1];
+        xz += d[0] * d[2];
+        yy += d[1] * d[1];
+        yz += d[1] * d[2];
+        zz += d[2] * d[2];
+    }
+    let e = symmetric_eigen(&[[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]]);
+    let [l2, l1, l0] = e.values;
+    // NaN-safe: a NaN or non-positive λ₂ is undetermined too
+    if l2.is_nan() || l2 <= 0.0 || l1 <= RANK_TOL * l2 {
+        return None;
+    }
+    let l0 = l0.max(0.0);
+    Some((e.vectors[2], l0 / (l0 + l1 + l2)))
+}
+
+/// Flips each normal to face the viewpoint: `n · (viewpoint − p) ≥ 0` afterwards (Open3D's
+/// `orient_normals_towards_camera_location`). Zero normals stay zero; a point at the
+/// viewpoint keeps its normal. Returns how many were flipped.
+///
+/// # Panics
+/// If `normals` and `points` differ in length.
+pub fn orient_toward(points: &[[f64; 3]], normals: &mut [[f64; 3]], viewpoint: [f64; 3]) -> usize {
+    assert_eq!(points.len(), normals.len(), "one normal per point");
+    let mut flipped = 0;
+    for (p, n) in points.iter().zip(normals.iter_mut()) {
+        if dot(*n, sub(viewpoint, *p)) < 0.0 {
+            *n = n.map(|x| -x);
+            flipped += 1;
+        }
+    }
+    flipped
+}
+
+/// What [`orient_mst`] did.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Orientation {
+    /// Connected components of the graph (over points with a determined normal).
+    pub n_components: usize,
+    /// The seed point of each component, in the order of their lowest point index.
+    pub seeds: Vec<u32>,
+    /// Normals flipped.
+    pub n_flipped: usize,
+}
+
+#[derive(PartialEq)]
+struct Edge(f64, u32, u32);
+
+impl Eq for Edge {}
+
+impl PartialOrd for Edge {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl Ord for Edge {
+    /// A min-heap on weight, ties by target then source index (deterministic).
+    fn cmp(&self, other: &Self) -> Ordering {
+        other
+            .0
+            .total_cmp(&self.0)
+            .then(other.1.cmp(&self.1))
+            .then(other.2.cmp(&self.2))
+    }
+}
+
+/// Consistent orientation by propagation over a Riemannian graph (Hoppe et al. 1992):
+/// the symmetric k-nearest-neighbour graph of the points with a determined (non-zero)
+/// normal, weighted `1 − |nᵢ · nⱼ|`; a minimum spanning tree of each connected component
+/// by Prim's algorithm, walked from the component's seed, flipping each normal whose dot
+/// product with its tree parent's is negative.
+///
+/// Seed rule (Hoppe's): in each component the point with the largest z coordinate (ties:
+/// the lowest index); its normal is flipped to have `n_z ≥ 0` — on a closed surface that
+/// point's outward normal points up, so closed surfaces come out outward. Components are
+/// oriented independently (a cloud of several objects gets one seed each), and the graph
+/// has no edge between points with a zero normal, which stay zero.
+///
+/// O(n k log(n k)) time, memory `24 · n · k` bytes for the graph and heap; each point is
+/// settled once, so it terminates on any input (planar clouds, where every weight is 0,
+/// duplicates, several components).
+///
+/// # Errors
+/// [`Error::InvalidArgument`] for `k = 0`; [`Error::Length`] when `normals` and `points`
+/// differ in length; [`Error::Spatial`] for a non-finite point.
+pub fn orient_mst(points: &[[f64; 3]], normals: &mut [[f64; 3]], k: usize) -> Result<Orientation> {
+    if k == 0 {
+        return Err(Error::InvalidArgument("k must be at least 1".into()));
+    }
+    if normals.len() != points.len() {
+        return Err(Error::Length {
+            what: "normals".into(),
+            found: normals.len(),
+            expected: points.len(),
+        });
+    }
+    let n = points.len();
+    let tree = KdTree::new(points)?;
+    let live = |i: usize| normals[i] != [0.0; 3];
+    // symmetric adjacency (CSR) of the kNN graph over live points
+    let mut deg = vec![0u32; n + 1];
+    let mut pairs: Vec<(u32, u32)> = Vec::new();
+    let mut buf = Vec::new();
+    for i in 0..n {
+        if !live(i) {
+            continue;
+        }
+        tree.k_nearest_into(points[i], k + 1, &mut buf);
+        for nb in &buf {
+            let j = nb.index as usize;
+            if j != i && live(j) {
+                pairs.push((i as u32, j as u32));
+                deg[i] += 1;
+                deg[j] += 1;
+            }
+        }
+    }
+    let mut offs = vec![0usize; n + 1];
+    for i in 0..n {
+        offs[i + 1] = offs[i] + deg[i] as usize;
+    }
+    let mut fill = offs.clone();
+    let mut adj = vec![0u32; offs[n]];
+    for &(i, j) in &pairs {
+        adj[fill[i as usize]] = j;
+        fill[i as usize] += 1;
+        adj[fill[j as usize]] = i;
+        fill[j as usize] += 1;
+    }
+    drop(pairs);
+    // components by union-find over the edges, seeds by the rule
+    let mut parent: Vec<u32> = (0..n as u32).collect();
+    fn find(p: &mut [u32], mut x: u32) -> u32 {
+        while p[x as usize] != x {
+            p[x as usize] = p[p[x as usize] as usize];
+            x = p[x as usize];
+        }
+        x
+    }
+    for i in 0..n {
+        for &j in &adj[offs[i]..offs[i + 1]] {
+            let (a, b) = (find(&mut parent, i as u32), find(&mut parent, j));
+            if a != b {
+                parent[a.max(b) as usize] = a.min(b);
+            }
+        }
+    }
+    let mut seed_of: std::collections::HashMap<u32, u32> = std::collections::HashMap::new();
+    let mut roots_in_order = Vec::new();
+    for i in 0..n {
+        if !live(i) {
+            continue;
+        }
+        let r = find(&mut parent, i as u32);
+        match seed_of.get_mut(&r) {
+            None => {
+                seed_of.insert(r, i as u32);
+                roots_in_order.push(r);
+            }
+            Some(s) => {
+                if points[i][2] > points[*s as usize][2] {
+                    *s = i as u32;
+                }
+            }
+        }
+    }
+    let seeds: Vec<u32> = roots_in_order.iter().map(|r| seed_of[r]).collect();
+    // Prim from each seed
+    let mut done = vec![false; n];
+    let mut flipped = 0;
+    let mut heap = BinaryHeap::new();
+    for &s in &seeds {
+        let s = s as usize;
+        if normals[s][2] < 0.0 {
+            normals[s] = normals[s].map(|x| -x);
+            flipped += 1;
+        }
+        heap.push(Edge(0.0, s as u32, s as u32));
+        while let Some(Edge(_, v, from)) = heap.pop() {
+            let v = v as usize;
+            if done[v] {
+                continue;
+            }
+            done[v] = true;
+            if v != from as usize && dot(normals[v], normals[from as usize]) < 0.0 {
+                normals[v] = normals[v].map(|x| -x);
+                flipped += 1;
+            }
+            for &j in &adj[offs[v]..offs[v + 1]] {
+                if !done[j as usize] {
+                    let w = 1.0 - dot(normals[v], normals[j as usize]).abs();
+                    heap.push(Edge(w, j, v as u32));
+                }
+            }
+        }
+    }
+    Ok(Orientation {
+        n_components: seeds.len(),
+        seeds,
+        n_flipped: flipped,
+    })
+}
