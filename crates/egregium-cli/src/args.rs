@@ -155,6 +155,9 @@ pub enum Command {
     /// level onto the limit surface. A level count whose output would pass --max-faces is an
     /// error before anything is computed.
     Subdivide(crate::subdivide_cmd::SubdivideArgs),
+    /// Point clouds: PCA normals and their orientation (`points normals`), mesh sampling
+    /// (`points sample`).
+    Points(crate::points_cmds::PointsArgs),
 }
 
 /// Arguments of `egregium info`.

@@ -21,6 +21,7 @@ mod input;
 mod numbers;
 mod parametric_cmds;
 mod parametric_input;
+mod points_cmds;
 mod progress;
 mod render_cmd;
 mod report;
@@ -75,6 +76,7 @@ fn run(cli: Cli, out: &mut dyn Write) -> anyhow::Result<()> {
         Some(Command::Surface(a)) => parametric_cmds::surface(&a, out),
         Some(Command::Patches(a)) => parametric_cmds::patches(&a, out),
         Some(Command::Subdivide(a)) => subdivide_cmd::subdivide_cmd(&a, out),
+        Some(Command::Points(a)) => points_cmds::points(&a, out),
         None => analyze::analyze(&AnalyzeArgs::default(), out),
     }
 }

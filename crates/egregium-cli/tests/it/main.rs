@@ -11,6 +11,7 @@ mod geodesic;
 mod geometry;
 mod info;
 mod patches;
+mod points;
 mod reading;
 mod render;
 mod shape;
