@@ -235,7 +235,7 @@ impl Ord for Edge {
 /// oriented independently (a cloud of several objects gets one seed each), and the graph
 /// has no edge between points with a zero normal, which stay zero.
 ///
-/// O(n k log(n k)) time, memory `24 · n · k` bytes for the graph and heap; each point is
+/// O(n k log(n k)) time, memory at most about `40 · n · k` bytes (the graph and the heap); each point is
 /// settled once, so it terminates on any input (planar clouds, where every weight is 0,
 /// duplicates, several components).
 ///
