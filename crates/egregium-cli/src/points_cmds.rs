@@ -63,7 +63,7 @@ pub struct NormalsArgs {
     /// its highest point, whose normal is turned up).
     #[arg(long, value_name = "MODE", value_parser = parse_orient, default_value = "none")]
     pub orient: Orient,
-    /// Neighbours per point of the orientation graph (`--orient mst`).
+    /// Neighbours per point of the orientation graph (`--orient mst`), 1 to 256.
     #[arg(long, value_name = "K", default_value_t = 10)]
     pub orient_k: usize,
     /// Worker threads (0: all the machine has). The result does not depend on it.
@@ -217,9 +217,6 @@ fn normals(args: &NormalsArgs, out: &mut dyn Write) -> Result<()> {
         Orient::None => (0, None),
         Orient::Viewpoint(v) => (orient_toward(&cloud.positions, &mut normals, v), None),
         Orient::Mst => {
-            if args.orient_k == 0 {
-                bail!("--orient-k must be at least 1");
-            }
             let o = orient_mst(&cloud.positions, &mut normals, args.orient_k)?;
             (o.n_flipped, Some(o.n_components))
         }
@@ -265,7 +262,10 @@ fn normals(args: &NormalsArgs, out: &mut dyn Write) -> Result<()> {
             Neighbourhood::Radius(r) => format!("radius {r}"),
         };
         let oriented = match n_components {
-            Some(c) => format!("{orient} ({c} components, {n_flipped} flipped)"),
+            Some(c) => format!(
+                "{orient} ({c} component{}, {n_flipped} flipped)",
+                if c == 1 { "" } else { "s" }
+            ),
             None if args.orient == Orient::None => "not oriented".to_owned(),
             None => format!("{orient} ({n_flipped} flipped)"),
         };

@@ -32,7 +32,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let mut normals = n.normals.clone();
             let c0 = thread_cpu();
             let o = orient_mst(&cloud.positions, &mut normals, 10)?;
-            print!("mst_cpu_seconds={:.4} components={} ", thread_cpu() - c0, o.n_components);
+            print!(
+                "mst_cpu_seconds={:.4} components={} ",
+                thread_cpu() - c0,
+                o.n_components
+            );
         }
         println!(
             "threads={threads} seconds={s:.4} n={} undetermined={}",

@@ -80,7 +80,7 @@ pub fn statistical_outliers(points: &[[f64; 3]], k: usize, ratio: f64) -> Result
         .iter()
         .enumerate()
         .map(|(i, &p)| {
-            tree.k_nearest_into(p, k + 1, &mut buf);
+            tree.k_nearest_into(p, k.saturating_add(1), &mut buf);
             // drop the point itself (or, among duplicates, one copy at distance 0)
             let pos = buf.iter().position(|n| n.index as usize == i).unwrap_or(0);
             buf.remove(pos);

@@ -50,6 +50,7 @@ pub use io::{
     CloudFormat, CloudRead, CloudWriteOptions, read_cloud, read_cloud_bytes, write_cloud,
 };
 pub use normals::{
-    Neighbourhood, NormalOptions, Normals, Orientation, estimate_normals, orient_mst, orient_toward,
+    MAX_ORIENT_K, Neighbourhood, NormalOptions, Normals, Orientation, estimate_normals, orient_mst,
+    orient_toward,
 };
 pub use sample::{PoissonDiskOptions, sample_poisson_disk, sample_uniform, vertices_cloud};

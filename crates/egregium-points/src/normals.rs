@@ -201,6 +201,11 @@ pub struct Orientation {
     pub n_flipped: usize,
 }
 
+/// The largest `k` of [`orient_mst`]'s graph: memory grows as `n · k` (Hoppe used ~8–15
+/// neighbours; more only blurs the graph), so a larger k is refused rather than allowed to
+/// exhaust memory on a large cloud.
+pub const MAX_ORIENT_K: usize = 256;
+
 #[derive(PartialEq)]
 struct Edge(f64, u32, u32);
 
@@ -240,11 +245,13 @@ impl Ord for Edge {
 /// duplicates, several components).
 ///
 /// # Errors
-/// [`Error::InvalidArgument`] for `k = 0`; [`Error::Length`] when `normals` and `points`
-/// differ in length; [`Error::Spatial`] for a non-finite point.
+/// [`Error::InvalidArgument`] for `k = 0` or above [`MAX_ORIENT_K`]; [`Error::Length`] when
+/// `normals` and `points` differ in length; [`Error::Spatial`] for a non-finite point.
 pub fn orient_mst(points: &[[f64; 3]], normals: &mut [[f64; 3]], k: usize) -> Result<Orientation> {
-    if k == 0 {
-        return Err(Error::InvalidArgument("k must be at least 1".into()));
+    if k == 0 || k > MAX_ORIENT_K {
+        return Err(Error::InvalidArgument(format!(
+            "the orientation graph's k must be 1 to {MAX_ORIENT_K}, not {k}"
+        )));
     }
     if normals.len() != points.len() {
         return Err(Error::Length {
