@@ -135,14 +135,7 @@ pub fn voxel_downsample(cloud: &PointCloud, size: f64) -> Result<PointCloud> {
     if cloud.is_empty() {
         return Ok(cloud.clone());
     }
-    let mut lo = [f64::INFINITY; 3];
-    let mut hi = [f64::NEG_INFINITY; 3];
-    for p in &cloud.positions {
-        for d in 0..3 {
-            lo[d] = lo[d].min(p[d]);
-            hi[d] = hi[d].max(p[d]);
-        }
-    }
+    let (lo, hi) = crate::cloud::bounds(&cloud.positions);
     for d in 0..3 {
         if (hi[d] - lo[d]) / size >= (1u64 << 62) as f64 {
             return Err(Error::InvalidArgument(format!(

@@ -86,8 +86,11 @@ pub fn estimate_normals(points: &[[f64; 3]], opts: &NormalOptions) -> Result<Nor
     }
     let tree = KdTree::new(points)?;
     let n = points.len();
-    let mut normals = vec![[0.0; 3]; n];
-    let mut variation = vec![0.0; n];
+    // Points are answered in Morton (Z-curve) order, so that consecutive queries walk the
+    // same part of the tree and find it in cache; results go back to input order.
+    let order = morton_order(points);
+    let mut sorted_normals = vec![[0.0; 3]; n];
+    let mut sorted_variation = vec![0.0; n];
     let threads = if opts.threads == 0 {
         std::thread::available_parallelism().map_or(1, |t| t.get())
     } else {
@@ -100,7 +103,7 @@ pub fn estimate_normals(points: &[[f64; 3]], opts: &NormalOptions) -> Result<Nor
     let work = |nrm: &mut [[f64; 3]], var: &mut [f64], start: usize| {
         let mut buf: Vec<Neighbour> = Vec::new();
         for (j, (nv, vv)) in nrm.iter_mut().zip(var.iter_mut()).enumerate() {
-            let p = points[start + j];
+            let p = points[order[start + j] as usize];
             match opts.neighbourhood {
                 Neighbourhood::Knn(k) => tree.k_nearest_into(p, k, &mut buf),
                 Neighbourhood::Radius(r) => tree.within_radius_into(p, r, &mut buf),
@@ -112,12 +115,12 @@ pub fn estimate_normals(points: &[[f64; 3]], opts: &NormalOptions) -> Result<Nor
         }
     };
     if threads == 1 {
-        work(&mut normals, &mut variation, 0);
+        work(&mut sorted_normals, &mut sorted_variation, 0);
     } else {
         let next = std::sync::Mutex::new(
-            normals
+            sorted_normals
                 .chunks_mut(chunk)
-                .zip(variation.chunks_mut(chunk))
+                .zip(sorted_variation.chunks_mut(chunk))
                 .enumerate(),
         );
         std::thread::scope(|s| {
@@ -132,12 +135,49 @@ pub fn estimate_normals(points: &[[f64; 3]], opts: &NormalOptions) -> Result<Nor
             }
         });
     }
+    let mut normals = vec![[0.0; 3]; n];
+    let mut variation = vec![0.0; n];
+    for (s, &i) in order.iter().enumerate() {
+        normals[i as usize] = sorted_normals[s];
+        variation[i as usize] = sorted_variation[s];
+    }
     let n_undetermined = normals.iter().filter(|v| **v == [0.0; 3]).count();
     Ok(Normals {
         normals,
         surface_variation: variation,
         n_undetermined,
     })
+}
+
+/// The indices of `points` sorted along a Morton curve of 21 bits per axis over their
+/// bounding box (ties by index). Only the order of work depends on it, never a result.
+fn morton_order(points: &[[f64; 3]]) -> Vec<u32> {
+    let (lo, hi) = crate::cloud::bounds(points);
+    let extent = (0..3).map(|d| hi[d] - lo[d]).fold(0.0, f64::max);
+    let scale = if extent > 0.0 {
+        ((1u64 << 21) - 1) as f64 / extent
+    } else {
+        0.0
+    };
+    // spreads the low 21 bits of x to every third bit
+    let spread = |x: u64| {
+        let mut x = x & 0x1f_ffff;
+        x = (x | x << 32) & 0x1f_0000_0000_ffff;
+        x = (x | x << 16) & 0x1f_0000_ff00_00ff;
+        x = (x | x << 8) & 0x100f_00f0_0f00_f00f;
+        x = (x | x << 4) & 0x10c3_0c30_c30c_30c3;
+        (x | x << 2) & 0x1249_2492_4924_9249
+    };
+    let mut keyed: Vec<(u64, u32)> = points
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let c = [0, 1, 2].map(|d| spread(((p[d] - lo[d]) * scale) as u64));
+            (c[0] | c[1] << 1 | c[2] << 2, i as u32)
+        })
+        .collect();
+    keyed.sort_unstable();
+    keyed.into_iter().map(|(_, i)| i).collect()
 }
 
 /// The PCA normal and surface variation of a neighbourhood; `None` where undetermined.
