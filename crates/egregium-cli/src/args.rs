@@ -163,6 +163,9 @@ pub enum Command {
     /// grid's box (ambiguous faces resolved by the asymptotic decider, one vertex per crossed
     /// grid edge). A malformed SPEC is one error naming its JSON path.
     Implicit(crate::implicit_cmd::ImplicitArgs),
+    /// Point clouds: PCA normals and their orientation (`points normals`), mesh sampling
+    /// (`points sample`).
+    Points(crate::points_cmds::PointsArgs),
 }
 
 /// Arguments of `egregium info`.

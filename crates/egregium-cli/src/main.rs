@@ -22,6 +22,7 @@ mod input;
 mod numbers;
 mod parametric_cmds;
 mod parametric_input;
+mod points_cmds;
 mod progress;
 mod render_cmd;
 mod report;
@@ -77,6 +78,7 @@ fn run(cli: Cli, out: &mut dyn Write) -> anyhow::Result<()> {
         Some(Command::Patches(a)) => parametric_cmds::patches(&a, out),
         Some(Command::Subdivide(a)) => subdivide_cmd::subdivide_cmd(&a, out),
         Some(Command::Implicit(a)) => implicit_cmd::implicit(&a, out),
+        Some(Command::Points(a)) => points_cmds::points(&a, out),
         None => analyze::analyze(&AnalyzeArgs::default(), out),
     }
 }

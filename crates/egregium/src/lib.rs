@@ -123,6 +123,7 @@ pub use egregium_geom as geom;
 pub use egregium_implicit as implicit;
 pub use egregium_io as io;
 pub use egregium_parametric as parametric;
+pub use egregium_points as points;
 pub use egregium_render as render;
 pub use egregium_shape as shape;
 pub use egregium_spatial as spatial;

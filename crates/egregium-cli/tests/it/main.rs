@@ -12,6 +12,7 @@ mod geometry;
 mod implicit;
 mod info;
 mod patches;
+mod points;
 mod reading;
 mod render;
 mod shape;
