@@ -139,9 +139,12 @@ fn plane_and_cylinder_normals_are_exact() {
         .map(|(q, n)| line_angle_deg([q[0], q[1], 0.0], *n))
         .collect();
     angles.sort_by(f64::total_cmp);
-    // random (not symmetric) neighbourhoods on a curved surface: the PCA normal tilts by
-    // O(h²κ) with h ≈ 0.11 the neighbourhood radius — the 99th percentile near 1.4°,
-    // the median a few tenths (a wrong eigenvector would be 90° off)
+    // random (not symmetric) neighbourhoods on a curved surface: the PCA normal is that of
+    // the surface at the neighbours' centroid, which sits a random ~h/√k from the point
+    // (h ≈ √(k / (π · 20 000 / 8π)) ≈ 0.11 the neighbourhood radius, k = 30), so it tilts
+    // by ~κ·h/√k ≈ 0.02 rad ≈ 1.2° (κ = 1) per standard deviation of that offset: the
+    // median below half of it, the 99th percentile within ~2σ (a wrong eigenvector would
+    // be 90° off). Measured (the seed is fixed): median 0.40°, 99th percentile 1.38°.
     let (median, p99) = (angles[angles.len() / 2], angles[angles.len() * 99 / 100]);
     eprintln!("cylinder: median {median}°, 99th percentile {p99}°");
     assert!(
