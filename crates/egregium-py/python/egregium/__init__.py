@@ -51,6 +51,11 @@ __all__ = [
     "normalize",
     "symmetry",
     "render",
+    "curve",
+    "curve_samples",
+    "surface",
+    "surface_mesh",
+    "patches",
     "CLASS_NAMES",
     "__version__",
 ]
@@ -347,3 +352,134 @@ def render(
 
 def _bad_scalar(name):
     raise InputError(f"scalar {name!r} is not one of mean, gaussian, k1, k2 (or an array)")
+
+
+# ---------------------------------------------------------------------------------------
+# Parametric curves, surfaces and patch networks
+
+import numpy as _np
+
+_CURVE_VECTORS = ("point", "tangent", "normal", "binormal")
+_SURFACE_ARRAYS = (
+    "point",
+    "normal",
+    "first_fundamental_form",
+    "second_fundamental_form",
+    "shape_operator",
+    "d1",
+    "d2",
+)
+
+
+def _arrays(d, keys):
+    for k in keys:
+        if d.get(k) is not None:
+            d[k] = _np.array(d[k], dtype=_np.float64)
+    return d
+
+
+def curve(name, t, **params):
+    """The Frenet frame, curvature, torsion and arc length of a built-in curve at ``t``
+    (as ``egregium curve NAME --param K=V --t T --json``).
+
+    ``name``: ``line``, ``circle``, ``ellipse`` or ``helix`` (``egregium curve --help``
+    lists them with their parameters); ``params``: the parameters by name (e.g. ``a=1,
+    b=0.5`` for the helix r(t) = (a cos t, a sin t, b t)), the others at their defaults.
+    ``t`` must lie in the curve's domain.
+
+    Returns
+    -------
+    dict
+        The keys of the CLI's JSON, in its order: ``curve``, ``parameters`` (every
+        parameter's value), ``t``, ``point``, ``tangent``, ``normal``, ``binormal``
+        (float64 (3,) arrays), ``curvature`` (1/units), ``torsion`` (1/units),
+        ``arc_length`` (units, from the start of the domain to ``t``). ``normal``,
+        ``binormal`` and ``torsion`` are None where the curvature is 0; all but ``point``
+        and ``arc_length`` are None at a stationary point.
+
+    Raises
+    ------
+    InputError
+        An unknown name or parameter (the message lists the valid ones), a value the
+        curve rejects, ``t`` outside the domain.
+    """
+    return _arrays(_egregium.curve(name, float(t), params), _CURVE_VECTORS)
+
+
+def curve_samples(name, n, **params):
+    """``n`` samples of a built-in curve equally spaced in arc length over its domain (as
+    ``egregium curve NAME --samples N``; an open curve's both ends included, a closed
+    one's end left out).
+
+    Returns
+    -------
+    dict
+        float64 (n,) arrays ``t``, ``s`` (arc length, units), ``x``, ``y``, ``z``,
+        ``curvature``, ``torsion`` (NaN where undefined), the CLI's CSV columns.
+    """
+    return _egregium.curve_samples(name, int(n), params)
+
+
+def surface(name, u, v, **params):
+    """The differential geometry of a built-in surface at (u, v) (as ``egregium surface
+    NAME --param K=V --uv U,V --json``).
+
+    ``name``: ``plane``, ``sphere``, ``ellipsoid``, ``torus``, ``cylinder``, ``cone``,
+    ``helicoid``, ``catenoid``, ``enneper`` (``egregium surface --help``); ``params`` by
+    name (``r``, ``R``, ``a``, ``b``, ``c``). Normals point outwards on the closed ones
+    (a sphere has ``mean = +1/r``).
+
+    Returns
+    -------
+    dict
+        The CLI's keys in its order: ``surface``, ``parameters``, ``u``, ``v``,
+        ``regularity``, ``point``, ``normal`` ((3,) arrays), ``first_fundamental_form``
+        ([[E, F], [F, G]]), ``second_fundamental_form`` ([[L, M], [M, N]]),
+        ``shape_operator`` ((2, 2) arrays), ``k1 >= k2`` (1/units), ``d1``, ``d2`` (3D unit
+        principal directions), ``mean``, ``gaussian`` (1/units²), ``area_element``. None
+        where the CLI writes null (singular points).
+    """
+    return _arrays(_egregium.surface(name, float(u), float(v), params), _SURFACE_ARRAYS)
+
+
+def surface_mesh(name, nu, nv, **params):
+    """A built-in surface tessellated on an ``nu`` × ``nv`` parameter grid (as ``egregium
+    surface NAME --grid NU,NV``), seams of closed surfaces welded.
+
+    Returns
+    -------
+    Mesh
+        Triangles; ``mesh.attributes`` holds the exact ``vertex_normals`` and the exact
+        curvatures ``vertex.k1``, ``vertex.k2``, ``vertex.mean``, ``vertex.gaussian`` per
+        vertex (the PLY properties the CLI writes).
+    """
+    return _egregium.surface_mesh(name, int(nu), int(nv), params)
+
+
+def patches(path, basis="bezier", steps=16, flip=False):
+    """A ``.bpt`` patch network tessellated into one welded, crack-free mesh, and its
+    report (as ``egregium patches FILE --basis B --steps N [--flip] --json``).
+
+    ``basis``: ``"bezier"`` (any degree) or ``"bspline"`` (uniform bicubic); ``steps``
+    cells along every patch edge; ``flip`` reverses every patch (normals and the sign of
+    the mean curvature turn over).
+
+    Returns
+    -------
+    (Mesh, dict)
+        The mesh, with the exact ``vertex_normals`` and ``vertex.k1``, ``vertex.k2``,
+        ``vertex.mean``, ``vertex.gaussian`` attributes; the CLI's JSON report (``file``,
+        ``basis``, ``steps``, ``n_patches``, ``n_vertices``, ``n_triangles``,
+        ``is_watertight``, ``n_boundary_loops``, ``surface_area``, ``volume``,
+        ``bbox_min``, ``bbox_max``, ``continuity`` with ``c0_max_gap``,
+        ``g1_max_angle_deg``, ``c1_max_jump``, ``n_shared_edges``, ``n_open_edges``,
+        ``n_collapsed_edges``, ``n_ambiguous_edges``).
+
+    Raises
+    ------
+    FileError
+        The file cannot be read.
+    InputError
+        A malformed file (the message names the line), a bad basis or step count.
+    """
+    return _egregium.patches(path, basis, int(steps), bool(flip))
