@@ -8,19 +8,18 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use egregium::core::PolygonSoup;
-use egregium::core::diagnosis::diagnose;
 use egregium::io::{Format, WriteOptions};
-use egregium_parametric::catalog::{curve_by_name, curve_spec, surface_by_name, surface_spec};
-use egregium_parametric::{
-    LocalGeometry, MAX_GRID_VERTICES, Regularity, SCALAR_NAMES, VertexAttributes, tessellate,
+use egregium_parametric::report::{
+    CURVE_SAMPLE_COLUMNS, CurvePoint, PatchesReport, SurfacePoint, curve_samples, label,
+    named_curve, named_surface,
 };
+use egregium_parametric::{MAX_GRID_VERTICES, SCALAR_NAMES, VertexAttributes, tessellate};
 use serde::Serialize;
 use serde_json::Value;
 
 use crate::numbers::num;
 use crate::parametric_input::{
-    BasisArg, Param, as_pairs, curve_help, describe, parse_param, read_network, resolved,
-    surface_help,
+    BasisArg, Param, as_pairs, curve_help, parse_param, read_network, surface_help,
 };
 use crate::report::{Section, format_value, write_sections};
 
@@ -148,29 +147,6 @@ fn parse_grid(s: &str) -> Result<(usize, usize), String> {
     parse_pair(s, "NU,NV", "64,32")
 }
 
-/// A finite value, `None` (JSON `null`) otherwise.
-fn opt(x: f64) -> Option<f64> {
-    x.is_finite().then_some(x)
-}
-
-/// A vector with finite coordinates, `None` otherwise.
-fn opt3(a: [f64; 3]) -> Option<[f64; 3]> {
-    a.iter().all(|x| x.is_finite()).then_some(a)
-}
-
-/// A 2×2 matrix with finite entries, `None` otherwise.
-fn opt22(m: [[f64; 2]; 2]) -> Option<[[f64; 2]; 2]> {
-    m.iter().flatten().all(|x| x.is_finite()).then_some(m)
-}
-
-/// Parameters as a JSON object, in the spec's order.
-fn params_json(values: &[(&str, f64)]) -> serde_json::Map<String, Value> {
-    values
-        .iter()
-        .map(|(k, v)| ((*k).to_owned(), Value::from(*v)))
-        .collect()
-}
-
 /// Prints a report as JSON (the struct's own key order) or, for humans, as one section
 /// with the keys as labels in that order (`keys`: the struct's fields, checked by a test).
 fn print_report<T: Serialize>(
@@ -215,33 +191,8 @@ fn write_file(path: &Path, body: impl FnOnce(&mut dyn Write) -> std::io::Result<
         .with_context(|| format!("{}: cannot write", name()))
 }
 
-/// Checks that `x` lies in `[lo, hi]` (and is finite).
-fn check_in(x: f64, what: &str, [lo, hi]: [f64; 2], object: &str) -> Result<()> {
-    if !(lo..=hi).contains(&x) {
-        bail!("{what} = {x} is outside the domain [{lo}, {hi}] of {object}");
-    }
-    Ok(())
-}
-
 // ---------------------------------------------------------------------------------------
 // curve
-
-/// What `curve --t T` prints. `normal`, `binormal` and `torsion` are `null` where the
-/// curvature is 0 (to rounding: a line, an inflection); everything but `point` and
-/// `arc_length` is `null` at a stationary point (`r′ = 0`).
-#[derive(Debug, Serialize)]
-struct CurvePoint {
-    curve: String,
-    parameters: serde_json::Map<String, Value>,
-    t: f64,
-    point: [f64; 3],
-    tangent: Option<[f64; 3]>,
-    normal: Option<[f64; 3]>,
-    binormal: Option<[f64; 3]>,
-    curvature: Option<f64>,
-    torsion: Option<f64>,
-    arc_length: f64,
-}
 
 /// The keys of [`CurvePoint`] that the human report shows, in order.
 const CURVE_KEYS: &[&str] = &[
@@ -256,48 +207,29 @@ const CURVE_KEYS: &[&str] = &[
 
 /// `egregium curve`.
 pub fn curve(args: &CurveArgs, out: &mut dyn Write) -> Result<()> {
-    let c = curve_by_name(&args.name, &as_pairs(&args.params))?;
-    let spec = curve_spec(&args.name).context("curve spec")?;
-    let values = resolved(spec, &args.params);
-    let label = format!("{} ({})", spec.name, describe(&values));
-    let [t0, t1] = c.domain();
+    let given = as_pairs(&args.params);
+    let (c, spec, values) = named_curve(&args.name, &given)?;
+    let label = label(spec, &values);
     if let Some(t) = args.t {
-        check_in(t, "t", [t0, t1], &label)?;
-        let f = c.frenet(t);
-        let report = CurvePoint {
-            curve: spec.name.to_owned(),
-            parameters: params_json(&values),
-            t,
-            point: f.point,
-            tangent: f.tangent,
-            normal: f.normal,
-            binormal: f.binormal,
-            curvature: f.curvature,
-            torsion: f.torsion,
-            arc_length: c.arc_length(t0, t),
-        };
+        let report = CurvePoint::new(&args.name, &given, t)?;
         let heading = format!("{label} at t = {t}");
         return print_report(out, &report, CURVE_KEYS, args.json, heading);
     }
     let n = args.samples.unwrap_or(0);
-    let samples = c.resample_by_arc_length(n).with_context(|| label.clone())?;
+    let samples = curve_samples(c.as_ref(), n).with_context(|| label.clone())?;
     let body = |w: &mut dyn Write| -> std::io::Result<()> {
-        writeln!(w, "t,s,x,y,z,curvature,torsion")?;
-        for s in &samples {
-            let f = c.frenet(s.t);
-            let [x, y, z] = s.point;
-            let k = f.curvature.unwrap_or(f64::NAN);
-            let tau = f.torsion.unwrap_or(f64::NAN);
+        writeln!(w, "{}", CURVE_SAMPLE_COLUMNS.join(","))?;
+        for [t, s, x, y, z, k, tau] in &samples {
             writeln!(
                 w,
                 "{},{},{},{},{},{},{}",
-                num(s.t),
-                num(s.s),
-                num(x),
-                num(y),
-                num(z),
-                num(k),
-                num(tau)
+                num(*t),
+                num(*s),
+                num(*x),
+                num(*y),
+                num(*z),
+                num(*k),
+                num(*tau)
             )?;
         }
         Ok(())
@@ -321,65 +253,6 @@ pub fn curve(args: &CurveArgs, out: &mut dyn Write) -> Result<()> {
 // ---------------------------------------------------------------------------------------
 // surface
 
-/// The JSON name of a regularity.
-fn regularity_key(r: Regularity) -> &'static str {
-    match r {
-        Regularity::Regular => "regular",
-        Regularity::ExactLimit => "exact_limit",
-        Regularity::ApproachLimit => "approach_limit",
-        _ => "singular",
-    }
-}
-
-/// What `surface --uv U,V` prints. Where the parametrisation is singular (`regularity` is
-/// not `regular`: sphere poles, a collapsed edge) `shape_operator` is `null` (I is
-/// singular) and the rest is the documented limit; at a point without a tangent plane
-/// (`singular`: the cone apex) the curvatures, directions and second form are `null` too.
-#[derive(Debug, Serialize)]
-struct SurfacePoint {
-    surface: String,
-    parameters: serde_json::Map<String, Value>,
-    u: f64,
-    v: f64,
-    regularity: &'static str,
-    point: [f64; 3],
-    normal: Option<[f64; 3]>,
-    first_fundamental_form: [[f64; 2]; 2],
-    second_fundamental_form: Option<[[f64; 2]; 2]>,
-    shape_operator: Option<[[f64; 2]; 2]>,
-    k1: Option<f64>,
-    k2: Option<f64>,
-    d1: Option<[f64; 3]>,
-    d2: Option<[f64; 3]>,
-    mean: Option<f64>,
-    gaussian: Option<f64>,
-    area_element: f64,
-}
-
-impl SurfacePoint {
-    fn new(name: &str, values: &[(&str, f64)], (u, v): (f64, f64), g: &LocalGeometry) -> Self {
-        Self {
-            surface: name.to_owned(),
-            parameters: params_json(values),
-            u,
-            v,
-            regularity: regularity_key(g.regularity),
-            point: g.point,
-            normal: opt3(g.normal),
-            first_fundamental_form: g.first_form,
-            second_fundamental_form: opt22(g.second_form),
-            shape_operator: opt22(g.shape_operator),
-            k1: opt(g.k1),
-            k2: opt(g.k2),
-            d1: opt3(g.d1),
-            d2: opt3(g.d2),
-            mean: opt(g.mean),
-            gaussian: opt(g.gaussian),
-            area_element: g.area_element,
-        }
-    }
-}
-
 /// The keys of [`SurfacePoint`] that the human report shows, in order.
 const SURFACE_KEYS: &[&str] = &[
     "regularity",
@@ -399,16 +272,11 @@ const SURFACE_KEYS: &[&str] = &[
 
 /// `egregium surface`.
 pub fn surface(args: &SurfaceArgs, out: &mut dyn Write) -> Result<()> {
-    let s = surface_by_name(&args.name, &as_pairs(&args.params))?;
-    let spec = surface_spec(&args.name).context("surface spec")?;
-    let values = resolved(spec, &args.params);
-    let label = format!("{} ({})", spec.name, describe(&values));
+    let given = as_pairs(&args.params);
+    let (s, spec, values) = named_surface(&args.name, &given)?;
+    let label = label(spec, &values);
     if let Some((u, v)) = args.uv {
-        let d = s.domain();
-        check_in(u, "u", d.u, &label)?;
-        check_in(v, "v", d.v, &label)?;
-        let g = s.geometry(u, v);
-        let report = SurfacePoint::new(spec.name, &values, (u, v), &g);
+        let report = SurfacePoint::new(&args.name, &given, u, v)?;
         let heading = format!("{label} at (u, v) = ({u}, {v})");
         return print_report(out, &report, SURFACE_KEYS, args.json, heading);
     }
@@ -477,40 +345,6 @@ fn write_mesh(
 // ---------------------------------------------------------------------------------------
 // patches
 
-/// The edge structure and continuity of a network, as `patches --json` prints it.
-#[derive(Debug, Serialize)]
-struct ContinuityReport {
-    /// Largest distance between the two sides of a shared edge.
-    c0_max_gap: f64,
-    /// Largest angle between the tangent planes across a shared edge, in degrees.
-    g1_max_angle_deg: f64,
-    /// Largest jump of the cross-boundary derivatives (0 where the patches join C¹).
-    c1_max_jump: f64,
-    n_shared_edges: usize,
-    n_open_edges: usize,
-    n_collapsed_edges: usize,
-    n_ambiguous_edges: usize,
-}
-
-/// What `egregium patches` reports.
-#[derive(Debug, Serialize)]
-struct PatchesReport {
-    file: String,
-    basis: &'static str,
-    steps: usize,
-    n_patches: usize,
-    n_vertices: usize,
-    n_triangles: usize,
-    is_watertight: bool,
-    n_boundary_loops: usize,
-    surface_area: f64,
-    /// Signed: positive where the normals point outwards (of a closed surface).
-    volume: f64,
-    bbox_min: Option<[f64; 3]>,
-    bbox_max: Option<[f64; 3]>,
-    continuity: ContinuityReport,
-}
-
 /// `egregium patches`.
 pub fn patches(args: &PatchesArgs, out: &mut dyn Write) -> Result<()> {
     let name = args.file.display().to_string();
@@ -533,33 +367,7 @@ pub fn patches(args: &PatchesArgs, out: &mut dyn Write) -> Result<()> {
         .tessellate_with(args.steps, attrs)
         .with_context(|| name.clone())?;
     let (n_vertices, n_faces) = (mesh.soup.n_vertices(), mesh.soup.n_faces());
-    let report = || -> PatchesReport {
-        let d = diagnose(&mesh.soup);
-        let c = net.continuity();
-        PatchesReport {
-            file: name.clone(),
-            basis: net.basis().name(),
-            steps: args.steps,
-            n_patches,
-            n_vertices: d.n_vertices,
-            n_triangles: d.n_triangles,
-            is_watertight: d.is_watertight,
-            n_boundary_loops: d.n_boundary_loops,
-            surface_area: d.surface_area,
-            volume: d.volume,
-            bbox_min: d.bbox_min,
-            bbox_max: d.bbox_max,
-            continuity: ContinuityReport {
-                c0_max_gap: c.c0_max_gap,
-                g1_max_angle_deg: c.g1_max_angle_deg,
-                c1_max_jump: c.c1_max_jump,
-                n_shared_edges: c.shared.len(),
-                n_open_edges: c.open.len(),
-                n_collapsed_edges: c.collapsed.len(),
-                n_ambiguous_edges: c.ambiguous.len(),
-            },
-        }
-    };
+    let report = || PatchesReport::new(name.clone(), &net, args.steps, &mesh.soup);
     // Without -o, or with --json, the report; it is computed only then (the diagnosis of
     // the mesh is most of the command's time after the tessellation).
     let print_full = args.json || args.output.is_none();
@@ -706,20 +514,7 @@ mod tests {
     /// The human reports show every key of the JSON but the ones their heading names.
     #[test]
     fn human_reports_show_every_key() {
-        let c = egregium_parametric::catalog::curve_by_name("helix", &[]).unwrap();
-        let f = c.frenet(1.0);
-        let p = CurvePoint {
-            curve: "helix".into(),
-            parameters: serde_json::Map::new(),
-            t: 1.0,
-            point: f.point,
-            tangent: f.tangent,
-            normal: f.normal,
-            binormal: f.binormal,
-            curvature: f.curvature,
-            torsion: f.torsion,
-            arc_length: 0.0,
-        };
+        let p = CurvePoint::new("helix", &[], 1.0).unwrap();
         let keys = |v: Value| -> Vec<String> {
             let mut k: Vec<String> = v.as_object().unwrap().keys().cloned().collect();
             k.retain(|k| !["curve", "surface", "parameters", "t", "u", "v"].contains(&k.as_str()));
@@ -732,8 +527,7 @@ mod tests {
             l
         };
         assert_eq!(keys(serde_json::to_value(&p).unwrap()), sorted(CURVE_KEYS));
-        let s = egregium_parametric::catalog::surface_by_name("torus", &[]).unwrap();
-        let g = SurfacePoint::new("torus", &[], (0.1, 0.2), &s.geometry(0.1, 0.2));
+        let g = SurfacePoint::new("torus", &[], 0.1, 0.2).unwrap();
         assert_eq!(
             keys(serde_json::to_value(&g).unwrap()),
             sorted(SURFACE_KEYS)

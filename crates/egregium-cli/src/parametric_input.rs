@@ -36,17 +36,7 @@ pub fn as_pairs(params: &[Param]) -> Vec<(&str, f64)> {
 /// The values of every parameter of `spec` (its defaults overridden by `given`, a later
 /// duplicate winning, as the catalogue resolves them), in the spec's order.
 pub fn resolved(spec: &BuiltinSpec, given: &[Param]) -> Vec<(&'static str, f64)> {
-    spec.params
-        .iter()
-        .map(|p| {
-            let v = given
-                .iter()
-                .rev()
-                .find(|(k, _)| k == p.name)
-                .map_or(p.default, |(_, v)| *v);
-            (p.name, v)
-        })
-        .collect()
+    egregium_parametric::report::Parameters::resolve(spec, &as_pairs(given)).0
 }
 
 /// `a = 1, b = 0.2`: resolved parameters for messages.

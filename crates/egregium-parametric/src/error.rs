@@ -73,6 +73,20 @@ pub enum Error {
         /// What is wrong there.
         reason: String,
     },
+    /// A parameter outside the object's domain.
+    #[error("{what} = {value} is outside the domain [{lo}, {hi}] of {object}")]
+    OutOfDomain {
+        /// Which parameter (`"t"`, `"u"`, `"v"`).
+        what: &'static str,
+        /// The value given.
+        value: f64,
+        /// The domain's start.
+        lo: f64,
+        /// The domain's end.
+        hi: f64,
+        /// The object, with its parameters (`torus (R = 1, r = 0.4)`).
+        object: String,
+    },
     /// Reading or writing a file failed.
     #[error("{path}: {message}")]
     Io {

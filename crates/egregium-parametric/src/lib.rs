@@ -17,7 +17,9 @@
 //! - [`bpt`] files and [`PatchNetwork`]s: shared edges, C⁰/G¹/C¹ continuity across each, one
 //!   welded crack-free tessellation (a grid evaluation: the teapot at 64 steps per patch
 //!   edge, 131 k vertices with their exact curvatures, in ~25 ms; BENCHMARKS.md).
-//! - [`catalog`]: the built-ins by name with named parameters (what the CLI exposes).
+//! - [`catalog`]: the built-ins by name with named parameters (what the CLI exposes);
+//!   [`report`]: the reports of the CLI's `curve`, `surface`, `patches` and the Python
+//!   package's functions of those names (`Serialize` with the `serde` feature).
 //!
 //! # Accuracy (tests/it)
 //! - Exact geometry to 1e-12 relative at random parameters: helix κ, τ, arc length; sphere,
@@ -51,6 +53,7 @@ pub mod error;
 pub mod network;
 pub mod polyline;
 pub mod quadrature;
+pub mod report;
 pub mod surface;
 pub mod surfaces;
 pub mod tessellate;

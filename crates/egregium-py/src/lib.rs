@@ -1200,16 +1200,16 @@ fn render<'py>(
 }
 
 // ---------------------------------------------------------------------------------------
-// Parametric curves, surfaces and patch networks (as `egregium curve|surface|patches`)
+// Parametric curves, surfaces and patch networks (as `egregium curve|surface|patches`:
+// the reports are egregium-parametric's, the CLI's)
 
-use egregium::parametric::catalog::{
-    BuiltinSpec, curve_by_name, curve_spec, surface_by_name, surface_spec,
+use egregium::parametric::report::{
+    CURVE_SAMPLE_COLUMNS, CurvePoint, PatchesReport, SurfacePoint, curve_samples as samples, label,
+    named_curve, named_surface,
 };
-use egregium::parametric::{
-    LocalGeometry, NetworkOptions, PatchNetwork, Regularity, VertexAttributes,
-};
+use egregium::parametric::{CubicBasis, NetworkOptions, PatchNetwork, VertexAttributes};
 
-/// The keyword parameters as the catalogue takes them (`float(v)` each).
+/// The keyword parameters (`float(v)` each), in the order given.
 fn param_pairs(params: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<(String, f64)>> {
     let mut out = Vec::new();
     if let Some(d) = params {
@@ -1220,74 +1220,17 @@ fn param_pairs(params: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<(String, f64)
     Ok(out)
 }
 
-/// The values of every parameter of `spec` (defaults overridden by `given`), in the spec's
-/// order, as the CLI's `parameters` object.
-fn resolved(
-    spec: &BuiltinSpec,
-    given: &[(String, f64)],
-) -> serde_json::Map<String, serde_json::Value> {
-    spec.params
-        .iter()
-        .map(|p| {
-            let v = given
-                .iter()
-                .rev()
-                .find(|(k, _)| k == p.name)
-                .map_or(p.default, |(_, v)| *v);
-            (p.name.to_owned(), serde_json::Value::from(v))
-        })
-        .collect()
+/// The parameters as the catalogue takes them.
+fn as_pairs(given: &[(String, f64)]) -> Vec<(&str, f64)> {
+    given.iter().map(|(k, v)| (k.as_str(), *v)).collect()
 }
 
-/// `spec (a = 1, b = 0.5)`, the CLI's label in messages.
-fn label(spec: &BuiltinSpec, values: &serde_json::Map<String, serde_json::Value>) -> String {
-    let parts: Vec<String> = values
-        .iter()
-        .map(|(k, v)| format!("{k} = {}", v.as_f64().unwrap_or(f64::NAN)))
-        .collect();
-    format!("{} ({})", spec.name, parts.join(", "))
-}
-
-/// The CLI's domain check: `x` in `[lo, hi]`.
-fn check_in(py: Python<'_>, x: f64, what: &str, [lo, hi]: [f64; 2], object: &str) -> PyResult<()> {
-    if !(lo..=hi).contains(&x) {
-        return Err(input_error(
-            py,
-            format!("{what} = {x} is outside the domain [{lo}, {hi}] of {object}"),
-        ));
-    }
-    Ok(())
-}
-
-fn opt(x: f64) -> Option<f64> {
-    x.is_finite().then_some(x)
-}
-
-fn opt3(a: [f64; 3]) -> Option<[f64; 3]> {
-    a.iter().all(|x| x.is_finite()).then_some(a)
-}
-
-fn opt22(m: [[f64; 2]; 2]) -> Option<[[f64; 2]; 2]> {
-    m.iter().flatten().all(|x| x.is_finite()).then_some(m)
-}
-
+/// An error of egregium-parametric (`InputError`, or `FileError` for a file).
 fn para_err(py: Python<'_>, e: egregium::parametric::Error) -> PyErr {
-    to_py(py, e.into())
-}
-
-/// `egregium curve NAME --t T --json`, the same keys in the same order.
-#[derive(serde::Serialize)]
-struct CurvePoint {
-    curve: String,
-    parameters: serde_json::Map<String, serde_json::Value>,
-    t: f64,
-    point: [f64; 3],
-    tangent: Option<[f64; 3]>,
-    normal: Option<[f64; 3]>,
-    binormal: Option<[f64; 3]>,
-    curvature: Option<f64>,
-    torsion: Option<f64>,
-    arc_length: f64,
+    match e {
+        egregium::parametric::Error::Io { .. } => py_error(py, Kind::File, e.to_string()),
+        _ => input_error(py, e.to_string()),
+    }
 }
 
 /// The values of a built-in curve at `t` (as `egregium curve --t T --json`).
@@ -1300,25 +1243,9 @@ fn curve<'py>(
     params: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let given = param_pairs(params)?;
-    let pairs: Vec<(&str, f64)> = given.iter().map(|(k, v)| (k.as_str(), *v)).collect();
-    let c = curve_by_name(name, &pairs).map_err(|e| para_err(py, e))?;
-    let spec = curve_spec(name).ok_or_else(|| input_error(py, "curve spec"))?;
-    let values = resolved(spec, &given);
-    let [t0, t1] = c.domain();
-    check_in(py, t, "t", [t0, t1], &label(spec, &values))?;
-    let (f, s) = py.detach(|| (c.frenet(t), c.arc_length(t0, t)));
-    let report = CurvePoint {
-        curve: spec.name.to_owned(),
-        parameters: values,
-        t,
-        point: f.point,
-        tangent: f.tangent,
-        normal: f.normal,
-        binormal: f.binormal,
-        curvature: f.curvature,
-        torsion: f.torsion,
-        arc_length: s,
-    };
+    let report = py
+        .detach(|| CurvePoint::new(name, &as_pairs(&given), t))
+        .map_err(|e| para_err(py, e))?;
     json_to_py(py, &report)
 }
 
@@ -1332,72 +1259,22 @@ fn curve_samples<'py>(
     params: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let given = param_pairs(params)?;
-    let pairs: Vec<(&str, f64)> = given.iter().map(|(k, v)| (k.as_str(), *v)).collect();
-    let c = curve_by_name(name, &pairs).map_err(|e| para_err(py, e))?;
-    let spec = curve_spec(name).ok_or_else(|| input_error(py, "curve spec"))?;
-    let values = resolved(spec, &given);
     let cols = py
-        .detach(|| -> Result<[Vec<f64>; 7], egregium::parametric::Error> {
-            let samples = c.resample_by_arc_length(n)?;
-            let mut cols: [Vec<f64>; 7] = Default::default();
-            for s in &samples {
-                let f = c.frenet(s.t);
-                let row = [
-                    s.t,
-                    s.s,
-                    s.point[0],
-                    s.point[1],
-                    s.point[2],
-                    f.curvature.unwrap_or(f64::NAN),
-                    f.torsion.unwrap_or(f64::NAN),
-                ];
-                for (col, x) in cols.iter_mut().zip(row) {
-                    col.push(x);
-                }
-            }
-            Ok(cols)
+        .detach(|| -> Result<Vec<Vec<f64>>, String> {
+            let (c, spec, values) =
+                named_curve(name, &as_pairs(&given)).map_err(|e| e.to_string())?;
+            let rows =
+                samples(c.as_ref(), n).map_err(|e| format!("{}: {e}", label(spec, &values)))?;
+            Ok((0..CURVE_SAMPLE_COLUMNS.len())
+                .map(|j| rows.iter().map(|r| r[j]).collect())
+                .collect())
         })
-        .map_err(|e| input_error(py, format!("{}: {e}", label(spec, &values))))?;
+        .map_err(|e| input_error(py, e))?;
     let d = PyDict::new(py);
-    for (key, col) in ["t", "s", "x", "y", "z", "curvature", "torsion"]
-        .into_iter()
-        .zip(cols)
-    {
+    for (key, col) in CURVE_SAMPLE_COLUMNS.into_iter().zip(cols) {
         d.set_item(key, column(py, col))?;
     }
     Ok(d)
-}
-
-/// The JSON name of a regularity (as the CLI).
-fn regularity_key(r: Regularity) -> &'static str {
-    match r {
-        Regularity::Regular => "regular",
-        Regularity::ExactLimit => "exact_limit",
-        Regularity::ApproachLimit => "approach_limit",
-        _ => "singular",
-    }
-}
-
-/// `egregium surface NAME --uv U,V --json`, the same keys in the same order.
-#[derive(serde::Serialize)]
-struct SurfacePoint {
-    surface: String,
-    parameters: serde_json::Map<String, serde_json::Value>,
-    u: f64,
-    v: f64,
-    regularity: &'static str,
-    point: [f64; 3],
-    normal: Option<[f64; 3]>,
-    first_fundamental_form: [[f64; 2]; 2],
-    second_fundamental_form: Option<[[f64; 2]; 2]>,
-    shape_operator: Option<[[f64; 2]; 2]>,
-    k1: Option<f64>,
-    k2: Option<f64>,
-    d1: Option<[f64; 3]>,
-    d2: Option<[f64; 3]>,
-    mean: Option<f64>,
-    gaussian: Option<f64>,
-    area_element: f64,
 }
 
 /// The values of a built-in surface at (u, v) (as `egregium surface --uv U,V --json`).
@@ -1411,34 +1288,9 @@ fn surface<'py>(
     params: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let given = param_pairs(params)?;
-    let pairs: Vec<(&str, f64)> = given.iter().map(|(k, v)| (k.as_str(), *v)).collect();
-    let s = surface_by_name(name, &pairs).map_err(|e| para_err(py, e))?;
-    let spec = surface_spec(name).ok_or_else(|| input_error(py, "surface spec"))?;
-    let values = resolved(spec, &given);
-    let lbl = label(spec, &values);
-    let d = s.domain();
-    check_in(py, u, "u", d.u, &lbl)?;
-    check_in(py, v, "v", d.v, &lbl)?;
-    let g: LocalGeometry = py.detach(|| s.geometry(u, v));
-    let report = SurfacePoint {
-        surface: spec.name.to_owned(),
-        parameters: values,
-        u,
-        v,
-        regularity: regularity_key(g.regularity),
-        point: g.point,
-        normal: opt3(g.normal),
-        first_fundamental_form: g.first_form,
-        second_fundamental_form: opt22(g.second_form),
-        shape_operator: opt22(g.shape_operator),
-        k1: opt(g.k1),
-        k2: opt(g.k2),
-        d1: opt3(g.d1),
-        d2: opt3(g.d2),
-        mean: opt(g.mean),
-        gaussian: opt(g.gaussian),
-        area_element: g.area_element,
-    };
+    let report = py
+        .detach(|| SurfacePoint::new(name, &as_pairs(&given), u, v))
+        .map_err(|e| para_err(py, e))?;
     json_to_py(py, &report)
 }
 
@@ -1454,44 +1306,16 @@ fn surface_mesh(
     params: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<Mesh> {
     let given = param_pairs(params)?;
-    let pairs: Vec<(&str, f64)> = given.iter().map(|(k, v)| (k.as_str(), *v)).collect();
-    let s = surface_by_name(name, &pairs).map_err(|e| para_err(py, e))?;
-    let spec = surface_spec(name).ok_or_else(|| input_error(py, "surface spec"))?;
-    let lbl = label(spec, &resolved(spec, &given));
-    let t = py
-        .detach(|| egregium::parametric::tessellate(s.as_ref(), nu, nv))
-        .map_err(|e| input_error(py, format!("{lbl}: {e}")))?;
-    Ok(Mesh::new(t.soup, None, Vec::new()))
-}
-
-/// `egregium patches --json`'s `continuity` object.
-#[derive(serde::Serialize)]
-struct ContinuityReport {
-    c0_max_gap: f64,
-    g1_max_angle_deg: f64,
-    c1_max_jump: f64,
-    n_shared_edges: usize,
-    n_open_edges: usize,
-    n_collapsed_edges: usize,
-    n_ambiguous_edges: usize,
-}
-
-/// `egregium patches FILE --json`, the same keys in the same order.
-#[derive(serde::Serialize)]
-struct PatchesReport {
-    file: String,
-    basis: &'static str,
-    steps: usize,
-    n_patches: usize,
-    n_vertices: usize,
-    n_triangles: usize,
-    is_watertight: bool,
-    n_boundary_loops: usize,
-    surface_area: f64,
-    volume: f64,
-    bbox_min: Option<[f64; 3]>,
-    bbox_max: Option<[f64; 3]>,
-    continuity: ContinuityReport,
+    let soup = py
+        .detach(|| -> Result<PolygonSoup, String> {
+            let (s, spec, values) =
+                named_surface(name, &as_pairs(&given)).map_err(|e| e.to_string())?;
+            egregium::parametric::tessellate(s.as_ref(), nu, nv)
+                .map(|t| t.soup)
+                .map_err(|e| format!("{}: {e}", label(spec, &values)))
+        })
+        .map_err(|e| input_error(py, e))?;
+    Ok(Mesh::new(soup, None, Vec::new()))
 }
 
 /// A `.bpt` patch network's welded tessellation and report (as `egregium patches`).
@@ -1504,7 +1328,6 @@ fn patches<'py>(
     steps: usize,
     flip: bool,
 ) -> PyResult<(Mesh, Bound<'py, PyAny>)> {
-    use egregium::parametric::CubicBasis;
     let basis = choice(
         py,
         "basis",
@@ -1518,7 +1341,8 @@ fn patches<'py>(
     let patches = py
         .detach(|| egregium::parametric::read_bpt_file(&path))
         .map_err(|e| match e {
-            egregium::parametric::Error::Io { .. } => py_error(py, Kind::File, e.to_string()),
+            // The I/O error already names the path.
+            egregium::parametric::Error::Io { .. } => para_err(py, e),
             _ => input_error(py, format!("{name}: {e}")),
         })?;
     let opts = NetworkOptions {
@@ -1531,38 +1355,13 @@ fn patches<'py>(
             if flip {
                 net = net.flipped();
             }
-            let n_patches = net.patches().len();
-            if n_patches == 0 {
+            if net.patches().is_empty() {
                 return Err(format!("{name}: the file has no patches"));
             }
             let mesh = net
                 .tessellate_with(steps, VertexAttributes::Exact)
                 .map_err(|e| format!("{name}: {e}"))?;
-            let d = egregium::core::diagnosis::diagnose(&mesh.soup);
-            let c = net.continuity();
-            let report = PatchesReport {
-                file: name.clone(),
-                basis: net.basis().name(),
-                steps,
-                n_patches,
-                n_vertices: d.n_vertices,
-                n_triangles: d.n_triangles,
-                is_watertight: d.is_watertight,
-                n_boundary_loops: d.n_boundary_loops,
-                surface_area: d.surface_area,
-                volume: d.volume,
-                bbox_min: d.bbox_min,
-                bbox_max: d.bbox_max,
-                continuity: ContinuityReport {
-                    c0_max_gap: c.c0_max_gap,
-                    g1_max_angle_deg: c.g1_max_angle_deg,
-                    c1_max_jump: c.c1_max_jump,
-                    n_shared_edges: c.shared.len(),
-                    n_open_edges: c.open.len(),
-                    n_collapsed_edges: c.collapsed.len(),
-                    n_ambiguous_edges: c.ambiguous.len(),
-                },
-            };
+            let report = PatchesReport::new(name.clone(), &net, steps, &mesh.soup);
             Ok((mesh.soup, report))
         })
         .map_err(|e| input_error(py, e))?;
