@@ -27,6 +27,8 @@ CLI's one-line message.
 
 from __future__ import annotations
 
+import numpy as _np
+
 from . import _egregium
 from ._egregium import HeatGeodesics, Mesh, __version__
 from ._errors import Error, FileError, InputError
@@ -357,7 +359,6 @@ def _bad_scalar(name):
 # ---------------------------------------------------------------------------------------
 # Parametric curves, surfaces and patch networks
 
-import numpy as _np
 
 _CURVE_VECTORS = ("point", "tangent", "normal", "binormal")
 _SURFACE_ARRAYS = (
