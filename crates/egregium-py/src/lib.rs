@@ -1200,6 +1200,175 @@ fn render<'py>(
 }
 
 // ---------------------------------------------------------------------------------------
+// Parametric curves, surfaces and patch networks (as `egregium curve|surface|patches`:
+// the reports are egregium-parametric's, the CLI's)
+
+use egregium::parametric::report::{
+    CURVE_SAMPLE_COLUMNS, CurvePoint, PatchesReport, SurfacePoint, curve_samples as samples, label,
+    named_curve, named_surface,
+};
+use egregium::parametric::{CubicBasis, NetworkOptions, PatchNetwork, VertexAttributes};
+
+/// The keyword parameters (`float(v)` each), in the order given.
+fn param_pairs(params: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<(String, f64)>> {
+    let mut out = Vec::new();
+    if let Some(d) = params {
+        for (k, v) in d.iter() {
+            out.push((k.extract::<String>()?, v.extract::<f64>()?));
+        }
+    }
+    Ok(out)
+}
+
+/// The parameters as the catalogue takes them.
+fn as_pairs(given: &[(String, f64)]) -> Vec<(&str, f64)> {
+    given.iter().map(|(k, v)| (k.as_str(), *v)).collect()
+}
+
+/// An error of egregium-parametric (`InputError`, or `FileError` for a file).
+fn para_err(py: Python<'_>, e: egregium::parametric::Error) -> PyErr {
+    match e {
+        egregium::parametric::Error::Io { .. } => py_error(py, Kind::File, e.to_string()),
+        _ => input_error(py, e.to_string()),
+    }
+}
+
+/// The values of a built-in curve at `t` (as `egregium curve --t T --json`).
+#[pyfunction]
+#[pyo3(signature = (name, t, params = None))]
+fn curve<'py>(
+    py: Python<'py>,
+    name: &str,
+    t: f64,
+    params: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let given = param_pairs(params)?;
+    let report = py
+        .detach(|| CurvePoint::new(name, &as_pairs(&given), t))
+        .map_err(|e| para_err(py, e))?;
+    json_to_py(py, &report)
+}
+
+/// `n` samples equally spaced in arc length (as `egregium curve --samples N`).
+#[pyfunction]
+#[pyo3(signature = (name, n, params = None))]
+fn curve_samples<'py>(
+    py: Python<'py>,
+    name: &str,
+    n: usize,
+    params: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let given = param_pairs(params)?;
+    let cols = py
+        .detach(|| -> Result<Vec<Vec<f64>>, String> {
+            let (c, spec, values) =
+                named_curve(name, &as_pairs(&given)).map_err(|e| e.to_string())?;
+            let rows =
+                samples(c.as_ref(), n).map_err(|e| format!("{}: {e}", label(spec, &values)))?;
+            Ok((0..CURVE_SAMPLE_COLUMNS.len())
+                .map(|j| rows.iter().map(|r| r[j]).collect())
+                .collect())
+        })
+        .map_err(|e| input_error(py, e))?;
+    let d = PyDict::new(py);
+    for (key, col) in CURVE_SAMPLE_COLUMNS.into_iter().zip(cols) {
+        d.set_item(key, column(py, col))?;
+    }
+    Ok(d)
+}
+
+/// The values of a built-in surface at (u, v) (as `egregium surface --uv U,V --json`).
+#[pyfunction]
+#[pyo3(signature = (name, u, v, params = None))]
+fn surface<'py>(
+    py: Python<'py>,
+    name: &str,
+    u: f64,
+    v: f64,
+    params: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let given = param_pairs(params)?;
+    let report = py
+        .detach(|| SurfacePoint::new(name, &as_pairs(&given), u, v))
+        .map_err(|e| para_err(py, e))?;
+    json_to_py(py, &report)
+}
+
+/// The tessellation of `egregium surface NAME --grid NU,NV` as a `Mesh` with the exact
+/// normals and `k1 k2 mean gaussian` as vertex attributes.
+#[pyfunction]
+#[pyo3(signature = (name, nu, nv, params = None))]
+fn surface_mesh(
+    py: Python<'_>,
+    name: &str,
+    nu: usize,
+    nv: usize,
+    params: Option<&Bound<'_, PyDict>>,
+) -> PyResult<Mesh> {
+    let given = param_pairs(params)?;
+    let soup = py
+        .detach(|| -> Result<PolygonSoup, String> {
+            let (s, spec, values) =
+                named_surface(name, &as_pairs(&given)).map_err(|e| e.to_string())?;
+            egregium::parametric::tessellate(s.as_ref(), nu, nv)
+                .map(|t| t.soup)
+                .map_err(|e| format!("{}: {e}", label(spec, &values)))
+        })
+        .map_err(|e| input_error(py, e))?;
+    Ok(Mesh::new(soup, None, Vec::new()))
+}
+
+/// A `.bpt` patch network's welded tessellation and report (as `egregium patches`).
+#[pyfunction]
+#[pyo3(signature = (path, basis = "bezier", steps = 16, flip = false))]
+fn patches<'py>(
+    py: Python<'py>,
+    path: std::path::PathBuf,
+    basis: &str,
+    steps: usize,
+    flip: bool,
+) -> PyResult<(Mesh, Bound<'py, PyAny>)> {
+    let basis = choice(
+        py,
+        "basis",
+        basis,
+        &[
+            ("bezier", CubicBasis::Bezier),
+            ("bspline", CubicBasis::BSpline),
+        ],
+    )?;
+    let name = path.display().to_string();
+    let patches = py
+        .detach(|| egregium::parametric::read_bpt_file(&path))
+        .map_err(|e| match e {
+            // The I/O error already names the path.
+            egregium::parametric::Error::Io { .. } => para_err(py, e),
+            _ => input_error(py, format!("{name}: {e}")),
+        })?;
+    let opts = NetworkOptions {
+        basis,
+        ..NetworkOptions::default()
+    };
+    let (soup, report) = py
+        .detach(|| -> Result<_, String> {
+            let mut net = PatchNetwork::new(patches, opts).map_err(|e| format!("{name}: {e}"))?;
+            if flip {
+                net = net.flipped();
+            }
+            if net.patches().is_empty() {
+                return Err(format!("{name}: the file has no patches"));
+            }
+            let mesh = net
+                .tessellate_with(steps, VertexAttributes::Exact)
+                .map_err(|e| format!("{name}: {e}"))?;
+            let report = PatchesReport::new(name.clone(), &net, steps, &mesh.soup);
+            Ok((mesh.soup, report))
+        })
+        .map_err(|e| input_error(py, e))?;
+    Ok((Mesh::new(soup, None, Vec::new()), json_to_py(py, &report)?))
+}
+
+// ---------------------------------------------------------------------------------------
 // The module
 
 /// The Rust half of the `egregium` package (import `egregium`, not this).
@@ -1221,5 +1390,10 @@ fn _egregium(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(graph_geodesic, m)?)?;
     m.add_function(wrap_pyfunction!(harmonic, m)?)?;
     m.add_function(wrap_pyfunction!(render, m)?)?;
+    m.add_function(wrap_pyfunction!(curve, m)?)?;
+    m.add_function(wrap_pyfunction!(curve_samples, m)?)?;
+    m.add_function(wrap_pyfunction!(surface, m)?)?;
+    m.add_function(wrap_pyfunction!(surface_mesh, m)?)?;
+    m.add_function(wrap_pyfunction!(patches, m)?)?;
     Ok(())
 }
