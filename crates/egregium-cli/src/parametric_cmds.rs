@@ -1,8 +1,7 @@
 //! `egregium curve`, `egregium surface` and `egregium patches`: thin layers over
 //! egregium-parametric (the built-in catalogue, `tessellate`, `.bpt` patch networks).
 
-use std::fs::File;
-use std::io::{BufWriter, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
@@ -10,10 +9,10 @@ use clap::Args;
 use egregium::core::PolygonSoup;
 use egregium::io::{Format, WriteOptions};
 use egregium_parametric::report::{
-    CURVE_SAMPLE_COLUMNS, CurvePoint, PatchesReport, SurfacePoint, curve_samples, label,
-    named_curve, named_surface,
+    CURVE_SAMPLE_COLUMNS, CurvePoint, PATCH_SAMPLE_COLUMNS, PatchesReport, SurfacePoint,
+    curve_samples, label, named_curve, named_surface, patch_samples,
 };
-use egregium_parametric::{MAX_GRID_VERTICES, SCALAR_NAMES, VertexAttributes, tessellate};
+use egregium_parametric::{SCALAR_NAMES, VertexAttributes, tessellate};
 use serde::Serialize;
 use serde_json::Value;
 
@@ -181,14 +180,11 @@ fn human(v: &Value) -> String {
     }
 }
 
-/// Creates `path` and hands a buffered writer to `body`; the error names the file.
+/// Writes `path` through `body` under a temporary name, moved into place when complete
+/// (`egregium_io::atomic`); the error names the file.
 fn write_file(path: &Path, body: impl FnOnce(&mut dyn Write) -> std::io::Result<()>) -> Result<()> {
-    let name = || path.display().to_string();
-    let file = File::create(path).with_context(|| format!("{}: cannot create", name()))?;
-    let mut w = BufWriter::with_capacity(1 << 20, file);
-    body(&mut w)
-        .and_then(|()| w.flush())
-        .with_context(|| format!("{}: cannot write", name()))
+    egregium::io::atomic::write_atomically(path, |e| e, body)
+        .with_context(|| format!("{}: cannot write", path.display()))
 }
 
 // ---------------------------------------------------------------------------------------
@@ -465,43 +461,20 @@ fn write_patches_report(out: &mut dyn Write, r: &PatchesReport) -> Result<()> {
 
 /// `--samples N`: an N × N grid per patch as CSV, one row per sample, streamed.
 fn write_samples(path: &Path, net: &egregium_parametric::PatchNetwork, n: usize) -> Result<()> {
-    let k = net.patches().len();
-    let total = n.checked_mul(n).and_then(|m| m.checked_mul(k));
-    if n < 2 || total.is_none_or(|t| t > MAX_GRID_VERTICES) {
-        bail!("--samples {n}: must be at least 2 with N² · patches ≤ {MAX_GRID_VERTICES}");
-    }
-    let at = |i: usize| {
-        if i + 1 == n {
-            1.0
-        } else {
-            i as f64 / (n - 1) as f64
+    let rows = patch_samples(net, n).map_err(|e| match e {
+        egregium_parametric::Error::InvalidParameter { reason, .. } => {
+            anyhow::anyhow!("--samples {n}: {reason}")
         }
-    };
+        e => e.into(),
+    })?;
     write_file(path, |w| {
-        writeln!(w, "patch,u,v,x,y,z,nx,ny,nz,mean,gaussian")?;
-        for p in 0..k {
-            for i in 0..n {
-                for j in 0..n {
-                    let (u, v) = (at(i), at(j));
-                    let g = net.geometry(p, u, v);
-                    let [x, y, z] = g.point;
-                    let [a, b, c] = g.normal;
-                    writeln!(
-                        w,
-                        "{p},{},{},{},{},{},{},{},{},{},{}",
-                        num(u),
-                        num(v),
-                        num(x),
-                        num(y),
-                        num(z),
-                        num(a),
-                        num(b),
-                        num(c),
-                        num(g.mean),
-                        num(g.gaussian)
-                    )?;
-                }
+        writeln!(w, "{}", PATCH_SAMPLE_COLUMNS.join(","))?;
+        for [p, rest @ ..] in rows {
+            write!(w, "{p}")?;
+            for x in rest {
+                write!(w, ",{}", num(x))?;
             }
+            writeln!(w)?;
         }
         Ok(())
     })

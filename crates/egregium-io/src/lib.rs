@@ -26,6 +26,7 @@
 //! # Ok::<(), egregium_io::Error>(())
 //! ```
 
+pub mod atomic;
 mod dropped;
 pub mod error;
 mod finite;
@@ -245,9 +246,9 @@ pub fn read_bytes(bytes: &[u8], format: Format, opts: &ReadOptions) -> Result<Lo
 
 /// Writes a soup to a file, choosing the format by extension.
 ///
-/// The file is written under a temporary name beside `path` and renamed into place when
-/// complete, so a failed write (a soup the format cannot hold, a full disk) leaves any
-/// existing file untouched and no partial file behind.
+/// The file is written under a temporary name beside `path` and moved into place when
+/// complete ([`atomic::write_atomically`]), so a failed write (a soup the format cannot
+/// hold, a full disk) leaves any existing file untouched and no partial file behind.
 ///
 /// # Errors
 /// [`Error::Io`] when the file cannot be written, [`Error::UnknownFormat`] for an unknown
@@ -263,29 +264,9 @@ pub fn write(path: impl AsRef<Path>, soup: &PolygonSoup, opts: &WriteOptions) ->
         path: path.to_path_buf(),
         source,
     };
-    let name = path.file_name().ok_or_else(|| {
-        io_err(std::io::Error::new(
-            std::io::ErrorKind::InvalidInput,
-            "not a file name",
-        ))
-    })?;
-    let mut tmp_name = std::ffi::OsString::from(".");
-    tmp_name.push(name);
-    tmp_name.push(".egregium-partial");
-    let tmp = path.with_file_name(tmp_name);
-    let result = std::fs::File::create(&tmp)
-        .map_err(io_err)
-        .and_then(|file| {
-            let mut w = std::io::BufWriter::with_capacity(1 << 20, file);
-            write_to(&mut w, soup, format, opts)
-                .and_then(|()| w.flush().map_err(Error::Stream))
-                .map_err(|e| e.with_path(path))
-        })
-        .and_then(|()| std::fs::rename(&tmp, path).map_err(io_err));
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
+    atomic::write_atomically(path, io_err, |w| {
+        write_to(w, soup, format, opts).map_err(|e| e.with_path(path))
+    })
 }
 
 /// Writes a soup to a stream in the given format (`opts.format` is ignored).

@@ -171,6 +171,51 @@ impl CurvePoint {
     }
 }
 
+/// The columns of [`patch_samples`] (the CLI's CSV header).
+pub const PATCH_SAMPLE_COLUMNS: [&str; 11] = [
+    "patch", "u", "v", "x", "y", "z", "nx", "ny", "nz", "mean", "gaussian",
+];
+
+/// An `n × n` grid of samples per patch, each `[patch, u, v, x, y, z, nx, ny, nz, mean,
+/// gaussian]` with the exact geometry ([`PatchNetwork::geometry`]), as `patches --samples N`
+/// writes them: the patches in order, within each `u` and then `v` running over
+/// `0, 1/(n−1), …, 1` (`1` exactly). Rows are computed as the iterator is drawn, so a
+/// caller can stream them.
+///
+/// # Errors
+/// [`Error::InvalidParameter`] when `n < 2` or `n² · patches` exceeds
+/// [`MAX_GRID_VERTICES`](crate::tessellate::MAX_GRID_VERTICES).
+pub fn patch_samples(
+    net: &PatchNetwork,
+    n: usize,
+) -> Result<impl ExactSizeIterator<Item = [f64; 11]> + '_, Error> {
+    let k = net.patches().len();
+    let cap = crate::tessellate::MAX_GRID_VERTICES;
+    let total = n.checked_mul(n).and_then(|m| m.checked_mul(k));
+    if n < 2 || total.is_none_or(|t| t > cap) {
+        return Err(Error::InvalidParameter {
+            object: "patch samples".into(),
+            name: "n".into(),
+            value: n as f64,
+            reason: format!("must be at least 2 with n² · patches ≤ {cap}"),
+        });
+    }
+    let at = move |i: usize| {
+        if i + 1 == n {
+            1.0
+        } else {
+            i as f64 / (n - 1) as f64
+        }
+    };
+    Ok((0..n * n * k).map(move |r| {
+        let (p, i, j) = (r / (n * n), r / n % n, r % n);
+        let (u, v) = (at(i), at(j));
+        let g = net.geometry(p, u, v);
+        let ([x, y, z], [a, b, c]) = (g.point, g.normal);
+        [p as f64, u, v, x, y, z, a, b, c, g.mean, g.gaussian]
+    }))
+}
+
 /// The columns of [`curve_samples`] (the CLI's CSV header).
 pub const CURVE_SAMPLE_COLUMNS: [&str; 7] = ["t", "s", "x", "y", "z", "curvature", "torsion"];
 

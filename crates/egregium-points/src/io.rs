@@ -28,7 +28,7 @@
 //! declared count (PTS) reserves nothing: memory grows with the rows actually read; a
 //! count that disagrees with the rows is a warning.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use egregium_core::{Attributes, CornerAttribute, PolygonSoup, Property, PropertyData, ScalarType};
 use egregium_io::{Encoding, Format, NonFinite, ReadOptions, WriteOptions};
@@ -334,22 +334,14 @@ fn to_soup(cloud: &PointCloud, format: CloudFormat) -> Result<PolygonSoup> {
     Ok(soup)
 }
 
-/// Writes `bytes` under a temporary name beside `path`, then renames it into place.
+/// Writes `bytes` under a temporary name beside `path`, then moves it into place
+/// ([`egregium_io::atomic::write_atomically`]).
 fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     let io = |source| Error::Io {
         path: path.to_path_buf(),
         source,
     };
-    let mut tmp: PathBuf = path.to_path_buf();
-    let mut name = std::ffi::OsString::from(".");
-    name.push(path.file_name().unwrap_or_default());
-    name.push(".egregium-partial");
-    tmp.set_file_name(name);
-    let r = std::fs::write(&tmp, bytes).and_then(|()| std::fs::rename(&tmp, path));
-    if r.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    r.map_err(io)
+    egregium_io::atomic::write_atomically(path, io, |w| w.write_all(bytes).map_err(io))
 }
 
 pub(crate) fn format_name(f: CloudFormat) -> &'static str {

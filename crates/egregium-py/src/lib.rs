@@ -1204,8 +1204,9 @@ fn render<'py>(
 // the reports are egregium-parametric's, the CLI's)
 
 use egregium::parametric::report::{
-    CURVE_SAMPLE_COLUMNS, CurvePoint, PatchesReport, SurfacePoint, curve_samples as samples, label,
-    named_curve, named_surface,
+    CURVE_SAMPLE_COLUMNS, CurvePoint, PATCH_SAMPLE_COLUMNS, PatchesReport, SurfacePoint,
+    curve_samples as samples, label, named_curve, named_surface,
+    patch_samples as report_patch_samples,
 };
 use egregium::parametric::{CubicBasis, NetworkOptions, PatchNetwork, VertexAttributes};
 
@@ -1318,16 +1319,14 @@ fn surface_mesh(
     Ok(Mesh::new(soup, None, Vec::new()))
 }
 
-/// A `.bpt` patch network's welded tessellation and report (as `egregium patches`).
-#[pyfunction]
-#[pyo3(signature = (path, basis = "bezier", steps = 16, flip = false))]
-fn patches<'py>(
-    py: Python<'py>,
-    path: std::path::PathBuf,
+/// The `.bpt` file at `path` as a patch network in `basis`, reversed with `flip`; the
+/// errors of `patches` and `patch_samples`.
+fn load_network(
+    py: Python<'_>,
+    path: &std::path::Path,
     basis: &str,
-    steps: usize,
     flip: bool,
-) -> PyResult<(Mesh, Bound<'py, PyAny>)> {
+) -> PyResult<PatchNetwork> {
     let basis = choice(
         py,
         "basis",
@@ -1339,7 +1338,7 @@ fn patches<'py>(
     )?;
     let name = path.display().to_string();
     let patches = py
-        .detach(|| egregium::parametric::read_bpt_file(&path))
+        .detach(|| egregium::parametric::read_bpt_file(path))
         .map_err(|e| match e {
             // The I/O error already names the path.
             egregium::parametric::Error::Io { .. } => para_err(py, e),
@@ -1349,15 +1348,29 @@ fn patches<'py>(
         basis,
         ..NetworkOptions::default()
     };
+    let net =
+        PatchNetwork::new(patches, opts).map_err(|e| input_error(py, format!("{name}: {e}")))?;
+    let net = if flip { net.flipped() } else { net };
+    if net.patches().is_empty() {
+        return Err(input_error(py, format!("{name}: the file has no patches")));
+    }
+    Ok(net)
+}
+
+/// A `.bpt` patch network's welded tessellation and report (as `egregium patches`).
+#[pyfunction]
+#[pyo3(signature = (path, basis = "bezier", steps = 16, flip = false))]
+fn patches<'py>(
+    py: Python<'py>,
+    path: std::path::PathBuf,
+    basis: &str,
+    steps: usize,
+    flip: bool,
+) -> PyResult<(Mesh, Bound<'py, PyAny>)> {
+    let net = load_network(py, &path, basis, flip)?;
+    let name = path.display().to_string();
     let (soup, report) = py
         .detach(|| -> Result<_, String> {
-            let mut net = PatchNetwork::new(patches, opts).map_err(|e| format!("{name}: {e}"))?;
-            if flip {
-                net = net.flipped();
-            }
-            if net.patches().is_empty() {
-                return Err(format!("{name}: the file has no patches"));
-            }
             let mesh = net
                 .tessellate_with(steps, VertexAttributes::Exact)
                 .map_err(|e| format!("{name}: {e}"))?;
@@ -1366,6 +1379,46 @@ fn patches<'py>(
         })
         .map_err(|e| input_error(py, e))?;
     Ok((Mesh::new(soup, None, Vec::new()), json_to_py(py, &report)?))
+}
+
+/// An `n` × `n` grid of exact samples per patch (as `egregium patches FILE --samples N`):
+/// the CSV's columns as arrays, `patch` as int64.
+#[pyfunction]
+#[pyo3(signature = (path, n, basis = "bezier", flip = false))]
+fn patch_samples<'py>(
+    py: Python<'py>,
+    path: std::path::PathBuf,
+    n: usize,
+    basis: &str,
+    flip: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let net = load_network(py, &path, basis, flip)?;
+    let name = path.display().to_string();
+    let mut cols = py
+        .detach(|| -> Result<Vec<Vec<f64>>, String> {
+            let rows = report_patch_samples(&net, n).map_err(|e| format!("{name}: {e}"))?;
+            let mut cols = vec![Vec::with_capacity(rows.len()); PATCH_SAMPLE_COLUMNS.len()];
+            for row in rows {
+                for (c, x) in cols.iter_mut().zip(row) {
+                    c.push(x);
+                }
+            }
+            Ok(cols)
+        })
+        .map_err(|e| input_error(py, e))?
+        .into_iter();
+    let d = PyDict::new(py);
+    let patch: Vec<i64> = cols
+        .next()
+        .unwrap_or_default()
+        .iter()
+        .map(|&p| p as i64)
+        .collect();
+    d.set_item(PATCH_SAMPLE_COLUMNS[0], patch.into_pyarray(py))?;
+    for (key, col) in PATCH_SAMPLE_COLUMNS[1..].iter().zip(cols) {
+        d.set_item(*key, column(py, col))?;
+    }
+    Ok(d)
 }
 
 // ---------------------------------------------------------------------------------------
@@ -1395,5 +1448,6 @@ fn _egregium(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(surface, m)?)?;
     m.add_function(wrap_pyfunction!(surface_mesh, m)?)?;
     m.add_function(wrap_pyfunction!(patches, m)?)?;
+    m.add_function(wrap_pyfunction!(patch_samples, m)?)?;
     Ok(())
 }

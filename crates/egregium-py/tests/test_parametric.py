@@ -134,6 +134,26 @@ def test_patches_bspline_basis_is_the_cli_json():
     assert report == want
 
 
+@pytest.mark.parametrize("flip", [False, True])
+def test_patch_samples_are_the_cli_csv(flip, tmp_path):
+    flag = ["--flip"] if flip else []
+    out = tmp_path / "samples.csv"
+    run_cli("patches", TEAPOT, "--samples", 6, *flag, "-o", out)
+    with open(out, newline="") as f:
+        rows = list(csv.DictReader(f))
+    got = egregium.patch_samples(TEAPOT, 6, flip=flip)
+    assert list(got) == list(rows[0])
+    assert got["patch"].dtype == np.int64
+    assert np.array_equal(got["patch"], np.repeat(np.arange(32), 36))
+    for k in got:
+        want = np.array([float(r[k]) for r in rows])
+        assert got[k].shape == (32 * 36,)
+        assert np.array_equal(got[k], want), k
+    # the first n rows are patch 0's edge u = 0, v running from 0 to 1
+    assert np.array_equal(got["u"][:6], np.zeros(6))
+    assert got["v"][5] == 1.0
+
+
 def test_bad_names_and_parameters_raise_as_the_cli():
     with pytest.raises(egregium.InputError, match=r"unknown curve `spiral`; valid names: line, circle, ellipse, helix"):
         egregium.curve("spiral", 0.0)
@@ -158,6 +178,8 @@ def test_bad_names_and_parameters_raise_as_the_cli():
         egregium.patches(TEAPOT, basis="nurbs")
     with pytest.raises(egregium.FileError):
         egregium.patches("/nonexistent/teapot.bpt")
+    with pytest.raises(egregium.InputError, match=r"teapot.bpt: patch samples: parameter `n` = 1 is invalid"):
+        egregium.patch_samples(TEAPOT, 1)
 
 
 def test_bad_bpt_names_the_line(tmp_path):

@@ -195,7 +195,7 @@ fn samples_are_written_per_patch() {
         t.dir(),
         ["patches", &tp, "--samples", "100000", "-o", "s.csv"],
     ));
-    assert!(e.contains("N² · patches ≤ 16777216"), "{e}");
+    assert!(e.contains("n² · patches ≤ 16777216"), "{e}");
 }
 
 /// The bad-`.bpt` corpus: a wrong count (too many, too few), a degree over the cap, a

@@ -450,3 +450,37 @@ fn piles_of_coincident_patches_are_linear() {
     let t = start.elapsed().as_secs_f64();
     assert!(t < 10.0, "{t} s");
 }
+
+/// `report::patch_samples`: n² rows per patch in order, u outer and v inner, ending at 1
+/// exactly, each the network's exact geometry; n < 2 and oversized grids are errors.
+#[test]
+fn patch_samples_walk_each_patch_grid() {
+    use egregium_parametric::report::patch_samples;
+    let net = teapot();
+    let rows: Vec<[f64; 11]> = patch_samples(&net, 3).unwrap().collect();
+    assert_eq!(rows.len(), 32 * 9);
+    let corner = net.geometry(0, 0.0, 0.0).point;
+    assert_eq!(
+        rows[0][..6],
+        [0.0, 0.0, 0.0, corner[0], corner[1], corner[2]]
+    );
+    let r = rows[9 * 7 + 5]; // patch 7, i = 1, j = 2
+    assert_eq!(r[..3], [7.0, 0.5, 1.0]);
+    let g = net.geometry(7, 0.5, 1.0);
+    assert_eq!(
+        r[3..],
+        [
+            g.point[0],
+            g.point[1],
+            g.point[2],
+            g.normal[0],
+            g.normal[1],
+            g.normal[2],
+            g.mean,
+            g.gaussian
+        ]
+    );
+    for n in [0, 1, 1 << 12] {
+        assert!(patch_samples(&net, n).is_err(), "{n}");
+    }
+}

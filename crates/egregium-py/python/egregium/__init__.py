@@ -58,6 +58,7 @@ __all__ = [
     "surface",
     "surface_mesh",
     "patches",
+    "patch_samples",
     "CLASS_NAMES",
     "__version__",
 ]
@@ -484,3 +485,26 @@ def patches(path, basis="bezier", steps=16, flip=False):
         A malformed file (the message names the line), a bad basis or step count.
     """
     return _egregium.patches(path, basis, int(steps), bool(flip))
+
+
+def patch_samples(path, n, basis="bezier", flip=False):
+    """An ``n`` × ``n`` grid of samples per patch of a ``.bpt`` network with the exact
+    geometry (as ``egregium patches FILE --samples N -o OUT.csv``): the patches in file
+    order, within each ``u`` and then ``v`` running over ``0, 1/(n-1), ..., 1``.
+
+    Returns
+    -------
+    dict
+        The CLI's CSV columns as (n² · patches,) arrays: ``patch`` (int64), ``u``, ``v``,
+        ``x``, ``y``, ``z``, ``nx``, ``ny``, ``nz`` (the unit normal), ``mean``,
+        ``gaussian`` (float64).
+
+    Raises
+    ------
+    FileError
+        The file cannot be read.
+    InputError
+        A malformed file (the message names the line), a bad basis, ``n < 2`` or more
+        than 2²⁴ samples in all.
+    """
+    return _egregium.patch_samples(path, int(n), basis, bool(flip))

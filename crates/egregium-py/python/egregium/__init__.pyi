@@ -124,3 +124,9 @@ def patches(
     steps: int = 16,
     flip: bool = False,
 ) -> Tuple[Mesh, Dict[str, Any]]: ...
+def patch_samples(
+    path: Union[str, os.PathLike[str]],
+    n: int,
+    basis: Literal["bezier", "bspline"] = "bezier",
+    flip: bool = False,
+) -> Dict[str, npt.NDArray[Any]]: ...
