@@ -248,7 +248,7 @@ pub struct CloudWriteOptions {
 /// alone with no header when the cloud has no attribute, so that any reader takes it),
 /// `.xyzn` / `.xyzrgb` write their fixed columns, PTS `x y z [intensity] [r g b]`, OBJ `v`
 /// lines (with colours) and `vn` lines. The file is written under a temporary name and
-/// renamed into place.
+/// moved into place when complete ([`egregium_io::atomic`]).
 ///
 /// # Errors
 /// [`Error::UnknownFormat`]; [`Error::Unsupported`] when the format cannot hold what the
