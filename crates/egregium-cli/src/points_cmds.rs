@@ -4,7 +4,7 @@
 use std::io::{self, Write};
 use std::path::PathBuf;
 
-use anyhow::{Result, bail};
+use anyhow::Result;
 use clap::{Args, Subcommand, ValueEnum};
 use egregium::points::{
     CloudWriteOptions, Neighbourhood, NormalOptions, PoissonDiskOptions, estimate_normals,
@@ -280,26 +280,18 @@ fn normals(args: &NormalsArgs, out: &mut dyn Write) -> Result<()> {
     Ok(())
 }
 
-/// Most Poisson-disk samples: 5 candidates each, ~200 bytes per candidate.
-const MAX_POISSON_DISK: usize = 1_000_000;
-
 fn sample(args: &SampleArgs, out: &mut dyn Write) -> Result<()> {
     let input = Input::read(&args.mesh, &args.read, non_finite(false))?;
     let soup = &input.loaded.soup;
     let cloud = match args.method {
         MethodArg::Uniform => sample_uniform(soup, args.count, args.seed)?,
         MethodArg::PoissonDisk => {
-            if args.count > MAX_POISSON_DISK {
-                bail!(
-                    "--count {} is more than the {MAX_POISSON_DISK} Poisson-disk samples allowed",
-                    args.count
-                );
-            }
             let opts = PoissonDiskOptions {
                 seed: args.seed,
                 ..PoissonDiskOptions::default()
             };
-            sample_poisson_disk(soup, args.count, &opts)?
+            sample_poisson_disk(soup, args.count, &opts)
+                .map_err(|e| anyhow::anyhow!("--count {}: {e}", args.count))?
         }
     };
     write_cloud(&args.output, &cloud, &write_opts(args.ascii))?;

@@ -1,17 +1,15 @@
 //! `egregium subdivide`: refine a mesh under a subdivision scheme and write it.
 
-use std::collections::BTreeMap;
 use std::io::{self, Write};
 use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
-use egregium::core::diagnosis::diagnose;
 use egregium::io::{Format, WriteOptions};
 use egregium_subdivision::{
-    DEFAULT_MAX_FACES, LoopWeights, Positions, Scheme, SubdivideOptions, Subdivision, subdivide,
+    DEFAULT_MAX_FACES, LoopWeights, Positions, Scheme, SubdivideOptions, Subdivision, Summary,
+    subdivide,
 };
-use serde::Serialize;
 
 use crate::input::{Input, ReadArgs, non_finite};
 
@@ -85,27 +83,6 @@ pub enum WeightsArg {
     Warren,
 }
 
-/// What `--json` prints: the input's counts, then the output's.
-#[derive(Serialize)]
-struct SubdivideReport {
-    scheme: &'static str,
-    levels: u32,
-    n_vertices: usize,
-    n_faces: usize,
-    polygon_sides_histogram: BTreeMap<usize, usize>,
-    n_creases: usize,
-    n_corners: usize,
-    n_nonmanifold_edges: usize,
-    n_nonmanifold_vertices: usize,
-    output: OutputCounts,
-}
-
-#[derive(Serialize)]
-struct OutputCounts {
-    n_vertices: usize,
-    n_faces: usize,
-}
-
 /// `egregium subdivide`.
 pub fn subdivide_cmd(args: &SubdivideArgs, out: &mut dyn Write) -> Result<()> {
     let scheme = match args.scheme {
@@ -143,22 +120,7 @@ pub fn subdivide_cmd(args: &SubdivideArgs, out: &mut dyn Write) -> Result<()> {
     drop(err);
     egregium::io::write(&args.output, &s.soup, &WriteOptions::default())?;
     if args.json {
-        let d = diagnose(soup);
-        let report = SubdivideReport {
-            scheme: scheme.name(),
-            levels: args.levels,
-            n_vertices: soup.n_vertices(),
-            n_faces: soup.n_faces(),
-            polygon_sides_histogram: sides(soup),
-            n_creases: s.report.n_creases,
-            n_corners: s.report.n_corners,
-            n_nonmanifold_edges: d.n_nonmanifold_edges,
-            n_nonmanifold_vertices: d.n_nonmanifold_vertices,
-            output: OutputCounts {
-                n_vertices: s.soup.n_vertices(),
-                n_faces: s.soup.n_faces(),
-            },
-        };
+        let report = Summary::new(scheme, args.levels, soup, &s);
         writeln!(out, "{}", serde_json::to_string_pretty(&report)?)?;
     } else {
         writeln!(
@@ -175,15 +137,6 @@ pub fn subdivide_cmd(args: &SubdivideArgs, out: &mut dyn Write) -> Result<()> {
         )?;
     }
     Ok(())
-}
-
-/// Faces by number of corners.
-fn sides(soup: &egregium::core::PolygonSoup) -> BTreeMap<usize, usize> {
-    let mut h = BTreeMap::new();
-    for w in soup.offsets.windows(2) {
-        *h.entry((w[1] - w[0]) as usize).or_insert(0) += 1;
-    }
-    h
 }
 
 /// Says on stderr what the input held that the schemes treat specially or ignore.

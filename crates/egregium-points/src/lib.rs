@@ -53,4 +53,6 @@ pub use normals::{
     MAX_ORIENT_K, Neighbourhood, NormalOptions, Normals, Orientation, estimate_normals, orient_mst,
     orient_toward,
 };
-pub use sample::{PoissonDiskOptions, sample_poisson_disk, sample_uniform, vertices_cloud};
+pub use sample::{
+    MAX_POISSON_DISK, PoissonDiskOptions, sample_poisson_disk, sample_uniform, vertices_cloud,
+};

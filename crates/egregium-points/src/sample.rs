@@ -58,6 +58,10 @@ impl Default for PoissonDiskOptions {
     }
 }
 
+/// Most Poisson-disk samples [`sample_poisson_disk`] draws: at the default oversampling
+/// their 5 M candidates are [`egregium_shape::MAX_SAMPLES`], ~1 GB of elimination state.
+pub const MAX_POISSON_DISK: usize = 1_000_000;
+
 /// `n` Poisson-disk samples of the soup's surface by *sample elimination* (Yuksel 2015):
 /// `oversampling · n` stratified uniform candidates ([`sample_uniform`]), each weighted by
 /// its neighbours within `2 r_max` (the k-d tree of egregium-spatial) with `w = (1 −
@@ -70,13 +74,19 @@ impl Default for PoissonDiskOptions {
 /// per candidate on average at the default oversampling).
 ///
 /// # Errors
-/// As [`sample_uniform`] for `oversampling · n` samples; [`Error::InvalidArgument`] for
-/// `oversampling = 0` or an overflowing product.
+/// [`Error::InvalidArgument`] for `n` above [`MAX_POISSON_DISK`], `oversampling = 0` or an
+/// overflowing product (checked before any allocation); as [`sample_uniform`] for
+/// `oversampling · n` samples.
 pub fn sample_poisson_disk(
     soup: &PolygonSoup,
     n: usize,
     opts: &PoissonDiskOptions,
 ) -> Result<PointCloud> {
+    if n > MAX_POISSON_DISK {
+        return Err(Error::InvalidArgument(format!(
+            "{n} is more than the {MAX_POISSON_DISK} Poisson-disk samples allowed"
+        )));
+    }
     if opts.oversampling == 0 {
         return Err(Error::InvalidArgument(
             "oversampling must be at least 1".into(),

@@ -18,6 +18,9 @@
 // No `unsafe` here, and no allowance: pyo3 0.30's macros scope their own `allow` to the
 // FFI glue they expand to, so the workspace's `deny(unsafe_code)` holds in this crate too.
 
+mod points;
+mod subdivision;
+
 use std::sync::OnceLock;
 
 use egregium::core::PolygonSoup;
@@ -73,6 +76,12 @@ fn py_error(py: Python<'_>, kind: Kind, message: String) -> PyErr {
 fn to_py(py: Python<'_>, e: egregium::Error) -> PyErr {
     let kind = match &e {
         egregium::Error::Io(egregium::io::Error::Io { .. } | egregium::io::Error::Stream(_))
+        | egregium::Error::Points(
+            egregium::points::Error::Io { .. }
+            | egregium::points::Error::Mesh(
+                egregium::io::Error::Io { .. } | egregium::io::Error::Stream(_),
+            ),
+        )
         | egregium::Error::Os(_) => Kind::File,
         _ => Kind::Input,
     };
@@ -1449,5 +1458,7 @@ fn _egregium(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(surface_mesh, m)?)?;
     m.add_function(wrap_pyfunction!(patches, m)?)?;
     m.add_function(wrap_pyfunction!(patch_samples, m)?)?;
+    points::register(m)?;
+    subdivision::register(m)?;
     Ok(())
 }

@@ -45,6 +45,7 @@ pub mod error;
 pub mod limit;
 pub mod schemes;
 pub mod subdivide;
+pub mod summary;
 pub mod tags;
 mod topology;
 
@@ -53,4 +54,5 @@ pub use subdivide::{
     DEFAULT_MAX_FACES, LevelCounts, LoopWeights, Positions, Report, Scheme, SubdivideOptions,
     Subdivision, subdivide, subdivide_with_tags,
 };
+pub use summary::{OutputCounts, Summary};
 pub use tags::{BoundaryInterpolation, Corner, Crease, CreaseMethod, SHARPNESS_INFINITE, Tags};

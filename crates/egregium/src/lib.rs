@@ -163,6 +163,9 @@ pub enum Error {
     /// An implicit field, grid or polygonization (egregium-implicit).
     #[error(transparent)]
     Implicit(#[from] egregium_implicit::Error),
+    /// A point cloud, its file, sampling or normals (egregium-points).
+    #[error(transparent)]
+    Points(#[from] egregium_points::Error),
     /// The operating system, for files a program writes itself (CSV, reports).
     #[error(transparent)]
     Os(#[from] std::io::Error),

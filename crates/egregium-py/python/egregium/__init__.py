@@ -59,6 +59,11 @@ __all__ = [
     "surface_mesh",
     "patches",
     "patch_samples",
+    "subdivide",
+    "read_points",
+    "write_points",
+    "sample_points",
+    "point_normals",
     "CLASS_NAMES",
     "__version__",
 ]
@@ -508,3 +513,109 @@ def patch_samples(path, n, basis="bezier", flip=False):
         than 2²⁴ samples in all.
     """
     return _egregium.patch_samples(path, int(n), basis, bool(flip))
+
+
+def subdivide(mesh, scheme, levels=1, *, limit=False, loop_weights="loop", max_faces=None):
+    """The mesh refined ``levels`` times under a subdivision scheme (as ``egregium
+    subdivide FILE --scheme S --levels N [--limit] -o OUT --json``).
+
+    ``scheme``: ``"loop"``, ``"midpoint"``, ``"sqrt3"``, ``"butterfly"`` (triangles
+    only), ``"catmull-clark"``, ``"bilinear"`` (any polygons, one quad per corner) or
+    ``"doo-sabin"`` (any polygons, dual). Creases, corners, holes and boundary modes come
+    from the OBJ ``t`` tags a mesh was read with (OpenSubdiv's semantics); non-manifold
+    edges and vertices are made infinitely sharp. ``limit`` moves the last level's
+    vertices onto the limit surface; ``loop_weights`` is ``"loop"`` (Loop's beta, as
+    OpenSubdiv) or ``"warren"`` (3/(8n), as libigl); ``max_faces`` caps the last level
+    (default 2^26), checked before any level is built.
+
+    Each level keeps the documented vertex order: the previous level's vertices first, in
+    order, then the new edge points in edge order, then the face points.
+
+    Returns
+    -------
+    (Mesh, dict)
+        The last level (faces keep their groups and materials; vertex normals, colours and
+        texture coordinates are not carried) and the CLI's JSON summary: ``scheme``,
+        ``levels``, ``n_vertices``, ``n_faces``, ``polygon_sides_histogram``,
+        ``n_creases``, ``n_corners``, ``n_nonmanifold_edges``, ``n_nonmanifold_vertices``
+        (of the input) and ``output`` (``n_vertices``, ``n_faces``).
+
+    Raises
+    ------
+    InputError
+        A bad scheme or option, a face the scheme cannot refine, an output over
+        ``max_faces``.
+    """
+    return _egregium.subdivide_mesh(
+        mesh, scheme, int(levels), bool(limit), loop_weights, max_faces
+    )
+
+
+def read_points(path):
+    """Read a point cloud: .ply (its vertex element), .xyz, .xyzn, .xyzrgb, .txt, .csv,
+    .pts or a vertex-only .obj, points in file order (reader notices as ``UserWarning``).
+
+    Returns
+    -------
+    dict
+        ``points`` float64 (n, 3), then where the file has them ``normals`` (n, 3) and
+        ``colors`` (n, 4) RGBA in [0, 1], then each scalar field by name as an (n,) array.
+
+    Raises
+    ------
+    FileError
+        The file cannot be read.
+    InputError
+        Malformed contents (the message names the line), an unknown extension.
+    """
+    return _egregium.read_points(path)
+
+
+def write_points(path, points, normals=None, colors=None, fields=None, *, ascii=False):
+    """Write a point cloud, the format by extension (as ``read_points`` reads them; PLY
+    and CSV keep every field, ``.xyz`` only positions). ``points`` and ``normals`` are
+    (n, 3), ``colors`` (n, 4) RGBA in [0, 1], ``fields`` a dict of name to (n,) arrays;
+    ``ascii`` writes PLY as text. The file is written under a temporary name and moved
+    into place when complete.
+    """
+    return _egregium.write_points(path, points, normals, colors, fields, bool(ascii))
+
+
+def sample_points(mesh, n, method="uniform", seed=0):
+    """Samples of a mesh's surface with the normals of the faces they lie on (as
+    ``egregium points sample MESH --count N --method M --seed S``).
+
+    ``method``: ``"uniform"`` (about ``n`` stratified area-uniform samples; rounding of the
+    cumulative area can drop the last one; at most 5 000 000) or ``"poisson-disk"`` (``n``
+    samples by Yuksel's sample elimination from 5 ``n`` uniform ones; at most 1 000 000).
+    The same mesh and seed give the same samples bit for bit.
+
+    Returns
+    -------
+    dict
+        ``points`` and ``normals``, float64 (m, 3), in face order.
+    """
+    return _egregium.sample_points(mesh, int(n), method, int(seed))
+
+
+def point_normals(points, k=None, radius=None, orient="none", orient_k=10, threads=0):
+    """Unit normals of a point cloud by PCA over each point's neighbourhood (as ``egregium
+    points normals``): the ``k`` nearest points (default 30, the point itself included,
+    as Open3D counts) or those within ``radius``.
+
+    ``orient``: ``"none"`` (PCA's arbitrary signs), a viewpoint ``(x, y, z)`` (each normal
+    turned toward it) or ``"mst"`` (consistent over a minimum spanning tree of the
+    ``orient_k``-nearest-neighbour graph, Hoppe 1992; each component seeded at its
+    highest point, whose normal is turned up). ``threads`` 0 uses every core; results do
+    not depend on it.
+
+    Returns
+    -------
+    dict
+        ``normals`` float64 (n, 3) (zero where undetermined: fewer than 3 neighbours, or
+        collinear or coincident ones), ``surface_variation`` (n,) (l0/(l0+l1+l2)),
+        ``n_undetermined``, ``n_flipped``, ``n_components`` (None unless ``"mst"``).
+    """
+    return _egregium.estimate_point_normals(
+        points, k, radius, orient, int(orient_k), int(threads)
+    )

@@ -130,3 +130,38 @@ def patch_samples(
     basis: Literal["bezier", "bspline"] = "bezier",
     flip: bool = False,
 ) -> Dict[str, npt.NDArray[Any]]: ...
+def subdivide(
+    mesh: _MeshLike,
+    scheme: Literal[
+        "loop", "catmull-clark", "bilinear", "midpoint", "sqrt3", "butterfly", "doo-sabin"
+    ],
+    levels: int = 1,
+    *,
+    limit: bool = False,
+    loop_weights: Literal["loop", "warren"] = "loop",
+    max_faces: Optional[int] = None,
+) -> Tuple[Mesh, Dict[str, Any]]: ...
+def read_points(path: Union[str, os.PathLike[str]]) -> Dict[str, _F64]: ...
+def write_points(
+    path: Union[str, os.PathLike[str]],
+    points: npt.ArrayLike,
+    normals: Optional[npt.ArrayLike] = None,
+    colors: Optional[npt.ArrayLike] = None,
+    fields: Optional[Dict[str, npt.ArrayLike]] = None,
+    *,
+    ascii: bool = False,
+) -> None: ...
+def sample_points(
+    mesh: _MeshLike,
+    n: int,
+    method: Literal["uniform", "poisson-disk"] = "uniform",
+    seed: int = 0,
+) -> Dict[str, _F64]: ...
+def point_normals(
+    points: npt.ArrayLike,
+    k: Optional[int] = None,
+    radius: Optional[float] = None,
+    orient: Union[Literal["none", "mst"], Tuple[float, float, float]] = "none",
+    orient_k: int = 10,
+    threads: int = 0,
+) -> Dict[str, Any]: ...

@@ -1,0 +1,147 @@
+"""Subdivision and point clouds: the CLI's meshes, clouds and JSON bit for bit, and its
+errors."""
+
+import json
+import subprocess
+
+import numpy as np
+import pytest
+
+import egregium
+from conftest import DATA, REPO, SPOT, cli
+
+CREASED = """v -1 -1 -1
+v 1 -1 -1
+v 1 1 -1
+v -1 1 -1
+v -1 -1 1
+v 1 -1 1
+v 1 1 1
+v -1 1 1
+f 1 4 3 2
+f 5 6 7 8
+f 1 2 6 5
+f 2 3 7 6
+f 3 4 8 7
+f 4 1 5 8
+t crease 2/1/0 1 2 2.5
+t corner 1/1/0 7 10
+"""
+
+
+def run_cli(*args):
+    exe = cli()
+    if exe is None:
+        pytest.skip("no egregium binary (cargo build --release -p egregium-cli, or $EGREGIUM)")
+    return subprocess.run(
+        [exe, *map(str, args)], check=True, capture_output=True, text=True, cwd=REPO
+    ).stdout
+
+
+@pytest.mark.parametrize(
+    "scheme,levels,limit",
+    [("catmull-clark", 2, False), ("catmull-clark", 3, True), ("bilinear", 1, False), ("doo-sabin", 1, False)],
+)
+def test_subdivide_creased_cube_is_the_cli(tmp_path, scheme, levels, limit):
+    src = tmp_path / "cube.obj"
+    src.write_text(CREASED)
+    out = tmp_path / "out.obj"
+    flag = ["--limit"] if limit else []
+    want = json.loads(
+        run_cli("subdivide", src, "--scheme", scheme, "--levels", levels, *flag, "-o", out, "--json")
+    )
+    mesh, summary = egregium.subdivide(egregium.read(src), scheme, levels, limit=limit)
+    assert list(summary) == list(want)
+    # JSON object keys are strings: the histogram's too
+    assert summary == want
+    cli_mesh = egregium.read(out)
+    assert np.array_equal(mesh.vertices, cli_mesh.vertices)
+    assert np.array_equal(mesh.face_offsets, cli_mesh.face_offsets)
+    assert np.array_equal(mesh.faces, cli_mesh.faces)
+
+
+def test_subdivide_loop_on_spot_keeps_the_vertex_order(spot):
+    fine, summary = egregium.subdivide(spot, "loop", 1)
+    assert summary["output"]["n_vertices"] == fine.n_vertices
+    # the previous level's vertices come first, in order (moved by the smoothing mask)
+    assert fine.n_vertices > spot.n_vertices
+    lin, _ = egregium.subdivide(spot, "midpoint", 1)
+    assert np.array_equal(lin.vertices[: spot.n_vertices], spot.vertices)
+
+
+def test_subdivide_errors():
+    with pytest.raises(egregium.InputError, match=r'scheme "cc" is not one of loop, catmull-clark'):
+        egregium.subdivide(egregium.read(SPOT), "cc")
+    quad = (np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0.0]]), np.array([[0, 1, 2, 3]]))
+    with pytest.raises(egregium.InputError, match=r"loop"):
+        egregium.subdivide(quad, "loop")
+    with pytest.raises(egregium.InputError, match=r"cap"):
+        egregium.subdivide(quad, "catmull-clark", 12, max_faces=1000)
+
+
+@pytest.mark.parametrize("method", ["uniform", "poisson-disk"])
+def test_sample_points_is_the_cli_cloud(tmp_path, method):
+    out = tmp_path / "s.ply"
+    want = json.loads(
+        run_cli("points", "sample", SPOT, "--count", 700, "--method", method, "--seed", 7, "-o", out, "--json")
+    )
+    got = egregium.sample_points(egregium.read(SPOT), 700, method=method, seed=7)
+    assert got["points"].shape == (want["n_points"], 3)
+    cloud = egregium.read_points(out)
+    assert np.array_equal(got["points"], cloud["points"])
+    assert np.array_equal(got["normals"], cloud["normals"])
+    assert np.allclose(np.linalg.norm(got["normals"], axis=1), 1.0, atol=1e-12)
+
+
+@pytest.mark.parametrize("orient", ["none", "mst", "viewpoint"])
+def test_point_normals_are_the_cli(tmp_path, orient):
+    cloud_path = tmp_path / "s.ply"
+    run_cli("points", "sample", SPOT, "--count", 2000, "--seed", 1, "-o", cloud_path)
+    pts = egregium.read_points(cloud_path)["points"]
+    out = tmp_path / "n.ply"
+    cli_orient = {"none": "none", "mst": "mst", "viewpoint": "viewpoint:0,3,0"}[orient]
+    py_orient = {"none": "none", "mst": "mst", "viewpoint": (0, 3, 0)}[orient]
+    want = json.loads(
+        run_cli("points", "normals", cloud_path, "--k", 12, "--orient", cli_orient, "-o", out, "--json")
+    )
+    got = egregium.point_normals(pts, k=12, orient=py_orient)
+    cloud = egregium.read_points(out)
+    assert np.array_equal(got["normals"], cloud["normals"])
+    assert np.array_equal(got["surface_variation"], cloud["surface_variation"])
+    for key in ("n_undetermined", "n_flipped", "n_components"):
+        assert got[key] == want[key], key
+
+
+def test_points_round_trip_with_fields(tmp_path):
+    rng = np.random.default_rng(3)
+    pts = rng.normal(size=(50, 3))
+    nrm = pts / np.linalg.norm(pts, axis=1, keepdims=True)
+    col = rng.uniform(size=(50, 4))
+    var = rng.uniform(size=50)
+    for name in ("c.ply", "c.csv"):
+        p = tmp_path / name
+        egregium.write_points(p, pts, normals=nrm, colors=col, fields={"variation": var})
+        back = egregium.read_points(p)
+        assert np.array_equal(back["points"], pts)
+        assert np.array_equal(back["normals"], nrm)
+        assert np.array_equal(back["variation"], var)
+        assert np.allclose(back["colors"], col, atol=1 / 255), name
+
+
+def test_points_errors(tmp_path):
+    with pytest.raises(egregium.FileError):
+        egregium.read_points(tmp_path / "missing.ply")
+    with pytest.raises(egregium.InputError, match=r"unknown point-cloud format"):
+        egregium.read_points(DATA / "cow.obj.txt.nope")
+    with pytest.raises(egregium.InputError, match=r"shape \(n, 3\)"):
+        egregium.point_normals(np.zeros((4, 2)))
+    with pytest.raises(egregium.InputError, match=r"not finite"):
+        egregium.point_normals(np.array([[0, 0, np.nan]] * 5))
+    with pytest.raises(egregium.InputError, match=r"orient"):
+        egregium.point_normals(np.zeros((5, 3)), orient="up")
+    with pytest.raises(egregium.InputError, match=r"k or radius"):
+        egregium.point_normals(np.zeros((5, 3)), k=3, radius=1.0)
+    with pytest.raises(egregium.InputError, match=r"1000000 Poisson-disk samples"):
+        egregium.sample_points(egregium.read(SPOT), 2_000_000, method="poisson-disk")
+    with pytest.raises(egregium.InputError, match=r'method "grid" is not one of uniform, poisson-disk'):
+        egregium.sample_points(egregium.read(SPOT), 10, method="grid")
