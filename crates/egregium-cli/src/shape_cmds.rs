@@ -30,8 +30,8 @@ use clap::{Args, ValueEnum};
 use egregium::core::PolygonSoup;
 use egregium::io::{Format, WriteOptions};
 use egregium_shape::{
-    Center, Moments, Normalization, NormalizeOptions, ProcrustesOptions, Reflection, Rotate, Scale,
-    Scaling, Symmetry, SymmetryOptions, full_procrustes, normalize, procrustes, symmetry,
+    AlignmentSummary, Center, Moments, Normalization, NormalizeOptions, ProcrustesOptions,
+    Reflection, Rotate, Scale, Scaling, Symmetry, SymmetryOptions, normalize, symmetry,
 };
 use serde::Serialize;
 
@@ -311,25 +311,14 @@ pub fn symmetry_cmd(args: &SymmetryArgs, out: &mut dyn Write) -> Result<()> {
     Ok(())
 }
 
-/// What `align --json` prints.
+/// What `align --json` prints: the files, then the library's summary.
 #[derive(Serialize)]
 struct AlignReport {
     source: String,
     target: String,
     output: Option<String>,
-    n_points: usize,
-    scaling: bool,
-    reflection: bool,
-    transform: [[f64; 4]; 4],
-    rotation: [[f64; 3]; 3],
-    scale: f64,
-    translation: [f64; 3],
-    reflected: bool,
-    residual: f64,
-    rms: f64,
-    kendall_distance: f64,
-    full_procrustes_distance: f64,
-    partial_procrustes_distance: f64,
+    #[serde(flatten)]
+    summary: AlignmentSummary,
 }
 
 /// `egregium align`.
@@ -350,9 +339,7 @@ pub fn align_cmd(args: &AlignArgs, out: &mut dyn Write) -> Result<()> {
         },
         reflection,
     };
-    let fit = procrustes(&source.positions, &target.positions, &opts)
-        .map_err(|e| anyhow!("{}: {e}", what()))?;
-    let shape = full_procrustes(&source.positions, &target.positions, reflection)
+    let (summary, fit) = AlignmentSummary::new(&source.positions, &target.positions, &opts)
         .map_err(|e| anyhow!("{}: {e}", what()))?;
     let sim = fit.similarity;
     if let Some(path) = &args.output {
@@ -363,35 +350,28 @@ pub fn align_cmd(args: &AlignArgs, out: &mut dyn Write) -> Result<()> {
         source: args.source.display().to_string(),
         target: args.target.display().to_string(),
         output: args.output.as_ref().map(|p| p.display().to_string()),
-        n_points: fit.aligned.len(),
-        scaling: args.scale,
-        reflection: args.allow_reflection,
-        transform: sim.matrix(),
-        rotation: sim.rotation,
-        scale: sim.scale,
-        translation: sim.translation,
-        reflected: sim.is_reflection(),
-        residual: fit.residual,
-        rms: fit.rms,
-        kendall_distance: shape.kendall_distance,
-        full_procrustes_distance: shape.full_distance,
-        partial_procrustes_distance: shape.partial_distance,
+        summary,
     };
     if args.json {
         writeln!(out, "{}", serde_json::to_string_pretty(&report)?)?;
         return Ok(());
     }
     let v3 = |v: [f64; 3]| format!("{:.9e} {:.9e} {:.9e}", v[0], v[1], v[2]);
-    writeln!(out, "{}: {} points", what(), report.n_points)?;
+    let r = &report.summary;
+    writeln!(out, "{}: {} points", what(), r.n_points)?;
     for (i, row) in sim.rotation.iter().enumerate() {
         writeln!(out, "rotation row {i}: {}", v3(*row))?;
     }
     writeln!(out, "scale: {:.9e}", sim.scale)?;
     writeln!(out, "translation: {}", v3(sim.translation))?;
-    writeln!(out, "reflected: {}", report.reflected)?;
+    writeln!(out, "reflected: {}", r.reflected)?;
     writeln!(out, "rms distance: {:.9e}", fit.rms)?;
-    writeln!(out, "kendall distance: {:.9e}", shape.kendall_distance)?;
-    writeln!(out, "full procrustes distance: {:.9e}", shape.full_distance)?;
+    writeln!(out, "kendall distance: {:.9e}", r.kendall_distance)?;
+    writeln!(
+        out,
+        "full procrustes distance: {:.9e}",
+        r.full_procrustes_distance
+    )?;
     if let Some(path) = &args.output {
         writeln!(out, "written: {}", path.display())?;
     }

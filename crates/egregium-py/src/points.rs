@@ -13,7 +13,10 @@ use pyo3::types::PyDict;
 use crate::{as_mesh, choice, column, contiguous, input_error, rows, to_py};
 
 /// `(n, N)` float64 rows from anything `np.ascontiguousarray` takes, all finite.
-fn finite_rows<const N: usize>(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<[f64; N]>> {
+pub(crate) fn finite_rows<const N: usize>(
+    obj: &Bound<'_, PyAny>,
+    what: &str,
+) -> PyResult<Vec<[f64; N]>> {
     let py = obj.py();
     let a = contiguous(obj, "float64")?;
     let a: numpy::PyReadonlyArrayDyn<'_, f64> = a.extract()?;

@@ -25,6 +25,7 @@
 //! their first corner where triangles are needed, vertex measures over referenced vertices
 //! only.
 
+pub mod alignment;
 pub mod energy;
 pub mod error;
 pub mod linalg;
@@ -35,6 +36,7 @@ pub mod sample;
 pub mod sphere;
 pub mod symmetry;
 
+pub use alignment::AlignmentSummary;
 pub use energy::{
     EnergyCounts, EnergyOptions, EnergyTotals, FaceEnergy, MeshEnergies, SoupEnergies, energies,
     mesh_energies,

@@ -64,6 +64,8 @@ __all__ = [
     "write_points",
     "sample_points",
     "point_normals",
+    "procrustes",
+    "energies",
     "CLASS_NAMES",
     "__version__",
 ]
@@ -619,3 +621,43 @@ def point_normals(points, k=None, radius=None, orient="none", orient_k=10, threa
     return _egregium.estimate_point_normals(
         points, k, radius, orient, int(orient_k), int(threads)
     )
+
+
+def procrustes(source, target, *, scaling=False, reflection=False):
+    """Ordinary Procrustes superimposition of ``source`` onto ``target`` (as ``egregium
+    align SOURCE TARGET [--scale] [--allow-reflection] --json``): the similarity
+    ``x -> s R x + t`` minimising the summed squared distances between corresponding
+    points (point ``i`` to point ``i``), and the size-free distances of the two shapes.
+
+    ``source`` and ``target`` are meshes (their vertices) or (n, 3) arrays of the same
+    length. ``scaling`` fits a uniform scale; ``reflection`` lets ``R`` be a reflection.
+
+    Returns
+    -------
+    dict
+        The CLI's keys without the file names: ``n_points``, ``scaling``, ``reflection``,
+        ``transform`` (4×4), ``rotation`` (3×3), ``scale``, ``translation``,
+        ``reflected``, ``residual``, ``rms`` (target units), ``kendall_distance``,
+        ``full_procrustes_distance``, ``partial_procrustes_distance``; and ``aligned``,
+        the source mapped onto the target, float64 (n, 3).
+    """
+    return _egregium.procrustes(source, target, bool(scaling), bool(reflection))
+
+
+def energies(reference, deformed, *, mu=1.0, lambda_=1.0):
+    """Bending and stretching energies of ``deformed`` relative to ``reference``, two
+    meshes with the same vertices and faces in the same order (as ``egregium energy
+    REFERENCE DEFORMED --mu MU --lambda L --json``). ``mu`` and ``lambda_`` weight the
+    membrane energy's length and area change.
+
+    Returns
+    -------
+    dict
+        The CLI's keys without the file names: ``options`` (``mu``, ``lambda``),
+        ``n_faces``, ``dropped_faces``, ``totals`` (``bending_shell``, ``bending_mean``,
+        ``bending_shape_operator``, ``membrane``, ``area``, ``shape``, ``metric``,
+        ``reference_area``, ``deformed_area``; None where infinite), ``counts``; and
+        ``faces``, the per-face energies (the columns of ``energy -o PER_FACE.csv``) as
+        float64 arrays, one row per face of the file (NaN where undefined).
+    """
+    return _egregium.deformation_energies(reference, deformed, float(mu), float(lambda_))

@@ -165,3 +165,13 @@ def point_normals(
     orient_k: int = 10,
     threads: int = 0,
 ) -> Dict[str, Any]: ...
+def procrustes(
+    source: Union[_MeshLike, npt.ArrayLike],
+    target: Union[_MeshLike, npt.ArrayLike],
+    *,
+    scaling: bool = False,
+    reflection: bool = False,
+) -> Dict[str, Any]: ...
+def energies(
+    reference: _MeshLike, deformed: _MeshLike, *, mu: float = 1.0, lambda_: float = 1.0
+) -> Dict[str, Any]: ...
