@@ -166,6 +166,9 @@ pub enum Command {
     /// Point clouds: PCA normals and their orientation (`points normals`), mesh sampling
     /// (`points sample`).
     Points(crate::points_cmds::PointsArgs),
+    /// Depth maps: back-projection to points or a mesh (`depth to-points`), the depth map
+    /// of a mesh (`depth from-mesh`); pinhole cameras in OpenCV's axes.
+    Depth(crate::depth_cmd::DepthArgs),
 }
 
 /// Arguments of `egregium info`.

@@ -14,6 +14,7 @@ mod analyze;
 mod args;
 mod commands;
 mod curvature_summary;
+mod depth_cmd;
 mod energy_cmd;
 mod geodesic_cmd;
 mod geometry_cmds;
@@ -79,6 +80,7 @@ fn run(cli: Cli, out: &mut dyn Write) -> anyhow::Result<()> {
         Some(Command::Subdivide(a)) => subdivide_cmd::subdivide_cmd(&a, out),
         Some(Command::Implicit(a)) => implicit_cmd::implicit(&a, out),
         Some(Command::Points(a)) => points_cmds::points(&a, out),
+        Some(Command::Depth(a)) => depth_cmd::depth(&a, out),
         None => analyze::analyze(&AnalyzeArgs::default(), out),
     }
 }

@@ -30,6 +30,7 @@ pub mod atomic;
 mod dropped;
 pub mod error;
 mod finite;
+pub mod npy;
 pub mod obj;
 pub mod off;
 pub mod ply;

@@ -75,6 +75,14 @@ pub enum Error {
     /// There is nothing to work on (an empty cloud, a mesh without area).
     #[error("empty input: {0}")]
     Empty(String),
+    /// A depth image file is malformed or of a kind not read (the message names the file).
+    #[error("{}: {reason}", path.display())]
+    DepthFile {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        reason: String,
+    },
     /// The spatial index refused the points.
     #[error(transparent)]
     Spatial(#[from] egregium_spatial::Error),

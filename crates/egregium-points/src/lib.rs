@@ -30,10 +30,16 @@
 //! # Ok::<(), egregium_points::Error>(())
 //! ```
 //!
-//! Not built yet (issue 17): PCD files, depth maps and cameras, surface reconstruction
-//! (ball pivoting, alpha shapes, screened Poisson), orientation from a mesh.
+//! Depth maps ([`depth`]): 16-bit PNG, `.npy` and PFM depth images, a pinhole camera in
+//! OpenCV's (or OpenGL's) axes, back-projection to organised clouds with normals from
+//! neighbouring pixels and a triangulation that does not bridge depth jumps, and the depth
+//! map of a mesh.
+//!
+//! Not built yet (issue 17): PCD files, surface reconstruction (ball pivoting, alpha
+//! shapes, screened Poisson), orientation from a mesh or a camera.
 
 pub mod cloud;
+pub mod depth;
 pub mod error;
 pub mod filter;
 pub mod io;
@@ -42,6 +48,10 @@ pub mod sample;
 mod text;
 
 pub use cloud::{PointCloud, ScalarField};
+pub use depth::{
+    BackProjectOptions, Convention, DepthMap, Intrinsics, OrganisedCloud, back_project,
+    depth_from_mesh, read_depth, write_depth,
+};
 pub use error::{Error, Result};
 pub use filter::{
     k_nearest, radius_neighbours, radius_outliers, statistical_outliers, voxel_downsample,

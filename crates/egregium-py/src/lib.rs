@@ -19,6 +19,7 @@
 // FFI glue they expand to, so the workspace's `deny(unsafe_code)` holds in this crate too.
 
 mod analysis;
+mod depth;
 mod points;
 mod subdivision;
 
@@ -1460,6 +1461,7 @@ fn _egregium(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(patches, m)?)?;
     m.add_function(wrap_pyfunction!(patch_samples, m)?)?;
     analysis::register(m)?;
+    depth::register(m)?;
     points::register(m)?;
     subdivision::register(m)?;
     Ok(())

@@ -5,6 +5,7 @@ mod analyze;
 mod basics;
 mod convert;
 mod curve;
+mod depth;
 mod energy;
 mod errors;
 mod geodesic;

@@ -66,6 +66,10 @@ __all__ = [
     "point_normals",
     "procrustes",
     "energies",
+    "read_depth",
+    "write_depth",
+    "depth_to_points",
+    "depth_from_mesh",
     "CLASS_NAMES",
     "__version__",
 ]
@@ -661,3 +665,82 @@ def energies(reference, deformed, *, mu=1.0, lambda_=1.0):
         float64 arrays, one row per face of the file (NaN where undefined).
     """
     return _egregium.deformation_energies(reference, deformed, float(mu), float(lambda_))
+
+
+def read_depth(path, scale=1000.0):
+    """Read a depth image as a float64 (height, width) array of depths ``z`` (along the
+    optical axis, scene units; 0 or NaN: no depth): a 16-bit grayscale ``.png`` (``z =
+    value / scale``), a float ``.npy`` (``z`` itself; a ``u2`` one is divided by ``scale``)
+    or a grayscale ``.pfm``.
+
+    Raises
+    ------
+    FileError
+        The file cannot be read.
+    InputError
+        Not 16-bit grayscale (the message says what it is), not 2D, a broken file.
+    """
+    return _egregium.read_depth(path, float(scale))
+
+
+def write_depth(path, depth, scale=1000.0):
+    """Write a (height, width) depth array as a 16-bit ``.png`` (``round(z * scale)``, 0
+    where there is no depth; an error for depths past ``65535 / scale``) or a float32
+    ``.npy`` (``z`` itself)."""
+    return _egregium.write_depth(path, depth, float(scale))
+
+
+def depth_to_points(
+    depth,
+    intrinsics,
+    *,
+    scale=1000.0,
+    truncate=None,
+    convention="opencv",
+    normals=False,
+    mesh=False,
+    max_jump=0.05,
+):
+    """Back-project a depth map (an (H, W) array, or a path read with ``scale``) through a
+    pinhole camera ``intrinsics = (fx, fy, cx, cy)`` in pixels (as ``egregium depth
+    to-points``). Pixel (u, v) (integer u, v: the pixel's centre) at depth z becomes
+    ``((u - cx) z / fx, (v - cy) z / fy, z)`` in OpenCV's axes (x right, y down, z
+    forward, as Open3D's ``create_from_depth_image``); ``convention="opengl"`` gives
+    ``(x, -y, -z)``. Depths beyond ``truncate`` are dropped.
+
+    Returns
+    -------
+    dict or Mesh
+        ``points`` (n, 3) of the pixels with depth, row by row, their pixel ``u``, ``v``
+        (int64) and with ``normals`` the (n, 3) normals from the neighbouring pixels
+        (turned toward the camera; zero where undetermined). With ``mesh`` the pixel grid
+        triangulated instead (the same vertices; triangles whose depths differ by more
+        than ``max_jump`` of the nearest are left out, so depth jumps are not bridged).
+    """
+    return _egregium.depth_to_points(
+        depth,
+        tuple(float(x) for x in intrinsics),
+        float(scale),
+        None if truncate is None else float(truncate),
+        convention,
+        bool(normals),
+        bool(mesh),
+        float(max_jump),
+    )
+
+
+def depth_from_mesh(mesh, intrinsics, size, *, pose=None, convention="opencv"):
+    """The depth map a pinhole camera ``intrinsics = (fx, fy, cx, cy)`` of ``size = (width,
+    height)`` pixels sees of a mesh (as ``egregium depth from-mesh``): per pixel the depth
+    z of the surface hit by the ray through the pixel's centre, 0 where there is none.
+    ``pose`` is the 4×4 world-to-camera transform (default the identity), in
+    ``convention``'s axes.
+
+    Returns
+    -------
+    numpy.ndarray
+        float64 (height, width).
+    """
+    return _egregium.depth_from_mesh_py(
+        mesh, tuple(float(x) for x in intrinsics), tuple(int(x) for x in size), pose, convention
+    )

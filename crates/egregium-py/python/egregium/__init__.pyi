@@ -175,3 +175,26 @@ def procrustes(
 def energies(
     reference: _MeshLike, deformed: _MeshLike, *, mu: float = 1.0, lambda_: float = 1.0
 ) -> Dict[str, Any]: ...
+def read_depth(path: Union[str, os.PathLike[str]], scale: float = 1000.0) -> _F64: ...
+def write_depth(
+    path: Union[str, os.PathLike[str]], depth: npt.ArrayLike, scale: float = 1000.0
+) -> None: ...
+def depth_to_points(
+    depth: Union[str, os.PathLike[str], npt.ArrayLike],
+    intrinsics: Sequence[float],
+    *,
+    scale: float = 1000.0,
+    truncate: Optional[float] = None,
+    convention: Literal["opencv", "opengl"] = "opencv",
+    normals: bool = False,
+    mesh: bool = False,
+    max_jump: float = 0.05,
+) -> Union[Dict[str, npt.NDArray[Any]], Mesh]: ...
+def depth_from_mesh(
+    mesh: _MeshLike,
+    intrinsics: Sequence[float],
+    size: Tuple[int, int],
+    *,
+    pose: Optional[npt.ArrayLike] = None,
+    convention: Literal["opencv", "opengl"] = "opencv",
+) -> _F64: ...
