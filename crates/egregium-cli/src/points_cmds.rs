@@ -27,7 +27,7 @@ pub struct PointsArgs {
 pub enum PointsCommand {
     /// Estimate normals by PCA over each point's neighbourhood and orient them.
     ///
-    /// IN is a cloud: .ply (the vertex element; faces are counted and left out), .xyz,
+    /// IN is a cloud: .ply (the vertex element; faces are counted and left out), .pcd, .xyz,
     /// .xyzn, .xyzrgb, .txt, .csv, .pts or a vertex-only .obj, points in file order. OUT
     /// holds the points with every attribute IN had, the normals (zero where undetermined:
     /// fewer than 3 neighbours, or collinear or coincident ones) and the field
@@ -69,9 +69,12 @@ pub struct NormalsArgs {
     /// Worker threads (0: all the machine has). The result does not depend on it.
     #[arg(long, value_name = "N", default_value_t = 0)]
     pub threads: usize,
-    /// Write PLY as text instead of binary little-endian.
-    #[arg(long)]
+    /// Write PLY and PCD as text instead of binary little-endian.
+    #[arg(long, conflicts_with = "compressed")]
     pub ascii: bool,
+    /// Write PCD as `binary_compressed` (LZF).
+    #[arg(long)]
+    pub compressed: bool,
     /// Print the counts as pretty JSON: `input`, `output`, `n_points`, `neighbourhood`
     /// (`k` or `radius`), `orient`, `n_undetermined`, `n_flipped`, `n_components` (null
     /// unless `mst`), `surface_variation_mean`, `surface_variation_max`,
@@ -138,9 +141,12 @@ pub struct SampleArgs {
     /// The random seed (splitmix64).
     #[arg(long, value_name = "S", default_value_t = 0)]
     pub seed: u64,
-    /// Write PLY as text instead of binary little-endian.
-    #[arg(long)]
+    /// Write PLY and PCD as text instead of binary little-endian.
+    #[arg(long, conflicts_with = "compressed")]
     pub ascii: bool,
+    /// Write PCD as `binary_compressed` (LZF).
+    #[arg(long)]
+    pub compressed: bool,
     /// Print the counts as pretty JSON: `input`, `output`, `method`, `seed`,
     /// `n_requested`, `n_points`.
     #[arg(long)]
@@ -177,9 +183,10 @@ pub fn points(args: &PointsArgs, out: &mut dyn Write) -> Result<()> {
     }
 }
 
-fn write_opts(ascii: bool) -> CloudWriteOptions {
+fn write_opts(ascii: bool, compressed: bool) -> CloudWriteOptions {
     CloudWriteOptions {
         encoding: ascii.then_some(egregium::io::Encoding::Ascii),
+        pcd_compressed: compressed,
     }
 }
 
@@ -226,7 +233,11 @@ fn normals(args: &NormalsArgs, out: &mut dyn Write) -> Result<()> {
     let sv_max = sv.iter().copied().fold(0.0, f64::max);
     cloud.normals = Some(normals);
     cloud.set_field("surface_variation", est.surface_variation)?;
-    write_cloud(&args.output, &cloud, &write_opts(args.ascii))?;
+    write_cloud(
+        &args.output,
+        &cloud,
+        &write_opts(args.ascii, args.compressed),
+    )?;
     let orient = match args.orient {
         Orient::None => "none".to_owned(),
         Orient::Viewpoint([x, y, z]) => format!("viewpoint:{x},{y},{z}"),
@@ -294,7 +305,11 @@ fn sample(args: &SampleArgs, out: &mut dyn Write) -> Result<()> {
                 .map_err(|e| anyhow::anyhow!("--count {}: {e}", args.count))?
         }
     };
-    write_cloud(&args.output, &cloud, &write_opts(args.ascii))?;
+    write_cloud(
+        &args.output,
+        &cloud,
+        &write_opts(args.ascii, args.compressed),
+    )?;
     let method = match args.method {
         MethodArg::Uniform => "uniform",
         MethodArg::PoissonDisk => "poisson-disk",

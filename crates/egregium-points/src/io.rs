@@ -17,6 +17,8 @@
 //!   nz`, `.xyzrgb` positional `x y z r g b` (Open3D's extensions).
 //! - `.pts` (Leica): an optional first line holding the point count, then `x y z
 //!   [intensity] [r g b]` (4 columns: intensity; 6: colours; 7: both).
+//! - `.pcd`: the Point Cloud Library's format, ascii, binary or binary_compressed (see
+//!   [`crate::pcd`]).
 //! - `.obj`: `v x y z [r g b]` lines; `vn` lines become normals when there is one per `v`.
 //!   Faces are counted in [`CloudRead::n_faces_ignored`].
 //!
@@ -54,6 +56,8 @@ pub enum CloudFormat {
     Csv,
     /// Vertex-only Wavefront OBJ.
     Obj,
+    /// The Point Cloud Library's PCD (ascii, binary, binary_compressed).
+    Pcd,
 }
 
 impl CloudFormat {
@@ -67,6 +71,7 @@ impl CloudFormat {
             "pts" => Self::Pts,
             "csv" => Self::Csv,
             "obj" => Self::Obj,
+            "pcd" => Self::Pcd,
             _ => return None,
         })
     }
@@ -91,6 +96,7 @@ impl CloudFormat {
             Self::Pts => "PTS",
             Self::Csv => "CSV",
             Self::Obj => "OBJ",
+            Self::Pcd => "PCD",
         }
     }
 }
@@ -170,6 +176,13 @@ pub fn read_cloud_bytes(bytes: &[u8], format: CloudFormat) -> Result<CloudRead> 
             read.warnings = warnings;
             Ok(read)
         }
+        CloudFormat::Pcd => Ok(CloudRead {
+            cloud: crate::pcd::read_pcd(bytes)?,
+            format,
+            n_faces_ignored: 0,
+            n_elements_ignored: 0,
+            warnings: Vec::new(),
+        }),
         _ => crate::text::read_text(bytes, format),
     }
 }
@@ -239,8 +252,10 @@ fn from_soup(soup: PolygonSoup) -> Result<CloudRead> {
 /// Options of [`write_cloud`].
 #[derive(Clone, Copy, Debug, Default)]
 pub struct CloudWriteOptions {
-    /// PLY only: `Some(Encoding::Ascii)` for text; binary little-endian by default.
+    /// PLY and PCD: `Some(Encoding::Ascii)` for text; binary little-endian by default.
     pub encoding: Option<Encoding>,
+    /// PCD only: `binary_compressed` (LZF) data instead of `binary` (unless text).
+    pub pcd_compressed: bool,
 }
 
 /// Writes a cloud, the format by extension: PLY keeps everything (field types included),
@@ -285,6 +300,14 @@ pub fn write_cloud(
             };
             egregium_io::write(path, &soup, &wopts)?;
             Ok(())
+        }
+        CloudFormat::Pcd => {
+            let data = match (opts.encoding, opts.pcd_compressed) {
+                (Some(Encoding::Ascii), _) => crate::pcd::PcdData::Ascii,
+                (_, true) => crate::pcd::PcdData::BinaryCompressed,
+                _ => crate::pcd::PcdData::Binary,
+            };
+            write_atomic(path, &crate::pcd::write_pcd(cloud, data))
         }
         _ => {
             let text = crate::text::write_text(cloud, format).map_err(|e| with_path(e, path))?;

@@ -1,5 +1,5 @@
 //! Point clouds for egregium: a [`PointCloud`] with optional normals, colours and named
-//! scalar fields; reading and writing PLY, XYZ / PTS / CSV text and vertex-only OBJ
+//! scalar fields; reading and writing PLY, PCD, XYZ / PTS / CSV text and vertex-only OBJ
 //! ([`io`]); clouds from meshes (vertices, area-uniform and Poisson-disk samples,
 //! [`sample`]); neighbours, outlier removal and voxel downsampling ([`filter`]); PCA normals
 //! with the surface variation and their orientation toward a viewpoint or consistently over
@@ -35,7 +35,7 @@
 //! neighbouring pixels and a triangulation that does not bridge depth jumps, and the depth
 //! map of a mesh.
 //!
-//! Not built yet (issue 17): PCD files, surface reconstruction (ball pivoting, alpha
+//! Not built yet (issue 17): surface reconstruction (ball pivoting, alpha
 //! shapes, screened Poisson), orientation from a mesh or a camera.
 
 pub mod cloud;
@@ -43,7 +43,9 @@ pub mod depth;
 pub mod error;
 pub mod filter;
 pub mod io;
+mod lzf;
 pub mod normals;
+pub mod pcd;
 pub mod sample;
 mod text;
 

@@ -75,7 +75,8 @@ fn read_points<'py>(py: Python<'py>, path: std::path::PathBuf) -> PyResult<Bound
 
 /// Writes a point-cloud file, the format by extension.
 #[pyfunction]
-#[pyo3(signature = (path, points, normals = None, colors = None, fields = None, ascii = false))]
+#[pyo3(signature = (path, points, normals = None, colors = None, fields = None, ascii = false, compressed = false))]
+#[allow(clippy::too_many_arguments)] // the cloud's parts and the two encodings, one keyword each
 fn write_points(
     py: Python<'_>,
     path: std::path::PathBuf,
@@ -84,6 +85,7 @@ fn write_points(
     colors: Option<&Bound<'_, PyAny>>,
     fields: Option<&Bound<'_, PyDict>>,
     ascii: bool,
+    compressed: bool,
 ) -> PyResult<()> {
     let mut cloud = PointCloud::new(finite_rows::<3>(points, "points")?);
     cloud.normals = normals
@@ -104,6 +106,7 @@ fn write_points(
     cloud.validate().map_err(|e| to_py(py, e.into()))?;
     let opts = CloudWriteOptions {
         encoding: ascii.then_some(egregium::io::Encoding::Ascii),
+        pcd_compressed: compressed,
     };
     py.detach(|| write_cloud(&path, &cloud, &opts))
         .map_err(|e| to_py(py, e.into()))

@@ -118,7 +118,7 @@ def test_points_round_trip_with_fields(tmp_path):
     nrm = pts / np.linalg.norm(pts, axis=1, keepdims=True)
     col = rng.uniform(size=(50, 4))
     var = rng.uniform(size=50)
-    for name in ("c.ply", "c.csv"):
+    for name in ("c.ply", "c.csv", "c.pcd"):
         p = tmp_path / name
         egregium.write_points(p, pts, normals=nrm, colors=col, fields={"variation": var})
         back = egregium.read_points(p)
@@ -145,3 +145,14 @@ def test_points_errors(tmp_path):
         egregium.sample_points(egregium.read(SPOT), 2_000_000, method="poisson-disk")
     with pytest.raises(egregium.InputError, match=r'method "grid" is not one of uniform, poisson-disk'):
         egregium.sample_points(egregium.read(SPOT), 10, method="grid")
+
+
+def test_pcd_encodings_read_back_alike(tmp_path):
+    cloud = egregium.read_points(REPO / "crates" / "egregium-points" / "tests" / "data" / "open3d_binary.pcd")
+    assert cloud["points"].shape == (500, 3) and cloud["colors"].shape == (500, 4)
+    for kw in ({"ascii": True}, {}, {"compressed": True}):
+        p = tmp_path / "c.pcd"
+        egregium.write_points(p, cloud["points"], normals=cloud["normals"], colors=cloud["colors"], **kw)
+        back = egregium.read_points(p)
+        for k in ("points", "normals", "colors"):
+            assert np.array_equal(back[k], cloud[k]), (kw, k)

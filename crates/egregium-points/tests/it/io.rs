@@ -23,7 +23,15 @@ fn ply_round_trips_every_attribute_in_both_encodings() {
     let c = sample_cloud();
     for enc in [None, Some(Encoding::Ascii)] {
         let path = dir.join("c.ply");
-        write_cloud(&path, &c, &CloudWriteOptions { encoding: enc }).unwrap();
+        write_cloud(
+            &path,
+            &c,
+            &CloudWriteOptions {
+                encoding: enc,
+                ..Default::default()
+            },
+        )
+        .unwrap();
         let back = read_cloud(&path).unwrap();
         assert_eq!(back.cloud, c, "{enc:?}");
         assert_eq!(back.n_faces_ignored, 0);

@@ -4,6 +4,7 @@ mod depth;
 mod filter;
 mod io;
 mod normals;
+mod pcd;
 mod sample;
 
 use std::path::PathBuf;

@@ -558,8 +558,8 @@ def subdivide(mesh, scheme, levels=1, *, limit=False, loop_weights="loop", max_f
 
 
 def read_points(path):
-    """Read a point cloud: .ply (its vertex element), .xyz, .xyzn, .xyzrgb, .txt, .csv,
-    .pts or a vertex-only .obj, points in file order (reader notices as ``UserWarning``).
+    """Read a point cloud: .ply (its vertex element), .pcd (ascii, binary or
+    binary_compressed), .xyz, .xyzn, .xyzrgb, .txt, .csv, .pts or a vertex-only .obj, points in file order (reader notices as ``UserWarning``).
 
     Returns
     -------
@@ -577,14 +577,18 @@ def read_points(path):
     return _egregium.read_points(path)
 
 
-def write_points(path, points, normals=None, colors=None, fields=None, *, ascii=False):
-    """Write a point cloud, the format by extension (as ``read_points`` reads them; PLY
-    and CSV keep every field, ``.xyz`` only positions). ``points`` and ``normals`` are
+def write_points(
+    path, points, normals=None, colors=None, fields=None, *, ascii=False, compressed=False
+):
+    """Write a point cloud, the format by extension (as ``read_points`` reads them; PLY,
+    PCD and CSV keep every field, ``.xyz`` only positions). ``points`` and ``normals`` are
     (n, 3), ``colors`` (n, 4) RGBA in [0, 1], ``fields`` a dict of name to (n,) arrays;
-    ``ascii`` writes PLY as text. The file is written under a temporary name and moved
-    into place when complete.
+    ``ascii`` writes PLY and PCD as text, ``compressed`` PCD as ``binary_compressed``
+    (LZF). The file is written under a temporary name and moved into place when complete.
     """
-    return _egregium.write_points(path, points, normals, colors, fields, bool(ascii))
+    return _egregium.write_points(
+        path, points, normals, colors, fields, bool(ascii), bool(compressed)
+    )
 
 
 def sample_points(mesh, n, method="uniform", seed=0):

@@ -150,6 +150,7 @@ def write_points(
     fields: Optional[Dict[str, npt.ArrayLike]] = None,
     *,
     ascii: bool = False,
+    compressed: bool = False,
 ) -> None: ...
 def sample_points(
     mesh: _MeshLike,
