@@ -20,6 +20,7 @@
 
 mod analysis;
 mod depth;
+mod interrupt;
 mod points;
 mod subdivision;
 
@@ -685,10 +686,10 @@ fn curvature<'py>(
         ],
     )?;
     let mesh = as_mesh(mesh)?;
-    let m = mesh.get();
-    let sc = py
-        .detach(|| geom::soup_curvatures_with(&m.soup, &PrincipalOptions { boundary }))
-        .map_err(|e| to_py(py, e.into()))?;
+    let sc = interrupt::on_mesh(py, &mesh, move |m| {
+        geom::soup_curvatures_with(&m.soup, &PrincipalOptions { boundary })
+    })?
+    .map_err(|e| to_py(py, e.into()))?;
     let d = PyDict::new(py);
     let c = sc.curvatures;
     let p = sc.principal;
@@ -861,9 +862,8 @@ fn spectrum<'py>(
         ],
     )?;
     let mesh = as_mesh(mesh)?;
-    let m = mesh.get();
-    let (values, vectors) = py
-        .detach(|| -> Work<(Vec<f64>, Vec<f64>)> {
+    let (values, vectors) =
+        interrupt::on_mesh(py, &mesh, move |m| -> Work<(Vec<f64>, Vec<f64>)> {
             let soup = &m.soup;
             let (l, mm) = if robust {
                 let r = geom::robust_laplacian_soup(soup, &RobustOptions::default())?;
@@ -892,9 +892,9 @@ fn spectrum<'py>(
                 }
             }
             Ok((s.values, out))
-        })
+        })?
         .map_err(|e| to_py(py, e))?;
-    let n = m.soup.n_vertices();
+    let n = mesh.get().soup.n_vertices();
     Ok((
         values.into_pyarray(py),
         vectors.into_pyarray(py).reshape([n, k])?,
@@ -1037,8 +1037,7 @@ impl HeatGeodesics {
             ..HeatOptions::default()
         };
         let mesh = as_mesh(mesh)?;
-        let m = mesh.get();
-        py.detach(|| -> Work<Self> {
+        interrupt::on_mesh(py, &mesh, move |m| -> Work<Self> {
             let soup = &m.soup;
             let solver = if opts.laplacian == HeatLaplacian::Robust {
                 soup.validate().map_err(geom::Error::from)?;
@@ -1054,7 +1053,7 @@ impl HeatGeodesics {
                 .flatten()
                 .for_each(|&v| referenced[v as usize] = true);
             Ok(Self { solver, referenced })
-        })
+        })?
         .map_err(|e| to_py(py, e))
     }
 

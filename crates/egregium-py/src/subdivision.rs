@@ -51,14 +51,12 @@ fn subdivide_mesh<'py>(
         },
     };
     let mesh = as_mesh(mesh)?;
-    let m = mesh.get();
-    let (s, summary) = py
-        .detach(|| -> egregium::Result<_> {
-            let s = subdivide(&m.soup, scheme, &opts)?;
-            let summary = Summary::new(scheme, levels, &m.soup, &s);
-            Ok((s, summary))
-        })
-        .map_err(|e| to_py(py, e))?;
+    let (s, summary) = crate::interrupt::on_mesh(py, &mesh, move |m| -> egregium::Result<_> {
+        let s = subdivide(&m.soup, scheme, &opts)?;
+        let summary = Summary::new(scheme, levels, &m.soup, &s);
+        Ok((s, summary))
+    })?
+    .map_err(|e| to_py(py, e))?;
     Ok((
         Mesh::new(s.soup, None, Vec::new()),
         json_to_py(py, &summary)?,

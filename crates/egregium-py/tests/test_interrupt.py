@@ -1,0 +1,34 @@
+"""Ctrl-C: a long call returns KeyboardInterrupt within a poll period of the signal,
+while its abandoned work finishes in the background."""
+
+import signal
+import threading
+import time
+
+import pytest
+
+import egregium
+
+
+def test_ctrl_c_interrupts_a_long_call(spot):
+    # 150 eigenpairs of spot take seconds; the signal comes after 0.2 s
+    timer = threading.Timer(0.2, lambda: signal.raise_signal(signal.SIGINT))
+    start = time.perf_counter()
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            egregium.spectrum(spot, 150)
+    finally:
+        timer.cancel()
+        timer.join()
+    assert time.perf_counter() - start < 1.0
+    # the package works on (the abandoned call runs to its end on its own thread)
+    values, vectors = egregium.spectrum(spot, 3)
+    assert values.shape == (3,) and abs(values[0]) < 1e-8
+
+
+def test_errors_and_results_come_through_the_worker(spot):
+    c = egregium.curvature(spot)
+    assert c["mean"].shape == (spot.n_vertices,)
+    with pytest.raises(egregium.InputError):
+        egregium.spectrum(spot, 100000)
