@@ -46,6 +46,9 @@ pub enum Error {
         /// Its determinant.
         det: f64,
     },
+    /// An RBF fit cannot be made (the message says why).
+    #[error("rbf: {0}")]
+    Rbf(String),
     /// The spatial index refused the primitives.
     #[error(transparent)]
     Spatial(#[from] egregium_spatial::Error),

@@ -39,6 +39,7 @@ pub mod error;
 pub mod marching_cubes;
 pub mod metaballs;
 pub mod ray;
+pub mod rbf;
 pub mod shapes;
 pub mod transform;
 mod vec;
@@ -48,6 +49,7 @@ pub use error::{Error, Result};
 pub use marching_cubes::{DEFAULT_MAX_GRID_BYTES, Grid, GridOptions, marching_cubes, polygonize};
 pub use metaballs::{Kernel, MetaPrimitive, Metaballs, Shape};
 pub use ray::{Ray, RayHit, ray_quadric, sphere_trace};
+pub use rbf::{MAX_DENSE_CENTRES, Rbf, RbfKernel, RbfOptions, RbfPolynomial};
 pub use shapes::{
     BoxShape, Cone, Cylinder, Ellipsoid, Plane, Quadric, Sphere, Superquadric, Torus,
 };

@@ -22,6 +22,7 @@ mod analysis;
 mod depth;
 mod interrupt;
 mod points;
+mod rbf;
 mod subdivision;
 
 use std::sync::OnceLock;
@@ -1462,6 +1463,7 @@ fn _egregium(m: &Bound<'_, PyModule>) -> PyResult<()> {
     analysis::register(m)?;
     depth::register(m)?;
     points::register(m)?;
+    rbf::register(m)?;
     subdivision::register(m)?;
     Ok(())
 }

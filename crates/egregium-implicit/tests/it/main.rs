@@ -2,6 +2,8 @@
 //! values, exact gradients against central differences, metaballs through the BVH against
 //! brute force, marching cubes' topology and convergence, ray casting.
 
+mod rbf;
+
 use egregium_core::{PolygonSoup, diagnose};
 use egregium_implicit::*;
 use egregium_parametric::catalog::surface_by_name;

@@ -30,12 +30,13 @@ from __future__ import annotations
 import numpy as _np
 
 from . import _egregium
-from ._egregium import HeatGeodesics, Mesh, __version__
+from ._egregium import HeatGeodesics, Mesh, Rbf, __version__
 from ._errors import Error, FileError, InputError
 
 __all__ = [
     "Mesh",
     "HeatGeodesics",
+    "Rbf",
     "Error",
     "FileError",
     "InputError",
@@ -70,6 +71,8 @@ __all__ = [
     "write_depth",
     "depth_to_points",
     "depth_from_mesh",
+    "rbf_fit",
+    "rbf_surface",
     "CLASS_NAMES",
     "__version__",
 ]
@@ -747,4 +750,38 @@ def depth_from_mesh(mesh, intrinsics, size, *, pose=None, convention="opencv"):
     """
     return _egregium.depth_from_mesh_py(
         mesh, tuple(float(x) for x in intrinsics), tuple(int(x) for x in size), pose, convention
+    )
+
+
+def rbf_fit(centres, values, *, kernel="linear", epsilon=1.0, radius=1.0, degree=1, smoothing=0.0):
+    """Fit a radial basis function interpolant ``s(x) = sum_i w_i phi(|x - c_i|) + p(x)``
+    with ``s(c_i) = values[i]`` (as SciPy's ``RBFInterpolator``; a dense solve, at most
+    10 000 centres).
+
+    ``kernel``: ``"linear"`` (``r``, biharmonic in 3D), ``"cubic"`` (``r^3``),
+    ``"thin_plate_spline"`` (``r^2 log r``), ``"gaussian"`` (``exp(-(epsilon r)^2)``),
+    ``"multiquadric"`` (``sqrt(1 + (epsilon r)^2)``) or ``"wendland"`` (compact C2 with
+    support ``radius``, evaluated through a k-d tree). ``degree``: the polynomial, -1
+    (none), 0 (constant) or 1 (linear, needed by linear, cubic and thin-plate).
+    ``smoothing`` >= 0 is added to the kernel matrix's diagonal.
+
+    Returns
+    -------
+    Rbf
+        ``rbf(points)`` evaluates it at (m, 3) points, ``rbf.gradient(points)`` its exact
+        gradient, ``rbf.polygonize(resolution, bounds)`` its zero level set as a Mesh.
+    """
+    return _egregium.rbf_fit(
+        centres, values, kernel, float(epsilon), float(radius), int(degree), float(smoothing)
+    )
+
+
+def rbf_surface(points, normals, *, kernel="linear", epsilon=1.0, radius=1.0, degree=1, smoothing=0.0):
+    """Fit an implicit surface to points with outward unit normals (Carr et al. 2001): 0 at
+    each point and +-delta at ``p +- delta n`` (delta 1 % of the box diagonal, shrunk where
+    another point is nearer), so the field is positive outside. ``3 n`` centres (at most
+    10 000); options as :func:`rbf_fit`. ``rbf_surface(...).polygonize(64)`` is the mesh.
+    """
+    return _egregium.rbf_surface(
+        points, normals, kernel, float(epsilon), float(radius), int(degree), float(smoothing)
     )

@@ -199,3 +199,36 @@ def depth_from_mesh(
     pose: Optional[npt.ArrayLike] = None,
     convention: Literal["opencv", "opengl"] = "opencv",
 ) -> _F64: ...
+class Rbf:
+    def __call__(self, points: npt.ArrayLike) -> _F64: ...
+    def gradient(self, points: npt.ArrayLike) -> _F64: ...
+    def polygonize(
+        self, resolution: int = 64, bounds: Optional[Sequence[Sequence[float]]] = None
+    ) -> Mesh: ...
+    @property
+    def centres(self) -> _F64: ...
+    @property
+    def weights(self) -> _F64: ...
+
+_Kernel = Literal["linear", "cubic", "thin_plate_spline", "gaussian", "multiquadric", "wendland"]
+
+def rbf_fit(
+    centres: npt.ArrayLike,
+    values: npt.ArrayLike,
+    *,
+    kernel: _Kernel = "linear",
+    epsilon: float = 1.0,
+    radius: float = 1.0,
+    degree: int = 1,
+    smoothing: float = 0.0,
+) -> Rbf: ...
+def rbf_surface(
+    points: npt.ArrayLike,
+    normals: npt.ArrayLike,
+    *,
+    kernel: _Kernel = "linear",
+    epsilon: float = 1.0,
+    radius: float = 1.0,
+    degree: int = 1,
+    smoothing: float = 0.0,
+) -> Rbf: ...
