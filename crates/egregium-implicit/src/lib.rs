@@ -40,6 +40,7 @@ pub mod marching_cubes;
 pub mod metaballs;
 pub mod ray;
 pub mod rbf;
+mod roots;
 pub mod shapes;
 pub mod transform;
 mod vec;
@@ -48,7 +49,7 @@ pub use csg::{Csg, CsgOp};
 pub use error::{Error, Result};
 pub use marching_cubes::{DEFAULT_MAX_GRID_BYTES, Grid, GridOptions, marching_cubes, polygonize};
 pub use metaballs::{Kernel, MetaPrimitive, Metaballs, Shape};
-pub use ray::{Ray, RayHit, ray_quadric, sphere_trace};
+pub use ray::{Ray, RayHit, ray_quadric, ray_torus, sphere_trace};
 pub use rbf::{MAX_DENSE_CENTRES, Rbf, RbfKernel, RbfOptions, RbfPolynomial};
 pub use shapes::{
     BoxShape, Cone, Cylinder, Ellipsoid, Plane, Quadric, Sphere, Superquadric, Torus,

@@ -1,9 +1,10 @@
-//! Ray casting of implicit surfaces: the closed form for quadrics, sphere tracing for
-//! fields with a Lipschitz bound.
+//! Ray casting of implicit surfaces: the closed form for quadrics, the quartic of the
+//! torus solved robustly, sphere tracing for fields with a Lipschitz bound.
 
 use crate::error::{Error, Result, finite};
+use crate::roots::real_roots;
 use crate::vec::{add, dot, mat_vec, norm, scale};
-use crate::{Implicit, Quadric};
+use crate::{Implicit, Quadric, Torus};
 
 /// A ray `o + t d`, `t ≥ 0`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -98,6 +99,59 @@ pub fn ray_quadric(q: &Quadric, ray: &Ray, t_min: f64) -> Option<RayHit> {
         })
 }
 
+/// The first intersection of `ray` with the torus (axis z, centre 0) at `t ≥ t_min`.
+///
+/// Substituting `o + s u` (`u` the unit direction) into `(|p|² + R² − r²)² − 4R²(x² + y²)`
+/// gives a quartic in `s`. It is solved only where the ray is inside the torus's bounding
+/// sphere (radius `R + r`), from the sphere's entry point, which keeps the coefficients of
+/// the size of the torus: the real roots are isolated between the roots of the derivatives
+/// and refined by safeguarded Newton–bisection (no closed form, which loses its digits
+/// near double roots). A root where the quartic only touches zero within its rounding
+/// error is a tangent hit.
+pub fn ray_torus(torus: &Torus, ray: &Ray, t_min: f64) -> Option<RayHit> {
+    let (big, small) = torus.radii();
+    let len = norm(ray.direction);
+    let u = scale(ray.direction, 1.0 / len);
+    let o = ray.origin;
+    // the bounding sphere |o + s u| = R + r
+    let rb = big + small;
+    let b = dot(o, u);
+    let disc = b * b - (dot(o, o) - rb * rb);
+    if disc <= 0.0 {
+        return None;
+    }
+    let sq = disc.sqrt();
+    let (enter, exit) = (-b - sq, -b + sq);
+    let start = enter.max(t_min * len);
+    if start > exit {
+        return None;
+    }
+    let p = add(o, scale(u, start));
+    let (r2, rr2) = (big * big, small * small);
+    let (pu, pp) = (dot(p, u), dot(p, p));
+    let k = pp + r2 - rr2;
+    let (uxy, puxy, pxy) = (
+        u[0] * u[0] + u[1] * u[1],
+        p[0] * u[0] + p[1] * u[1],
+        p[0] * p[0] + p[1] * p[1],
+    );
+    // (s² + 2 pu s + k)² − 4R² (uxy s² + 2 puxy s + pxy)
+    let c = [
+        k * k - 4.0 * r2 * pxy,
+        4.0 * pu * k - 8.0 * r2 * puxy,
+        4.0 * pu * pu + 2.0 * k - 4.0 * r2 * uxy,
+        4.0 * pu,
+        1.0,
+    ];
+    let root = real_roots(&c, 0.0, exit - start).into_iter().next()?;
+    let t = (start + root.t) / len;
+    Some(RayHit {
+        t,
+        point: ray.at(t),
+        tangent: root.double,
+    })
+}
+
 /// Sphere tracing (Hart 1996) of a field with a global Lipschitz bound `L`: from `t = 0`,
 /// step by `f / (L |d|)` (a step that cannot cross the surface) until `f < tol` or
 /// `t > t_max` or `max_steps` steps. The ray must start outside (`f > 0`); `None` on a
@@ -130,4 +184,93 @@ pub fn sphere_trace(
         }
     }
     None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The distance from `p` to the torus's surface.
+    fn off(t: &Torus, p: [f64; 3]) -> f64 {
+        let (big, small) = t.radii();
+        let q = (p[0] * p[0] + p[1] * p[1]).sqrt() - big;
+        ((q * q + p[2] * p[2]).sqrt() - small).abs()
+    }
+
+    #[test]
+    fn rays_meet_the_torus_where_they_should() {
+        let t = Torus::new(2.0, 0.5).unwrap();
+        let x = Ray::new([-5.0, 0.0, 0.0], [2.0, 0.0, 0.0]).unwrap();
+        let h = ray_torus(&t, &x, 0.0).unwrap();
+        assert!((h.t - 1.25).abs() < 1e-15 && !h.tangent, "{h:?}");
+        // from inside the tube, and past the first hits
+        assert!((ray_torus(&t, &x, 1.3).unwrap().t - 1.75).abs() < 1e-15);
+        assert!((ray_torus(&t, &x, 1.8).unwrap().t - 3.25).abs() < 1e-15);
+        assert!(ray_torus(&t, &x, 3.8).is_none());
+        // through the hole, and past the torus
+        assert!(
+            ray_torus(
+                &t,
+                &Ray::new([0.0, 0.0, -5.0], [0.0, 0.0, 1.0]).unwrap(),
+                0.0
+            )
+            .is_none()
+        );
+        assert!(
+            ray_torus(
+                &t,
+                &Ray::new([9.0, 9.0, 9.0], [1.0, 1.0, 1.0]).unwrap(),
+                0.0
+            )
+            .is_none()
+        );
+        // grazing the top of the tube: a tangent hit at x = −2
+        let top = ray_torus(
+            &t,
+            &Ray::new([-5.0, 0.0, 0.5], [1.0, 0.0, 0.0]).unwrap(),
+            0.0,
+        )
+        .unwrap();
+        assert!(top.tangent && (top.t - 3.0).abs() < 1e-7, "{top:?}");
+    }
+
+    #[test]
+    fn random_rays_land_on_the_surface_and_agree_with_dense_sampling() {
+        let t = Torus::new(1.0, 0.3).unwrap();
+        let mut s = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let mut hits = 0;
+        for _ in 0..2000 {
+            let o = [3.0 * next(), 3.0 * next(), 3.0 * next()];
+            let target = [0.8 * next(), 0.8 * next(), 0.3 * next()];
+            let d = sub_(target, o);
+            let ray = Ray::new(o, d).unwrap();
+            let h = ray_torus(&t, &ray, 0.0);
+            // the first sign change of f along the ray, by dense sampling
+            let f = |u: f64| t.value(ray.at(u));
+            let first = (1..20_000)
+                .map(|i| i as f64 * 4.0 / 20_000.0)
+                .find(|&u| (f(u) < 0.0) != (f(0.0) < 0.0));
+            match (h, first) {
+                (Some(h), Some(u)) => {
+                    hits += 1;
+                    assert!(off(&t, h.point) < 1e-12, "{h:?}");
+                    assert!((h.t - u).abs() <= 4.0 / 20_000.0 + 1e-12, "{} vs {u}", h.t);
+                }
+                (None, Some(u)) => panic!("missed a crossing at {u}"),
+                (Some(h), None) => assert!(h.tangent || off(&t, h.point) < 1e-12, "{h:?}"),
+                (None, None) => {}
+            }
+        }
+        assert!(hits > 500, "{hits}");
+    }
+
+    fn sub_(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+        [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+    }
 }

@@ -322,6 +322,11 @@ impl Torus {
         }
         Ok(Self { big, small })
     }
+
+    /// The major radius `R` and the tube radius `r`.
+    pub fn radii(&self) -> (f64, f64) {
+        (self.big, self.small)
+    }
 }
 
 impl Implicit for Torus {
