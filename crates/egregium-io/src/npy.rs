@@ -27,6 +27,17 @@ pub enum Dtype {
 }
 
 impl Dtype {
+    /// Every type read and written.
+    pub const ALL: [Dtype; 7] = [
+        Dtype::U8,
+        Dtype::U16,
+        Dtype::U32,
+        Dtype::I32,
+        Dtype::I64,
+        Dtype::F32,
+        Dtype::F64,
+    ];
+
     fn code(self) -> &'static str {
         match self {
             Dtype::U8 => "u1",
@@ -49,17 +60,7 @@ impl Dtype {
     }
 
     fn from_code(code: &str) -> Option<Self> {
-        [
-            Dtype::U8,
-            Dtype::U16,
-            Dtype::U32,
-            Dtype::I32,
-            Dtype::I64,
-            Dtype::F32,
-            Dtype::F64,
-        ]
-        .into_iter()
-        .find(|d| d.code() == code)
+        Self::ALL.into_iter().find(|d| d.code() == code)
     }
 }
 
@@ -293,15 +294,7 @@ mod tests {
     #[test]
     fn round_trips_every_dtype_and_pads_to_64() {
         let vals = [0.0, 1.0, 2.5, 65535.0, -3.0, 7.0];
-        for dtype in [
-            Dtype::U8,
-            Dtype::U16,
-            Dtype::U32,
-            Dtype::I32,
-            Dtype::I64,
-            Dtype::F32,
-            Dtype::F64,
-        ] {
+        for dtype in Dtype::ALL {
             let mut bytes = Vec::new();
             write_npy(&mut bytes, &[2, 3], dtype, &vals).unwrap();
             let len = u16::from_le_bytes([bytes[8], bytes[9]]) as usize;

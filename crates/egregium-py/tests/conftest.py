@@ -8,6 +8,7 @@ They run from the source tree (``pytest crates/egregium-py/tests``) against the 
 import os
 import pathlib
 import shutil
+import subprocess
 
 import pytest
 
@@ -41,3 +42,14 @@ def peers_python():
     venv = os.environ.get("PEERS_VENV", os.path.expanduser("~/.cache/peers-venv"))
     py = os.path.join(venv, "bin", "python")
     return py if os.access(py, os.X_OK) else None
+
+
+def run_cli(*args):
+    """The CLI's stdout for `args` run from the repository root (the test is skipped
+    without a binary)."""
+    exe = cli()
+    if exe is None:
+        pytest.skip("no egregium binary (cargo build --release -p egregium-cli, or $EGREGIUM)")
+    return subprocess.run(
+        [exe, *map(str, args)], check=True, capture_output=True, text=True, cwd=REPO
+    ).stdout

@@ -3,22 +3,12 @@ an analytic check."""
 
 import csv
 import json
-import subprocess
 
 import numpy as np
 import pytest
 
 import egregium
-from conftest import REPO, SPOT, cli
-
-
-def run_cli(*args):
-    exe = cli()
-    if exe is None:
-        pytest.skip("no egregium binary (cargo build --release -p egregium-cli, or $EGREGIUM)")
-    return subprocess.run(
-        [exe, *map(str, args)], check=True, capture_output=True, text=True, cwd=REPO
-    ).stdout
+from conftest import REPO, SPOT, run_cli
 
 
 def rotation(axis, degrees):

@@ -1,26 +1,16 @@
 """Depth maps: the CLI's images and clouds bit for bit, Open3D's back-projection, and a
 mesh seen, back-projected and found on the mesh."""
 
-import subprocess
 
 import numpy as np
 import pytest
 
 import egregium
-from conftest import REPO, SPOT, cli
+from conftest import REPO, SPOT, run_cli
 
 DATA = REPO / "crates" / "egregium-points" / "tests" / "data"
 CAM = (500.0, 500.0, 319.5, 239.5)
 POSE = np.array([[1, 0, 0, 0], [0, -1, 0, 0.3], [0, 0, -1, 2.5], [0, 0, 0, 1.0]])
-
-
-def run_cli(*args):
-    exe = cli()
-    if exe is None:
-        pytest.skip("no egregium binary (cargo build --release -p egregium-cli, or $EGREGIUM)")
-    return subprocess.run(
-        [exe, *map(str, args)], check=True, capture_output=True, text=True, cwd=REPO
-    ).stdout
 
 
 def test_depth_from_mesh_is_the_cli_image(tmp_path):

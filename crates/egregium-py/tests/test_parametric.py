@@ -4,24 +4,14 @@ analytic helix, and the CLI's errors."""
 import csv
 import json
 import math
-import subprocess
 
 import numpy as np
 import pytest
 
 import egregium
-from conftest import REPO, cli
+from conftest import REPO, run_cli
 
 TEAPOT = REPO / "crates" / "egregium-parametric" / "tests" / "data" / "teapot.bpt"
-
-
-def run_cli(*args):
-    exe = cli()
-    if exe is None:
-        pytest.skip("no egregium binary (cargo build --release -p egregium-cli, or $EGREGIUM)")
-    return subprocess.run(
-        [exe, *map(str, args)], check=True, capture_output=True, text=True, cwd=REPO
-    ).stdout
 
 
 def plain(d):

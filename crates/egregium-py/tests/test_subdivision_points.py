@@ -2,13 +2,12 @@
 errors."""
 
 import json
-import subprocess
 
 import numpy as np
 import pytest
 
 import egregium
-from conftest import DATA, REPO, SPOT, cli
+from conftest import DATA, REPO, SPOT, run_cli
 
 CREASED = """v -1 -1 -1
 v 1 -1 -1
@@ -27,15 +26,6 @@ f 4 1 5 8
 t crease 2/1/0 1 2 2.5
 t corner 1/1/0 7 10
 """
-
-
-def run_cli(*args):
-    exe = cli()
-    if exe is None:
-        pytest.skip("no egregium binary (cargo build --release -p egregium-cli, or $EGREGIUM)")
-    return subprocess.run(
-        [exe, *map(str, args)], check=True, capture_output=True, text=True, cwd=REPO
-    ).stdout
 
 
 @pytest.mark.parametrize(
