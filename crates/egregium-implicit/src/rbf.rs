@@ -3,8 +3,9 @@
 //! An RBF interpolant is `s(x) = Σᵢ wᵢ φ(‖x − cᵢ‖) + p(x)` over centres `cᵢ`, with `p` a
 //! polynomial of degree 0 or 1 (or none), fitted so that `s(cᵢ) = fᵢ` (plus `λ wᵢ` with a
 //! smoothing `λ`) and `Σᵢ wᵢ q(cᵢ) = 0` for every polynomial `q` of that degree: the
-//! symmetric system `[Φ + λI, P; Pᵀ, 0] [w; a] = [f; 0]`, solved densely (LU with partial
-//! pivoting), as SciPy's `RBFInterpolator` poses it. The interpolant does not depend on the
+//! symmetric system `[Φ + λI, P; Pᵀ, 0] [w; a] = [f; 0]`, as SciPy's `RBFInterpolator`
+//! poses it, solved densely by a Bunch–Kaufman `LBLᵀ` factorization (symmetric
+//! indefinite: half the flops of LU). The interpolant does not depend on the
 //! sign of `φ`, so `r` here and SciPy's `−r` give the same `s`.
 //!
 //! Kernels ([`RbfKernel`]): `r` (biharmonic in 3D: the minimiser of the bending energy
@@ -260,8 +261,9 @@ impl Rbf {
             rhs[(i, 0)] = v;
         }
         use faer::linalg::solvers::Solve;
-        let lu = a.partial_piv_lu();
-        let x = lu.solve(&rhs);
+        // symmetric indefinite (a saddle point with the polynomial): Bunch–Kaufman LBLᵀ,
+        // half the flops of LU
+        let x = a.lblt(faer::Side::Lower).solve(&rhs);
         // a singular system shows as non-finite entries or a solution that does not solve
         let residual = &a * &x - &rhs;
         let (r, b) = (residual.norm_l2(), rhs.norm_l2().max(1.0));
