@@ -4,7 +4,10 @@
 use egregium_implicit::{Implicit, Rbf, RbfKernel, RbfOptions};
 
 fn main() {
-    let n: usize = std::env::args().nth(1).and_then(|a| a.parse().ok()).unwrap_or(4000);
+    let n: usize = std::env::args()
+        .nth(1)
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(4000);
     let mut rng = egregium_core::rng::SplitMix64::new(16);
     let mut p = || [rng.uniform(), rng.uniform(), rng.uniform()];
     let centres: Vec<[f64; 3]> = (0..n).map(|_| p()).collect();

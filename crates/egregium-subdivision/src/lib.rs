@@ -38,8 +38,11 @@
 //! √3, the modified butterfly and Doo–Sabin, with their vertex orders and rules (and what
 //! of their boundary rules is not built), are in [`schemes`].
 //!
-//! Not built yet (issue 15): limit tangents and normals, Stam evaluation, Kobbelt's √3
-//! boundary trisection, face-varying data.
+//! With [`Positions::Limit`] the limit normals of smooth interior vertices come along
+//! ([`Subdivision::limit_normals`], from the tangent masks in [`limit`]).
+//!
+//! Not built yet (issue 15): limit normals at boundary, crease, corner and dart vertices,
+//! Stam evaluation, Kobbelt's √3 boundary trisection, face-varying data.
 
 pub mod error;
 pub mod limit;

@@ -19,6 +19,15 @@
 //! must be infinite (a semi-sharp crease or corner changes its rule in a later level: an
 //! error says so), and the Catmull–Clark mask needs quads around every smooth vertex (one
 //! level makes them). Tested against deep subdivision (tests/it/limit.rs).
+//!
+//! Limit normals ([`limit_normals`]) come from the tangent masks of the same eigenanalysis
+//! at smooth interior vertices (no sharp edge, one closed fan of faces, valence ≥ 3): Loop
+//! `t₁ = Σ cos(2πi/n) pᵢ`, `t₂ = Σ sin(2πi/n) pᵢ` over the ring in order (Hoppe et al.
+//! 1994); Catmull–Clark `t₁ = Σ Aₙ cos(2πi/n) eᵢ + (cos(2πi/n) + cos(2π(i+1)/n)) fᵢ` and
+//! `t₂` with sines, `Aₙ = 1 + cos(2π/n) + cos(π/n) √(2(9 + cos(2π/n)))` (Halstead et al.
+//! 1993), `fᵢ` the quad corner between edges `i` and `i + 1`; the normal is `t₁ × t₂`
+//! normalized, outward for counter-clockwise faces. Elsewhere (boundaries, creases,
+//! corners, darts, where the limit surface is not smooth or needs another mask) it is NaN.
 
 use crate::error::Error;
 use crate::subdivide::{LoopWeights, Scheme, loop_beta};
@@ -152,6 +161,121 @@ pub(crate) fn limit_positions(
         out.push(x);
     }
     Ok(out)
+}
+
+/// The limit normals of one level's vertices (control positions `p`): unit vectors at
+/// smooth interior vertices, `[NaN; 3]` elsewhere (see the [module](self) docs).
+pub(crate) fn limit_normals(
+    p: &[[f64; 3]],
+    faces: &Faces<'_>,
+    creases: &[Crease],
+    corners: &[Corner],
+    forced: &[u32],
+    scheme: Scheme,
+) -> Vec<[f64; 3]> {
+    let nv = p.len();
+    let nan = [f64::NAN; 3];
+    if !matches!(scheme, Scheme::Loop | Scheme::CatmullClark) {
+        return vec![nan; nv];
+    }
+    let t = EdgeTable::new(faces, nv);
+    let mut smooth = vec![true; nv];
+    for (e, &[a, b]) in t.verts.iter().enumerate() {
+        if t.is_topologically_sharp(e) {
+            smooth[a as usize] = false;
+            smooth[b as usize] = false;
+        }
+    }
+    for c in creases {
+        smooth[c.edge[0] as usize] = false;
+        smooth[c.edge[1] as usize] = false;
+    }
+    for c in corners {
+        smooth[c.vertex as usize] = false;
+    }
+    for &v in forced {
+        smooth[v as usize] = false;
+    }
+    // per vertex: (after v, opposite corner or MAX, before v) of each face at it
+    let mut sides: Vec<Vec<[u32; 3]>> = vec![Vec::new(); nv];
+    for f in 0..faces.n_faces() {
+        let q = faces.face(f);
+        for (k, &v) in q.iter().enumerate() {
+            if !smooth[v as usize] {
+                continue;
+            }
+            if scheme == Scheme::CatmullClark && q.len() != 4 {
+                smooth[v as usize] = false;
+                continue;
+            }
+            let opposite = if q.len() == 4 {
+                q[(k + 2) % 4]
+            } else {
+                u32::MAX
+            };
+            sides[v as usize].push([
+                q[(k + 1) % q.len()],
+                opposite,
+                q[(k + q.len() - 1) % q.len()],
+            ]);
+        }
+    }
+    (0..nv)
+        .map(|v| {
+            let s = &sides[v];
+            if !smooth[v] || s.len() < 3 {
+                return nan;
+            }
+            let n = s.len();
+            let (mut ring, mut opposite) = (Vec::with_capacity(n), Vec::with_capacity(n));
+            let mut u = s[0][0];
+            for _ in 0..n {
+                let Some(side) = s.iter().find(|x| x[0] == u) else {
+                    return nan;
+                };
+                ring.push(u);
+                opposite.push(side[1]);
+                u = side[2];
+            }
+            if u != ring[0] {
+                return nan;
+            }
+            let (mut t1, mut t2) = ([0.0; 3], [0.0; 3]);
+            let nf = n as f64;
+            let angle = |i: usize| 2.0 * std::f64::consts::PI * i as f64 / nf;
+            let an = 1.0
+                + angle(1).cos()
+                + (std::f64::consts::PI / nf).cos() * (2.0 * (9.0 + angle(1).cos())).sqrt();
+            for i in 0..n {
+                let (c, sn) = (angle(i).cos(), angle(i).sin());
+                let e = p[ring[i] as usize];
+                let (we1, we2) = if scheme == Scheme::Loop {
+                    (c, sn)
+                } else {
+                    (an * c, an * sn)
+                };
+                for k in 0..3 {
+                    t1[k] += we1 * e[k];
+                    t2[k] += we2 * e[k];
+                }
+                if scheme == Scheme::CatmullClark {
+                    let f = p[opposite[i] as usize];
+                    let (wf1, wf2) = (c + angle(i + 1).cos(), sn + angle(i + 1).sin());
+                    for k in 0..3 {
+                        t1[k] += wf1 * f[k];
+                        t2[k] += wf2 * f[k];
+                    }
+                }
+            }
+            let nrm = [
+                t1[1] * t2[2] - t1[2] * t2[1],
+                t1[2] * t2[0] - t1[0] * t2[2],
+                t1[0] * t2[1] - t1[1] * t2[0],
+            ];
+            let len = (nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]).sqrt();
+            if len > 0.0 { nrm.map(|x| x / len) } else { nan }
+        })
+        .collect()
 }
 
 /// For each dart, its ring in order from its sharp neighbour (Loop: the n neighbours;

@@ -209,6 +209,11 @@ pub struct Subdivision {
     pub report: Report,
     /// Counts of every level, the input first.
     pub levels: Vec<LevelCounts>,
+    /// With [`Positions::Limit`], the limit surface's unit normal at every vertex of the
+    /// last level where the tangent masks define one (smooth interior vertices; `[NaN; 3]`
+    /// at boundaries, creases, corners and darts: [`crate::limit`]); when every vertex has
+    /// one they are also the soup's vertex normals. Empty otherwise.
+    pub limit_normals: Vec<[f64; 3]>,
 }
 
 /// Subdivides a soup under `scheme`, reading its creases, corners, holes and boundary rule
@@ -338,7 +343,16 @@ pub fn subdivide_with_tags(
         report.n_unmatched_creases = level.creases.len() - matched(&level.creases, &t);
         level.creases = creases_of(&sharp, &t);
     }
+    let mut limit_normals = Vec::new();
     if opts.positions == Positions::Limit {
+        limit_normals = crate::limit::limit_normals(
+            &level.positions,
+            &level.faces,
+            &level.creases,
+            &level.corners,
+            &level.forced,
+            scheme,
+        );
         let limit = crate::limit::limit_positions(
             &level.positions,
             &level.faces,
@@ -385,11 +399,15 @@ pub fn subdivide_with_tags(
     }
     carry_face_attributes(soup, &kept, &mut out);
     out.attributes.subdivision_tags = out_tags.to_subdivision_tags();
+    if !limit_normals.is_empty() && limit_normals.iter().all(|n| !n[0].is_nan()) {
+        out.attributes.vertex_normals = Some(limit_normals.clone());
+    }
     Ok(Subdivision {
         soup: out,
         tags: out_tags,
         report,
         levels: counts,
+        limit_normals,
     })
 }
 
@@ -482,6 +500,7 @@ fn subdivide_plain(
         tags: out_tags,
         report,
         levels: counts,
+        limit_normals: Vec::new(),
     })
 }
 

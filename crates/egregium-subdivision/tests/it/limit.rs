@@ -198,3 +198,148 @@ fn limits_the_masks_cannot_give_are_errors() {
     let e = subdivide_with_tags(&tri, &Tags::default(), Scheme::CatmullClark, &zero).unwrap_err();
     assert!(e.to_string().contains("not a quad"), "{e}");
 }
+
+/// The angle between two vectors (radians).
+fn angle(a: [f64; 3], b: [f64; 3]) -> f64 {
+    let dot = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    let cross = [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ];
+    (cross[0] * cross[0] + cross[1] * cross[1] + cross[2] * cross[2])
+        .sqrt()
+        .atan2(dot)
+}
+
+/// The area-weighted normal at vertex `v` of a (fan-triangulated) mesh.
+fn face_normal_at(s: &PolygonSoup, v: u32) -> [f64; 3] {
+    let mut n = [0.0; 3];
+    for w in s.offsets.windows(2) {
+        let f = &s.indices[w[0] as usize..w[1] as usize];
+        if !f.contains(&v) {
+            continue;
+        }
+        for k in 1..f.len() - 1 {
+            let [a, b, c] = [f[0], f[k], f[k + 1]].map(|i| s.positions[i as usize]);
+            let (u, w2) = (
+                [0, 1, 2].map(|i| b[i] - a[i]),
+                [0, 1, 2].map(|i| c[i] - a[i]),
+            );
+            n[0] += u[1] * w2[2] - u[2] * w2[1];
+            n[1] += u[2] * w2[0] - u[0] * w2[2];
+            n[2] += u[0] * w2[1] - u[1] * w2[0];
+        }
+    }
+    n
+}
+
+/// The soup with every vertex moved a little, differently, so that no normal is exact by
+/// symmetry.
+fn lopsided(mut s: PolygonSoup) -> PolygonSoup {
+    for (i, p) in s.positions.iter_mut().enumerate() {
+        let f = i as f64;
+        p[0] += 0.11 * (1.3 * f).sin();
+        p[1] += 0.07 * (2.1 * f).cos();
+        p[2] += 0.05 * (0.7 * f).sin();
+    }
+    s
+}
+
+/// Limit normals at smooth vertices: the same tangent plane two levels later to rounding
+/// (the masks are eigenvectors of the rules), and the normals of the faces at the vertex
+/// after 0, 2, 4 and 6 more levels closing in on it (the angle shrinking ≥ 4× every two
+/// levels, from ~1e-3 to under 3e-5 rad: 1.4e-5 at the cube's valence-3 corners, ~1e-6 to
+/// 1e-8 on a lopsided icosphere); NaN at boundary and crease vertices. (At valence 4 the Loop mask's normal is the ring's own
+/// area normal, so the icosphere's valences 5 and 6 are the test, not the octahedron.)
+#[test]
+fn limit_normals_are_the_tangent_planes_deep_subdivision_reaches() {
+    let none = Tags::default();
+    for (name, soup, scheme) in [
+        (
+            "icosphere (Loop)",
+            lopsided(egregium_testkit::icosphere(1, 1.0)),
+            Scheme::Loop,
+        ),
+        (
+            "cube (Catmull–Clark)",
+            lopsided(cube_quads()),
+            Scheme::CatmullClark,
+        ),
+        (
+            "pentagon fan (Catmull–Clark)",
+            pentagon_fan(0.3),
+            Scheme::CatmullClark,
+        ),
+    ] {
+        let at = |levels: u32, positions| {
+            let opts = SubdivideOptions {
+                levels,
+                positions,
+                loop_weights: LoopWeights::Loop,
+                ..Default::default()
+            };
+            subdivide_with_tags(&soup, &none, scheme, &opts).unwrap()
+        };
+        let one = at(1, Positions::Limit);
+        let three = at(3, Positions::Limit);
+        let n = one.soup.n_vertices();
+        assert_eq!(one.limit_normals.len(), n);
+        // the deep levels once per mesh
+        let deep: Vec<PolygonSoup> = [1, 3, 5, 7]
+            .map(|l| at(l, Positions::Control).soup)
+            .to_vec();
+        let mut smooth = 0;
+        for v in 0..n {
+            let a = one.limit_normals[v];
+            if a[0].is_nan() {
+                continue;
+            }
+            smooth += 1;
+            assert!(
+                angle(a, three.limit_normals[v]) < 1e-12,
+                "{name} vertex {v}"
+            );
+            let errs: Vec<f64> = deep
+                .iter()
+                .map(|d| angle(a, face_normal_at(d, v as u32)))
+                .collect();
+            for w in errs.windows(2) {
+                assert!(w[1] < w[0] / 4.0, "{name} vertex {v}: {errs:?}");
+            }
+            assert!(errs[3] < 3e-5, "{name} vertex {v}: {errs:?}");
+        }
+        assert!(smooth > 0, "{name}");
+        if scheme == Scheme::Loop && name.starts_with("icosphere") {
+            assert_eq!(smooth, n, "a closed mesh is smooth everywhere");
+            assert_eq!(
+                one.soup.attributes.vertex_normals.as_deref(),
+                Some(&one.limit_normals[..])
+            );
+        }
+    }
+    // a boundary vertex has none (yet); the normals are empty without Positions::Limit
+    let open = subdivide_with_tags(
+        &pentagon_fan(0.3),
+        &none,
+        Scheme::CatmullClark,
+        &SubdivideOptions {
+            levels: 1,
+            positions: Positions::Limit,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert!(open.limit_normals.iter().any(|n| n[0].is_nan()));
+    let plain = subdivide_with_tags(
+        &pentagon_fan(0.3),
+        &none,
+        Scheme::CatmullClark,
+        &SubdivideOptions {
+            levels: 1,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert!(plain.limit_normals.is_empty());
+}
