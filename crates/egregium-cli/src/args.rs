@@ -166,6 +166,25 @@ pub enum Command {
     /// Point clouds: PCA normals and their orientation (`points normals`), mesh sampling
     /// (`points sample`).
     Points(crate::points_cmds::PointsArgs),
+    /// Run analyses over many meshes (files, folders, lists of paths), each in a worker
+    /// process with a time and a memory limit, into resumable JSON Lines shards.
+    ///
+    /// One record per input mesh, one line of JSON: `path`, `size` (bytes), `sha256`,
+    /// `format`, `status` (`ok`, `error`: unreadable or an analysis failed, `timeout`:
+    /// killed at --timeout, `memory`: out of memory under --memory-limit), `error` (the
+    /// message, or null), `seconds` (in the worker), then one member per analysis (null
+    /// where it did not run or failed). Records go into OUT_DIR/part-00000.jsonl, … in
+    /// input order, --shard-size to a file, each shard written under a temporary name and
+    /// renamed when complete; OUT_DIR/manifest.json lists the inputs, the analyses, the
+    /// egregium version and the finished shards. Killed at any moment, `--resume` completes
+    /// the batch: each input ends up with exactly one record. A progress line is shown when
+    /// stderr is a terminal; the summary at the end gives the counts by status, the slowest
+    /// meshes and the commonest errors. Exit status 0 when every input has a record
+    /// (whatever their status), 2 when the batch could not run.
+    Batch(crate::batch::BatchArgs),
+    /// Internal: one worker of `egregium batch` (requests on stdin, records on stdout).
+    #[command(hide = true)]
+    BatchWorker(crate::batch::worker::WorkerArgs),
 }
 
 /// Arguments of `egregium info`.

@@ -38,7 +38,7 @@ pub struct ReadArgs {
 
 impl ReadArgs {
     /// The reader options these arguments ask for, with the command's non-finite policy.
-    fn options(&self, non_finite: NonFinite) -> ReadOptions {
+    pub(crate) fn options(&self, non_finite: NonFinite) -> ReadOptions {
         ReadOptions {
             format: self.format.map(Format::from),
             non_finite,

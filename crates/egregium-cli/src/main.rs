@@ -8,10 +8,13 @@
 //! Layout: one module per command or family of commands (`commands` for info and convert,
 //! `analyze`, `*_cmd`, `*_cmds`), which import only the modules that belong to no command
 //! (`input`, the one loader; `parametric_input`, the one reader of `--param` and `.bpt`; `report`, `numbers`, `stats`, `curvature_summary`,
-//! `progress`), never each other, so that every command reads and prints the same way.
+//! `progress`), never each other, so that every command reads and prints the same way. The
+//! one exception is `batch`, whose analyses call the other commands' report functions so that
+//! its records hold their `--json` keys (`batch::analyses`).
 
 mod analyze;
 mod args;
+mod batch;
 mod commands;
 mod curvature_summary;
 mod energy_cmd;
@@ -79,6 +82,8 @@ fn run(cli: Cli, out: &mut dyn Write) -> anyhow::Result<()> {
         Some(Command::Subdivide(a)) => subdivide_cmd::subdivide_cmd(&a, out),
         Some(Command::Implicit(a)) => implicit_cmd::implicit(&a, out),
         Some(Command::Points(a)) => points_cmds::points(&a, out),
+        Some(Command::Batch(a)) => batch::batch(&a, out),
+        Some(Command::BatchWorker(a)) => batch::worker::worker(&a),
         None => analyze::analyze(&AnalyzeArgs::default(), out),
     }
 }

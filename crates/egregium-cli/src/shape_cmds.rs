@@ -174,9 +174,10 @@ fn write(path: &Path, soup: &PolygonSoup) -> Result<()> {
 
 /// What `normalize --json` prints.
 #[derive(Serialize)]
-struct NormalizeReport<'a> {
+pub(crate) struct NormalizeReport<'a> {
     input: String,
-    output: String,
+    /// The mesh written (`null` in a batch record, which writes none).
+    output: Option<String>,
     center: CenterArg,
     scale_by: ScaleArg,
     rotate: RotateArg,
@@ -185,46 +186,100 @@ struct NormalizeReport<'a> {
     normalization: &'a Normalization,
 }
 
-/// `egregium normalize`.
-pub fn normalize_cmd(args: &NormalizeArgs, out: &mut dyn Write) -> Result<()> {
-    let mut soup = load(&args.file, &args.read)?.soup;
+/// The normalization `normalize` computes with these choices (the one computation
+/// `batch --analysis normalize` runs too, with the defaults of `normalize`).
+pub(crate) fn normalization(
+    file: &str,
+    soup: &PolygonSoup,
+    choice: &NormalizeChoice,
+) -> Result<Normalization> {
     let opts = NormalizeOptions {
-        center: match args.center {
+        center: match choice.center {
             CenterArg::Area => Center::Area,
             CenterArg::Vertex => Center::Vertex,
             CenterArg::Voronoi => Center::Voronoi,
             CenterArg::Volume => Center::Volume,
         },
-        scale: match args.scale {
+        scale: match choice.scale {
             ScaleArg::Area => Scale::Area,
             ScaleArg::Sphere => Scale::Sphere,
             ScaleArg::Minsphere => Scale::MinSphere,
             ScaleArg::None => Scale::None,
         },
-        rotate: match args.rotate {
+        rotate: match choice.rotate {
             RotateArg::Pca => Rotate::Pca,
             RotateArg::Symmetry => Rotate::Symmetry,
             RotateArg::None => Rotate::None,
         },
-        moments: match args.pca {
+        moments: match choice.pca {
             PcaArg::Surface => Moments::Surface,
             PcaArg::Vertex => Moments::Vertex,
         },
         ..Default::default()
     };
-    let n = normalize(&soup, &opts).map_err(|e| anyhow!("{}: {e}", args.file.display()))?;
+    normalize(soup, &opts).map_err(|e| anyhow!("{file}: {e}"))
+}
+
+/// The choices of `normalize`: `--center`, `--scale`, `--rotate`, `--pca`.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct NormalizeChoice {
+    pub center: CenterArg,
+    pub scale: ScaleArg,
+    pub rotate: RotateArg,
+    pub pca: PcaArg,
+}
+
+impl Default for NormalizeChoice {
+    /// The defaults of `normalize`'s options.
+    fn default() -> Self {
+        Self {
+            center: CenterArg::Area,
+            scale: ScaleArg::Area,
+            rotate: RotateArg::Pca,
+            pca: PcaArg::Surface,
+        }
+    }
+}
+
+impl NormalizeReport<'_> {
+    /// What `normalize --json` prints for `n` (`output` is `None` in a batch record).
+    pub(crate) fn new<'a>(
+        input: String,
+        output: Option<String>,
+        choice: &NormalizeChoice,
+        normalization: &'a Normalization,
+    ) -> NormalizeReport<'a> {
+        NormalizeReport {
+            input,
+            output,
+            center: choice.center,
+            scale_by: choice.scale,
+            rotate: choice.rotate,
+            pca: choice.pca,
+            normalization,
+        }
+    }
+}
+
+/// `egregium normalize`.
+pub fn normalize_cmd(args: &NormalizeArgs, out: &mut dyn Write) -> Result<()> {
+    let mut soup = load(&args.file, &args.read)?.soup;
+    let choice = NormalizeChoice {
+        center: args.center,
+        scale: args.scale,
+        rotate: args.rotate,
+        pca: args.pca,
+    };
+    let n = normalization(&args.file.display().to_string(), &soup, &choice)?;
     n.apply_to_soup(&mut soup);
     write(&args.output, &soup)?;
     if args.json {
-        let report = NormalizeReport {
-            input: args.file.display().to_string(),
-            output: args.output.display().to_string(),
-            center: args.center,
-            scale_by: args.scale,
-            rotate: args.rotate,
-            pca: args.pca,
-            normalization: &n,
-        };
+        let report = NormalizeReport::new(
+            args.file.display().to_string(),
+            Some(args.output.display().to_string()),
+            &choice,
+            &n,
+        );
         writeln!(out, "{}", serde_json::to_string_pretty(&report)?)?;
         return Ok(());
     }
@@ -267,20 +322,26 @@ pub fn normalize_cmd(args: &NormalizeArgs, out: &mut dyn Write) -> Result<()> {
 
 /// What `symmetry --json` prints.
 #[derive(Serialize)]
-struct SymmetryReport<'a> {
-    input: String,
+pub(crate) struct SymmetryReport<'a> {
+    pub input: String,
     #[serde(flatten)]
-    symmetry: &'a Symmetry,
+    pub symmetry: &'a Symmetry,
+}
+
+/// The symmetry `symmetry` computes with `samples` surface samples (the one computation
+/// `batch --analysis symmetry` runs too, with the default count).
+pub(crate) fn symmetry_of(file: &str, soup: &PolygonSoup, samples: usize) -> Result<Symmetry> {
+    let opts = SymmetryOptions {
+        samples,
+        ..Default::default()
+    };
+    symmetry(soup, &opts).map_err(|e| anyhow!("{file}: {e}"))
 }
 
 /// `egregium symmetry`.
 pub fn symmetry_cmd(args: &SymmetryArgs, out: &mut dyn Write) -> Result<()> {
     let soup = load(&args.file, &args.read)?.soup;
-    let opts = SymmetryOptions {
-        samples: args.samples,
-        ..Default::default()
-    };
-    let s = symmetry(&soup, &opts).map_err(|e| anyhow!("{}: {e}", args.file.display()))?;
+    let s = symmetry_of(&args.file.display().to_string(), &soup, args.samples)?;
     if args.json {
         let report = SymmetryReport {
             input: args.file.display().to_string(),

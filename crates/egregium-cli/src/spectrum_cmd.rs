@@ -75,7 +75,7 @@ pub enum MassArg {
 
 /// What `spectrum --json` prints.
 #[derive(Debug, Serialize)]
-struct SpectrumJson {
+pub(crate) struct SpectrumJson {
     input: String,
     laplacian: &'static str,
     mass: &'static str,
@@ -179,13 +179,17 @@ fn named(name: &str) -> impl Fn(egregium_geom::Error) -> anyhow::Error + '_ {
     move |e| anyhow!("{name}: {e}")
 }
 
-/// `egregium spectrum`.
-pub fn spectrum_cmd(args: &SpectrumArgs, out: &mut dyn Write) -> Result<()> {
-    let name = args.file.display().to_string();
-    let loaded = load(&args.file, &args.read)?;
+/// The spectrum `spectrum` computes for `args` on a loaded soup, and what its `--json`
+/// prints (the one computation `batch --analysis spectrum:K` runs too, with the default
+/// options and `--k K`). `name` is the file as messages name it.
+pub(crate) fn spectrum_of(
+    args: &SpectrumArgs,
+    soup: &egregium::core::PolygonSoup,
+    name: &str,
+) -> Result<(SpectrumJson, Vec<Vec<f64>>, Vec<(usize, Option<usize>)>)> {
     let mut progress = Progress::new("spectrum");
     progress.step("Laplacian");
-    let op = operator(args, &loaded.soup, &name)?;
+    let op = operator(args, soup, name)?;
     progress.step(&format!("{} eigenpairs", args.k));
     let s = spectrum(&op.l, &op.m, args.k, &SpectrumOptions::default()).map_err(|e| {
         let hint = match (&e, args.laplacian) {
@@ -198,55 +202,65 @@ pub fn spectrum_cmd(args: &SpectrumArgs, out: &mut dyn Write) -> Result<()> {
         anyhow!("{name}: {e}{hint}")
     })?;
     progress.done();
-    if let Some(o) = &args.output {
-        let mut csv = String::from("vertex");
-        (0..s.values.len()).for_each(|j| {
-            let _ = write!(csv, ",phi{j}");
-        });
-        csv.push('\n');
-        for (v, r) in &op.row {
-            let _ = write!(csv, "{v}");
-            for x in &s.vectors {
-                let _ = write!(csv, ",{}", num(r.map_or(f64::NAN, |r| x[r])));
-            }
-            csv.push('\n');
-        }
-        std::fs::write(o, csv).with_context(|| o.display().to_string())?;
-    }
     let (laplacian, mass) = match (args.laplacian, args.mass) {
         (LaplacianArg::Robust, _) => ("robust", "barycentric"),
         (LaplacianArg::Cotan, MassArg::MixedVoronoi) => ("cotan", "mixed_voronoi"),
         (LaplacianArg::Cotan, MassArg::Barycentric) => ("cotan", "barycentric"),
         (LaplacianArg::Cotan, MassArg::Full) => ("cotan", "full"),
     };
+    let j = SpectrumJson {
+        input: name.to_owned(),
+        laplacian,
+        mass,
+        vertices: match (args.laplacian, args.split_non_manifold) {
+            (LaplacianArg::Cotan, true) => "split",
+            _ => "file",
+        },
+        n_vertices: op.row.len(),
+        n_unreferenced_vertices: op.row.iter().filter(|r| r.1.is_none()).count(),
+        n_components: s.n_components,
+        k: args.k,
+        eigenvalues: s.values,
+        restarts: s.restarts,
+        robust: op.robust.as_ref().map(RobustJson::from),
+    };
+    Ok((j, s.vectors, op.row))
+}
+
+/// `egregium spectrum`.
+pub fn spectrum_cmd(args: &SpectrumArgs, out: &mut dyn Write) -> Result<()> {
+    let name = args.file.display().to_string();
+    let loaded = load(&args.file, &args.read)?;
+    let (j, vectors, rows) = spectrum_of(args, &loaded.soup, &name)?;
+    if let Some(o) = &args.output {
+        let mut csv = String::from("vertex");
+        (0..j.eigenvalues.len()).for_each(|j| {
+            let _ = write!(csv, ",phi{j}");
+        });
+        csv.push('\n');
+        for (v, r) in &rows {
+            let _ = write!(csv, "{v}");
+            for x in &vectors {
+                let _ = write!(csv, ",{}", num(r.map_or(f64::NAN, |r| x[r])));
+            }
+            csv.push('\n');
+        }
+        std::fs::write(o, csv).with_context(|| o.display().to_string())?;
+    }
     if args.json {
-        let j = SpectrumJson {
-            input: name,
-            laplacian,
-            mass,
-            vertices: match (args.laplacian, args.split_non_manifold) {
-                (LaplacianArg::Cotan, true) => "split",
-                _ => "file",
-            },
-            n_vertices: op.row.len(),
-            n_unreferenced_vertices: op.row.iter().filter(|r| r.1.is_none()).count(),
-            n_components: s.n_components,
-            k: args.k,
-            eigenvalues: s.values,
-            restarts: s.restarts,
-            robust: op.robust.as_ref().map(RobustJson::from),
-        };
         serde_json::to_writer_pretty(&mut *out, &j)?;
         writeln!(out)?;
     } else {
         writeln!(
             out,
-            "{name}: {} smallest eigenvalues of L φ = λ M φ ({laplacian} Laplacian, {mass} mass, {} components)",
-            s.values.len(),
-            s.n_components
+            "{name}: {} smallest eigenvalues of L φ = λ M φ ({} Laplacian, {} mass, {} components)",
+            j.eigenvalues.len(),
+            j.laplacian,
+            j.mass,
+            j.n_components
         )?;
-        for (j, v) in s.values.iter().enumerate() {
-            writeln!(out, "{j:>4}  {}", num(*v))?;
+        for (i, v) in j.eigenvalues.iter().enumerate() {
+            writeln!(out, "{i:>4}  {}", num(*v))?;
         }
         if let Some(o) = &args.output {
             writeln!(out, "eigenvectors -> {}", o.display())?;

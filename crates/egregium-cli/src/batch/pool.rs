@@ -1,0 +1,423 @@
+//! The batch side of the workers: starting them, handing them one mesh at a time, and
+//! turning what happens (an answer, silence past the time limit, a death) into one record.
+
+use std::io::{self, BufRead, BufReader, Read, Write};
+use std::os::unix::process::ExitStatusExt;
+use std::path::{Path, PathBuf};
+use std::process::{Child, ChildStdin, Command, Stdio};
+use std::sync::mpsc::{self, Receiver, RecvTimeoutError};
+use std::sync::{Arc, Mutex, PoisonError};
+use std::time::{Duration, Instant};
+
+use anyhow::{Context, Result};
+use egregium::io::Format;
+use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
+
+/// Most bytes of a worker's stderr kept (its last ones) to explain its death.
+const STDERR_TAIL: usize = 8 << 10;
+/// How long a worker whose stdin was closed may take to exit before it is killed.
+const EXIT_GRACE: Duration = Duration::from_secs(2);
+
+/// How the workers are started and limited.
+#[derive(Debug, Clone)]
+pub struct Config {
+    /// The `egregium` executable (this one).
+    pub exe: PathBuf,
+    /// `--analysis` as the workers get it.
+    pub analysis: String,
+    /// The record members of the analyses, in order.
+    pub keys: Vec<&'static str>,
+    /// The time limit per mesh (`None`: none).
+    pub timeout: Option<Duration>,
+    /// The address-space limit per worker in bytes (`None`: none).
+    pub memory_limit: Option<u64>,
+}
+
+/// A record's status.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, PartialOrd, Ord)]
+#[serde(rename_all = "snake_case")]
+pub enum Status {
+    /// Read and analysed.
+    Ok,
+    /// Not read, or an analysis failed, or the worker crashed (`error` says which).
+    Error,
+    /// Killed at the time limit.
+    Timeout,
+    /// Ran out of memory (the allocator failed under the limit, or the kernel killed it).
+    Memory,
+}
+
+/// One running worker.
+struct Worker {
+    child: Child,
+    stdin: Option<ChildStdin>,
+    lines: Receiver<io::Result<String>>,
+    stderr: Arc<Mutex<Vec<u8>>>,
+}
+
+impl Worker {
+    fn spawn(cfg: &Config) -> Result<Self> {
+        let mut cmd = Command::new(&cfg.exe);
+        cmd.arg("batch-worker").arg("--analysis").arg(&cfg.analysis);
+        if let Some(m) = cfg.memory_limit {
+            cmd.arg("--memory-limit").arg(m.to_string());
+        }
+        let mut child = cmd
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .with_context(|| format!("cannot start a worker ({})", cfg.exe.display()))?;
+        let stdout = child.stdout.take().expect("piped stdout");
+        let mut err_pipe = child.stderr.take().expect("piped stderr");
+        let (tx, lines) = mpsc::channel();
+        std::thread::spawn(move || {
+            let mut r = BufReader::new(stdout);
+            loop {
+                let mut line = String::new();
+                match r.read_line(&mut line) {
+                    Ok(0) => return,
+                    Ok(_) => {
+                        if tx.send(Ok(line)).is_err() {
+                            return;
+                        }
+                    }
+                    Err(e) => {
+                        let _ = tx.send(Err(e));
+                        return;
+                    }
+                }
+            }
+        });
+        let stderr = Arc::new(Mutex::new(Vec::new()));
+        let tail = Arc::clone(&stderr);
+        std::thread::spawn(move || {
+            let mut buf = [0u8; 4096];
+            while let Ok(n) = err_pipe.read(&mut buf) {
+                if n == 0 {
+                    return;
+                }
+                let mut t = tail.lock().unwrap_or_else(PoisonError::into_inner);
+                t.extend_from_slice(&buf[..n]);
+                if t.len() > STDERR_TAIL {
+                    let cut = t.len() - STDERR_TAIL;
+                    t.drain(..cut);
+                }
+            }
+        });
+        Ok(Self {
+            stdin: child.stdin.take(),
+            child,
+            lines,
+            stderr,
+        })
+    }
+
+    /// Sends one request; `false` when the worker is gone.
+    fn send(&mut self, path: &str) -> bool {
+        let Some(stdin) = &mut self.stdin else {
+            return false;
+        };
+        let mut req = serde_json::to_string(path).unwrap_or_default();
+        req.push('\n');
+        stdin
+            .write_all(req.as_bytes())
+            .and_then(|()| stdin.flush())
+            .is_ok()
+    }
+
+    fn stderr_tail(&self) -> String {
+        let t = self.stderr.lock().unwrap_or_else(PoisonError::into_inner);
+        String::from_utf8_lossy(&t).into_owned()
+    }
+
+    /// Kills the worker and reaps it.
+    fn kill(mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+
+    /// Closes its stdin (the worker then exits) and reaps it, killing it after a grace.
+    fn finish(mut self) {
+        drop(self.stdin.take());
+        let start = Instant::now();
+        while start.elapsed() < EXIT_GRACE {
+            if let Ok(Some(_)) = self.child.try_wait() {
+                return;
+            }
+            std::thread::sleep(Duration::from_millis(10));
+        }
+        self.kill();
+    }
+}
+
+/// The head of a worker's answer, as the batch reads it (the rest is passed through).
+#[derive(Deserialize)]
+struct Answer {
+    status: Status,
+}
+
+/// One slot of the pool: at most one live worker, replaced when it dies or hangs.
+pub struct Slot {
+    cfg: Config,
+    worker: Option<Worker>,
+}
+
+/// The file facts every record starts with.
+pub struct FileFacts {
+    /// Size in bytes.
+    pub size: u64,
+    /// SHA-256 of the contents, lower-case hex.
+    pub sha256: String,
+}
+
+/// The size and SHA-256 of a regular file.
+pub fn file_facts(path: &Path) -> io::Result<FileFacts> {
+    let meta = std::fs::metadata(path)?;
+    if !meta.is_file() {
+        return Err(io::Error::new(
+            io::ErrorKind::InvalidInput,
+            "not a regular file",
+        ));
+    }
+    let mut f = std::fs::File::open(path)?;
+    let mut h = Sha256::new();
+    let mut buf = vec![0u8; 1 << 20];
+    let mut size = 0u64;
+    loop {
+        let n = match f.read(&mut buf) {
+            Ok(0) => break,
+            Ok(n) => n,
+            Err(e) if e.kind() == io::ErrorKind::Interrupted => continue,
+            Err(e) => return Err(e),
+        };
+        size += n as u64;
+        h.update(&buf[..n]);
+    }
+    let sha256 = h
+        .finalize()
+        .iter()
+        .fold(String::with_capacity(64), |mut s, b| {
+            use std::fmt::Write as _;
+            let _ = write!(s, "{b:02x}");
+            s
+        });
+    Ok(FileFacts { size, sha256 })
+}
+
+/// The members of a record before the worker's part.
+#[derive(Serialize)]
+struct Lead<'a> {
+    path: &'a str,
+    size: u64,
+    sha256: &'a str,
+}
+
+/// The fixed members of a record the batch writes itself (no worker answer).
+#[derive(Serialize)]
+struct Head<'a> {
+    path: &'a str,
+    size: Option<u64>,
+    sha256: Option<&'a str>,
+    format: Option<&'static str>,
+    status: Status,
+    error: Option<&'a str>,
+    seconds: f64,
+}
+
+/// A record the batch writes itself, every analysis `null`.
+pub fn own_record(
+    cfg: &Config,
+    path: &str,
+    facts: Option<&FileFacts>,
+    status: Status,
+    error: &str,
+    seconds: f64,
+) -> String {
+    let format = Format::from_path(Path::new(path))
+        .ok()
+        .map(Format::extension);
+    let head = Head {
+        path,
+        size: facts.map(|f| f.size),
+        sha256: facts.map(|f| f.sha256.as_str()),
+        format,
+        status,
+        error: Some(error),
+        seconds,
+    };
+    let mut s = serde_json::to_string(&head).unwrap_or_default();
+    s.pop();
+    for k in &cfg.keys {
+        s.push_str(",\"");
+        s.push_str(k);
+        s.push_str("\":null");
+    }
+    s.push('}');
+    s
+}
+
+impl Slot {
+    /// A slot that starts its worker when first needed.
+    pub fn new(cfg: Config) -> Self {
+        Self { cfg, worker: None }
+    }
+
+    /// The record of one mesh whose file facts are known.
+    ///
+    /// # Errors
+    /// Only when no worker can be started (the batch cannot go on).
+    pub fn run(&mut self, path: &str, facts: &FileFacts) -> Result<(String, Status)> {
+        let start = Instant::now();
+        // A worker that died between meshes is replaced once.
+        let mut sent = false;
+        for _ in 0..2 {
+            if self.worker.is_none() {
+                self.worker = Some(Worker::spawn(&self.cfg)?);
+            }
+            let w = self.worker.as_mut().expect("worker");
+            w.stderr
+                .lock()
+                .unwrap_or_else(PoisonError::into_inner)
+                .clear();
+            if w.send(path) {
+                sent = true;
+                break;
+            }
+            if let Some(w) = self.worker.take() {
+                w.kill();
+            }
+        }
+        if !sent {
+            let msg = format!("{path}: cannot hand the mesh to a worker");
+            return Ok(self.own(path, facts, Status::Error, &msg, start));
+        }
+        let w = self.worker.as_mut().expect("worker");
+        let got = match self.cfg.timeout {
+            Some(t) => w.lines.recv_timeout(t),
+            None => w.lines.recv().map_err(|_| RecvTimeoutError::Disconnected),
+        };
+        match got {
+            Ok(Ok(line)) => {
+                let line = line.trim_end();
+                match serde_json::from_str::<Answer>(line) {
+                    Ok(a) if line.starts_with('{') && line.len() > 2 => {
+                        let mut head = serde_json::to_string(&Lead {
+                            path,
+                            size: facts.size,
+                            sha256: &facts.sha256,
+                        })
+                        .unwrap_or_default();
+                        // path, size, sha256, then the worker's part (format, status, …).
+                        head.pop();
+                        head.push(',');
+                        head.push_str(&line[1..]);
+                        Ok((head, a.status))
+                    }
+                    _ => {
+                        if let Some(w) = self.worker.take() {
+                            w.kill();
+                        }
+                        let msg = format!("{path}: the worker answered something unreadable");
+                        Ok(self.own(path, facts, Status::Error, &msg, start))
+                    }
+                }
+            }
+            Err(RecvTimeoutError::Timeout) => {
+                if let Some(w) = self.worker.take() {
+                    w.kill();
+                }
+                let t = self.cfg.timeout.unwrap_or_default().as_secs_f64();
+                let msg = format!("{path}: no result within the time limit ({t} s); killed");
+                Ok(self.own(path, facts, Status::Timeout, &msg, start))
+            }
+            Ok(Err(_)) | Err(RecvTimeoutError::Disconnected) => {
+                let mut w = self.worker.take().expect("worker");
+                let status = w.child.wait().ok();
+                // Let the stderr reader take the last bytes.
+                std::thread::sleep(Duration::from_millis(20));
+                let tail = w.stderr_tail();
+                let (st, msg) = death(path, status, &tail, self.cfg.memory_limit);
+                w.kill();
+                Ok(self.own(path, facts, st, &msg, start))
+            }
+        }
+    }
+
+    fn own(
+        &self,
+        path: &str,
+        facts: &FileFacts,
+        status: Status,
+        msg: &str,
+        start: Instant,
+    ) -> (String, Status) {
+        let rec = own_record(
+            &self.cfg,
+            path,
+            Some(facts),
+            status,
+            &crate::one_line(msg),
+            start.elapsed().as_secs_f64(),
+        );
+        (rec, status)
+    }
+
+    /// Ends the slot's worker, if any.
+    pub fn finish(&mut self) {
+        if let Some(w) = self.worker.take() {
+            w.finish();
+        }
+    }
+}
+
+impl Drop for Slot {
+    fn drop(&mut self) {
+        self.finish();
+    }
+}
+
+/// The status and message of a worker that died on a mesh.
+fn death(
+    path: &str,
+    status: Option<std::process::ExitStatus>,
+    stderr: &str,
+    limit: Option<u64>,
+) -> (Status, String) {
+    let limit_text = limit.map_or_else(
+        || "no limit set".to_owned(),
+        |m| format!("limit {}", super::size_text(m)),
+    );
+    if stderr.contains("memory allocation of") {
+        return (
+            Status::Memory,
+            format!("{path}: out of memory (allocation failed, {limit_text})"),
+        );
+    }
+    let last = stderr
+        .lines()
+        .rev()
+        .find(|l| !l.trim().is_empty())
+        .map(|l| format!(": {}", l.trim()))
+        .unwrap_or_default();
+    match status.and_then(|s| s.signal()) {
+        Some(9) => (
+            Status::Memory,
+            format!(
+                "{path}: the worker was killed (SIGKILL, not by the batch: the kernel's out-of-memory killer?){last}"
+            ),
+        ),
+        Some(sig) => (
+            Status::Error,
+            format!("{path}: the worker crashed (signal {sig}){last}"),
+        ),
+        None => (
+            Status::Error,
+            format!(
+                "{path}: the worker exited unexpectedly ({}){last}",
+                status.map_or_else(|| "status unknown".to_owned(), |s| s.to_string())
+            ),
+        ),
+    }
+}
