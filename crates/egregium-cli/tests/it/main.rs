@@ -3,6 +3,7 @@
 
 mod analyze;
 mod basics;
+mod batch;
 mod convert;
 mod curve;
 mod energy;
