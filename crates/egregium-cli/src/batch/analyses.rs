@@ -38,7 +38,7 @@ pub enum Analysis {
     Spectrum(usize),
     /// Test-only, hidden from `--help` and adding no member to the records: on a mesh
     /// whose path contains the text, the worker misbehaves as named (`sleep`: sleeps
-    /// forever; `alloc`: allocates and touches memory without bound; `panic`: panics;
+    /// forever; `slow`: sleeps 20 ms, to make a run last long enough to be killed; `alloc`: allocates and touches memory without bound; `panic`: panics;
     /// `exit`: exits with status 3), so that the tests can reach the timeout, memory and
     /// crash paths, which no real input reaches: the readers never hang or over-allocate.
     Debug(DebugKind, String),
@@ -49,6 +49,8 @@ pub enum Analysis {
 pub enum DebugKind {
     /// Sleeps forever.
     Sleep,
+    /// Sleeps 20 ms.
+    Slow,
     /// Allocates and touches memory until the allocator fails.
     Alloc,
     /// Panics.
@@ -79,6 +81,7 @@ impl Analysis {
                     let (kind, text) = rest.split_once(':').unwrap_or((rest, ""));
                     let kind = match kind {
                         "sleep" => DebugKind::Sleep,
+                        "slow" => DebugKind::Slow,
                         "alloc" => DebugKind::Alloc,
                         "panic" => DebugKind::Panic,
                         "exit" => DebugKind::Exit,
@@ -185,6 +188,7 @@ impl fmt::Display for Analysis {
             Self::Debug(kind, text) => {
                 let k = match kind {
                     DebugKind::Sleep => "sleep",
+                    DebugKind::Slow => "slow",
                     DebugKind::Alloc => "alloc",
                     DebugKind::Panic => "panic",
                     DebugKind::Exit => "exit",
@@ -201,6 +205,7 @@ fn misbehave(kind: DebugKind) {
         DebugKind::Sleep => loop {
             std::thread::sleep(std::time::Duration::from_secs(3600));
         },
+        DebugKind::Slow => std::thread::sleep(std::time::Duration::from_millis(20)),
         DebugKind::Alloc => {
             // 64 MiB blocks, each touched so that it is really used, kept until the
             // allocator fails (under the worker's address-space limit) or 1 TiB is reached.

@@ -446,12 +446,13 @@ fn comparable(out: &Path) -> Vec<String> {
 fn batch_killed_at_any_moment_and_resumed_gives_the_records_of_an_uninterrupted_run() {
     let t = TempDir::new("batch-resume");
     let (good, _) = variants(&t.path("gen"));
-    // Slow enough to be killed mid-run: the symmetry analysis on a few hundred meshes.
+    // Slow enough to be killed mid-run: the test-only `debug-slow:/` makes every mesh take
+    // 20 ms more (every path holds a `/`).
     let gen_dir = t.path("gen");
     let gen_dir = gen_dir.to_str().unwrap();
     let common = [
         "--analysis",
-        "info,symmetry",
+        "info,curvature-summary,debug-slow:/",
         "--jobs",
         "2",
         "--shard-size",
@@ -549,9 +550,9 @@ fn batch_hangs_allocations_panics_and_crashes_become_records_and_the_run_goes_on
             "--analysis",
             "info,debug-sleep:hang,debug-alloc:eat,debug-panic:boom,debug-exit:quit",
             "--timeout",
-            "1.5",
+            "4",
             "--memory-limit",
-            "512M",
+            "256M",
             "--jobs",
             "2",
             "--json",
@@ -577,7 +578,7 @@ fn batch_hangs_allocations_panics_and_crashes_become_records_and_the_run_goes_on
     }
     assert_eq!(st("hang").0, "timeout");
     assert!(
-        st("hang").1.contains("time limit (1.5 s)"),
+        st("hang").1.contains("time limit (4 s)"),
         "{:?}",
         st("hang")
     );
@@ -693,11 +694,11 @@ fn batch_refuses_what_it_cannot_do_with_one_line() {
             "out",
             "--resume",
             "--analysis",
-            "info,symmetry",
+            "info,normalize",
         ],
     ));
     assert!(
-        line.contains("ran --analysis info, not info,symmetry"),
+        line.contains("ran --analysis info, not info,normalize"),
         "{line}"
     );
     let line = crate::error_line(egregium(
