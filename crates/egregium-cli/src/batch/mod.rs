@@ -30,7 +30,7 @@ use clap::Args;
 use serde::Serialize;
 
 use analyses::Analysis;
-use pool::{Config, Slot, Status, file_facts, own_record};
+use pool::{Config, Done, Prep, Slot, Status, file_facts, own_record};
 use store::{Manifest, Store};
 
 /// Arguments of `egregium batch`.
@@ -129,16 +129,6 @@ fn total_memory() -> Option<u64> {
     Some(kib * 1024)
 }
 
-/// What a slot thread reports for input `i`.
-enum Done {
-    /// A record and its status.
-    Record(String, Status),
-    /// Already in a finished shard.
-    Skipped,
-    /// The batch cannot go on (no worker starts).
-    Fatal(anyhow::Error),
-}
-
 /// `egregium batch`.
 pub fn batch(args: &BatchArgs, out: &mut dyn Write) -> Result<()> {
     let start = Instant::now();
@@ -202,13 +192,16 @@ pub fn batch(args: &BatchArgs, out: &mut dyn Write) -> Result<()> {
         let mut slot = Slot::new(cfg.clone());
         let cfg = cfg.clone();
         threads.push(std::thread::spawn(move || {
-            while !stop.load(Ordering::Relaxed) {
-                let i = next.fetch_add(1, Ordering::Relaxed);
-                let Some(path) = inputs.get(i) else { break };
-                let done = one(&cfg, &mut slot, path, &done_keys);
-                if tx.send((i, done)).is_err() {
-                    break;
+            let next_input = || {
+                if stop.load(Ordering::Relaxed) {
+                    return None;
                 }
+                let i = next.fetch_add(1, Ordering::Relaxed);
+                Some(prepare(&cfg, i, inputs.get(i)?, &done_keys))
+            };
+            let emit = |i: usize, d: Done| tx.send((i, d)).is_ok();
+            if let Err(e) = slot.serve(next_input, emit) {
+                let _ = tx.send((usize::MAX, Done::Fatal(e)));
             }
             slot.finish();
         }));
@@ -223,6 +216,9 @@ pub fn batch(args: &BatchArgs, out: &mut dyn Write) -> Result<()> {
     let mut fatal = None;
     loop {
         match rx.recv_timeout(Duration::from_millis(200)) {
+            Ok((_, Done::Fatal(e))) => {
+                fatal.get_or_insert(e);
+            }
             Ok((i, d)) => {
                 progress.count(&d);
                 pending.insert(i, d);
@@ -274,41 +270,37 @@ pub fn batch(args: &BatchArgs, out: &mut dyn Write) -> Result<()> {
     Ok(())
 }
 
-/// One input in a slot: its file facts, then its record (or that it is already recorded).
-fn one(
+/// One input, before any worker: its file facts, or its record when it cannot be read, or
+/// that it is already recorded.
+fn prepare(
     cfg: &Config,
-    slot: &mut Slot,
+    i: usize,
     path: &std::path::Path,
     recorded: &std::collections::HashSet<(String, String)>,
-) -> Done {
+) -> Prep {
     let t = Instant::now();
     let Some(name) = path.to_str() else {
         let name = path.to_string_lossy();
         let msg = format!("{name}: the path is not UTF-8 (a record's path is JSON text)");
-        return Done::Record(
-            own_record(cfg, &name, None, Status::Error, &msg, 0.0),
-            Status::Error,
-        );
+        let rec = own_record(cfg, &name, None, Status::Error, &msg, 0.0);
+        return Prep::Now(i, Done::Record(rec, Status::Error));
     };
     let facts = match file_facts(path) {
         Ok(f) => f,
-        Err(_) if recorded.contains(&(name.to_owned(), String::new())) => return Done::Skipped,
+        Err(_) if recorded.contains(&(name.to_owned(), String::new())) => {
+            return Prep::Now(i, Done::Skipped);
+        }
         Err(e) => {
             let msg = format!("{name}: {e}");
             let secs = t.elapsed().as_secs_f64();
-            return Done::Record(
-                own_record(cfg, name, None, Status::Error, &msg, secs),
-                Status::Error,
-            );
+            let rec = own_record(cfg, name, None, Status::Error, &msg, secs);
+            return Prep::Now(i, Done::Record(rec, Status::Error));
         }
     };
     if recorded.contains(&(name.to_owned(), facts.sha256.clone())) {
-        return Done::Skipped;
+        return Prep::Now(i, Done::Skipped);
     }
-    match slot.run(name, &facts) {
-        Ok((line, st)) => Done::Record(line, st),
-        Err(e) => Done::Fatal(e),
-    }
+    Prep::Run(i, name.to_owned(), facts)
 }
 
 /// The progress line on stderr, when it is a terminal: meshes done, failures, rate, ETA.

@@ -1,6 +1,7 @@
 //! The batch side of the workers: starting them, handing them one mesh at a time, and
 //! turning what happens (an answer, silence past the time limit, a death) into one record.
 
+use std::collections::VecDeque;
 use std::io::{self, BufRead, BufReader, Read, Write};
 use std::os::unix::process::ExitStatusExt;
 use std::path::{Path, PathBuf};
@@ -14,6 +15,8 @@ use egregium::io::Format;
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
+/// Requests a worker may have queued ahead of its answers.
+const DEPTH: usize = 4;
 /// Most bytes of a worker's stderr kept (its last ones) to explain its death.
 const STDERR_TAIL: usize = 8 << 10;
 /// How long a worker whose stdin was closed may take to exit before it is killed.
@@ -152,6 +155,24 @@ impl Worker {
     }
 }
 
+/// What a slot thread reports for input `i`.
+pub enum Done {
+    /// A record and its status.
+    Record(String, Status),
+    /// Already in a finished shard.
+    Skipped,
+    /// The batch cannot go on (no worker starts).
+    Fatal(anyhow::Error),
+}
+
+/// An input, ready for a slot.
+pub enum Prep {
+    /// Its outcome is known without a worker (unreadable, already recorded).
+    Now(usize, Done),
+    /// To run: its path and file facts.
+    Run(usize, String, FileFacts),
+}
+
 /// The head of a worker's answer, as the batch reads it (the rest is passed through).
 #[derive(Deserialize)]
 struct Answer {
@@ -264,14 +285,75 @@ impl Slot {
         Self { cfg, worker: None }
     }
 
-    /// The record of one mesh whose file facts are known.
+    /// Serves inputs until `next` has none: each `Prep::Run` is handed to the worker,
+    /// up to [`DEPTH`] ahead of the answers (so that reading and hashing the next files,
+    /// and the round trips, overlap the worker's work), and each outcome goes to `emit`
+    /// (which returns `false` to stop). The time limit of a mesh runs from the moment the
+    /// worker reaches it (the previous answer); when the worker hangs or dies on it, that
+    /// mesh gets the record and the ones queued behind it go to a fresh worker.
     ///
     /// # Errors
     /// Only when no worker can be started (the batch cannot go on).
-    pub fn run(&mut self, path: &str, facts: &FileFacts) -> Result<(String, Status)> {
-        let start = Instant::now();
-        // A worker that died between meshes is replaced once.
-        let mut sent = false;
+    pub fn serve(
+        &mut self,
+        mut next: impl FnMut() -> Option<Prep>,
+        mut emit: impl FnMut(usize, Done) -> bool,
+    ) -> Result<()> {
+        let mut queue: VecDeque<(usize, String, FileFacts)> = VecDeque::new();
+        let mut since = Instant::now();
+        let mut exhausted = false;
+        loop {
+            while !exhausted && queue.len() < DEPTH {
+                match next() {
+                    None => exhausted = true,
+                    Some(Prep::Now(i, d)) => {
+                        if !emit(i, d) {
+                            return Ok(());
+                        }
+                    }
+                    Some(Prep::Run(i, path, facts)) => {
+                        if queue.is_empty() {
+                            since = Instant::now();
+                            self.send_first(&path)?;
+                        } else {
+                            // A dead worker shows when its answer does not come.
+                            let _ = self.worker.as_mut().is_some_and(|w| w.send(&path));
+                        }
+                        queue.push_back((i, path, facts));
+                    }
+                }
+            }
+            let Some((i, path, facts)) = queue.pop_front() else {
+                return Ok(());
+            };
+            let (line, status, replace) = self.answer(&path, &facts, since);
+            since = Instant::now();
+            if replace {
+                if let Some(w) = self.worker.take() {
+                    w.kill();
+                }
+                if let Some((_, first, _)) = queue.front() {
+                    self.send_first(first)?;
+                    for (_, p, _) in queue.iter().skip(1) {
+                        let _ = self.worker.as_mut().is_some_and(|w| w.send(p));
+                    }
+                }
+            }
+            if let Some(w) = &self.worker {
+                w.stderr
+                    .lock()
+                    .unwrap_or_else(PoisonError::into_inner)
+                    .clear();
+            }
+            if !emit(i, Done::Record(line, status)) {
+                return Ok(());
+            }
+        }
+    }
+
+    /// Sends the first request to an idle worker, starting one if there is none, and
+    /// replacing it once if it turns out to be gone.
+    fn send_first(&mut self, path: &str) -> Result<()> {
         for _ in 0..2 {
             if self.worker.is_none() {
                 self.worker = Some(Worker::spawn(&self.cfg)?);
@@ -282,20 +364,26 @@ impl Slot {
                 .unwrap_or_else(PoisonError::into_inner)
                 .clear();
             if w.send(path) {
-                sent = true;
-                break;
+                return Ok(());
             }
             if let Some(w) = self.worker.take() {
                 w.kill();
             }
         }
-        if !sent {
+        // Two fresh workers refused the request: the answer's absence makes the record.
+        Ok(())
+    }
+
+    /// The record of the mesh the worker is on (the head of the queue), reached at
+    /// `since`; whether the worker must be replaced.
+    fn answer(&mut self, path: &str, facts: &FileFacts, since: Instant) -> (String, Status, bool) {
+        let Some(w) = self.worker.as_mut() else {
             let msg = format!("{path}: cannot hand the mesh to a worker");
-            return Ok(self.own(path, facts, Status::Error, &msg, start));
-        }
-        let w = self.worker.as_mut().expect("worker");
+            let (l, s) = self.own(path, facts, Status::Error, &msg, since);
+            return (l, s, true);
+        };
         let got = match self.cfg.timeout {
-            Some(t) => w.lines.recv_timeout(t),
+            Some(t) => w.lines.recv_timeout(t.saturating_sub(since.elapsed())),
             None => w.lines.recv().map_err(|_| RecvTimeoutError::Disconnected),
         };
         match got {
@@ -313,34 +401,29 @@ impl Slot {
                         head.pop();
                         head.push(',');
                         head.push_str(&line[1..]);
-                        Ok((head, a.status))
+                        (head, a.status, false)
                     }
                     _ => {
-                        if let Some(w) = self.worker.take() {
-                            w.kill();
-                        }
                         let msg = format!("{path}: the worker answered something unreadable");
-                        Ok(self.own(path, facts, Status::Error, &msg, start))
+                        let (l, s) = self.own(path, facts, Status::Error, &msg, since);
+                        (l, s, true)
                     }
                 }
             }
             Err(RecvTimeoutError::Timeout) => {
-                if let Some(w) = self.worker.take() {
-                    w.kill();
-                }
                 let t = self.cfg.timeout.unwrap_or_default().as_secs_f64();
                 let msg = format!("{path}: no result within the time limit ({t} s); killed");
-                Ok(self.own(path, facts, Status::Timeout, &msg, start))
+                let (l, s) = self.own(path, facts, Status::Timeout, &msg, since);
+                (l, s, true)
             }
             Ok(Err(_)) | Err(RecvTimeoutError::Disconnected) => {
-                let mut w = self.worker.take().expect("worker");
                 let status = w.child.wait().ok();
                 // Let the stderr reader take the last bytes.
                 std::thread::sleep(Duration::from_millis(20));
                 let tail = w.stderr_tail();
                 let (st, msg) = death(path, status, &tail, self.cfg.memory_limit);
-                w.kill();
-                Ok(self.own(path, facts, st, &msg, start))
+                let (l, s) = self.own(path, facts, st, &msg, since);
+                (l, s, true)
             }
         }
     }
