@@ -186,7 +186,7 @@ pub(crate) fn spectrum_of(
     args: &SpectrumArgs,
     soup: &egregium::core::PolygonSoup,
     name: &str,
-) -> Result<(SpectrumJson, Vec<Vec<f64>>, Vec<(usize, Option<usize>)>)> {
+) -> Result<SpectrumResult> {
     let mut progress = Progress::new("spectrum");
     progress.step("Laplacian");
     let op = operator(args, soup, name)?;
@@ -224,14 +224,32 @@ pub(crate) fn spectrum_of(
         restarts: s.restarts,
         robust: op.robust.as_ref().map(RobustJson::from),
     };
-    Ok((j, s.vectors, op.row))
+    Ok(SpectrumResult {
+        json: j,
+        vectors: s.vectors,
+        rows: op.row,
+    })
+}
+
+/// What [`spectrum_of`] computes.
+pub(crate) struct SpectrumResult {
+    /// What `--json` prints.
+    pub json: SpectrumJson,
+    /// The eigenvectors, one per eigenvalue, indexed by operator row.
+    pub vectors: Vec<Vec<f64>>,
+    /// Per CSV row: the input vertex and its operator row (`None`: in no face).
+    pub rows: Vec<(usize, Option<usize>)>,
 }
 
 /// `egregium spectrum`.
 pub fn spectrum_cmd(args: &SpectrumArgs, out: &mut dyn Write) -> Result<()> {
     let name = args.file.display().to_string();
     let loaded = load(&args.file, &args.read)?;
-    let (j, vectors, rows) = spectrum_of(args, &loaded.soup, &name)?;
+    let SpectrumResult {
+        json: j,
+        vectors,
+        rows,
+    } = spectrum_of(args, &loaded.soup, &name)?;
     if let Some(o) = &args.output {
         let mut csv = String::from("vertex");
         (0..j.eigenvalues.len()).for_each(|j| {

@@ -165,7 +165,7 @@ impl Analysis {
                     json: true,
                     read: ReadArgs::default(),
                 };
-                serde_json::to_string(&spectrum_of(&args, soup, name)?.0)?
+                serde_json::to_string(&spectrum_of(&args, soup, name)?.json)?
             }
             Self::Debug(kind, text) => {
                 if name.contains(text.as_str()) {

@@ -218,7 +218,7 @@ fn variants(dir: &Path) -> (Vec<PathBuf>, Vec<PathBuf>) {
     bad.push(p);
     let p = dir.join("naive/long_line.obj");
     let mut line = String::with_capacity(50 << 20);
-    line.push_str("v");
+    line.push('v');
     while line.len() < 50 << 20 {
         line.push_str(" 1.5");
     }
