@@ -485,10 +485,12 @@ impl Summary {
         let n = |s: Status| self.status.get(&s).copied().unwrap_or(0);
         writeln!(
             out,
-            "{}: {} records in {} shards: {} ok, {} error, {} timeout, {} memory",
+            "{}: {} record{} in {} shard{}: {} ok, {} error, {} timeout, {} memory",
             self.out_dir,
             self.n_records,
+            if self.n_records == 1 { "" } else { "s" },
             self.n_shards,
+            if self.n_shards == 1 { "" } else { "s" },
             n(Status::Ok),
             n(Status::Error),
             n(Status::Timeout),

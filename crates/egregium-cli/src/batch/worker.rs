@@ -104,7 +104,13 @@ fn job(path: &str, analyses: &[Analysis]) -> String {
             match a.run(path, &loaded.soup) {
                 Ok(Some(json)) => members.push((a.key().unwrap_or("?"), json)),
                 Ok(None) => {}
-                Err(e) => errors.push(format!("{}: {}", a, crate::chain_message(&e))),
+                Err(e) => {
+                    // `FILE: ANALYSIS: what went wrong`, so that every error starts with
+                    // the file (the analyses' own messages name it first).
+                    let m = crate::chain_message(&e);
+                    let rest = m.strip_prefix(path).and_then(|r| r.strip_prefix(": "));
+                    errors.push(format!("{path}: {a}: {}", rest.unwrap_or(&m)));
+                }
             }
         }
         Ok(())
