@@ -201,12 +201,23 @@ def main():
         print("- work inside the worker (sum of the records' `seconds`): %.2f s, %.3f ms a mesh"
               % (med["work"], med["work"] / a.n * 1e3))
         print("- isolation overhead, (`--jobs 1` - single process) / N: %.3f ms a mesh" % over)
-        print("- `--jobs 1` / single-process rate: %.2f (target ≥ 0.8)" % (rate["jobs1"] / rate["single"]))
-        print("- `--jobs 2` / (2 × single-process rate): %.2f (target ≥ 0.8)"
-              % (rate["jobs2"] / (2 * rate["single"])))
+        # Ratios within each round (its runs saw about the same load), then their median
+        # and range: the load moves more between rounds than within one.
+        def per_round(f):
+            v = sorted(f(r) for r in range(a.rounds))
+            return "%.2f (rounds: %s)" % (statistics.median(v), ", ".join("%.2f" % x for x in v))
+        sr = lambda r: res["single"][r]
+        print("- `--jobs 1` / single-process rate: %s (target ≥ 0.8)"
+              % per_round(lambda r: sr(r) / res["jobs1"][r]))
+        print("- `--jobs 2` / (2 × single-process rate): %s (target ≥ 0.8)"
+              % per_round(lambda r: sr(r) / res["jobs2"][r] / 2))
+        print("- `--jobs 2` / `--jobs 1`: %s" % per_round(lambda r: res["jobs1"][r] / res["jobs2"][r]))
+        print("- isolation overhead per round, ms a mesh: %s"
+              % per_round(lambda r: (res["jobs1"][r] - sr(r)) / a.n * 1e3))
         if "trimesh" in med:
-            print("- `--jobs 1` / trimesh loop: %.1f×, `--jobs 2` / trimesh loop: %.1f× (target ≥ 5)"
-                  % (rate["jobs1"] / rate["trimesh"], rate["jobs2"] / rate["trimesh"]))
+            print("- `--jobs 1` / trimesh loop: %s; `--jobs 2` / trimesh loop: %s (target ≥ 5)"
+                  % (per_round(lambda r: res["trimesh"][r] / res["jobs1"][r]),
+                     per_round(lambda r: res["trimesh"][r] / res["jobs2"][r])))
         print(json.dumps({"medians_s": med, "rounds": res, "load_before": load_before,
                           "load_after": load_after}))
     finally:

@@ -202,20 +202,26 @@ pub fn file_facts(path: &Path) -> io::Result<FileFacts> {
             "not a regular file",
         ));
     }
+    thread_local! {
+        // One read buffer per slot thread: a fresh zeroed 1 MiB a file was 8 % of a batch
+        // of small meshes (perf, `memset`).
+        static BUF: std::cell::RefCell<Vec<u8>> = std::cell::RefCell::new(vec![0u8; 1 << 20]);
+    }
     let mut f = std::fs::File::open(path)?;
     let mut h = Sha256::new();
-    let mut buf = vec![0u8; 1 << 20];
     let mut size = 0u64;
-    loop {
-        let n = match f.read(&mut buf) {
-            Ok(0) => break,
-            Ok(n) => n,
-            Err(e) if e.kind() == io::ErrorKind::Interrupted => continue,
-            Err(e) => return Err(e),
-        };
-        size += n as u64;
-        h.update(&buf[..n]);
-    }
+    BUF.with_borrow_mut(|buf| -> io::Result<()> {
+        loop {
+            let n = match f.read(buf) {
+                Ok(0) => return Ok(()),
+                Ok(n) => n,
+                Err(e) if e.kind() == io::ErrorKind::Interrupted => continue,
+                Err(e) => return Err(e),
+            };
+            size += n as u64;
+            h.update(&buf[..n]);
+        }
+    })?;
     let sha256 = h
         .finalize()
         .iter()
