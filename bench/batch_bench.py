@@ -101,9 +101,21 @@ def load():
     return " ".join(open("/proc/loadavg").read().split()[:3])
 
 
-def timed(cmd, **kw):
-    t = time.perf_counter()
+def cpu():
+    """CPU seconds (user + system) of the waited-for children so far."""
+    import resource
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
+CPU = {}
+
+
+def timed(cmd, key=None, **kw):
+    c, t = cpu(), time.perf_counter()
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, **kw)
+    if key:
+        CPU.setdefault(key, []).append(cpu() - c)
     return time.perf_counter() - t
 
 
@@ -111,7 +123,7 @@ def single_process(paths):
     """One worker, every path written to its stdin at once (no round trips), the answers
     read back: the in-process loop of read + diagnose + JSON, nothing isolated."""
     import threading
-    t = time.perf_counter()
+    c, t = cpu(), time.perf_counter()
     p = subprocess.Popen([EXE, "batch-worker", "--analysis", "info"], stdin=subprocess.PIPE,
                          stdout=subprocess.PIPE, text=True)
 
@@ -124,6 +136,7 @@ def single_process(paths):
     work = sum(json.loads(line)["seconds"] for line in p.stdout)
     th.join()
     p.wait()
+    CPU.setdefault("single", []).append(cpu() - c)
     return time.perf_counter() - t, work
 
 
@@ -162,7 +175,8 @@ def main():
             res["work"].append(work)
             for j in (1, 2):
                 out = os.path.join(tmp, "out-%d-%d" % (r, j))
-                res["jobs%d" % j].append(timed([EXE, "batch", listing, "-o", out, "--jobs", str(j)]))
+                res["jobs%d" % j].append(timed([EXE, "batch", listing, "-o", out, "--jobs", str(j)],
+                                                 key="jobs%d" % j))
                 recs = sum(1 for f in os.listdir(out) if f.startswith("part-")
                            for _ in open(os.path.join(out, f)))
                 assert recs == a.n, (recs, a.n)
@@ -212,13 +226,18 @@ def main():
         print("- `--jobs 2` / (2 × single-process rate): %s (target ≥ 0.8)"
               % per_round(lambda r: sr(r) / res["jobs2"][r] / 2))
         print("- `--jobs 2` / `--jobs 1`: %s" % per_round(lambda r: res["jobs1"][r] / res["jobs2"][r]))
+        cpu_med = {k: statistics.median(v) for k, v in CPU.items()}
+        print("- CPU time (user + system, every process), ms a mesh: single process %.3f, "
+              "`--jobs 1` %.3f, `--jobs 2` %.3f; the isolation's CPU cost: %.3f ms a mesh"
+              % (cpu_med["single"] / a.n * 1e3, cpu_med["jobs1"] / a.n * 1e3,
+                 cpu_med["jobs2"] / a.n * 1e3, (cpu_med["jobs1"] - cpu_med["single"]) / a.n * 1e3))
         print("- isolation overhead per round, ms a mesh: %s"
               % per_round(lambda r: (res["jobs1"][r] - sr(r)) / a.n * 1e3))
         if "trimesh" in med:
             print("- `--jobs 1` / trimesh loop: %s; `--jobs 2` / trimesh loop: %s (target ≥ 5)"
                   % (per_round(lambda r: res["trimesh"][r] / res["jobs1"][r]),
                      per_round(lambda r: res["trimesh"][r] / res["jobs2"][r])))
-        print(json.dumps({"medians_s": med, "rounds": res, "load_before": load_before,
+        print(json.dumps({"medians_s": med, "rounds": res, "cpu_s": CPU, "load_before": load_before,
                           "load_after": load_after}))
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
