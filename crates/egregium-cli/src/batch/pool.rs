@@ -135,6 +135,20 @@ impl Worker {
         String::from_utf8_lossy(&t).into_owned()
     }
 
+    /// The exit status, waiting at most [`EXIT_GRACE`] (then killing it).
+    fn wait_briefly(&mut self) -> Option<std::process::ExitStatus> {
+        let start = Instant::now();
+        while start.elapsed() < EXIT_GRACE {
+            match self.child.try_wait() {
+                Ok(Some(s)) => return Some(s),
+                Ok(None) => std::thread::sleep(Duration::from_millis(5)),
+                Err(_) => return None,
+            }
+        }
+        let _ = self.child.kill();
+        self.child.wait().ok()
+    }
+
     /// Kills the worker and reaps it.
     fn kill(mut self) {
         let _ = self.child.kill();
@@ -144,14 +158,7 @@ impl Worker {
     /// Closes its stdin (the worker then exits) and reaps it, killing it after a grace.
     fn finish(mut self) {
         drop(self.stdin.take());
-        let start = Instant::now();
-        while start.elapsed() < EXIT_GRACE {
-            if let Ok(Some(_)) = self.child.try_wait() {
-                return;
-            }
-            std::thread::sleep(Duration::from_millis(10));
-        }
-        self.kill();
+        self.wait_briefly();
     }
 }
 
@@ -423,7 +430,9 @@ impl Slot {
                 (l, s, true)
             }
             Ok(Err(_)) | Err(RecvTimeoutError::Disconnected) => {
-                let status = w.child.wait().ok();
+                // Its stdout closed: it exited or is exiting (it never closes stdout
+                // otherwise); a worker still there after the grace is killed.
+                let status = w.wait_briefly();
                 // Let the stderr reader take the last bytes.
                 std::thread::sleep(Duration::from_millis(20));
                 let tail = w.stderr_tail();
