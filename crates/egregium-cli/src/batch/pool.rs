@@ -55,7 +55,8 @@ pub enum Status {
 struct Worker {
     child: Child,
     stdin: Option<ChildStdin>,
-    lines: Receiver<io::Result<String>>,
+    /// The worker's answers, then `Err(when)` once its stdout ends (it exited).
+    lines: Receiver<Result<String, Instant>>,
     stderr: Arc<Mutex<Vec<u8>>>,
 }
 
@@ -80,14 +81,13 @@ impl Worker {
             loop {
                 let mut line = String::new();
                 match r.read_line(&mut line) {
-                    Ok(0) => return,
-                    Ok(_) => {
+                    Ok(n) if n > 0 => {
                         if tx.send(Ok(line)).is_err() {
                             return;
                         }
                     }
-                    Err(e) => {
-                        let _ = tx.send(Err(e));
+                    _ => {
+                        let _ = tx.send(Err(Instant::now()));
                         return;
                     }
                 }
@@ -392,7 +392,13 @@ impl Slot {
     fn answer(&mut self, path: &str, facts: &FileFacts, since: Instant) -> (String, Status, bool) {
         let Some(w) = self.worker.as_mut() else {
             let msg = format!("{path}: cannot hand the mesh to a worker");
-            let (l, s) = self.own(path, facts, Status::Error, &msg, since);
+            let (l, s) = self.own(
+                path,
+                facts,
+                Status::Error,
+                &msg,
+                since.elapsed().as_secs_f64(),
+            );
             return (l, s, true);
         };
         let got = match self.cfg.timeout {
@@ -418,7 +424,13 @@ impl Slot {
                     }
                     _ => {
                         let msg = format!("{path}: the worker answered something unreadable");
-                        let (l, s) = self.own(path, facts, Status::Error, &msg, since);
+                        let (l, s) = self.own(
+                            path,
+                            facts,
+                            Status::Error,
+                            &msg,
+                            since.elapsed().as_secs_f64(),
+                        );
                         (l, s, true)
                     }
                 }
@@ -426,10 +438,20 @@ impl Slot {
             Err(RecvTimeoutError::Timeout) => {
                 let t = self.cfg.timeout.unwrap_or_default().as_secs_f64();
                 let msg = format!("{path}: no result within the time limit ({t} s); killed");
-                let (l, s) = self.own(path, facts, Status::Timeout, &msg, since);
+                let (l, s) = self.own(
+                    path,
+                    facts,
+                    Status::Timeout,
+                    &msg,
+                    since.elapsed().as_secs_f64(),
+                );
                 (l, s, true)
             }
             Ok(Err(_)) | Err(RecvTimeoutError::Disconnected) => {
+                let ended = match got {
+                    Ok(Err(when)) => when,
+                    _ => Instant::now(),
+                };
                 // Its stdout closed: it exited or is exiting (it never closes stdout
                 // otherwise); a worker still there after the grace is killed.
                 let status = w.wait_briefly();
@@ -437,7 +459,8 @@ impl Slot {
                 std::thread::sleep(Duration::from_millis(20));
                 let tail = w.stderr_tail();
                 let (st, msg) = death(path, status, &tail, self.cfg.memory_limit);
-                let (l, s) = self.own(path, facts, st, &msg, since);
+                let secs = ended.saturating_duration_since(since).as_secs_f64();
+                let (l, s) = self.own(path, facts, st, &msg, secs);
                 (l, s, true)
             }
         }
@@ -449,7 +472,7 @@ impl Slot {
         facts: &FileFacts,
         status: Status,
         msg: &str,
-        start: Instant,
+        seconds: f64,
     ) -> (String, Status) {
         let rec = own_record(
             &self.cfg,
@@ -457,7 +480,7 @@ impl Slot {
             Some(facts),
             status,
             &crate::one_line(msg),
-            start.elapsed().as_secs_f64(),
+            seconds,
         );
         (rec, status)
     }

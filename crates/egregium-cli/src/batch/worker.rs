@@ -115,9 +115,18 @@ fn job(path: &str, analyses: &[Analysis]) -> String {
         }
         Ok(())
     }));
+    let mut out_of_memory = false;
     match outcome {
         Ok(Ok(())) => {}
-        Ok(Err(e)) => errors.push(crate::chain_message(&e)),
+        Ok(Err(e)) => {
+            // The reader asks for the file's buffer with `try_reserve`: under the memory
+            // limit a file too big for it is an `OutOfMemory` error, not an abort.
+            out_of_memory = e.chain().any(|c| {
+                c.downcast_ref::<io::Error>()
+                    .is_some_and(|x| x.kind() == io::ErrorKind::OutOfMemory)
+            });
+            errors.push(crate::chain_message(&e));
+        }
         Err(_) => {
             let msg = PANIC_MESSAGE
                 .lock()
@@ -130,7 +139,11 @@ fn job(path: &str, analyses: &[Analysis]) -> String {
     let error = (!errors.is_empty()).then(|| crate::one_line(&errors.join("; ")));
     let head = Head {
         format,
-        status: if error.is_some() { "error" } else { "ok" },
+        status: match (&error, out_of_memory) {
+            (None, _) => "ok",
+            (Some(_), true) => "memory",
+            (Some(_), false) => "error",
+        },
         error: error.as_deref(),
         seconds: start.elapsed().as_secs_f64(),
     };

@@ -538,6 +538,12 @@ fn batch_hangs_allocations_panics_and_crashes_become_records_and_the_run_goes_on
     for name in ["a", "hang", "b", "eat", "c", "boom", "d", "quit", "e"] {
         t.write(&format!("in/{name}.obj").tap_dir_in(&t), TETRA_OBJ);
     }
+    // A real input too big for the limit: the reader's buffer cannot be had (1 GiB of
+    // zeros that take no disk, against a 256 MiB limit).
+    std::fs::File::create(t.path("in/sparse.obj"))
+        .unwrap()
+        .set_len(1 << 30)
+        .unwrap();
     // The test-only analyses (hidden from --help) misbehave on the meshes whose path holds
     // the text: no real input hangs or allocates without bound, the readers see to that.
     let r = egregium(
@@ -584,6 +590,12 @@ fn batch_hangs_allocations_panics_and_crashes_become_records_and_the_run_goes_on
     );
     assert_eq!(st("eat").0, "memory");
     assert!(st("eat").1.contains("out of memory"), "{:?}", st("eat"));
+    assert_eq!(st("sparse").0, "memory", "{:?}", st("sparse"));
+    assert!(
+        st("sparse").1.contains("out of memory"),
+        "{:?}",
+        st("sparse")
+    );
     assert_eq!(st("boom").0, "error");
     assert!(
         st("boom").1.contains("panic: debug-panic"),
@@ -599,9 +611,16 @@ fn batch_hangs_allocations_panics_and_crashes_become_records_and_the_run_goes_on
     let s = r.json();
     assert_eq!(s["status"]["ok"], 5);
     assert_eq!(s["status"]["timeout"], 1);
-    assert_eq!(s["status"]["memory"], 1);
+    assert_eq!(s["status"]["memory"], 2);
     assert_eq!(s["status"]["error"], 2);
-    assert_eq!(s["slowest"][0]["path"], "in/hang.obj");
+    // The hang ran its 4 s before it was killed: among the slowest, with at least that.
+    let hang = s["slowest"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|x| x["path"] == "in/hang.obj")
+        .unwrap_or_else(|| panic!("{s}"));
+    assert!(hang["seconds"].as_f64().unwrap() >= 4.0, "{s}");
 }
 
 /// Writes relative to a temp dir, creating parent folders.
