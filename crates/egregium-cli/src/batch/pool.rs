@@ -47,7 +47,8 @@ pub enum Status {
     Error,
     /// Killed at the time limit.
     Timeout,
-    /// Ran out of memory (the allocator failed under the limit, or the kernel killed it).
+    /// Ran out of memory: the allocator failed under the limit (an abort), the file is
+    /// too big for the limit (the reader's buffer), or the kernel killed the worker.
     Memory,
 }
 
@@ -316,6 +317,8 @@ impl Slot {
         let mut since = Instant::now();
         let mut exhausted = false;
         loop {
+            // (Hashing a file here delays noticing the head's time limit by as long; a
+            // hung mesh is still killed, at most one file's hash late.)
             while !exhausted && queue.len() < DEPTH {
                 match next() {
                     None => exhausted = true,
