@@ -36,7 +36,7 @@ pub const MAX_DEPTH: usize = 64;
 const RAY_SLACK: f64 = 1e-9;
 /// The traversal stack: a packed node defers at most three children, and no tree the
 /// build makes is deeper than `MAX_DEPTH + 32` levels.
-const STACK: usize = 3 * (MAX_DEPTH + 33) + 1;
+pub(crate) const STACK: usize = 3 * (MAX_DEPTH + 33) + 1;
 
 /// A node of the binary tree the build makes: a leaf when `count > 0` (slots
 /// `first..first + count`), else internal with its left child next in the array and its
@@ -51,16 +51,16 @@ struct Node {
 /// A child of a packed node: a leaf of `count > 0` slots from `link`, or the internal node
 /// `link` (`count = 0`).
 #[derive(Clone, Copy, Debug, PartialEq)]
-struct Child {
-    link: u32,
-    count: u32,
+pub(crate) struct Child {
+    pub(crate) link: u32,
+    pub(crate) count: u32,
 }
 
 /// Lanes of a packed node.
-const WIDTH: usize = 4;
+pub(crate) const WIDTH: usize = 4;
 
 /// The `count` of an unused lane of a packed node (lanes are filled from the first).
-const UNUSED: u32 = u32::MAX;
+pub(crate) const UNUSED: u32 = u32::MAX;
 
 /// A packed internal node: the outward-rounded `f32` boxes of up to four children and
 /// where they are (the binary tree collapsed two levels at a time, Wald et al. 2008's
@@ -68,23 +68,23 @@ const UNUSED: u32 = u32::MAX;
 /// tests four boxes per memory fetch, with half the levels of the binary tree.
 #[derive(Clone, Copy, Debug)]
 #[repr(C, align(64))]
-struct Wide {
+pub(crate) struct Wide {
     /// `min[axis][lane]`: lanes side by side, so the four box tests vectorize.
     min: [[f32; WIDTH]; 3],
     max: [[f32; WIDTH]; 3],
-    child: [Child; WIDTH],
+    pub(crate) child: [Child; WIDTH],
 }
 
 impl Wide {
     /// The number of used lanes.
     #[inline(always)]
-    fn len(&self) -> usize {
+    pub(crate) fn len(&self) -> usize {
         self.child.iter().take_while(|c| c.count != UNUSED).count()
     }
 
     /// Child `c`'s box in `f64` (exact conversion of the rounded-out `f32` bounds).
     #[inline(always)]
-    fn bounds(&self, c: usize) -> Aabb {
+    pub(crate) fn bounds(&self, c: usize) -> Aabb {
         Aabb {
             min: std::array::from_fn(|a| f64::from(self.min[a][c])),
             max: std::array::from_fn(|a| f64::from(self.max[a][c])),
@@ -192,13 +192,13 @@ impl Item {
 #[derive(Clone, Debug)]
 pub struct Bvh {
     /// The packed internal nodes, depth-first.
-    nodes: Vec<Wide>,
+    pub(crate) nodes: Vec<Wide>,
     /// The root: its exact box and where it is (`None` without primitives).
-    root: Option<(Aabb, Child)>,
+    pub(crate) root: Option<(Aabb, Child)>,
     /// The number of levels.
     depth: usize,
     /// The primitive id of each leaf slot.
-    order: Vec<u32>,
+    pub(crate) order: Vec<u32>,
     /// The primitive box of each leaf slot.
     boxes: Vec<Aabb>,
 }
@@ -891,9 +891,11 @@ const SLACK: f64 = 64.0 * f64::EPSILON;
 pub struct TriangleBvh {
     bvh: Bvh,
     /// The triangles' corners in leaf-slot order.
-    corners: Vec<[[f64; 3]; 3]>,
+    pub(crate) corners: Vec<[[f64; 3]; 3]>,
     /// The largest coordinate magnitude of any corner.
     scale: f64,
+    /// The per-node expansions of the fast winding number, built on its first use.
+    pub(crate) moments: std::sync::OnceLock<crate::winding::Moments>,
 }
 
 impl TriangleBvh {
@@ -943,6 +945,7 @@ impl TriangleBvh {
             bvh,
             corners,
             scale,
+            moments: std::sync::OnceLock::new(),
         })
     }
 

@@ -53,6 +53,16 @@ pub enum Error {
         /// How many were given.
         count: usize,
     },
+    /// A parameter of a query is NaN or out of its range.
+    #[error("invalid parameter `{name}` = {value} ({reason})")]
+    InvalidParameter {
+        /// The parameter.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// What it must be.
+        reason: &'static str,
+    },
 }
 
 /// `Result` with the spatial [`enum@Error`].

@@ -10,7 +10,9 @@
 //!   primitive tests.
 //! - [`TriangleBvh`]: a [`Bvh`] over a triangle mesh: closest point (face, point,
 //!   barycentric), first and all ray hits with the watertight test of Woop, Benthin &
-//!   Wald (2013), faces near a point or in a box.
+//!   Wald (2013), faces near a point or in a box, and the generalized winding number
+//!   ([`winding`]: exact, or the fast hierarchical approximation of Barill et al. 2018 over
+//!   the same nodes).
 //! - [`Aabb`], [`Ray`] and the one-triangle primitives [`closest_point_on_triangle`],
 //!   [`closest_point_on_segment`] and [`ray_triangle`].
 //!
@@ -46,6 +48,7 @@ pub mod error;
 pub mod kdtree;
 pub mod ray;
 pub mod triangle;
+pub mod winding;
 
 pub use aabb::Aabb;
 pub use bvh::{Bvh, ClosestPoint, Hit, TriangleBvh};
@@ -55,6 +58,7 @@ pub use ray::Ray;
 pub use triangle::{
     TriangleHit, TrianglePoint, closest_point_on_segment, closest_point_on_triangle, ray_triangle,
 };
+pub use winding::{Winding, solid_angle};
 
 /// The squared Euclidean distance `|a − b|²`, summed as `(dx² + dy²) + dz²`: the one
 /// distance every query of this crate computes and compares, so that results equal a

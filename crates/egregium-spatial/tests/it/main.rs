@@ -7,6 +7,7 @@ mod bvh;
 mod kdtree;
 mod meshes;
 mod watertight;
+mod winding;
 
 pub use egregium_testkit::Rng;
 
