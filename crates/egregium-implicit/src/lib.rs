@@ -11,6 +11,9 @@
 //!   [`BoxShape`]; [`Transformed`] (affine maps), CSG ([`Csg`]: exact `min`/`max` and
 //!   polynomial smooth-min); [`Metaballs`] over points, segments and planar polygons with
 //!   four kernels, compact ones through [`egregium_spatial::Bvh`].
+//! - [`MeshSdf`]: the signed distance to a triangle mesh (exact distance through the shared
+//!   [`egregium_spatial::TriangleBvh`], sign from the generalized winding number, fast or
+//!   exact, or from angle-weighted pseudonormals), per point and on grids.
 //! - [`marching_cubes()`]: a dense [`Grid`] (memory capped before allocating) polygonized with
 //!   an asymptotic decider on ambiguous faces, shared vertices, watertight and edge-manifold
 //!   output where the surface stays inside the grid.
@@ -37,6 +40,7 @@
 pub mod csg;
 pub mod error;
 pub mod marching_cubes;
+pub mod mesh_sdf;
 pub mod metaballs;
 pub mod ray;
 pub mod shapes;
@@ -44,8 +48,10 @@ pub mod transform;
 mod vec;
 
 pub use csg::{Csg, CsgOp};
+pub use egregium_spatial::Winding;
 pub use error::{Error, Result};
 pub use marching_cubes::{DEFAULT_MAX_GRID_BYTES, Grid, GridOptions, marching_cubes, polygonize};
+pub use mesh_sdf::{MeshSdf, SdfQuery, Sign};
 pub use metaballs::{Kernel, MetaPrimitive, Metaballs, Shape};
 pub use ray::{Ray, RayHit, ray_quadric, sphere_trace};
 pub use shapes::{

@@ -531,3 +531,4 @@ fn sphere_tracing_agrees_with_the_closed_form() {
     // no Lipschitz bound: no tracing
     assert!(sphere_trace(&q, &r, 10.0, 1e-12, 1000).is_none());
 }
+mod mesh_sdf;
