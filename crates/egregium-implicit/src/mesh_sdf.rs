@@ -303,13 +303,186 @@ impl MeshSdf {
         Some((if inside { -d } else { d }, c))
     }
 
-    /// The signed distances on a dense grid of `dims` samples spanning `bounds` (x fastest,
-    /// [`Grid`]'s layout).
+    /// [`query`](Self::query) at every point, in their order, on `threads` worker threads
+    /// (0: [`std::thread::available_parallelism`]). The points are visited along a Morton
+    /// curve (neighbours in space one after the other, so the index stays in cache: 1.4×
+    /// on 100 k random points about the bunny); the results do not depend on the order or
+    /// the number of threads.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming the first point with a non-finite coordinate
+    /// (`name = "point"`, `value` its index), before any work.
+    pub fn query_batch(&self, points: &[[f64; 3]], threads: usize) -> Result<Vec<SdfQuery>> {
+        check_points(points)?;
+        Ok(coherent_map(points, threads, |p| {
+            self.query(p).expect("finite points have an answer")
+        }))
+    }
+
+    /// The signed distances at every point (as [`Implicit::value`], computing only what
+    /// the sign needs), like [`query_batch`](Self::query_batch).
+    ///
+    /// # Errors
+    /// As [`query_batch`](Self::query_batch).
+    pub fn signed_distances(&self, points: &[[f64; 3]], threads: usize) -> Result<Vec<f64>> {
+        check_points(points)?;
+        Ok(coherent_map(points, threads, |p| self.value(p)))
+    }
+
+    /// The winding numbers at every point by `mode`, like
+    /// [`query_batch`](Self::query_batch).
+    ///
+    /// # Errors
+    /// As [`query_batch`](Self::query_batch).
+    pub fn winding_numbers(
+        &self,
+        points: &[[f64; 3]],
+        mode: Winding,
+        threads: usize,
+    ) -> Result<Vec<f64>> {
+        check_points(points)?;
+        Ok(coherent_map(points, threads, |p| {
+            self.bvh.winding_number_with(p, mode).unwrap_or(f64::NAN)
+        }))
+    }
+
+    /// The signed distances on a dense grid of `dims` samples spanning `bounds`, corners
+    /// included (x fastest, [`Grid`]'s layout: sample `(i, j, k)` at
+    /// `min + (i, j, k) ⊙ spacing` is `values[i + nx (j + ny k)]`), on `threads` threads
+    /// (0: all), each taking whole z-slices.
     ///
     /// # Errors
     /// As [`Grid::check`] (the memory cap is checked before anything is allocated).
-    pub fn grid(&self, bounds: Bounds, dims: [usize; 3], opts: &GridOptions) -> Result<Grid> {
-        Grid::sample(self, bounds, dims, opts)
+    pub fn grid(
+        &self,
+        bounds: Bounds,
+        dims: [usize; 3],
+        opts: &GridOptions,
+        threads: usize,
+    ) -> Result<Grid> {
+        Grid::check(bounds, dims, opts)?;
+        let [nx, ny, nz] = dims;
+        let s: [f64; 3] =
+            std::array::from_fn(|a| (bounds[1][a] - bounds[0][a]) / (dims[a] - 1) as f64);
+        let at = |i: usize, a: usize| bounds[0][a] + i as f64 * s[a];
+        let slices = par_chunks(nz, threads, |k0, k1| {
+            let mut v = Vec::with_capacity((k1 - k0) * nx * ny);
+            for k in k0..k1 {
+                let z = at(k, 2);
+                for j in 0..ny {
+                    let y = at(j, 1);
+                    v.extend((0..nx).map(|i| self.value([at(i, 0), y, z])));
+                }
+            }
+            v
+        });
+        Grid::from_values(bounds, dims, slices.concat())
+    }
+}
+
+/// The number of worker threads `threads` asks for (0: all the machine has).
+fn worker_count(threads: usize) -> usize {
+    if threads == 0 {
+        std::thread::available_parallelism().map_or(1, |t| t.get())
+    } else {
+        threads
+    }
+}
+
+/// `f(start, end)` over `threads` contiguous ranges splitting `0..n`, in order.
+fn par_chunks<T: Send>(n: usize, threads: usize, f: impl Fn(usize, usize) -> T + Sync) -> Vec<T> {
+    let t = worker_count(threads).clamp(1, n.max(1));
+    let bounds: Vec<(usize, usize)> = (0..t).map(|i| (i * n / t, (i + 1) * n / t)).collect();
+    if t == 1 {
+        return vec![f(0, n)];
+    }
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = bounds
+            .iter()
+            .map(|&(a, b)| {
+                let f = &f;
+                scope.spawn(move || f(a, b))
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| h.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
+            .collect()
+    })
+}
+
+/// `f` at every point, results in the points' order, computed along a Morton curve over the
+/// points' box (10 bits per axis) on `threads` threads.
+fn coherent_map<T: Send + Copy>(
+    points: &[[f64; 3]],
+    threads: usize,
+    f: impl Fn([f64; 3]) -> T + Sync,
+) -> Vec<T> {
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for p in points {
+        for i in 0..3 {
+            lo[i] = lo[i].min(p[i]);
+            hi[i] = hi[i].max(p[i]);
+        }
+    }
+    let scale: [f64; 3] = std::array::from_fn(|i| {
+        let e = hi[i] - lo[i];
+        if e > 0.0 && e.is_finite() {
+            1023.0 / e
+        } else {
+            0.0
+        }
+    });
+    let morton = |p: &[f64; 3]| {
+        let mut code = 0u32;
+        for i in 0..3 {
+            let v = (((p[i] - lo[i]) * scale[i]) as u32).min(1023);
+            for bit in 0..10 {
+                code |= ((v >> bit) & 1) << (3 * bit + i);
+            }
+        }
+        code
+    };
+    let mut order: Vec<(u32, u32)> = points
+        .iter()
+        .enumerate()
+        .map(|(i, p)| (morton(p), i as u32))
+        .collect();
+    order.sort_unstable();
+    let parts = par_chunks(order.len(), threads, |a, b| {
+        order[a..b]
+            .iter()
+            .map(|&(_, i)| f(points[i as usize]))
+            .collect::<Vec<T>>()
+    });
+    let mut out: Vec<Option<T>> = vec![None; points.len()];
+    for (&(_, i), v) in order.iter().zip(parts.into_iter().flatten()) {
+        out[i as usize] = Some(v);
+    }
+    out.into_iter()
+        .map(|v| v.expect("every point visited"))
+        .collect()
+}
+
+/// The first point with a non-finite coordinate, as an error; more points than u32 ids.
+fn check_points(points: &[[f64; 3]]) -> Result<()> {
+    if points.len() > u32::MAX as usize {
+        return Err(Error::InvalidParameter {
+            what: "mesh signed distance",
+            name: "points",
+            value: points.len() as f64,
+            reason: "at most 2³² − 1 points in one batch",
+        });
+    }
+    match points.iter().position(|p| !p.iter().all(|c| c.is_finite())) {
+        None => Ok(()),
+        Some(i) => Err(Error::InvalidParameter {
+            what: "mesh signed distance",
+            name: "point",
+            value: i as f64,
+            reason: "a point (index given as the value) has a non-finite coordinate",
+        }),
     }
 }
 

@@ -204,8 +204,31 @@ fn a_mesh_sdf_polygonizes_and_sphere_traces() {
     let g = sdf.gradient([0.01, 0.02, 0.3]);
     // inside, f = −d grows towards the surface: the gradient points outward here too
     assert!(g[2] > 0.99, "{g:?}");
+    // batches: the same answers in the points' order, whatever the threads
+    let pts: Vec<[f64; 3]> = (0..500)
+        .map(|i| {
+            let t = i as f64 * 0.37;
+            [1.5 * t.sin(), 1.3 * (0.7 * t).cos(), 0.01 * i as f64 - 2.5]
+        })
+        .collect();
+    let one: Vec<_> = pts.iter().map(|&p| sdf.query(p).unwrap()).collect();
+    assert_eq!(sdf.query_batch(&pts, 1).unwrap(), one);
+    assert_eq!(sdf.query_batch(&pts, 3).unwrap(), one);
+    let d: Vec<f64> = one.iter().map(|q| q.distance).collect();
+    assert_eq!(sdf.signed_distances(&pts, 2).unwrap(), d);
+    let w = sdf.winding_numbers(&pts, Winding::EXACT, 0).unwrap();
+    for (k, p) in pts.iter().enumerate() {
+        assert_eq!(w[k], sdf.winding_number(*p, Winding::EXACT).unwrap());
+    }
+    let mut bad = pts.clone();
+    bad[7][1] = f64::NAN;
+    let e = sdf.query_batch(&bad, 0).unwrap_err().to_string();
+    assert!(e.contains("= 7"), "{e}");
+    assert!(sdf.query_batch(&[], 0).unwrap().is_empty());
     // the grid holds the values
-    let grid = sdf.grid(grown, [5, 6, 7], &GridOptions::default()).unwrap();
+    let grid = sdf
+        .grid(grown, [5, 6, 7], &GridOptions::default(), 2)
+        .unwrap();
     let [nx, ny, _] = grid.dims();
     let sp = grid.spacing();
     let (i, j, k) = (3, 4, 5);
@@ -228,6 +251,11 @@ fn bad_meshes_are_errors_and_bad_points_have_no_answer() {
     assert_eq!(sdf.value([0.25, 0.25, 1.0]), 1.0);
     assert_eq!(sdf.value([0.25, 0.25, -1.0]), -1.0);
     // a grid over the cap is refused before allocating
-    let huge = sdf.grid([[0.0; 3], [1.0; 3]], [1 << 20; 3], &GridOptions::default());
+    let huge = sdf.grid(
+        [[0.0; 3], [1.0; 3]],
+        [1 << 20; 3],
+        &GridOptions::default(),
+        0,
+    );
     assert!(huge.is_err());
 }
