@@ -166,6 +166,12 @@ pub enum Command {
     /// Point clouds: PCA normals and their orientation (`points normals`), mesh sampling
     /// (`points sample`).
     Points(crate::points_cmds::PointsArgs),
+    /// Signed distance to a mesh at query points (`--query POINTS.csv -o OUT.csv`: rows
+    /// `x,y,z,distance,winding_number,closest_x,closest_y,closest_z,face`, distance negative
+    /// inside) or on a dense grid (`--grid N -o OUT.npy`: shape (N, N, N), x the first axis).
+    /// The sign comes from the generalized winding number (fast, or --exact), so meshes with
+    /// holes and soups get a sensible inside; --sign pseudonormal for closed meshes.
+    Sdf(crate::sdf_cmd::SdfArgs),
 }
 
 /// Arguments of `egregium info`.

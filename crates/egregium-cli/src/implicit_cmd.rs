@@ -8,7 +8,9 @@
 //! "threshold": c, "primitives": [{"point": [..], "strength": s, "radius": R},
 //! {"segment": [[..], [..]], ..}, {"polygon": [[..], ..], ..}]}` (strength and radius default
 //! to 1), `{"type": "union" | "intersection" | "difference", "children": [..], "smooth": k}`
-//! (`smooth` defaults to 0, exact); each may carry `"transform": {"scale": s | [sx, sy, sz],
+//! (`smooth` defaults to 0, exact), `{"type": "mesh", "file": "MESH", "sign": "winding" |
+//! "pseudonormal", "exact": false, "beta": 2}` (the signed distance to a mesh file, its path
+//! relative to the SPEC's folder; sign, exactness and β as `egregium sdf`'s); each may carry `"transform": {"scale": s | [sx, sy, sz],
 //! "rotate": {"axis": [..], "degrees": d}, "translate": [..]}` (applied in that order) or
 //! `{"matrix": [[m00, m01, m02, t0], [..], [..]]}`. A malformed SPEC is one error naming the
 //! JSON path (`$.children[1].radius`).
@@ -19,8 +21,8 @@ use anyhow::{Context, Result, anyhow, bail};
 use clap::Args;
 use egregium::core::diagnosis::diagnose;
 use egregium::implicit::{
-    Affine, BoxShape, Csg, CsgOp, Ellipsoid, GridOptions, Implicit, Kernel, MetaPrimitive,
-    Metaballs, Quadric, Shape, Sphere, Torus, Transformed, polygonize,
+    Affine, BoxShape, Csg, CsgOp, Ellipsoid, GridOptions, Implicit, Kernel, MeshSdf, MetaPrimitive,
+    Metaballs, Quadric, Shape, Sign, Sphere, Torus, Transformed, Winding, polygonize,
 };
 use egregium::io::{Format, WriteOptions};
 use serde::Serialize;
@@ -72,7 +74,12 @@ pub fn implicit(args: &ImplicitArgs, out: &mut dyn Write) -> Result<()> {
     Format::from_path(&args.output)?;
     let text = std::fs::read_to_string(&args.spec).with_context(|| name.clone())?;
     let json: Value = serde_json::from_str(&text).with_context(|| format!("{name}: not JSON"))?;
-    let field = parse(&json, "$").with_context(|| name.clone())?;
+    let base = args
+        .spec
+        .parent()
+        .unwrap_or(std::path::Path::new(""))
+        .to_path_buf();
+    let field = parse(&json, "$", &base).with_context(|| name.clone())?;
     let bounds = match &args.bounds {
         Some(b) => parse_bounds(b)?,
         None => {
@@ -186,7 +193,8 @@ fn points(v: &Value, path: &str) -> Result<Vec<[f64; 3]>> {
 }
 
 /// The field of the SPEC node `v` at JSON path `path`.
-fn parse(v: &Value, path: &str) -> Result<Field> {
+/// `base`: the SPEC's folder, against which a mesh's relative `file` is resolved.
+fn parse(v: &Value, path: &str, base: &std::path::Path) -> Result<Field> {
     let o = obj(v, path)?;
     let ty = field(o, "type", path)?
         .as_str()
@@ -237,17 +245,18 @@ fn parse(v: &Value, path: &str) -> Result<Field> {
             let children = array(field(o, "children", path)?, &cp)?
                 .iter()
                 .enumerate()
-                .map(|(i, c)| parse(c, &format!("{cp}[{i}]")))
+                .map(|(i, c)| parse(c, &format!("{cp}[{i}]"), base))
                 .collect::<Result<Vec<_>>>()?;
             if children.is_empty() {
                 bail!("{cp}: an empty {ty}");
             }
             Box::new(Csg::new(op, children, number(o, "smooth", path, Some(0.0))?).map_err(at)?)
         }
-        "mesh" | "rbf" => bail!("{path}.type: \"{ty}\" is not built yet (issue 16)"),
+        "mesh" => Box::new(mesh(o, path, base)?),
+        "rbf" => bail!("{path}.type: \"{ty}\" is not built yet (issue 16)"),
         other => bail!(
             "{path}.type: unknown \"{other}\"; known: sphere, quadric, torus, ellipsoid, box, \
-             metaballs, union, intersection, difference"
+             metaballs, mesh, union, intersection, difference"
         ),
     };
     match o.get("transform") {
@@ -257,6 +266,36 @@ fn parse(v: &Value, path: &str) -> Result<Field> {
             transform(t, &format!("{path}.transform"))?,
         ))),
     }
+}
+
+/// `{"type": "mesh", "file": "F", "sign": "winding" | "pseudonormal", "exact": b,
+/// "beta": β}`: the signed distance to the mesh in `F` (relative to the SPEC's folder).
+fn mesh(o: &Map<String, Value>, path: &str, base: &std::path::Path) -> Result<MeshSdf> {
+    let file = field(o, "file", path)?
+        .as_str()
+        .ok_or_else(|| anyhow!("{path}.file: expected a string (a mesh file)"))?;
+    let exact = match o.get("exact") {
+        None => false,
+        Some(v) => v
+            .as_bool()
+            .ok_or_else(|| anyhow!("{path}.exact: expected true or false"))?,
+    };
+    let beta = number(o, "beta", path, Some(Winding::DEFAULT_BETA))?;
+    let winding = if exact {
+        Winding::EXACT
+    } else {
+        Winding::fast(beta).map_err(|e| anyhow!("{path}.beta: {e}"))?
+    };
+    let sign = match o.get("sign").map(|s| s.as_str()) {
+        None | Some(Some("winding")) => Sign::Winding(winding),
+        Some(Some("pseudonormal")) => Sign::Pseudonormal,
+        Some(_) => bail!("{path}.sign: expected \"winding\" or \"pseudonormal\""),
+    };
+    let full = base.join(file);
+    let soup = egregium::io::read(&full)
+        .map_err(|e| anyhow!("{path}.file: {e}"))?
+        .soup;
+    MeshSdf::from_soup(&soup, sign).map_err(|e| anyhow!("{path}.file: {}: {e}", full.display()))
 }
 
 fn metaballs(o: &Map<String, Value>, path: &str) -> Result<Metaballs> {

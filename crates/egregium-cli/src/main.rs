@@ -26,6 +26,7 @@ mod points_cmds;
 mod progress;
 mod render_cmd;
 mod report;
+mod sdf_cmd;
 mod shape_cmds;
 mod spectrum_cmd;
 mod stats;
@@ -79,6 +80,7 @@ fn run(cli: Cli, out: &mut dyn Write) -> anyhow::Result<()> {
         Some(Command::Subdivide(a)) => subdivide_cmd::subdivide_cmd(&a, out),
         Some(Command::Implicit(a)) => implicit_cmd::implicit(&a, out),
         Some(Command::Points(a)) => points_cmds::points(&a, out),
+        Some(Command::Sdf(a)) => sdf_cmd::sdf(&a, out),
         None => analyze::analyze(&AnalyzeArgs::default(), out),
     }
 }

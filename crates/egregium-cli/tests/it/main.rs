@@ -15,6 +15,7 @@ mod patches;
 mod points;
 mod reading;
 mod render;
+mod sdf;
 mod shape;
 mod spectrum;
 mod subdivide;
