@@ -18,6 +18,8 @@
 // No `unsafe` here, and no allowance: pyo3 0.30's macros scope their own `allow` to the
 // FFI glue they expand to, so the workspace's `deny(unsafe_code)` holds in this crate too.
 
+mod sdf;
+
 use std::sync::OnceLock;
 
 use egregium::core::PolygonSoup;
@@ -1449,5 +1451,6 @@ fn _egregium(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(surface_mesh, m)?)?;
     m.add_function(wrap_pyfunction!(patches, m)?)?;
     m.add_function(wrap_pyfunction!(patch_samples, m)?)?;
+    sdf::register(m)?;
     Ok(())
 }

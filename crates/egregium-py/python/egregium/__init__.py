@@ -508,3 +508,88 @@ def patch_samples(path, n, basis="bezier", flip=False):
         than 2²⁴ samples in all.
     """
     return _egregium.patch_samples(path, int(n), basis, bool(flip))
+
+
+# ---------------------------------------------------------------------------------------
+# Signed distance and winding numbers (egregium sdf)
+
+__all__ += ["signed_distance", "winding_number"]
+
+
+def signed_distance(mesh, points, sign="winding", exact=False, *, beta=2.0, threads=0):
+    """The signed distance from each point to a mesh (as ``egregium sdf MESH --query``),
+    negative inside.
+
+    The distance is exact: to the closest point of the mesh's triangles (polygons
+    fan-triangulated from their first corner), through a BVH. The sign comes from the
+    generalized winding number ``w`` (``sign="winding"``, the default: inside where
+    ``|w| > 1/2``, so meshes with holes, several components or self-intersections still
+    get a sensible inside) or from the angle-weighted pseudonormal at the closest point
+    (``sign="pseudonormal"``: only for closed, consistently oriented meshes).
+
+    Parameters
+    ----------
+    mesh : Mesh or (vertices, faces)
+        The mesh.
+    points : array-like (n, 3)
+        The query points (float64, finite).
+    sign : {"winding", "pseudonormal"}
+        How the sign is decided.
+    exact : bool
+        Exact winding numbers (the sum of every triangle's solid angle, O(faces) per
+        point) instead of the fast hierarchical approximation of Barill et al. 2018.
+    beta : float
+        The fast approximation's accuracy parameter (>= 1; libigl's default 2, its error
+        falling like beta**-3).
+    threads : int
+        Worker threads, 0 for all the machine has. The results do not depend on it.
+
+    Returns
+    -------
+    dict
+        ``distance`` (n,) float64 (signed), ``winding_number`` (n,) float64,
+        ``closest`` (n, 3) float64 (the closest point of the mesh), ``face`` (n,) int64
+        (the polygon it lies on, in file order).
+
+    Raises
+    ------
+    InputError
+        Points not of shape (n, 3) or not finite, a mesh without triangles, a bad sign or
+        ``beta``.
+    """
+    return _egregium.signed_distance(
+        mesh, points, str(sign), bool(exact), float(beta), int(threads)
+    )
+
+
+def winding_number(mesh, points, exact=False, *, beta=2.0, threads=0):
+    """The generalized winding number of a mesh at each point: the solid angle its
+    (oriented) triangles subtend over 4 pi; 1 inside and 0 outside a closed outward
+    surface, in between near holes.
+
+    Parameters
+    ----------
+    mesh : Mesh or (vertices, faces)
+        The mesh (polygons fan-triangulated from their first corner).
+    points : array-like (n, 3)
+        The query points (float64, finite).
+    exact : bool
+        The exact sum of solid angles (van Oosterom-Strackee; O(faces) per point) instead
+        of the fast hierarchical approximation (Barill et al. 2018).
+    beta : float
+        The fast approximation's accuracy parameter (>= 1, default 2 as libigl).
+    threads : int
+        Worker threads, 0 for all.
+
+    Returns
+    -------
+    numpy.ndarray
+        (n,) float64.
+
+    Raises
+    ------
+    InputError
+        Points not of shape (n, 3) or not finite, a mesh without triangles, a bad
+        ``beta``.
+    """
+    return _egregium.winding_number(mesh, points, bool(exact), float(beta), int(threads))

@@ -130,3 +130,20 @@ def patch_samples(
     basis: Literal["bezier", "bspline"] = "bezier",
     flip: bool = False,
 ) -> Dict[str, npt.NDArray[Any]]: ...
+def signed_distance(
+    mesh: _MeshLike,
+    points: npt.ArrayLike,
+    sign: Literal["winding", "pseudonormal"] = "winding",
+    exact: bool = False,
+    *,
+    beta: float = 2.0,
+    threads: int = 0,
+) -> Dict[str, npt.NDArray[Any]]: ...
+def winding_number(
+    mesh: _MeshLike,
+    points: npt.ArrayLike,
+    exact: bool = False,
+    *,
+    beta: float = 2.0,
+    threads: int = 0,
+) -> _F64: ...
