@@ -216,6 +216,82 @@ impl Expansion {
         e
     }
 
+    /// The compact form that evaluates the expansion.
+    fn far(&self) -> Far {
+        let c = &self.c;
+        // only the symmetric part of C enters rᵀCr, only the fully symmetric part of T
+        // the cubic form Σ Tᵢⱼₖ rᵢrⱼrₖ, and T's contractions only through 2a + b with
+        // aₖ = Σᵢ Tᵢᵢₖ (twice: the δᵢⱼ and δᵢₖ terms) and bᵢ = Σⱼ Tᵢⱼⱼ
+        let cs = [
+            c[0][0],
+            c[1][1],
+            c[2][2],
+            c[0][1] + c[1][0],
+            c[0][2] + c[2][0],
+            c[1][2] + c[2][1],
+        ];
+        let mut v = [0.0; 3];
+        for i in 0..3 {
+            for k in 0..3 {
+                v[k] += 2.0 * self.t[i][SYM[i][k]];
+            }
+            v[i] += self.t[i][0] + self.t[i][1] + self.t[i][2];
+        }
+        let mut cubic = [0.0; 10];
+        for i in 0..3 {
+            for (p, &(j, k)) in PAIRS.iter().enumerate() {
+                let mult = if j == k { 1.0 } else { 2.0 };
+                let mut m = [i, j, k];
+                m.sort_unstable();
+                cubic[monomial(m)] += mult * self.t[i][p];
+            }
+        }
+        Far {
+            center: self.center,
+            radius: self.radius,
+            n: self.n,
+            trace: c[0][0] + c[1][1] + c[2][2],
+            cs,
+            v,
+            cubic,
+        }
+    }
+}
+
+/// Where the monomial `rᵢ rⱼ rₖ` (`i ≤ j ≤ k`) is in [`Far::cubic`]: `000, 111, 222, 001,
+/// 002, 011, 022, 112, 122, 012`.
+fn monomial(m: [usize; 3]) -> usize {
+    match m {
+        [0, 0, 0] => 0,
+        [1, 1, 1] => 1,
+        [2, 2, 2] => 2,
+        [0, 0, 1] => 3,
+        [0, 0, 2] => 4,
+        [0, 1, 1] => 5,
+        [0, 2, 2] => 6,
+        [1, 1, 2] => 7,
+        [1, 2, 2] => 8,
+        _ => 9,
+    }
+}
+
+/// An [`Expansion`] reduced to what its evaluation reads (27 numbers): with `r = p̃ − q`,
+/// `d = |r|`, `4π w ≈ r·N/d³ + tr C/d³ − 3 rᵀCr/d⁵ + ½(−3 r·(2a + b)/d⁵ + 15 T[r,r,r]/d⁷)`.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Far {
+    center: [f64; 3],
+    radius: f64,
+    n: [f64; 3],
+    trace: f64,
+    /// `C`'s symmetric part as the coefficients of `r₀², r₁², r₂², r₀r₁, r₀r₂, r₁r₂`.
+    cs: [f64; 6],
+    /// `2a + b`.
+    v: [f64; 3],
+    /// The cubic form's coefficients in [`monomial`]'s order.
+    cubic: [f64; 10],
+}
+
+impl Far {
     /// Whether `q` is far enough for the expansion: `|q − p̃| > β r`.
     #[inline(always)]
     fn far(&self, q: [f64; 3], beta: f64) -> bool {
@@ -227,41 +303,23 @@ impl Expansion {
     #[inline]
     fn eval(&self, q: [f64; 3]) -> f64 {
         let r = sub(self.center, q);
-        let d2 = dot(r, r);
-        let d = d2.sqrt();
-        let id3 = 1.0 / (d2 * d);
-        let id5 = id3 / d2;
-        let id7 = id5 / d2;
+        let (x, y, z) = (r[0], r[1], r[2]);
+        let (xx, yy, zz) = (x * x, y * y, z * z);
+        let d2 = xx + yy + zz;
+        let id2 = 1.0 / d2;
+        let id3 = id2 / d2.sqrt();
+        let id5 = id3 * id2;
+        let id7 = id5 * id2;
+        let c = &self.cs;
+        let rcr = c[0] * xx + c[1] * yy + c[2] * zz + c[3] * x * y + c[4] * x * z + c[5] * y * z;
+        let k = &self.cubic;
+        let cubic = x * (k[0] * xx + k[3] * x * y + k[4] * x * z + k[5] * yy + k[6] * zz)
+            + y * (k[1] * yy + k[7] * y * z + k[8] * zz)
+            + z * k[2] * zz
+            + k[9] * x * y * z;
         let w0 = dot(r, self.n) * id3;
-        let c = &self.c;
-        let tr_c = c[0][0] + c[1][1] + c[2][2];
-        let mut rcr = 0.0;
-        for i in 0..3 {
-            rcr += r[i] * (c[i][0] * r[0] + c[i][1] * r[1] + c[i][2] * r[2]);
-        }
-        let w1 = tr_c * id3 - 3.0 * rcr * id5;
-        let rr = [
-            r[0] * r[0],
-            r[1] * r[1],
-            r[2] * r[2],
-            2.0 * r[0] * r[1],
-            2.0 * r[0] * r[2],
-            2.0 * r[1] * r[2],
-        ];
-        let (mut s1, mut s2, mut s3) = (0.0, 0.0, 0.0);
-        for i in 0..3 {
-            let t = &self.t[i];
-            s1 += r[0] * t[SYM[i][0]] + r[1] * t[SYM[i][1]] + r[2] * t[SYM[i][2]];
-            s2 += r[i] * (t[0] + t[1] + t[2]);
-            s3 += r[i]
-                * (rr[0] * t[0]
-                    + rr[1] * t[1]
-                    + rr[2] * t[2]
-                    + rr[3] * t[3]
-                    + rr[4] * t[4]
-                    + rr[5] * t[5]);
-        }
-        let w2 = 0.5 * (-3.0 * id5 * (2.0 * s1 + s2) + 15.0 * id7 * s3);
+        let w1 = self.trace * id3 - 3.0 * rcr * id5;
+        let w2 = -1.5 * id5 * dot(r, self.v) + 7.5 * id7 * cubic;
         (w0 + w1 + w2) * INV_4PI
     }
 }
@@ -280,8 +338,8 @@ fn box_radius(b: &crate::Aabb, c: [f64; 3]) -> f64 {
 /// The expansions of every lane of every packed node, and of the root.
 #[derive(Clone, Debug)]
 pub(crate) struct Moments {
-    lanes: Vec<[Expansion; WIDTH]>,
-    root: Expansion,
+    lanes: Vec<[Far; WIDTH]>,
+    root: Far,
 }
 
 impl Moments {
@@ -289,7 +347,8 @@ impl Moments {
     /// order, so a reverse sweep meets every child first).
     fn build(tb: &TriangleBvh) -> Self {
         let bvh = tb.bvh();
-        let mut lanes = vec![[Expansion::default(); WIDTH]; bvh.nodes.len()];
+        let mut full = vec![[Expansion::default(); WIDTH]; bvh.nodes.len()];
+        let mut lanes = vec![[Far::default(); WIDTH]; bvh.nodes.len()];
         for i in (0..bvh.nodes.len()).rev() {
             let w = &bvh.nodes[i];
             for k in 0..w.len() {
@@ -299,10 +358,11 @@ impl Moments {
                     Expansion::of_triangles(&tb.corners[s..s + ch.count as usize])
                 } else {
                     let l = ch.link as usize;
-                    Expansion::combine(&lanes[l][..bvh.nodes[l].len()])
+                    Expansion::combine(&full[l][..bvh.nodes[l].len()])
                 };
                 e.radius = e.radius.max(box_radius(&w.bounds(k), e.center));
-                lanes[i][k] = e;
+                full[i][k] = e;
+                lanes[i][k] = e.far();
             }
         }
         let root = match bvh.root {
@@ -311,11 +371,14 @@ impl Moments {
                 let s = ch.link as usize;
                 Expansion::of_triangles(&tb.corners[s..s + ch.count as usize])
             }
-            Some(_) => Expansion::combine(&lanes[0][..bvh.nodes[0].len()]),
+            Some(_) => Expansion::combine(&full[0][..bvh.nodes[0].len()]),
         };
         let mut root = root;
         root.radius = root.radius.max(box_radius(&bvh.bounds(), root.center));
-        Self { lanes, root }
+        Self {
+            lanes,
+            root: root.far(),
+        }
     }
 }
 
@@ -475,7 +538,8 @@ mod tests {
             }
         }
         let q = [3.0, -2.0, 4.0];
-        assert!((direct.eval(q) - e.eval(q)).abs() < 1e-6 * direct.eval(q).abs().max(1e-3));
+        let (a, b) = (direct.far().eval(q), e.eval(q));
+        assert!((a - b).abs() < 1e-6 * a.abs().max(1e-3), "{a} {b}");
     }
 
     #[test]
