@@ -68,7 +68,7 @@ pub struct SdfArgs {
     #[arg(long, value_enum, default_value_t = SignArg::Winding)]
     pub sign: SignArg,
     /// Exact winding numbers (the sum of all solid angles, O(faces) per point) instead of
-    /// the fast hierarchical approximation.
+    /// the fast hierarchical approximation (for the sign and the winding_number column).
     #[arg(long, conflicts_with = "beta")]
     pub exact: bool,
     /// The fast winding number's accuracy parameter β ≥ 1 (libigl's default 2; the error
@@ -143,7 +143,9 @@ pub fn sdf(args: &SdfArgs, out: &mut dyn Write) -> Result<()> {
     let points = read_points(query)?;
     let name = args.mesh.display().to_string();
     let soup = load(&args.mesh, &args.read)?.soup;
-    let sdf = MeshSdf::from_soup(&soup, sign).with_context(|| name.clone())?;
+    let sdf = MeshSdf::from_soup(&soup, sign)
+        .with_context(|| name.clone())?
+        .with_winding(winding);
     let rows = sdf.query_batch(&points, args.threads)?;
     write_file(&args.output, |w| {
         writeln!(

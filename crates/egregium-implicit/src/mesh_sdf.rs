@@ -244,6 +244,16 @@ impl MeshSdf {
         }
     }
 
+    /// The field with `mode` as the winding mode of [`SdfQuery::winding_number`] (with
+    /// [`Sign::Winding`] the sign's mode too).
+    pub fn with_winding(mut self, mode: Winding) -> Self {
+        self.winding = mode;
+        if let Sign::Winding(_) = self.sign {
+            self.sign = Sign::Winding(mode);
+        }
+        self
+    }
+
     /// The sign policy.
     pub fn sign(&self) -> Sign {
         self.sign

@@ -73,7 +73,7 @@ fn signed_distance<'py>(
         ],
     )?;
     let pts = query_points(points)?;
-    let sdf = field(mesh, sign)?;
+    let sdf = field(mesh, sign)?.with_winding(w);
     let q = py
         .detach(|| sdf.query_batch(&pts, threads))
         .map_err(|e| to_py(py, e.into()))?;

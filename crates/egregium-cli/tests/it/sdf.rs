@@ -23,6 +23,7 @@ fn sdf_query_writes_the_issues_columns() {
         &[][..],
         &["--exact"],
         &["--sign", "pseudonormal"],
+        &["--sign", "pseudonormal", "--exact"],
         &["--beta", "4", "--threads", "1"],
     ] {
         let mut args = vec!["sdf", "cube.obj", "--query", "q.csv", "-o", "out.csv"];
@@ -54,6 +55,9 @@ fn sdf_query_writes_the_issues_columns() {
         assert_eq!((num(2, 5), num(2, 6), num(2, 7)), (1.0, 1.0, 1.0));
         // on the top face: distance 0
         assert_eq!(num(3, 3), 0.0);
+        if extra.contains(&"--exact") {
+            assert!((num(0, 4) - 1.0).abs() < 1e-14 && num(1, 4).abs() < 1e-14);
+        }
     }
 }
 
