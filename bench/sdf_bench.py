@@ -90,7 +90,13 @@ def main():
     diag = float(np.linalg.norm(hi - lo))
     ours_d = np.fromfile(f("ours_sdf.f64")); igl_d = np.fromfile(f("igl_sdf.f64"))
     ours_w = np.fromfile(f("ours_fwn.f64")); igl_w = np.fromfile(f("igl_fwn.f64"))
-    print(f"|distance| vs libigl: max error {np.abs(np.abs(ours_d) - np.abs(igl_d)).max() / diag:.2e} of the diagonal")
+    pn_i0 = np.fromfile(f("igl_pn.f64"))
+    # libigl's winding-number modes return distances that are not its exact ones (its
+    # pseudonormal mode and AABB.squared_distance): compare with both
+    print(f"|distance| vs libigl's exact (pseudonormal-mode) distances: max error "
+          f"{np.abs(np.abs(ours_d) - np.abs(pn_i0)).max() / diag:.2e} of the diagonal; vs its FWN-mode "
+          f"distances {np.abs(np.abs(ours_d) - np.abs(igl_d)).max() / diag:.2e} (libigl's FWN mode vs its "
+          f"own exact: {np.abs(np.abs(igl_d) - np.abs(pn_i0)).max() / diag:.2e})")
     clear = (np.abs(np.abs(ours_w) - 0.5) > 0.01) & (np.abs(np.abs(igl_w) - 0.5) > 0.01)
     print(f"signs agree with libigl's (FWN) on {(np.sign(ours_d) == np.sign(igl_d))[clear].mean() * 100:.3f} % "
           f"of the {clear.sum()} queries clear of |w| = 1/2; on all: {(np.sign(ours_d) == np.sign(igl_d)).mean() * 100:.3f} %")
