@@ -21,6 +21,9 @@
 //!   The expansions are built on the first fast query (O(n log n) time, 1 088 bytes per packed
 //!   node, about 90 bytes per triangle) and kept.
 
+// the moment tensors read as the formulas, with explicit indices
+#![allow(clippy::needless_range_loop)]
+
 use egregium_core::vec3::{cross, dot, norm, sub};
 
 use crate::bvh::{STACK, TriangleBvh, WIDTH};

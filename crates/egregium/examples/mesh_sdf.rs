@@ -8,7 +8,9 @@ fn main() -> egregium::Result<()> {
     let sdf = MeshSdf::from_soup(&soup, Sign::default())?;
     let q = sdf.query([-2.5, 1.25, 4.1]).unwrap();
     assert!(q.distance < 0.0 && q.winding_number > 0.5); // inside, despite the holes
-    let exact = sdf.winding_number([-2.5, 1.25, 4.1], Winding::EXACT).unwrap();
+    let exact = sdf
+        .winding_number([-2.5, 1.25, 4.1], Winding::EXACT)
+        .unwrap();
     assert!((exact - q.winding_number).abs() < 1e-2);
     assert!(sdf.value([-2.5, 1.25, 8.0]) > 0.0);
     println!(

@@ -34,8 +34,11 @@ impl Reference {
     }
 }
 
+/// Positions and triangles.
+pub type Mesh = (Vec<[f64; 3]>, Vec<[u32; 3]>);
+
 /// The mesh of a reference file, as `sdf_peers.py` loaded it, or `None` when absent.
-pub fn mesh(name: &str) -> Option<(Vec<[f64; 3]>, Vec<[u32; 3]>)> {
+pub fn mesh(name: &str) -> Option<Mesh> {
     let path = match name {
         "bunny" => egregium_testkit::shared_meshes()?.join("bunny_ascii.ply"),
         "fertility" => egregium_testkit::data("fertility.off"),
