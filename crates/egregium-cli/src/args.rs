@@ -172,6 +172,10 @@ pub enum Command {
     /// The sign comes from the generalized winding number (fast, or --exact), so meshes with
     /// holes and soups get a sensible inside; --sign pseudonormal for closed meshes.
     Sdf(crate::sdf_cmd::SdfArgs),
+    /// Rays against a mesh (watertight, through the BVH) or an implicit SPEC (sphere
+    /// tracing): input rows `ox,oy,oz,dx,dy,dz`, output `ray,t,x,y,z,nx,ny,nz,face` for the
+    /// first hit (`t` = inf and the rest empty on a miss); --all lists every hit of a mesh.
+    Raycast(crate::raycast_cmd::RaycastArgs),
 }
 
 /// Arguments of `egregium info`.

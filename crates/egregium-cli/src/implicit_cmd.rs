@@ -65,21 +65,14 @@ struct ImplicitReport {
     resolution: usize,
 }
 
-type Field = Box<dyn Implicit + Send + Sync>;
+pub(crate) type Field = Box<dyn Implicit + Send + Sync>;
 
 /// `egregium implicit`.
 pub fn implicit(args: &ImplicitArgs, out: &mut dyn Write) -> Result<()> {
     let name = args.spec.display().to_string();
     // the output format first: a bad extension fails before any work
     Format::from_path(&args.output)?;
-    let text = std::fs::read_to_string(&args.spec).with_context(|| name.clone())?;
-    let json: Value = serde_json::from_str(&text).with_context(|| format!("{name}: not JSON"))?;
-    let base = args
-        .spec
-        .parent()
-        .unwrap_or(std::path::Path::new(""))
-        .to_path_buf();
-    let field = parse(&json, "$", &base).with_context(|| name.clone())?;
+    let field = read_spec(&args.spec)?;
     let bounds = match &args.bounds {
         Some(b) => parse_bounds(b)?,
         None => {
@@ -130,6 +123,19 @@ pub fn implicit(args: &ImplicitArgs, out: &mut dyn Write) -> Result<()> {
         )?;
     }
     Ok(())
+}
+
+/// The field a SPEC file describes (also what `egregium raycast SPEC.json` casts rays at:
+/// the one SPEC reader).
+pub(crate) fn read_spec(spec: &std::path::Path) -> Result<Field> {
+    let name = spec.display().to_string();
+    let text = std::fs::read_to_string(spec).with_context(|| name.clone())?;
+    let json: Value = serde_json::from_str(&text).with_context(|| format!("{name}: not JSON"))?;
+    let base = spec
+        .parent()
+        .unwrap_or(std::path::Path::new(""))
+        .to_path_buf();
+    parse(&json, "$", &base).with_context(|| name.clone())
 }
 
 /// `x0,y0,z0,x1,y1,z1`.

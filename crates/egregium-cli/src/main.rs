@@ -24,6 +24,7 @@ mod parametric_cmds;
 mod parametric_input;
 mod points_cmds;
 mod progress;
+mod raycast_cmd;
 mod render_cmd;
 mod report;
 mod sdf_cmd;
@@ -81,6 +82,7 @@ fn run(cli: Cli, out: &mut dyn Write) -> anyhow::Result<()> {
         Some(Command::Implicit(a)) => implicit_cmd::implicit(&a, out),
         Some(Command::Points(a)) => points_cmds::points(&a, out),
         Some(Command::Sdf(a)) => sdf_cmd::sdf(&a, out),
+        Some(Command::Raycast(a)) => raycast_cmd::raycast(&a, out),
         None => analyze::analyze(&AnalyzeArgs::default(), out),
     }
 }

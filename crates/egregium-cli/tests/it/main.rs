@@ -13,6 +13,7 @@ mod implicit;
 mod info;
 mod patches;
 mod points;
+mod raycast;
 mod reading;
 mod render;
 mod sdf;
