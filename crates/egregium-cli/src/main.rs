@@ -8,7 +8,9 @@
 //! Layout: one module per command or family of commands (`commands` for info and convert,
 //! `analyze`, `*_cmd`, `*_cmds`), which import only the modules that belong to no command
 //! (`input`, the one loader; `parametric_input`, the one reader of `--param` and `.bpt`; `report`, `numbers`, `stats`, `curvature_summary`,
-//! `progress`), never each other, so that every command reads and prints the same way.
+//! `progress`), never each other (one exception: `raycast_cmd` reads SPECs through
+//! `implicit_cmd::read_spec`, the one SPEC reader), so that every command reads and prints
+//! the same way.
 
 mod analyze;
 mod args;
