@@ -180,7 +180,9 @@ impl MeshSdf {
     /// The signed distance to the triangles `triangles` of `positions`, signed as `sign`
     /// says. O(n log n) (plus the pseudonormals for [`Sign::Pseudonormal`]; the winding
     /// number's expansions are built on the first query). Degenerate triangles are kept
-    /// (their edges are still closest points; they add nothing to the winding number).
+    /// (their edges are still closest points; they add nothing to the winding number and
+    /// have no normal): a mesh of degenerate triangles only is a set of segments, with
+    /// every point outside.
     ///
     /// # Errors
     /// [`Error::Empty`] without triangles; [`Error::Spatial`] for an index past the last

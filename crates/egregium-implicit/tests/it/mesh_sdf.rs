@@ -250,6 +250,22 @@ fn bad_meshes_are_errors_and_bad_points_have_no_answer() {
     // a single triangle: the side its normal points to is outside
     assert_eq!(sdf.value([0.25, 0.25, 1.0]), 1.0);
     assert_eq!(sdf.value([0.25, 0.25, -1.0]), -1.0);
+    // a mesh of degenerate triangles only (collinear corners, a repeated index): the
+    // distance is to their segments, the winding number 0, every point outside
+    let line = [[0.0; 3], [1.0, 0.0, 0.0], [2.0, 0.0, 0.0]];
+    for sign in [
+        Sign::default(),
+        Sign::Winding(Winding::EXACT),
+        Sign::Pseudonormal,
+    ] {
+        let d = MeshSdf::new(&line, &[[0, 1, 2], [1, 1, 2]], sign).unwrap();
+        let q = d.query([1.5, 2.0, 0.0]).unwrap();
+        assert_eq!(
+            (q.distance, q.closest, q.winding_number),
+            (2.0, [1.5, 0.0, 0.0], 0.0)
+        );
+        assert_eq!(d.value([1.0, 0.0, -3.0]), 3.0, "{sign:?}");
+    }
     // a grid over the cap is refused before allocating
     let huge = sdf.grid(
         [[0.0; 3], [1.0; 3]],
