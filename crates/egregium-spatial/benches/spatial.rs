@@ -1,6 +1,6 @@
 //! The spatial indices at three sizes, fixed seeds: k-d tree build, 10 nearest and radius
 //! queries over uniform random points; triangle BVH build, closest points and first ray
-//! hits on testkit tori (n² triangles).
+//! hits and fast winding numbers (β = 2) on testkit tori (n² triangles).
 //!
 //! `cargo bench -p egregium-spatial --bench spatial`. Each query benchmark runs a batch
 //! of 10 000 queries per iteration, so per-query time is the reported time / 10 000.
@@ -101,6 +101,23 @@ fn bvh_first_hit(b: Bencher, n: u32) {
         rays.iter()
             .filter_map(|r| bvh.first_hit(r))
             .map(|h| h.t)
+            .sum::<f64>()
+    });
+}
+
+#[divan::bench(args = TORI, sample_count = 10)]
+fn bvh_fast_winding_number(b: Bencher, n: u32) {
+    let (p, t) = torus(n);
+    let bvh = TriangleBvh::new(&p, &t).unwrap();
+    // the closest-point queries; the expansions built before timing
+    let q: Vec<[f64; 3]> = cloud(QUERIES, 3)
+        .iter()
+        .map(|c| [6.0 * c[0] - 3.0, 6.0 * c[1] - 3.0, 2.0 * c[2] - 1.0])
+        .collect();
+    let _ = bvh.winding_number(q[0]);
+    b.bench(|| {
+        q.iter()
+            .map(|&x| bvh.winding_number(x).unwrap())
             .sum::<f64>()
     });
 }
