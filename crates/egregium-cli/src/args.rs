@@ -166,14 +166,17 @@ pub enum Command {
     /// Point clouds: PCA normals and their orientation (`points normals`), mesh sampling
     /// (`points sample`).
     Points(crate::points_cmds::PointsArgs),
-    /// Signed distance to a mesh at query points (`--query POINTS.csv -o OUT.csv`: rows
+    /// Signed distance to a mesh at query points or on a grid.
+    ///
+    /// At query points (`--query POINTS.csv -o OUT.csv`: rows
     /// `x,y,z,distance,winding_number,closest_x,closest_y,closest_z,face`, distance negative
     /// inside) or on a dense grid (`--grid N -o OUT.npy`: shape (N, N, N), x the first axis).
     /// The sign comes from the generalized winding number (fast, or --exact), so meshes with
     /// holes and soups get a sensible inside; --sign pseudonormal for closed meshes.
     Sdf(crate::sdf_cmd::SdfArgs),
-    /// Rays against a mesh (watertight, through the BVH) or an implicit SPEC (sphere
-    /// tracing): input rows `ox,oy,oz,dx,dy,dz`, output `ray,t,x,y,z,nx,ny,nz,face` for the
+    /// Rays against a mesh or an implicit SPEC: first or all hits.
+    ///
+    /// A mesh through the BVH (watertight), a SPEC by sphere tracing: input rows `ox,oy,oz,dx,dy,dz`, output `ray,t,x,y,z,nx,ny,nz,face` for the
     /// first hit (`t` = inf and the rest empty on a miss); --all lists every hit of a mesh.
     Raycast(crate::raycast_cmd::RaycastArgs),
 }
