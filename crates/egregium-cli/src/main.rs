@@ -8,9 +8,10 @@
 //! Layout: one module per command or family of commands (`commands` for info and convert,
 //! `analyze`, `*_cmd`, `*_cmds`), which import only the modules that belong to no command
 //! (`input`, the one loader; `parametric_input`, the one reader of `--param` and `.bpt`; `report`, `numbers`, `stats`, `curvature_summary`,
-//! `progress`), never each other, so that every command reads and prints the same way. The
-//! one exception is `batch`, whose analyses call the other commands' report functions so that
-//! its records hold their `--json` keys (`batch::analyses`).
+//! `progress`), never each other, so that every command reads and prints the same way. Two
+//! exceptions: `batch`, whose analyses call the other commands' report functions so that its
+//! records hold their `--json` keys (`batch::analyses`), and `raycast_cmd`, which reads
+//! SPECs through `implicit_cmd::read_spec`, the one SPEC reader.
 
 mod analyze;
 mod args;
@@ -28,8 +29,10 @@ mod parametric_cmds;
 mod parametric_input;
 mod points_cmds;
 mod progress;
+mod raycast_cmd;
 mod render_cmd;
 mod report;
+mod sdf_cmd;
 mod shape_cmds;
 mod spectrum_cmd;
 mod stats;
@@ -86,6 +89,8 @@ fn run(cli: Cli, out: &mut dyn Write) -> anyhow::Result<()> {
         Some(Command::Depth(a)) => depth_cmd::depth(&a, out),
         Some(Command::Batch(a)) => batch::batch(&a, out),
         Some(Command::BatchWorker(a)) => batch::worker::worker(&a),
+        Some(Command::Sdf(a)) => sdf_cmd::sdf(&a, out),
+        Some(Command::Raycast(a)) => raycast_cmd::raycast(&a, out),
         None => analyze::analyze(&AnalyzeArgs::default(), out),
     }
 }

@@ -23,6 +23,7 @@ mod depth;
 mod interrupt;
 mod points;
 mod rbf;
+mod sdf;
 mod subdivision;
 
 use std::sync::OnceLock;
@@ -1465,5 +1466,6 @@ fn _egregium(m: &Bound<'_, PyModule>) -> PyResult<()> {
     points::register(m)?;
     rbf::register(m)?;
     subdivision::register(m)?;
+    sdf::register(m)?;
     Ok(())
 }

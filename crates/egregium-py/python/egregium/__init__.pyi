@@ -232,3 +232,20 @@ def rbf_surface(
     degree: int = 1,
     smoothing: float = 0.0,
 ) -> Rbf: ...
+def signed_distance(
+    mesh: _MeshLike,
+    points: npt.ArrayLike,
+    sign: Literal["winding", "pseudonormal"] = "winding",
+    exact: bool = False,
+    *,
+    beta: float = 2.0,
+    threads: int = 0,
+) -> Dict[str, npt.NDArray[Any]]: ...
+def winding_number(
+    mesh: _MeshLike,
+    points: npt.ArrayLike,
+    exact: bool = False,
+    *,
+    beta: float = 2.0,
+    threads: int = 0,
+) -> _F64: ...
