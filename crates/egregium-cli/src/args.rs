@@ -166,6 +166,10 @@ pub enum Command {
     /// Point clouds: PCA normals and their orientation (`points normals`), mesh sampling
     /// (`points sample`).
     Points(crate::points_cmds::PointsArgs),
+    /// Morphable models of meshes in dense correspondence: `morph build` (PCA of a training
+    /// set, optionally Procrustes-aligned, to a .npz that numpy.load reads), `morph sample`,
+    /// `morph fit`, `morph evaluate` (compactness, generalization, specificity).
+    Morph(crate::morph_cmds::MorphArgs),
 }
 
 /// Arguments of `egregium info`.

@@ -38,7 +38,7 @@ pub struct ReadArgs {
 
 impl ReadArgs {
     /// The reader options these arguments ask for, with the command's non-finite policy.
-    fn options(&self, non_finite: NonFinite) -> ReadOptions {
+    pub(crate) fn options(&self, non_finite: NonFinite) -> ReadOptions {
         ReadOptions {
             format: self.format.map(Format::from),
             non_finite,
@@ -168,7 +168,7 @@ pub struct InputSummary {
 
 /// Prints reader warnings on stderr: `egregium: warning: FILE: message (line N)`, the first
 /// [`MAX_WARNINGS`] one by one, then how many more there were.
-fn print_warnings<'a>(name: &str, warnings: impl IntoIterator<Item = &'a Warning>) {
+pub(crate) fn print_warnings<'a>(name: &str, warnings: impl IntoIterator<Item = &'a Warning>) {
     let mut err = io::stderr().lock();
     let mut n = 0;
     for w in warnings {

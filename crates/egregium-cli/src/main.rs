@@ -19,6 +19,7 @@ mod geodesic_cmd;
 mod geometry_cmds;
 mod implicit_cmd;
 mod input;
+mod morph_cmds;
 mod numbers;
 mod parametric_cmds;
 mod parametric_input;
@@ -79,6 +80,7 @@ fn run(cli: Cli, out: &mut dyn Write) -> anyhow::Result<()> {
         Some(Command::Subdivide(a)) => subdivide_cmd::subdivide_cmd(&a, out),
         Some(Command::Implicit(a)) => implicit_cmd::implicit(&a, out),
         Some(Command::Points(a)) => points_cmds::points(&a, out),
+        Some(Command::Morph(a)) => morph_cmds::morph(&a, out),
         None => analyze::analyze(&AnalyzeArgs::default(), out),
     }
 }

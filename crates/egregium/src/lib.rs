@@ -9,7 +9,8 @@
 //! with OpenSubdiv's creases, corners and boundary rules), [`spatial`] (the k-d tree and
 //! the triangle BVH: nearest neighbours, closest points, watertight ray casting) and
 //! [`implicit`] (implicit surfaces: quadrics, metaballs, CSG, level-set curvature, marching
-//! cubes, ray casting).
+//! cubes, ray casting) and [`morph`] (morphable models: PCA shape models of meshes in dense
+//! correspondence, stored as `.npz`).
 //! `use egregium::prelude::*` brings the everyday types into scope.
 //!
 //! ```
@@ -122,6 +123,7 @@ pub use egregium_core as core;
 pub use egregium_geom as geom;
 pub use egregium_implicit as implicit;
 pub use egregium_io as io;
+pub use egregium_morph as morph;
 pub use egregium_parametric as parametric;
 pub use egregium_points as points;
 pub use egregium_render as render;
@@ -163,6 +165,9 @@ pub enum Error {
     /// An implicit field, grid or polygonization (egregium-implicit).
     #[error(transparent)]
     Implicit(#[from] egregium_implicit::Error),
+    /// A morphable model: its training set, a fit, or its `.npz` file (egregium-morph).
+    #[error(transparent)]
+    Morph(#[from] egregium_morph::Error),
     /// The operating system, for files a program writes itself (CSV, reports).
     #[error(transparent)]
     Os(#[from] std::io::Error),

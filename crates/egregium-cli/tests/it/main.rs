@@ -11,6 +11,7 @@ mod geodesic;
 mod geometry;
 mod implicit;
 mod info;
+mod morph;
 mod patches;
 mod points;
 mod reading;
