@@ -64,6 +64,40 @@ impl TrainingSet {
         })
     }
 
+    /// A set from a buffer of coordinates, shape after shape (`data.len() = n · 3N`, each
+    /// shape `3N` interleaved coordinates: the `3N × n` data matrix column-major, which is
+    /// NumPy's `n × 3N` C-order matrix), taken without a copy; the shapes are named
+    /// `shape 1`, `shape 2`, ….
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] for bad connectivity (as [`TrainingSet::with_connectivity`]), a
+    /// zero vertex count, or a buffer length that is not a multiple of `3N`;
+    /// [`Error::NonFinite`] naming the shape and vertex.
+    pub fn from_coordinates(
+        n_vertices: usize,
+        offsets: Vec<u32>,
+        indices: Vec<u32>,
+        data: Vec<f64>,
+    ) -> Result<Self, Error> {
+        let mut set = Self::with_connectivity(n_vertices, offsets, indices)?;
+        let n3 = 3 * n_vertices;
+        if n3 == 0 || data.len() % n3 != 0 {
+            return Err(Error::Invalid(format!(
+                "{} coordinates are not a whole number of shapes of {n_vertices} vertices",
+                data.len()
+            )));
+        }
+        if let Some(i) = data.iter().position(|c| !c.is_finite()) {
+            return Err(Error::NonFinite {
+                file: format!("shape {}", i / n3 + 1),
+                vertex: (i % n3) / 3,
+            });
+        }
+        set.names = (1..=data.len() / n3).map(|i| format!("shape {i}")).collect();
+        set.data = data;
+        Ok(set)
+    }
+
     /// Adds a shape. The first one sets the connectivity; the others must have the same
     /// vertex count and the same polygons (corner for corner, in the same order).
     ///

@@ -20,6 +20,8 @@
 
 use std::sync::OnceLock;
 
+mod morph;
+
 use egregium::core::PolygonSoup;
 use egregium::geom::{
     self as geom, BoundaryOperator, GeodesicMethod, HeatBoundary, HeatLaplacian, HeatOptions,
@@ -1449,5 +1451,6 @@ fn _egregium(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(surface_mesh, m)?)?;
     m.add_function(wrap_pyfunction!(patches, m)?)?;
     m.add_function(wrap_pyfunction!(patch_samples, m)?)?;
+    morph::register(m)?;
     Ok(())
 }

@@ -427,3 +427,23 @@ fn connectivity_differences_name_the_file_and_the_face() {
     assert_eq!(e, "e.obj: vertex 5 has a non-finite coordinate");
     assert_eq!(set.len(), 1);
 }
+
+#[test]
+fn a_set_from_a_coordinate_buffer_is_the_set_of_its_shapes() {
+    let set = synthetic(8, 21);
+    let nv = set.n_vertices();
+    let data: Vec<f64> = (0..8).flat_map(|i| set.shape(i).to_vec()).collect();
+    let b = TrainingSet::from_coordinates(nv, vec![0], vec![], data.clone()).unwrap();
+    assert_eq!(b.len(), 8);
+    let m1 = MorphableModel::build(set, &BuildOptions::default()).unwrap();
+    let m2 = MorphableModel::build(b, &BuildOptions::default()).unwrap();
+    assert_eq!(m1.sigma(), m2.sigma());
+    assert_eq!(m1.basis(), m2.basis());
+    let e = TrainingSet::from_coordinates(nv, vec![0], vec![], data[1..].to_vec()).unwrap_err();
+    assert!(e.to_string().contains("not a whole number of shapes"), "{e}");
+    let mut bad = data.clone();
+    bad[3 * nv + 7] = f64::NAN;
+    let e = TrainingSet::from_coordinates(nv, vec![0], vec![], bad).unwrap_err().to_string();
+    assert_eq!(e, "shape 2: vertex 2 has a non-finite coordinate");
+    assert!(TrainingSet::from_coordinates(nv, vec![0, 3], vec![0, 1, 99], vec![]).is_err());
+}

@@ -59,6 +59,10 @@ __all__ = [
     "surface_mesh",
     "patches",
     "patch_samples",
+    "morph_build",
+    "morph_fit",
+    "morph_sample",
+    "morph_evaluate",
     "CLASS_NAMES",
     "__version__",
 ]
@@ -508,3 +512,147 @@ def patch_samples(path, n, basis="bezier", flip=False):
         than 2²⁴ samples in all.
     """
     return _egregium.patch_samples(path, int(n), basis, bool(flip))
+
+
+# ---------------------------------------------------------------------------------------
+# Morphable models
+
+
+def _paths(inputs):
+    import os
+
+    if isinstance(inputs, (str, bytes, os.PathLike)):
+        return [inputs]
+    return list(inputs)
+
+
+def morph_build(inputs, output, *, align="none", components=None, variance=None):
+    """Build a morphable model from meshes in dense correspondence and write it as ``.npz``
+    (as ``egregium morph build FILES_OR_DIR... -o OUTPUT [--align A] [--components K |
+    --variance F] --json``).
+
+    Every mesh must have the first one's vertex count and faces (same corners, same
+    order). The shapes are aligned (``"none"``, ``"rigid"`` or ``"similarity"``:
+    generalized Procrustes to 1e-14 of the mean's size; with similarity the mean has unit
+    RMS radius), then PCA gives the mean, the orthonormal modes and the σ's (standard
+    deviations along the modes, divisor n − 1, as scikit-learn's ``explained_variance_``).
+    Each mode's entry of largest magnitude is positive.
+
+    The file opens with ``numpy.load`` alone: ``mean`` (3N,), ``basis`` (3N, k) with rows
+    interleaved ``x1 y1 z1 x2 ...``, ``sigma`` (k,), ``explained_variance_ratio``,
+    ``faces`` (m, 3) (or ``polygon_offsets`` and ``polygon_indices``), ``weights``,
+    ``alignment``, ``alignment_target``, ...; a shape is
+    ``mean + basis @ (b * sigma)``.
+
+    Parameters
+    ----------
+    inputs : str, os.PathLike or a list of them
+        Mesh files, or folders whose mesh files are taken in name order.
+    output : str or os.PathLike
+        The model file to write (replaced if it exists).
+    align : {"none", "rigid", "similarity"}
+    components : int, optional
+        Keep the first K components (default: all with non-zero variance).
+    variance : float, optional
+        Keep the fewest components whose cumulative explained-variance ratio exceeds it.
+
+    Returns
+    -------
+    dict
+        ``n_samples``, ``n_vertices``, ``n_components``, ``sigma``,
+        ``explained_variance_ratio``, ``compactness`` (float64 arrays), ``alignment``
+        (``method``, ``iterations``, ``residual``).
+
+    Raises
+    ------
+    FileError
+        A file cannot be read or the model cannot be written.
+    InputError
+        Different connectivity (the message names the file and the first difference),
+        fewer than 2 meshes, a bad component count or fraction.
+    """
+    return _egregium.morph_build(
+        _paths(inputs),
+        output,
+        align,
+        None if components is None else int(components),
+        None if variance is None else float(variance),
+    )
+
+
+def morph_fit(model, mesh, *, components=None, prior=0.0):
+    """Fit a model (an ``.npz`` of :func:`morph_build`) to a mesh (as ``egregium morph fit
+    MODEL MESH --json``): align it as the training shapes were aligned, then solve for
+    ``b`` minimising ``||x - mean - P diag(sigma) b||² + prior ||b||²``.
+
+    Parameters
+    ----------
+    model : str or os.PathLike
+    mesh : Mesh, (vertices, faces) or array-like (N, 3)
+        The shape, with the model's vertex count and vertex order.
+    components : int, optional
+        Use the first K components (default: all).
+    prior : float
+        The Gaussian prior's weight (a noise variance in the model's squared units).
+
+    Returns
+    -------
+    dict
+        ``b`` (float64 (K,), in units of σ), ``rms_error`` (root mean square of the
+        per-vertex distances between the mesh and the fit, in the mesh's units),
+        ``mahalanobis`` (``||b||``), ``fitted`` (float64 (N, 3), in the mesh's
+        coordinates).
+    """
+    if isinstance(mesh, Mesh):
+        vertices = mesh.vertices
+    elif isinstance(mesh, tuple) and len(mesh) == 2:
+        vertices = mesh[0]
+    else:
+        vertices = mesh
+    return _egregium.morph_fit(
+        model, vertices, None if components is None else int(components), float(prior)
+    )
+
+
+def morph_sample(model, b=None, *, count=None, seed=0):
+    """Shapes from a model: ``mean + basis @ (b * sigma)`` for coefficients ``b`` (in
+    units of σ; fewer than k: the rest are 0), or ``count`` random shapes with
+    ``b ~ N(0, I)`` drawn from ``seed`` (as ``egregium morph sample``).
+
+    Returns
+    -------
+    ndarray or (ndarray, ndarray)
+        With ``b``: the vertices, float64 (N, 3). With ``count``: the vertices
+        (count, N, 3) and the coefficients (count, k).
+    """
+    if (b is None) == (count is None):
+        raise InputError("give b or count (one of them)")
+    if b is not None:
+        return _egregium.morph_sample(model, [float(v) for v in _np.ravel(b)], None, 0)
+    return _egregium.morph_sample(model, None, int(count), int(seed))
+
+
+def morph_evaluate(inputs, *, align="none", max_components=None, samples=100, seed=0):
+    """Model quality as ShapeWorks defines it (as ``egregium morph evaluate --json``),
+    over k = 1 ... K components (K at most n − 2):
+
+    - ``compactness``: the cumulative explained-variance ratio;
+    - ``generalization``: leave-one-out, each shape fitted by the model of the others
+      with k components, the mean vertex distance, averaged;
+    - ``specificity``: ``samples`` random shapes (``seed``) with k components, each one's
+      mean vertex distance to the nearest training shape, averaged.
+
+    Distances are in the model's (aligned) coordinates.
+
+    Returns
+    -------
+    dict
+        The three curves as float64 (K,) arrays.
+    """
+    return _egregium.morph_evaluate(
+        _paths(inputs),
+        align,
+        None if max_components is None else int(max_components),
+        int(samples),
+        int(seed),
+    )

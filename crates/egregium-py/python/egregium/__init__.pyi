@@ -130,3 +130,36 @@ def patch_samples(
     basis: Literal["bezier", "bspline"] = "bezier",
     flip: bool = False,
 ) -> Dict[str, npt.NDArray[Any]]: ...
+from typing import overload  # noqa: E402  (the morph section is appended last)
+
+def morph_build(
+    inputs: Union[str, os.PathLike[str], Sequence[Union[str, os.PathLike[str]]]],
+    output: Union[str, os.PathLike[str]],
+    *,
+    align: Literal["none", "rigid", "similarity"] = "none",
+    components: Optional[int] = None,
+    variance: Optional[float] = None,
+) -> Dict[str, Any]: ...
+def morph_fit(
+    model: Union[str, os.PathLike[str]],
+    mesh: Union[_MeshLike, npt.ArrayLike],
+    *,
+    components: Optional[int] = None,
+    prior: float = 0.0,
+) -> Dict[str, Any]: ...
+@overload
+def morph_sample(
+    model: Union[str, os.PathLike[str]], b: npt.ArrayLike, *, count: None = None, seed: int = 0
+) -> _F64: ...
+@overload
+def morph_sample(
+    model: Union[str, os.PathLike[str]], b: None = None, *, count: int, seed: int = 0
+) -> Tuple[_F64, _F64]: ...
+def morph_evaluate(
+    inputs: Union[str, os.PathLike[str], Sequence[Union[str, os.PathLike[str]]]],
+    *,
+    align: Literal["none", "rigid", "similarity"] = "none",
+    max_components: Optional[int] = None,
+    samples: int = 100,
+    seed: int = 0,
+) -> Dict[str, _F64]: ...
