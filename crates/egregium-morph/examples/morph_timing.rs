@@ -19,11 +19,18 @@ fn main() {
         eprintln!("usage: morph_timing DATA.f64 N_SAMPLES N_VERTICES N_COMPONENTS");
         std::process::exit(2);
     }
-    let (n, nv, k): (usize, usize, usize) =
-        (a[2].parse().unwrap(), a[3].parse().unwrap(), a[4].parse().unwrap());
+    let (n, nv, k): (usize, usize, usize) = (
+        a[2].parse().unwrap(),
+        a[3].parse().unwrap(),
+        a[4].parse().unwrap(),
+    );
     // read in 1 MiB chunks straight into the matrix: the process holds one copy
     let mut file = std::fs::File::open(&a[1]).unwrap();
-    assert_eq!(file.metadata().unwrap().len() as usize, n * nv * 3 * 8, "file size");
+    assert_eq!(
+        file.metadata().unwrap().len() as usize,
+        n * nv * 3 * 8,
+        "file size"
+    );
     let mut data = Vec::with_capacity(n * nv * 3);
     let mut buf = vec![0u8; 1 << 20];
     while data.len() < n * nv * 3 {
@@ -46,6 +53,9 @@ fn main() {
     )
     .unwrap();
     let s = t.elapsed().as_secs_f64();
-    let sig: Vec<String> = model.sigma()[..3].iter().map(|v| format!("{v:.17e}")).collect();
+    let sig: Vec<String> = model.sigma()[..3]
+        .iter()
+        .map(|v| format!("{v:.17e}"))
+        .collect();
     println!("seconds={s:.4} sigma_first3={}", sig.join(","));
 }

@@ -81,7 +81,7 @@ impl TrainingSet {
     ) -> Result<Self, Error> {
         let mut set = Self::with_connectivity(n_vertices, offsets, indices)?;
         let n3 = 3 * n_vertices;
-        if n3 == 0 || data.len() % n3 != 0 {
+        if n3 == 0 || !data.len().is_multiple_of(n3) {
             return Err(Error::Invalid(format!(
                 "{} coordinates are not a whole number of shapes of {n_vertices} vertices",
                 data.len()
@@ -93,7 +93,9 @@ impl TrainingSet {
                 vertex: (i % n3) / 3,
             });
         }
-        set.names = (1..=data.len() / n3).map(|i| format!("shape {i}")).collect();
+        set.names = (1..=data.len() / n3)
+            .map(|i| format!("shape {i}"))
+            .collect();
         set.data = data;
         Ok(set)
     }
@@ -938,7 +940,7 @@ fn pca(
         .count();
     let uu = svd.U();
     let mut modes = Mat::<f64>::zeros(n3, r);
-    let zero_rows = sq.iter().any(|&v| v == 0.0);
+    let zero_rows = sq.contains(&0.0);
     let mut xv = Mat::<f64>::zeros(0, 0);
     if zero_rows {
         let mut vs = Mat::<f64>::zeros(n, r);

@@ -565,7 +565,7 @@ mod tests {
         // object arrays are refused
         let mut obj = b"\x93NUMPY\x01\x00".to_vec();
         let mut h = "{'descr': '|O', 'fortran_order': False, 'shape': (1,), }".to_string();
-        while (10 + h.len() + 1) % 64 != 0 {
+        while !(10 + h.len() + 1).is_multiple_of(64) {
             h.push(' ');
         }
         h.push('\n');
@@ -583,7 +583,7 @@ mod tests {
         // 2×2 Fortran-order big-endian f8: [[1, 2], [3, 4]] stored 1 3 2 4
         let mut b = b"\x93NUMPY\x01\x00".to_vec();
         let mut h = "{'descr': '>f8', 'fortran_order': True, 'shape': (2, 2), }".to_string();
-        while (10 + h.len() + 1) % 64 != 0 {
+        while !(10 + h.len() + 1).is_multiple_of(64) {
             h.push(' ');
         }
         h.push('\n');

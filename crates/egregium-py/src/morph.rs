@@ -27,13 +27,13 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
 /// (models, meshes, folders), `InputError` for the rest, with the one-line message.
 fn to_py(py: Python<'_>, e: egregium::Error) -> PyErr {
     use egregium::morph::Error as M;
-    let file = match &e {
+    let file = matches!(
+        &e,
         egregium::Error::Morph(M::Io { .. })
-        | egregium::Error::Morph(M::Mesh(egregium::io::Error::Io { .. }))
-        | egregium::Error::Io(egregium::io::Error::Io { .. })
-        | egregium::Error::Os(_) => true,
-        _ => false,
-    };
+            | egregium::Error::Morph(M::Mesh(egregium::io::Error::Io { .. }))
+            | egregium::Error::Io(egregium::io::Error::Io { .. })
+            | egregium::Error::Os(_)
+    );
     py_error(
         py,
         if file { Kind::File } else { Kind::Input },

@@ -440,10 +440,15 @@ fn a_set_from_a_coordinate_buffer_is_the_set_of_its_shapes() {
     assert_eq!(m1.sigma(), m2.sigma());
     assert_eq!(m1.basis(), m2.basis());
     let e = TrainingSet::from_coordinates(nv, vec![0], vec![], data[1..].to_vec()).unwrap_err();
-    assert!(e.to_string().contains("not a whole number of shapes"), "{e}");
+    assert!(
+        e.to_string().contains("not a whole number of shapes"),
+        "{e}"
+    );
     let mut bad = data.clone();
     bad[3 * nv + 7] = f64::NAN;
-    let e = TrainingSet::from_coordinates(nv, vec![0], vec![], bad).unwrap_err().to_string();
+    let e = TrainingSet::from_coordinates(nv, vec![0], vec![], bad)
+        .unwrap_err()
+        .to_string();
     assert_eq!(e, "shape 2: vertex 2 has a non-finite coordinate");
     assert!(TrainingSet::from_coordinates(nv, vec![0, 3], vec![0, 1, 99], vec![]).is_err());
 }
