@@ -45,6 +45,13 @@ pub enum MorphCommand {
     /// Model quality (ShapeWorks): compactness, generalization (leave-one-out) and
     /// specificity, each over k = 1 … K components.
     Evaluate(EvaluateArgs),
+    /// An HTML page with PNGs in the style of Smith's Fig. 4.1: the mean and the mean ±3σ
+    /// along the first modes, rendered by egregium's renderer, and the compactness curve.
+    ///
+    /// DIR gets `index.html`, `mean.png`, `mode1_minus3.png`, `mode1_plus3.png`, …,
+    /// `modes.png` (all of them in one picture: a row per mode, −3σ, mean, +3σ) and
+    /// `compactness.png` (created if needed; files of the same names are replaced).
+    Report(ReportArgs),
 }
 
 /// The alignment named on the command line.
@@ -183,6 +190,36 @@ pub struct EvaluateArgs {
     pub json: bool,
 }
 
+/// Arguments of `egregium morph report`.
+#[derive(Debug, Args)]
+pub struct ReportArgs {
+    /// The model file.
+    #[arg(value_name = "MODEL.npz")]
+    pub model: PathBuf,
+    /// The folder to write.
+    #[arg(short, long, value_name = "DIR")]
+    pub output: PathBuf,
+    /// How many modes to show (at most the model's).
+    #[arg(long, value_name = "M", default_value_t = 3)]
+    pub modes: usize,
+    /// The camera: degrees about the up axis (y) from the front (+z).
+    #[arg(
+        long,
+        value_name = "DEG",
+        default_value_t = 25.0,
+        allow_negative_numbers = true
+    )]
+    pub azimuth: f64,
+    /// The camera: degrees above the horizon.
+    #[arg(
+        long,
+        value_name = "DEG",
+        default_value_t = 10.0,
+        allow_negative_numbers = true
+    )]
+    pub elevation: f64,
+}
+
 /// `egregium morph …`.
 pub fn morph(args: &MorphArgs, out: &mut dyn Write) -> Result<()> {
     match &args.command {
@@ -190,6 +227,7 @@ pub fn morph(args: &MorphArgs, out: &mut dyn Write) -> Result<()> {
         MorphCommand::Sample(a) => sample(a, out),
         MorphCommand::Fit(a) => fit(a, out),
         MorphCommand::Evaluate(a) => evaluate_cmd(a, out),
+        MorphCommand::Report(a) => report(a, out),
     }
 }
 
@@ -528,4 +566,172 @@ fn evaluate_cmd(args: &EvaluateArgs, out: &mut dyn Write) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// Size of the shape pictures.
+const SHAPE_SIZE: (u32, u32) = (320, 360);
+/// Size of the compactness plot.
+const PLOT_SIZE: (u32, u32) = (640, 360);
+
+fn write_file(path: &Path, bytes: &[u8]) -> Result<()> {
+    std::fs::write(path, bytes).with_context(|| format!("{}: cannot write", path.display()))
+}
+
+fn report(args: &ReportArgs, out: &mut dyn Write) -> Result<()> {
+    let model = MorphableModel::load(&args.model)?;
+    if args.modes == 0 {
+        bail!("--modes must be at least 1");
+    }
+    if !(args.azimuth.is_finite() && args.elevation.is_finite()) {
+        bail!("--azimuth and --elevation must be finite");
+    }
+    let dir = &args.output;
+    std::fs::create_dir_all(dir)
+        .with_context(|| format!("{}: cannot create the folder", dir.display()))?;
+    let opts = egregium_render::RenderOptions {
+        size: SHAPE_SIZE,
+        view: egregium_render::View::Orbit {
+            azimuth: args.azimuth,
+            elevation: args.elevation,
+        },
+        ..Default::default()
+    };
+    let picture = |coords: &[f64], name: &str| -> Result<egregium_render::Image> {
+        let img = egregium_render::render(&model.soup(coords), &opts);
+        write_file(&dir.join(name), &img.to_png_bytes()?)?;
+        Ok(img)
+    };
+    let mean = picture(model.mean(), "mean.png")?;
+    let m = args.modes.min(model.n_components());
+    // modes.png: one row per mode, −3σ, mean, +3σ (Smith's Fig. 4.1)
+    let (w, h) = SHAPE_SIZE;
+    let mut grid = egregium_render::Image::filled(3 * w, m as u32 * h, opts.background);
+    let mut paste = |img: &egregium_render::Image, col: u32, row: u32| {
+        for y in 0..h.min(img.height()) {
+            for x in 0..w.min(img.width()) {
+                grid.set_pixel(col * w + x, row * h + y, img.pixel(x, y));
+            }
+        }
+    };
+    let mut rows = String::new();
+    for j in 0..m {
+        let mut b = vec![0.0; j + 1];
+        for (c, tag, col) in [(-3.0, "minus3", 0), (3.0, "plus3", 2)] {
+            b[j] = c;
+            let img = picture(&model.synthesize(&b)?, &format!("mode{}_{tag}.png", j + 1))?;
+            paste(&img, col, j as u32);
+        }
+        paste(&mean, 1, j as u32);
+        rows.push_str(&format!(
+            "<tr><th>mode {n}<br>σ = {s:.6}<br>{r:.2} % of the variance</th>\
+             <td><img src=\"mode{n}_minus3.png\" alt=\"mean − 3σ{n} e{n}\"><br>−3σ</td>\
+             <td><img src=\"mean.png\" alt=\"mean\"><br>mean</td>\
+             <td><img src=\"mode{n}_plus3.png\" alt=\"mean + 3σ{n} e{n}\"><br>+3σ</td></tr>\n",
+            n = j + 1,
+            s = model.sigma()[j],
+            r = 100.0 * model.explained_variance_ratio()[j],
+        ));
+    }
+    write_file(&dir.join("modes.png"), &grid.to_png_bytes()?)?;
+    let c = model.compactness();
+    write_file(
+        &dir.join("compactness.png"),
+        &compactness_plot(&c).to_png_bytes()?,
+    )?;
+    let a = model.alignment();
+    let values: String = c
+        .iter()
+        .enumerate()
+        .map(|(k, v)| format!("<tr><td>{}</td><td>{v:.6}</td></tr>", k + 1))
+        .collect();
+    let name = html_escape(&args.model.display().to_string());
+    let html = format!(
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\
+         <title>Morphable model {name}</title><style>\
+         body{{font-family:sans-serif;margin:2em;color:#222}} td,th{{text-align:center;padding:4px}}\
+         th{{font-weight:normal}} table.v td{{text-align:right;font-family:monospace}}</style></head><body>\n\
+         <h1>Morphable model</h1>\n<p>{name}: {ns} training shapes of {nv} vertices, {k} components \
+         ({pct:.2} % of the variance), aligned: {am} ({ai} iterations, residual {ar:.6}).</p>\n\
+         <h2>Modes</h2>\n<p>The mean and the mean ± 3σ along each mode (s = s̄ + 3σⱼ eⱼ).</p>\n\
+         <table>\n{rows}</table>\n<h2>Compactness</h2>\n<p>Cumulative explained-variance \
+         ratio against the number of components k (1 … {k}), from 0 to 1.</p>\n\
+         <img src=\"compactness.png\" alt=\"compactness curve\">\n<table class=\"v\">\
+         <tr><th>k</th><th>compactness</th></tr>{values}</table>\n</body></html>\n",
+        ns = model.n_samples(),
+        nv = model.n_vertices(),
+        k = model.n_components(),
+        pct = 100.0 * c.last().copied().unwrap_or(0.0),
+        am = a.method.name(),
+        ai = a.iterations,
+        ar = a.residual,
+    );
+    write_file(&dir.join("index.html"), html.as_bytes())?;
+    writeln!(
+        out,
+        "{}: index.html, mean.png, {} mode pictures, modes.png, compactness.png",
+        dir.display(),
+        2 * m
+    )?;
+    Ok(())
+}
+
+fn html_escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+}
+
+/// The compactness curve: k on x (1 … K), the ratio on y (0 … 1), grid lines at every
+/// 0.1, a dot per k joined by segments.
+fn compactness_plot(c: &[f64]) -> egregium_render::Image {
+    let (w, h) = PLOT_SIZE;
+    let mut img = egregium_render::Image::filled(w, h, [255, 255, 255]);
+    let (x0, x1, y0, y1) = (40.0, f64::from(w) - 20.0, f64::from(h) - 30.0, 20.0);
+    let k = c.len().max(2) as f64;
+    let px = |i: usize| x0 + (x1 - x0) * i as f64 / (k - 1.0);
+    let py = |v: f64| y0 + (y1 - y0) * v.clamp(0.0, 1.0);
+    let line = |img: &mut egregium_render::Image, a: (f64, f64), b: (f64, f64), col: [u8; 3]| {
+        let n = ((b.0 - a.0).abs().max((b.1 - a.1).abs()).ceil() as usize).max(1);
+        for s in 0..=n {
+            let t = s as f64 / n as f64;
+            let (x, y) = (a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1));
+            if x >= 0.0 && y >= 0.0 && x < f64::from(w) && y < f64::from(h) {
+                img.set_pixel(x as u32, y as u32, col);
+            }
+        }
+    };
+    for g in 0..=10 {
+        let y = py(f64::from(g) / 10.0);
+        line(&mut img, (x0, y), (x1, y), [225, 225, 225]);
+    }
+    line(&mut img, (x0, y0), (x1, y0), [0, 0, 0]);
+    line(&mut img, (x0, y0), (x0, y1), [0, 0, 0]);
+    for i in 0..c.len() {
+        line(&mut img, (px(i), y0), (px(i), y0 + 5.0), [0, 0, 0]);
+    }
+    let blue = [31, 119, 180];
+    for i in 1..c.len() {
+        for d in [-0.5, 0.0, 0.5] {
+            line(
+                &mut img,
+                (px(i - 1), py(c[i - 1]) + d),
+                (px(i), py(c[i]) + d),
+                blue,
+            );
+        }
+    }
+    for (i, &v) in c.iter().enumerate() {
+        let (cx, cy) = (px(i), py(v));
+        for dx in -3i32..=3 {
+            for dy in -3i32..=3 {
+                if dx * dx + dy * dy <= 9 {
+                    let (x, y) = (cx + f64::from(dx), cy + f64::from(dy));
+                    if x >= 0.0 && y >= 0.0 && x < f64::from(w) && y < f64::from(h) {
+                        img.set_pixel(x as u32, y as u32, blue);
+                    }
+                }
+            }
+        }
+    }
+    img
 }

@@ -470,3 +470,48 @@ fn simpop_build_and_fit() {
         "5 components fit to about a millimetre: {e}"
     );
 }
+
+#[test]
+fn report_writes_the_page_and_the_pictures() {
+    let t = TempDir::new("morph-report");
+    training(&t);
+    egregium(t.dir(), ["morph", "build", "train", "-o", "m.npz"]).success();
+    let r = egregium(
+        t.dir(),
+        ["morph", "report", "m.npz", "-o", "rep", "--modes", "5"],
+    )
+    .success();
+    // the model has 3 modes: 3 rows
+    assert!(r.stdout.contains("6 mode pictures"), "{}", r.stdout);
+    let html = std::fs::read_to_string(t.path("rep/index.html")).unwrap();
+    for f in [
+        "mean.png",
+        "mode1_minus3.png",
+        "mode3_plus3.png",
+        "compactness.png",
+    ] {
+        assert!(html.contains(f), "{f}");
+        let img = egregium::render::Image::read_png(t.path("rep").join(f)).unwrap();
+        let bg = img.pixel(0, 0);
+        let drawn = (0..img.height())
+            .flat_map(|y| (0..img.width()).map(move |x| (x, y)))
+            .filter(|&(x, y)| img.pixel(x, y) != bg)
+            .count();
+        assert!(drawn > 1000, "{f}: {drawn} pixels drawn");
+    }
+    assert!(!t.path("rep/mode4_plus3.png").exists());
+    let grid = egregium::render::Image::read_png(t.path("rep/modes.png")).unwrap();
+    assert_eq!((grid.width(), grid.height()), (960, 1080));
+    // the mean sits in the middle column of every row
+    let mean = egregium::render::Image::read_png(t.path("rep/mean.png")).unwrap();
+    for row in 0..3 {
+        for (x, y) in [(160, 180), (100, 200), (200, 150)] {
+            assert_eq!(grid.pixel(320 + x, row * 360 + y), mean.pixel(x, y));
+        }
+    }
+    let e = error_line(egregium(
+        t.dir(),
+        ["morph", "report", "m.npz", "-o", "rep", "--modes", "0"],
+    ));
+    assert!(e.contains("--modes must be at least 1"), "{e}");
+}
