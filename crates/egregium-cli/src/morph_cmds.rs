@@ -436,7 +436,13 @@ fn sample(args: &SampleArgs, out: &mut dyn Write) -> Result<()> {
         csv.push_str(&format!(",b{}", j + 1));
     }
     csv.push('\n');
-    for (i, (b, s)) in model.sample(n, args.seed).into_iter().enumerate() {
+    // one at a time: a large N holds one shape in memory, not N
+    for (i, b) in model
+        .random_coefficients_iter(args.seed)
+        .take(n)
+        .enumerate()
+    {
+        let s = model.synthesize(&b)?;
         let name = format!("sample_{:04}.obj", i + 1);
         write_mesh(&model, &s, &dir.join(&name))?;
         csv.push_str(&name);

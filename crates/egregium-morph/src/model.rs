@@ -671,6 +671,14 @@ impl MorphableModel {
         random_normals(count, self.n_components(), seed)
     }
 
+    /// The same coefficient vectors as [`MorphableModel::random_coefficients`], one at a
+    /// time and without end (for many samples without holding them all).
+    pub fn random_coefficients_iter(&self, seed: u64) -> impl Iterator<Item = Vec<f64>> + use<> {
+        let k = self.n_components();
+        let mut next = normal_stream(seed);
+        std::iter::repeat_with(move || (0..k).map(|_| next()).collect())
+    }
+
     /// `count` random shapes drawn from the model's Gaussian, `b ~ N(0, I)`, with their
     /// coefficients ([`MorphableModel::random_coefficients`]).
     pub fn sample(&self, count: usize, seed: u64) -> Vec<(Vec<f64>, Vec<f64>)> {
@@ -793,9 +801,17 @@ impl MorphableModel {
 
 /// `count` vectors of `k` standard normals, Box–Muller on splitmix64.
 pub(crate) fn random_normals(count: usize, k: usize, seed: u64) -> Vec<Vec<f64>> {
+    let mut next = normal_stream(seed);
+    (0..count)
+        .map(|_| (0..k).map(|_| next()).collect())
+        .collect()
+}
+
+/// Standard normals, Box–Muller on splitmix64 (both values of each pair used).
+fn normal_stream(seed: u64) -> impl FnMut() -> f64 {
     let mut rng = SplitMix64::new(seed);
     let mut spare: Option<f64> = None;
-    let mut next = move || {
+    move || {
         if let Some(z) = spare.take() {
             return z;
         }
@@ -805,10 +821,7 @@ pub(crate) fn random_normals(count: usize, k: usize, seed: u64) -> Vec<Vec<f64>>
         let t = std::f64::consts::TAU * u2;
         spare = Some(r * t.sin());
         r * t.cos()
-    };
-    (0..count)
-        .map(|_| (0..k).map(|_| next()).collect())
-        .collect()
+    }
 }
 
 /// The principal components of the centred data matrix held column-major in `data`.

@@ -187,14 +187,21 @@ pub fn npz_bytes(arrays: &[(&str, NpyArray)]) -> Result<Vec<u8>, Error> {
     Ok(out)
 }
 
+// offsets come from the file: every range is checked, none can overflow
 fn u16_at(b: &[u8], at: usize) -> Option<u16> {
-    Some(u16::from_le_bytes(b.get(at..at + 2)?.try_into().ok()?))
+    Some(u16::from_le_bytes(
+        b.get(at..at.checked_add(2)?)?.try_into().ok()?,
+    ))
 }
 fn u32_at(b: &[u8], at: usize) -> Option<u32> {
-    Some(u32::from_le_bytes(b.get(at..at + 4)?.try_into().ok()?))
+    Some(u32::from_le_bytes(
+        b.get(at..at.checked_add(4)?)?.try_into().ok()?,
+    ))
 }
 fn u64_at(b: &[u8], at: usize) -> Option<u64> {
-    Some(u64::from_le_bytes(b.get(at..at + 8)?.try_into().ok()?))
+    Some(u64::from_le_bytes(
+        b.get(at..at.checked_add(8)?)?.try_into().ok()?,
+    ))
 }
 
 /// The arrays of an `.npz` archive, in the order of its central directory, named without
@@ -248,6 +255,7 @@ pub fn read_npz(bytes: &[u8]) -> Result<Vec<(String, NpyArray)>, Error> {
             field(32)? as usize,
         );
         let mut local = u64::from(u32_at(bytes, at + 42).ok_or_else(|| bad("truncated"))?);
+        // `at` is below the file's length (a signature was read there): no overflow
         let name_bytes = bytes
             .get(at + 46..at + 46 + nl)
             .ok_or_else(|| bad("truncated entry name"))?;
@@ -283,6 +291,7 @@ pub fn read_npz(bytes: &[u8]) -> Result<Vec<(String, NpyArray)>, Error> {
         }
         let lnl = u16_at(bytes, local + 26).ok_or_else(|| ent("truncated"))? as usize;
         let lel = u16_at(bytes, local + 28).ok_or_else(|| ent("truncated"))? as usize;
+        // `local` is below the file's length (a signature was read there)
         let start = local + 30 + lnl + lel;
         let csize = usize::try_from(csize).map_err(|_| ent("size past the file"))?;
         let raw = start

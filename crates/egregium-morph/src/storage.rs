@@ -282,7 +282,10 @@ impl MorphableModel {
             if shape[1] != 3 {
                 return Err(bad("faces", format!("{} columns, expected 3", shape[1])));
             }
-            let m = u32::try_from(shape[0]).map_err(|_| bad("faces", "too many".into()))?;
+            let m = u32::try_from(shape[0])
+                .ok()
+                .filter(|&m| m <= u32::MAX / 3)
+                .ok_or_else(|| bad("faces", "more corners than 2^32 - 1".into()))?;
             (
                 (0..=m).map(|f| 3 * f).collect::<Vec<u32>>(),
                 to_u32("faces", f)?,

@@ -213,18 +213,32 @@ fn morph_sample<'py>(
             if count == 0 {
                 return Err(input_error(py, "count must be at least 1"));
             }
-            let (nv, k, samples) = py
+            let (nv, k, shapes, coefs) = py
                 .detach(|| -> Result<_, egregium::Error> {
                     let m = load(&model)?;
-                    Ok((m.n_vertices(), m.n_components(), m.sample(count, seed)))
+                    let (nv, k) = (m.n_vertices(), m.n_components());
+                    // the arrays asked for, reserved first: too many samples are an
+                    // error, not an abort
+                    let too_big = |_| {
+                        egregium::morph::Error::Invalid(format!(
+                            "{count} samples of {nv} vertices do not fit in memory"
+                        ))
+                    };
+                    let mut shapes = Vec::new();
+                    shapes
+                        .try_reserve_exact(count.saturating_mul(nv * 3))
+                        .map_err(too_big)?;
+                    let mut coefs = Vec::new();
+                    coefs
+                        .try_reserve_exact(count.saturating_mul(k))
+                        .map_err(too_big)?;
+                    for b in m.random_coefficients_iter(seed).take(count) {
+                        shapes.extend(m.synthesize(&b)?);
+                        coefs.extend(b);
+                    }
+                    Ok((nv, k, shapes, coefs))
                 })
                 .map_err(|e| to_py(py, e))?;
-            let mut shapes = Vec::with_capacity(count * nv * 3);
-            let mut coefs = Vec::with_capacity(count * k);
-            for (b, s) in samples {
-                coefs.extend(b);
-                shapes.extend(s);
-            }
             let shapes: Bound<'py, PyArray3<f64>> = shapes
                 .into_pyarray(py)
                 .reshape([count, nv, 3])

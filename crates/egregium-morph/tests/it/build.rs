@@ -381,6 +381,9 @@ fn random_samples_are_seeded_and_standard() {
     let a = model.sample(3, 7);
     assert_eq!(a, model.sample(3, 7));
     assert_ne!(a[0].0, model.sample(1, 8)[0].0);
+    // the iterator gives the same vectors, one at a time
+    let it: Vec<Vec<f64>> = model.random_coefficients_iter(7).take(3).collect();
+    assert_eq!(it, model.random_coefficients(3, 7));
     for (b, s) in &a {
         assert_eq!(s, &model.synthesize(b).unwrap());
     }
