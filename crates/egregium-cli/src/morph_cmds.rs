@@ -97,6 +97,11 @@ pub struct BuildArgs {
     /// (0 < F ≤ 1).
     #[arg(long, value_name = "F")]
     pub variance: Option<f64>,
+    /// Per-vertex weights (≥ 0, e.g. 0 on a boundary band to ignore it in the alignment
+    /// and the PCA): a text file of one number per vertex (separated by white space or
+    /// commas; `#` starts a comment), or a float `.npy` of shape (N,).
+    #[arg(long, value_name = "FILE")]
+    pub weights: Option<PathBuf>,
     /// Print pretty JSON: `n_samples`, `n_vertices`, `n_components`, `sigma`,
     /// `explained_variance_ratio`, `compactness`, `alignment` (`method`, `iterations`,
     /// `residual`).
@@ -328,6 +333,7 @@ fn build(args: &BuildArgs, out: &mut dyn Write) -> Result<()> {
         (None, Some(f)) => Components::Variance(f),
         (None, None) => Components::All,
     };
+    let weights = args.weights.as_deref().map(read_weights).transpose()?;
     let set = training_set(&args.inputs, &args.read)?;
     let (n, nv) = (set.len(), set.n_vertices());
     let model = MorphableModel::build(
@@ -335,9 +341,16 @@ fn build(args: &BuildArgs, out: &mut dyn Write) -> Result<()> {
         &BuildOptions {
             align: args.align.into(),
             components,
+            weights,
             ..Default::default()
         },
-    )?;
+    )
+    .map_err(|e| match (&e, &args.weights) {
+        (egregium::morph::Error::Weights { .. }, Some(w)) => {
+            anyhow::anyhow!("{}: {e}", w.display())
+        }
+        _ => e.into(),
+    })?;
     warn_convergence(&model);
     model.save(&args.output)?;
     let a = model.alignment();
@@ -386,6 +399,38 @@ fn build(args: &BuildArgs, out: &mut dyn Write) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// The `--weights` file: `.npy` (float, 1-D) or text.
+fn read_weights(path: &Path) -> Result<Vec<f64>> {
+    let name = path.display().to_string();
+    let bytes = std::fs::read(path).with_context(|| name.clone())?;
+    if path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("npy"))
+    {
+        let a =
+            egregium::morph::npz::read_npy(&bytes).map_err(|r| anyhow::anyhow!("{name}: {r}"))?;
+        return match (a.shape.len(), a.data) {
+            (1, egregium::morph::npz::NpyData::F64(v)) => Ok(v),
+            _ => bail!("{name}: weights must be a 1-D float array"),
+        };
+    }
+    let text = String::from_utf8(bytes).map_err(|_| anyhow::anyhow!("{name}: not text"))?;
+    let mut w = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        let line = line.split('#').next().unwrap_or("");
+        for t in line
+            .split(|c: char| c.is_whitespace() || c == ',')
+            .filter(|t| !t.is_empty())
+        {
+            let v: f64 = t
+                .parse()
+                .map_err(|_| anyhow::anyhow!("{name}: {t:?} is not a number (line {})", i + 1))?;
+            w.push(v);
+        }
+    }
+    Ok(w)
 }
 
 fn parse_b(s: &str) -> Result<Vec<f64>> {

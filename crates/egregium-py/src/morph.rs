@@ -85,7 +85,7 @@ fn load(path: &Path) -> Result<MorphableModel, egregium::Error> {
 /// Builds a model from mesh files (or folders of them) and writes it; returns the CLI's
 /// `morph build --json` report.
 #[pyfunction]
-#[pyo3(signature = (inputs, output, align_method = "none", components = None, variance = None))]
+#[pyo3(signature = (inputs, output, align_method = "none", components = None, variance = None, weights = None))]
 fn morph_build<'py>(
     py: Python<'py>,
     inputs: Vec<PathBuf>,
@@ -93,6 +93,7 @@ fn morph_build<'py>(
     align_method: &str,
     components: Option<usize>,
     variance: Option<f64>,
+    weights: Option<Vec<f64>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let method = align(py, align_method)?;
     let components = match (components, variance) {
@@ -112,6 +113,7 @@ fn morph_build<'py>(
                 &BuildOptions {
                     align: method,
                     components,
+                    weights,
                     ..Default::default()
                 },
             )?;

@@ -74,6 +74,23 @@ def test_fit_reproduces_a_training_mesh(train, tmp_path):
     assert fp["b"].shape == (2,) and np.all(np.abs(fp["b"]) < np.abs(f["b"][:2]))
 
 
+def test_weights(train, tmp_path):
+    w = np.ones(16)
+    w[:4] = 0.0
+    r = egregium.morph_build(train, tmp_path / "w.npz", weights=w)
+    np.testing.assert_array_equal(np.load(tmp_path / "w.npz")["weights"], w)
+    # the σ's of the 12 weighted vertices alone, through a model of files holding only them
+    sub = tmp_path / "sub"
+    sub.mkdir()
+    for f in sorted(train.glob("*.obj")):
+        v = egregium.read(f).vertices[4:]
+        (sub / f.name).write_text("".join(f"v {x!r} {y!r} {z!r}\n" for x, y, z in v.tolist()))
+    s = egregium.morph_build(sub, tmp_path / "s.npz")
+    np.testing.assert_allclose(r["sigma"], s["sigma"], rtol=1e-12)
+    with pytest.raises(egregium.InputError, match="3 weights for 16 vertices"):
+        egregium.morph_build(train, tmp_path / "x.npz", weights=[1, 1, 1])
+
+
 def test_random_samples_are_seeded(train, tmp_path):
     out = tmp_path / "m.npz"
     egregium.morph_build(train, out)

@@ -515,3 +515,72 @@ fn report_writes_the_page_and_the_pictures() {
     ));
     assert!(e.contains("--modes must be at least 1"), "{e}");
 }
+
+#[test]
+fn weights_from_a_file() {
+    let t = TempDir::new("morph-weights");
+    training(&t);
+    // weight 0 on the first row of the grid: the model of the other 12 vertices
+    let w: String = (0..16)
+        .map(|v| if v < 4 { "0\n" } else { "1 # kept\n" })
+        .collect();
+    t.write("w.txt", &w);
+    let r = egregium(
+        t.dir(),
+        [
+            "morph",
+            "build",
+            "train",
+            "-o",
+            "w.npz",
+            "--weights",
+            "w.txt",
+            "--json",
+        ],
+    )
+    .success();
+    let m = MorphableModel::load(&t.path("w.npz")).unwrap();
+    assert_eq!(&m.weights()[..5], &[0.0, 0.0, 0.0, 0.0, 1.0]);
+    assert_eq!(r.json()["n_vertices"], 16);
+    // the same σ's as the model built from the 12 kept vertices alone
+    let mut sub = egregium::morph::TrainingSet::new();
+    for i in 0..7 {
+        let p = egregium::io::read(t.path(&format!("train/g{i}.obj")))
+            .unwrap()
+            .soup
+            .positions;
+        sub.push_positions(&i.to_string(), &p[4..]).unwrap();
+    }
+    let s = MorphableModel::build(sub, &Default::default()).unwrap();
+    for (a, b) in m.sigma().iter().zip(s.sigma()) {
+        assert!((a - b).abs() < 1e-12 * b, "{a} {b}");
+    }
+    t.write("short.txt", "1 1 1\n");
+    let e = error_line(egregium(
+        t.dir(),
+        [
+            "morph",
+            "build",
+            "train",
+            "-o",
+            "x.npz",
+            "--weights",
+            "short.txt",
+        ],
+    ));
+    assert_eq!(e, "egregium: short.txt: weights: 3 weights for 16 vertices");
+    t.write("bad.txt", "1\n1\nx\n");
+    let e = error_line(egregium(
+        t.dir(),
+        [
+            "morph",
+            "build",
+            "train",
+            "-o",
+            "x.npz",
+            "--weights",
+            "bad.txt",
+        ],
+    ));
+    assert_eq!(e, "egregium: bad.txt: \"x\" is not a number (line 3)");
+}

@@ -526,7 +526,7 @@ def _paths(inputs):
     return list(inputs)
 
 
-def morph_build(inputs, output, *, align="none", components=None, variance=None):
+def morph_build(inputs, output, *, align="none", components=None, variance=None, weights=None):
     """Build a morphable model from meshes in dense correspondence and write it as ``.npz``
     (as ``egregium morph build FILES_OR_DIR... -o OUTPUT [--align A] [--components K |
     --variance F] --json``).
@@ -555,6 +555,9 @@ def morph_build(inputs, output, *, align="none", components=None, variance=None)
         Keep the first K components (default: all with non-zero variance).
     variance : float, optional
         Keep the fewest components whose cumulative explained-variance ratio exceeds it.
+    weights : array-like (N,), optional
+        Per-vertex weights >= 0 (0 ignores a vertex in the alignment and the PCA, e.g. a
+        boundary band); the CLI's ``--weights``.
 
     Returns
     -------
@@ -577,6 +580,7 @@ def morph_build(inputs, output, *, align="none", components=None, variance=None)
         align,
         None if components is None else int(components),
         None if variance is None else float(variance),
+        None if weights is None else [float(w) for w in _np.ravel(weights)],
     )
 
 

@@ -139,6 +139,7 @@ def morph_build(
     align: Literal["none", "rigid", "similarity"] = "none",
     components: Optional[int] = None,
     variance: Optional[float] = None,
+    weights: Optional[npt.ArrayLike] = None,
 ) -> Dict[str, Any]: ...
 def morph_fit(
     model: Union[str, os.PathLike[str]],
