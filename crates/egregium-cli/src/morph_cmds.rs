@@ -288,6 +288,9 @@ fn training_set(inputs: &[PathBuf], read: &ReadArgs) -> Result<TrainingSet> {
         }
         print_warnings(&name, new);
         set.push(&name, &loaded.soup)?;
+        if set.len() == 1 {
+            set.reserve(files.len() - 1);
+        }
     }
     if quiet > 0 {
         let _ = writeln!(

@@ -211,6 +211,15 @@ impl TrainingSet {
         None
     }
 
+    /// Makes room for `additional` more shapes of the set's vertex count (call after the
+    /// first shape, which sets it), so that pushing them does not reallocate: a set read
+    /// from files then takes its final size once instead of growing by doubling (which
+    /// can briefly hold twice the data).
+    pub fn reserve(&mut self, additional: usize) {
+        self.data
+            .reserve_exact(additional.saturating_mul(3 * self.n_vertices));
+    }
+
     /// The number of shapes.
     pub fn len(&self) -> usize {
         self.names.len()

@@ -74,6 +74,9 @@ fn training_set(inputs: &[PathBuf]) -> Result<TrainingSet, egregium::Error> {
     let mut set = TrainingSet::with_capacity(files.len(), 0);
     for f in &files {
         set.push_file(f)?;
+        if set.len() == 1 {
+            set.reserve(files.len() - 1);
+        }
     }
     Ok(set)
 }
