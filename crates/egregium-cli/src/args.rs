@@ -201,6 +201,10 @@ pub enum Command {
     /// A mesh through the BVH (watertight), a SPEC by sphere tracing: input rows `ox,oy,oz,dx,dy,dz`, output `ray,t,x,y,z,nx,ny,nz,face` for the
     /// first hit (`t` = inf and the rest empty on a miss); --all lists every hit of a mesh.
     Raycast(crate::raycast_cmd::RaycastArgs),
+    /// Morphable models of meshes in dense correspondence: `morph build` (PCA of a training
+    /// set, optionally Procrustes-aligned, to a .npz that numpy.load reads), `morph sample`,
+    /// `morph fit`, `morph evaluate` (compactness, generalization, specificity).
+    Morph(crate::morph_cmds::MorphArgs),
 }
 
 /// Arguments of `egregium info`.

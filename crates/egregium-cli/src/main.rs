@@ -24,6 +24,7 @@ mod geodesic_cmd;
 mod geometry_cmds;
 mod implicit_cmd;
 mod input;
+mod morph_cmds;
 mod numbers;
 mod parametric_cmds;
 mod parametric_input;
@@ -91,6 +92,7 @@ fn run(cli: Cli, out: &mut dyn Write) -> anyhow::Result<()> {
         Some(Command::BatchWorker(a)) => batch::worker::worker(&a),
         Some(Command::Sdf(a)) => sdf_cmd::sdf(&a, out),
         Some(Command::Raycast(a)) => raycast_cmd::raycast(&a, out),
+        Some(Command::Morph(a)) => morph_cmds::morph(&a, out),
         None => analyze::analyze(&AnalyzeArgs::default(), out),
     }
 }

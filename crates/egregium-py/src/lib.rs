@@ -21,6 +21,7 @@
 mod analysis;
 mod depth;
 mod interrupt;
+mod morph;
 mod points;
 mod rbf;
 mod sdf;
@@ -1467,5 +1468,6 @@ fn _egregium(m: &Bound<'_, PyModule>) -> PyResult<()> {
     rbf::register(m)?;
     subdivision::register(m)?;
     sdf::register(m)?;
+    morph::register(m)?;
     Ok(())
 }

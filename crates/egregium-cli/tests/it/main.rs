@@ -13,6 +13,7 @@ mod geodesic;
 mod geometry;
 mod implicit;
 mod info;
+mod morph;
 mod patches;
 mod points;
 mod raycast;
