@@ -22,7 +22,8 @@ use clap::Args;
 use egregium::core::diagnosis::diagnose;
 use egregium::implicit::{
     Affine, BoxShape, Csg, CsgOp, Ellipsoid, GridOptions, Implicit, Kernel, MeshSdf, MetaPrimitive,
-    Metaballs, Quadric, Shape, Sign, Sphere, Torus, Transformed, Winding, polygonize,
+    Metaballs, Quadric, Rbf, RbfKernel, RbfOptions, RbfPolynomial, Shape, Sign, Sphere, Torus,
+    Transformed, Winding, polygonize,
 };
 use egregium::io::{Format, WriteOptions};
 use serde::Serialize;
@@ -259,10 +260,10 @@ fn parse(v: &Value, path: &str, base: &std::path::Path) -> Result<Field> {
             Box::new(Csg::new(op, children, number(o, "smooth", path, Some(0.0))?).map_err(at)?)
         }
         "mesh" => Box::new(mesh(o, path, base)?),
-        "rbf" => bail!("{path}.type: \"{ty}\" is not built yet (issue 16)"),
+        "rbf" => Box::new(rbf(o, path, base)?),
         other => bail!(
             "{path}.type: unknown \"{other}\"; known: sphere, quadric, torus, ellipsoid, box, \
-             metaballs, mesh, union, intersection, difference"
+             metaballs, mesh, rbf, union, intersection, difference"
         ),
     };
     match o.get("transform") {
@@ -302,6 +303,50 @@ fn mesh(o: &Map<String, Value>, path: &str, base: &std::path::Path) -> Result<Me
         .map_err(|e| anyhow!("{path}.file: {e}"))?
         .soup;
     MeshSdf::from_soup(&soup, sign).map_err(|e| anyhow!("{path}.file: {}: {e}", full.display()))
+}
+
+/// `{"type": "rbf", "points": "F", "kernel": "linear", "epsilon": ε, "radius": ρ,
+/// "degree": 1, "smoothing": λ}`: the RBF surface (Carr et al. 2001) through the oriented
+/// cloud in `F` (relative to the SPEC's folder; it must have unit normals).
+fn rbf(o: &Map<String, Value>, path: &str, base: &std::path::Path) -> Result<Rbf> {
+    let file = field(o, "points", path)?
+        .as_str()
+        .ok_or_else(|| anyhow!("{path}.points: expected a string (a point-cloud file)"))?;
+    let full = base.join(file);
+    let cloud = egregium::points::read_cloud(&full)
+        .map_err(|e| anyhow!("{path}.points: {e}"))?
+        .cloud;
+    let normals = cloud
+        .normals
+        .as_ref()
+        .ok_or_else(|| anyhow!("{path}.points: {} has no normals", full.display()))?;
+    let epsilon = number(o, "epsilon", path, Some(1.0))?;
+    let radius = number(o, "radius", path, Some(1.0))?;
+    let kernel = match o.get("kernel").map(|k| k.as_str()) {
+        None | Some(Some("linear")) => RbfKernel::Linear,
+        Some(Some("cubic")) => RbfKernel::Cubic,
+        Some(Some("thin_plate_spline")) => RbfKernel::ThinPlate,
+        Some(Some("gaussian")) => RbfKernel::Gaussian { epsilon },
+        Some(Some("multiquadric")) => RbfKernel::Multiquadric { epsilon },
+        Some(Some("wendland")) => RbfKernel::Wendland { radius },
+        _ => bail!(
+            "{path}.kernel: expected \"linear\", \"cubic\", \"thin_plate_spline\", \"gaussian\", \
+             \"multiquadric\" or \"wendland\""
+        ),
+    };
+    let polynomial = match number(o, "degree", path, Some(1.0))? {
+        d if d == -1.0 => RbfPolynomial::None,
+        d if d == 0.0 => RbfPolynomial::Constant,
+        d if d == 1.0 => RbfPolynomial::Linear,
+        d => bail!("{path}.degree: {d} is not -1, 0 or 1"),
+    };
+    let opts = RbfOptions {
+        kernel,
+        polynomial,
+        smoothing: number(o, "smoothing", path, Some(0.0))?,
+    };
+    Rbf::surface(&cloud.positions, normals, &opts)
+        .map_err(|e| anyhow!("{path}.points: {}: {e}", full.display()))
 }
 
 fn metaballs(o: &Map<String, Value>, path: &str) -> Result<Metaballs> {

@@ -70,17 +70,29 @@ pub fn raycast(args: &RaycastArgs, out: &mut dyn Write) -> Result<()> {
             bail!("--max-t: expected a finite number > 0, got {}", args.max_t);
         }
         let field = read_spec(&args.input)?;
-        if field.lipschitz().is_none() {
+        // a closed form (quadrics, the torus, their moves) where there is one, else sphere
+        // tracing, which needs a Lipschitz bound
+        let probe = FieldRay::new([0.0; 3], [0.0, 0.0, 1.0]).map_err(|e| anyhow!("{e}"))?;
+        let exact = field.exact_ray(&probe, 0.0).is_some();
+        if !exact && field.lipschitz().is_none() {
             bail!(
-                "{name}: the field has no Lipschitz bound (metaballs, a torus, a general quadric): \
-                 ray casting it is not built yet"
+                "{name}: the field has neither a closed-form ray intersection nor a Lipschitz \
+                 bound (metaballs, CSG of quadrics): ray casting it is not built yet"
             );
         }
         for (i, r) in rays.iter().enumerate() {
             let ray = FieldRay::new(r.origin, r.direction).map_err(|e| anyhow!("ray {i}: {e}"))?;
             // the tolerance: 1e-12 of the scale of the ray's origin and the trace's reach
             let scale = r.origin.iter().fold(1.0f64, |m, c| m.max(c.abs()));
-            match sphere_trace(&field, &ray, args.max_t, 1e-12 * scale, 100_000) {
+            let hit = if exact {
+                field
+                    .exact_ray(&ray, 0.0)
+                    .flatten()
+                    .filter(|h| h.t <= args.max_t)
+            } else {
+                sphere_trace(&field, &ray, args.max_t, 1e-12 * scale, 100_000)
+            };
+            match hit {
                 Some(h) => {
                     hits += 1;
                     let g = field.gradient(h.point);

@@ -116,6 +116,14 @@ pub trait Implicit {
     fn bounds(&self) -> Option<Bounds> {
         None
     }
+
+    /// The first hit of `ray` at `t ≥ t_min` in closed form, where the field has one:
+    /// `Some(hit or miss)`; `None` (the default) when it has none, so the caller traces.
+    /// Quadrics ([`ray_quadric`]), the torus ([`ray_torus`]) and their affine moves have it.
+    fn exact_ray(&self, ray: &Ray, t_min: f64) -> Option<Option<RayHit>> {
+        let _ = (ray, t_min);
+        None
+    }
 }
 
 /// Forwards every method of [`Implicit`] through a pointer type.
@@ -136,6 +144,9 @@ macro_rules! forward_implicit {
             }
             fn bounds(&self) -> Option<Bounds> {
                 (**self).bounds()
+            }
+            fn exact_ray(&self, ray: &Ray, t_min: f64) -> Option<Option<RayHit>> {
+                (**self).exact_ray(ray, t_min)
             }
         }
     )*};

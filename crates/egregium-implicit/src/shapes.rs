@@ -52,6 +52,9 @@ impl Quadric {
 }
 
 impl Implicit for Quadric {
+    fn exact_ray(&self, ray: &crate::Ray, t_min: f64) -> Option<Option<crate::RayHit>> {
+        Some(crate::ray::ray_quadric(self, ray, t_min))
+    }
     fn value(&self, [x, y, z]: [f64; 3]) -> f64 {
         let [a, b, c, d, e, f, g, h, i, j] = self.coefficients;
         x * (a * x + d * y + f * z + g) + y * (b * y + e * z + h) + z * (c * z + i) + j
@@ -114,6 +117,10 @@ impl Sphere {
 }
 
 impl Implicit for Sphere {
+    fn exact_ray(&self, ray: &crate::Ray, t_min: f64) -> Option<Option<crate::RayHit>> {
+        // the same zero set as its quadric's
+        Some(crate::ray::ray_quadric(&self.quadric(), ray, t_min))
+    }
     fn value(&self, p: [f64; 3]) -> f64 {
         norm(sub(p, self.center)) - self.radius
     }
@@ -203,6 +210,10 @@ macro_rules! quadric_derivatives {
 }
 
 impl Implicit for Ellipsoid {
+    fn exact_ray(&self, ray: &crate::Ray, t_min: f64) -> Option<Option<crate::RayHit>> {
+        // the same zero set as its quadric's
+        Some(crate::ray::ray_quadric(&self.quadric(), ray, t_min))
+    }
     quadric_derivatives!();
     fn bounds(&self) -> Option<Bounds> {
         let a = self.axes;
@@ -330,6 +341,9 @@ impl Torus {
 }
 
 impl Implicit for Torus {
+    fn exact_ray(&self, ray: &crate::Ray, t_min: f64) -> Option<Option<crate::RayHit>> {
+        Some(crate::ray::ray_torus(self, ray, t_min))
+    }
     fn value(&self, [x, y, z]: [f64; 3]) -> f64 {
         let (r2, rr2) = (self.big * self.big, self.small * self.small);
         let xy = x * x + y * y;

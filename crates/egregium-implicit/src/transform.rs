@@ -141,6 +141,17 @@ impl<F: Implicit> Implicit for Transformed<F> {
         let it = transpose(&self.map.inv);
         mat_mul(&mat_mul(&it, &h), &self.map.inv)
     }
+    fn exact_ray(&self, ray: &crate::Ray, t_min: f64) -> Option<Option<crate::RayHit>> {
+        // the ray in the field's frame has the same parameter t
+        let local = crate::Ray {
+            origin: self.map.apply_inverse(ray.origin),
+            direction: mat_vec(&self.map.inv, ray.direction),
+        };
+        Some(self.field.exact_ray(&local, t_min)?.map(|h| crate::RayHit {
+            point: ray.at(h.t),
+            ..h
+        }))
+    }
     fn lipschitz(&self) -> Option<f64> {
         let f: f64 = self.map.inv.iter().flatten().map(|v| v * v).sum();
         self.field.lipschitz().map(|l| l * f.sqrt())

@@ -173,3 +173,63 @@ fn errors_name_the_json_path_and_the_grid_cap() {
     );
     assert!(!t.path("x.obj").exists());
 }
+
+/// `{"type": "rbf"}`: spot's Poisson-disk samples with their face normals fitted by an RBF
+/// surface come back closed, within 2 % of spot's volume and area; a cloud without
+/// normals and a bad kernel are errors naming the JSON path.
+#[test]
+fn an_rbf_surface_through_oriented_points() {
+    let t = TempDir::new("implicit-rbf");
+    let spot = format!("{}/src/spot.obj", env!("CARGO_MANIFEST_DIR"));
+    egregium(
+        t.dir(),
+        [
+            "points",
+            "sample",
+            &spot,
+            "--count",
+            "800",
+            "--method",
+            "poisson-disk",
+            "-o",
+            "cloud.ply",
+        ],
+    )
+    .success();
+    t.write("rbf.json", r#"{"type": "rbf", "points": "cloud.ply"}"#);
+    let j = egregium(
+        t.dir(),
+        [
+            "implicit",
+            "rbf.json",
+            "-o",
+            "rbf.obj",
+            "--resolution",
+            "40",
+            "--json",
+        ],
+    )
+    .success()
+    .json();
+    assert_eq!(j["is_watertight"], true, "{j}");
+    let want = egregium(t.dir(), ["info", &spot, "--json"])
+        .success()
+        .json();
+    for key in ["volume", "surface_area"] {
+        let (a, b) = (j[key].as_f64().unwrap(), want[key].as_f64().unwrap());
+        assert!((a - b).abs() < 0.02 * b, "{key}: {a} vs {b}");
+    }
+    t.write("bare.xyz", "0 0 0\n1 0 0\n0 1 0\n0 0 1\n");
+    t.write("bare.json", r#"{"type": "rbf", "points": "bare.xyz"}"#);
+    let e = error_line(egregium(t.dir(), ["implicit", "bare.json", "-o", "x.obj"]));
+    assert!(e.contains("$.points") && e.contains("no normals"), "{e}");
+    t.write(
+        "kernel.json",
+        r#"{"type": "rbf", "points": "cloud.ply", "kernel": "spline"}"#,
+    );
+    let e = error_line(egregium(
+        t.dir(),
+        ["implicit", "kernel.json", "-o", "x.obj"],
+    ));
+    assert!(e.contains("$.kernel"), "{e}");
+}

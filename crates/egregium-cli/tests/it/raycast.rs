@@ -89,6 +89,30 @@ fn raycast_a_spec_by_sphere_tracing() {
         ["raycast", "m.json", "--rays", "rays.csv", "-o", "h.csv"],
     ));
     assert!(e.contains("Lipschitz"), "{e}");
+    // a torus (moved) in closed form: the quartic, not a trace
+    t.write(
+        "torus.json",
+        r#"{"type": "torus", "R": 2, "r": 0.5, "transform": {"translate": [0, 0, 1]}}"#,
+    );
+    t.write("trays.csv", "-5,0,1,1,0,0\n0,0,-5,0,0,1\n-5,0,1.5,1,0,0\n");
+    egregium(
+        t.dir(),
+        [
+            "raycast",
+            "torus.json",
+            "--rays",
+            "trays.csv",
+            "-o",
+            "t.csv",
+        ],
+    )
+    .success();
+    let h = rows(&t.path("t.csv"));
+    let n = |i: usize, j: usize| h[i][j].parse::<f64>().unwrap();
+    assert!((n(0, 1) - 2.5).abs() < 1e-12, "{:?}", h[0]);
+    assert!((n(0, 5) + 1.0).abs() < 1e-9, "{:?}", h[0]); // the outer equator faces −x
+    assert_eq!(h[1][1], "inf"); // through the hole
+    assert!((n(2, 1) - 3.0).abs() < 1e-6, "{:?}", h[2]); // grazing the top at x = −2
 }
 
 #[test]
