@@ -124,7 +124,15 @@ pub fn sdf(args: &SdfArgs, out: &mut dyn Write) -> Result<()> {
         let grid = sdf
             .grid(bounds, [n; 3], &GridOptions::default(), args.threads)
             .with_context(|| format!("--grid {n}"))?;
-        write_file(&args.output, |w| write_npy(w, [n; 3], grid.values()))?;
+        write_file(&args.output, |w| {
+            egregium::io::npy::write_npy_ordered(
+                w,
+                &[n; 3],
+                egregium::io::npy::Dtype::F64,
+                grid.values(),
+                true,
+            )
+        })?;
         let inside = grid.values().iter().filter(|v| **v < 0.0).count();
         writeln!(
             out,
@@ -249,29 +257,4 @@ pub fn read_points(path: &Path) -> Result<Vec<[f64; 3]>> {
         points.push(p);
     }
     Ok(points)
-}
-
-/// A NumPy `.npy` (format 1.0) of little-endian f64 values of shape `dims` in Fortran
-/// order (the first axis fastest): the magic, the version, the header's length, the header
-/// dictionary padded with spaces to a 64-byte boundary and ended by a newline, the data.
-pub fn write_npy(w: &mut dyn Write, dims: [usize; 3], values: &[f64]) -> std::io::Result<()> {
-    let mut header = format!(
-        "{{'descr': '<f8', 'fortran_order': True, 'shape': ({}, {}, {}), }}",
-        dims[0], dims[1], dims[2]
-    );
-    let unpadded = 10 + header.len() + 1;
-    header.push_str(&" ".repeat((64 - unpadded % 64) % 64));
-    header.push('\n');
-    w.write_all(b"\x93NUMPY\x01\x00")?;
-    w.write_all(&(header.len() as u16).to_le_bytes())?;
-    w.write_all(header.as_bytes())?;
-    let mut buf = Vec::with_capacity(8 * 8192);
-    for chunk in values.chunks(8192) {
-        buf.clear();
-        for v in chunk {
-            buf.extend_from_slice(&v.to_le_bytes());
-        }
-        w.write_all(&buf)?;
-    }
-    Ok(())
 }

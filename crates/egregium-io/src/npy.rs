@@ -89,6 +89,21 @@ pub fn write_npy(
     dtype: Dtype,
     values: &[f64],
 ) -> std::io::Result<()> {
+    write_npy_ordered(w, shape, dtype, values, false)
+}
+
+/// [`write_npy`] with the values in Fortran order (the first axis fastest) when `fortran`,
+/// as the header then says (`numpy.load` gives the same array either way).
+///
+/// # Errors
+/// As [`write_npy`].
+pub fn write_npy_ordered(
+    w: &mut dyn Write,
+    shape: &[usize],
+    dtype: Dtype,
+    values: &[f64],
+    fortran: bool,
+) -> std::io::Result<()> {
     let n: usize = shape.iter().product();
     if n != values.len() {
         return Err(std::io::Error::new(
@@ -102,8 +117,9 @@ pub fn write_npy(
         _ => format!("({})", dims.join(", ")),
     };
     let mut header = format!(
-        "{{'descr': '<{}', 'fortran_order': False, 'shape': {tuple}, }}",
-        dtype.code()
+        "{{'descr': '<{}', 'fortran_order': {}, 'shape': {tuple}, }}",
+        dtype.code(),
+        if fortran { "True" } else { "False" }
     );
     // magic (6) + version (2) + length (2) + header + '\n' to a multiple of 64
     let used = 10 + header.len() + 1;
@@ -339,6 +355,21 @@ mod tests {
         let a = read_npy(&bytes).unwrap();
         assert_eq!(a.shape, [2, 3]);
         assert_eq!(a.values, [0.0, 1.0, 2.0, 3.0, 4.0, 5.0]);
+    }
+
+    #[test]
+    fn fortran_order_round_trips_to_c_order() {
+        // [[0, 1, 2], [3, 4, 5]] stored column by column
+        let mut b = Vec::new();
+        write_npy_ordered(
+            &mut b,
+            &[2, 3],
+            Dtype::F64,
+            &[0.0, 3.0, 1.0, 4.0, 2.0, 5.0],
+            true,
+        )
+        .unwrap();
+        assert_eq!(read_npy(&b).unwrap().values, [0.0, 1.0, 2.0, 3.0, 4.0, 5.0]);
     }
 
     #[test]
