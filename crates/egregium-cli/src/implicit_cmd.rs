@@ -335,9 +335,9 @@ fn rbf(o: &Map<String, Value>, path: &str, base: &std::path::Path) -> Result<Rbf
         ),
     };
     let polynomial = match number(o, "degree", path, Some(1.0))? {
-        d if d == -1.0 => RbfPolynomial::None,
-        d if d == 0.0 => RbfPolynomial::Constant,
-        d if d == 1.0 => RbfPolynomial::Linear,
+        -1.0 => RbfPolynomial::None,
+        0.0 => RbfPolynomial::Constant,
+        1.0 => RbfPolynomial::Linear,
         d => bail!("{path}.degree: {d} is not -1, 0 or 1"),
     };
     let opts = RbfOptions {
