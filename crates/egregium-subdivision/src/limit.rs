@@ -20,8 +20,8 @@
 //! error says so), and the Catmull–Clark mask needs quads around every smooth vertex (one
 //! level makes them). Tested against deep subdivision (tests/it/limit.rs).
 //!
-//! Limit normals ([`limit_normals`]) come from the tangent masks of the same eigenanalysis
-//! at smooth interior vertices (no sharp edge, one closed fan of faces, valence ≥ 3): Loop
+//! Limit normals ([`Subdivision::limit_normals`](crate::Subdivision::limit_normals)) come
+//! from the tangent masks of the same eigenanalysis at smooth interior vertices (no sharp edge, one closed fan of faces, valence ≥ 3): Loop
 //! `t₁ = Σ cos(2πi/n) pᵢ`, `t₂ = Σ sin(2πi/n) pᵢ` over the ring in order (Hoppe et al.
 //! 1994); Catmull–Clark `t₁ = Σ Aₙ cos(2πi/n) eᵢ + (cos(2πi/n) + cos(2π(i+1)/n)) fᵢ` and
 //! `t₂` with sines, `Aₙ = 1 + cos(2π/n) + cos(π/n) √(2(9 + cos(2π/n)))` (Halstead et al.
