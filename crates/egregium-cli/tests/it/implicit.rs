@@ -130,7 +130,7 @@ fn errors_name_the_json_path_and_the_grid_cap() {
     assert!(e.contains("$.file: ") && e.contains("x.obj"), "{e}");
     t.write("r.json", r#"{"type": "rbf", "points": "x.ply"}"#);
     let e = error_line(egregium(t.dir(), ["implicit", "r.json", "-o", "x.obj"]));
-    assert!(e.contains("$.type: \"rbf\" is not built yet"), "{e}");
+    assert!(e.contains("$.points: ") && e.contains("x.ply"), "{e}");
     // an unbounded quadric needs --bounds; with them it polygonizes (open at the box)
     t.write(
         "cyl.json",
