@@ -193,9 +193,9 @@ impl Rbf {
     ///
     /// # Errors
     /// [`Error::Rbf`] for no centre, lengths that differ, non-finite centres or values,
-    /// fewer centres than the polynomial has terms, more than [`MAX_DENSE_CENTRES`], or a
-    /// singular system (repeated centres, or centres on one plane with the linear
-    /// polynomial: say which); [`Error::InvalidParameter`] for a bad kernel parameter or
+    /// fewer centres than the polynomial has terms, more than [`MAX_DENSE_CENTRES`],
+    /// repeated centres (naming the two), or a singular system (centres on one plane with
+    /// the linear polynomial); [`Error::InvalidParameter`] for a bad kernel parameter or
     /// smoothing.
     pub fn fit(centres: &[[f64; 3]], values: &[f64], opts: &RbfOptions) -> Result<Self> {
         let kernel = opts.kernel.check()?;
@@ -234,6 +234,17 @@ impl Rbf {
         }
         if let Some(i) = values.iter().position(|v| !v.is_finite()) {
             return fail(format!("value {i} is not finite: {}", values[i]));
+        }
+        // repeated centres make two equal rows (a singular system, or one the factorization
+        // may solve by accident): refused by name
+        let mut seen = std::collections::HashMap::with_capacity(n);
+        for (i, c) in centres.iter().enumerate() {
+            let key = c.map(|x| (x + 0.0).to_bits());
+            if let Some(j) = seen.insert(key, i) {
+                return fail(format!(
+                    "centres {j} and {i} coincide at {c:?}: the system is singular"
+                ));
+            }
         }
         let (lo, hi) = bounds_of(centres);
         let origin = [0, 1, 2].map(|k| 0.5 * (lo[k] + hi[k]));

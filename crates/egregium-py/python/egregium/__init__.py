@@ -552,90 +552,6 @@ def subdivide(mesh, scheme, levels=1, *, limit=False, loop_weights="loop", max_f
         ``levels``, ``n_vertices``, ``n_faces``, ``polygon_sides_histogram``,
         ``n_creases``, ``n_corners``, ``n_nonmanifold_edges``, ``n_nonmanifold_vertices``
         (of the input) and ``output`` (``n_vertices``, ``n_faces``).
-# ---------------------------------------------------------------------------------------
-# Signed distance and winding numbers (egregium sdf)
-
-__all__ += ["signed_distance", "winding_number"]
-
-
-def signed_distance(mesh, points, sign="winding", exact=False, *, beta=2.0, threads=0):
-    """The signed distance from each point to a mesh (as ``egregium sdf MESH --query``),
-    negative inside.
-
-    The distance is exact: to the closest point of the mesh's triangles (polygons
-    fan-triangulated from their first corner), through a BVH. The sign comes from the
-    generalized winding number ``w`` (``sign="winding"``, the default: inside where
-    ``|w| > 1/2``, so meshes with holes, several components or self-intersections still
-    get a sensible inside) or from the angle-weighted pseudonormal at the closest point
-    (``sign="pseudonormal"``: only for closed, consistently oriented meshes).
-
-    Parameters
-    ----------
-    mesh : Mesh or (vertices, faces)
-        The mesh.
-    points : array-like (n, 3)
-        The query points (float64, finite).
-    sign : {"winding", "pseudonormal"}
-        How the sign is decided.
-    exact : bool
-        Exact winding numbers (the sum of every triangle's solid angle, O(faces) per
-        point) instead of the fast hierarchical approximation of Barill et al. 2018.
-    beta : float
-        The fast approximation's accuracy parameter (>= 1; libigl's default 2, its error
-        falling like beta**-3).
-    threads : int
-        Worker threads, 0 for all the machine has. The results do not depend on it.
-# ---------------------------------------------------------------------------------------
-# Morphable models
-
-
-def _paths(inputs):
-    import os
-
-    if isinstance(inputs, (str, bytes, os.PathLike)):
-        return [inputs]
-    return list(inputs)
-
-
-def morph_build(inputs, output, *, align="none", components=None, variance=None, weights=None):
-    """Build a morphable model from meshes in dense correspondence and write it as ``.npz``
-    (as ``egregium morph build FILES_OR_DIR... -o OUTPUT [--align A] [--components K |
-    --variance F] --json``).
-
-    Every mesh must have the first one's vertex count and faces (same corners, same
-    order). The shapes are aligned (``"none"``, ``"rigid"`` or ``"similarity"``:
-    generalized Procrustes to 1e-14 of the mean's size; with similarity the mean has unit
-    RMS radius), then PCA gives the mean, the orthonormal modes and the σ's (standard
-    deviations along the modes, divisor n − 1, as scikit-learn's ``explained_variance_``).
-    Each mode's entry of largest magnitude is positive.
-
-    The file opens with ``numpy.load`` alone: ``mean`` (3N,), ``basis`` (3N, k) with rows
-    interleaved ``x1 y1 z1 x2 ...``, ``sigma`` (k,), ``explained_variance_ratio``,
-    ``faces`` (m, 3) (or ``polygon_offsets`` and ``polygon_indices``), ``weights``,
-    ``alignment``, ``alignment_target``, ...; a shape is
-    ``mean + basis @ (b * sigma)``.
-
-    Parameters
-    ----------
-    inputs : str, os.PathLike or a list of them
-        Mesh files, or folders whose mesh files are taken in name order.
-    output : str or os.PathLike
-        The model file to write (replaced if it exists).
-    align : {"none", "rigid", "similarity"}
-    components : int, optional
-        Keep the first K components (default: all with non-zero variance).
-    variance : float, optional
-        Keep the fewest components whose cumulative explained-variance ratio exceeds it.
-    weights : array-like (N,), optional
-        Per-vertex weights >= 0 (0 ignores a vertex in the alignment and the PCA, e.g. a
-        boundary band); the CLI's ``--weights``.
-
-    Returns
-    -------
-    dict
-        ``distance`` (n,) float64 (signed), ``winding_number`` (n,) float64,
-        ``closest`` (n, 3) float64 (the closest point of the mesh), ``face`` (n,) int64
-        (the polygon it lies on, in file order).
 
     Raises
     ------
@@ -657,9 +573,6 @@ def read_points(path):
     dict
         ``points`` float64 (n, 3), then where the file has them ``normals`` (n, 3) and
         ``colors`` (n, 4) RGBA in [0, 1], then each scalar field by name as an (n,) array.
-        ``n_samples``, ``n_vertices``, ``n_components``, ``sigma``,
-        ``explained_variance_ratio``, ``compactness`` (float64 arrays), ``alignment``
-        (``method``, ``iterations``, ``residual``).
 
     Raises
     ------
@@ -833,32 +746,6 @@ def depth_from_mesh(mesh, intrinsics, size, *, pose=None, convention="opencv"):
     z of the surface hit by the ray through the pixel's centre, 0 where there is none.
     ``pose`` is the 4×4 world-to-camera transform (default the identity), in
     ``convention``'s axes.
-        Points not of shape (n, 3) or not finite, a mesh without triangles, a bad sign or
-        ``beta``.
-    """
-    return _egregium.signed_distance(
-        mesh, points, str(sign), bool(exact), float(beta), int(threads)
-    )
-
-
-def winding_number(mesh, points, exact=False, *, beta=2.0, threads=0):
-    """The generalized winding number of a mesh at each point: the solid angle its
-    (oriented) triangles subtend over 4 pi; 1 inside and 0 outside a closed outward
-    surface, in between near holes.
-
-    Parameters
-    ----------
-    mesh : Mesh or (vertices, faces)
-        The mesh (polygons fan-triangulated from their first corner).
-    points : array-like (n, 3)
-        The query points (float64, finite).
-    exact : bool
-        The exact sum of solid angles (van Oosterom-Strackee; O(faces) per point) instead
-        of the fast hierarchical approximation (Barill et al. 2018).
-    beta : float
-        The fast approximation's accuracy parameter (>= 1, default 2 as libigl).
-    threads : int
-        Worker threads, 0 for all.
 
     Returns
     -------
@@ -902,6 +789,82 @@ def rbf_surface(points, normals, *, kernel="linear", epsilon=1.0, radius=1.0, de
     return _egregium.rbf_surface(
         points, normals, kernel, float(epsilon), float(radius), int(degree), float(smoothing)
     )
+
+
+# ---------------------------------------------------------------------------------------
+# Signed distance and winding numbers (egregium sdf)
+
+__all__ += ["signed_distance", "winding_number"]
+
+
+def signed_distance(mesh, points, sign="winding", exact=False, *, beta=2.0, threads=0):
+    """The signed distance from each point to a mesh (as ``egregium sdf MESH --query``),
+    negative inside.
+
+    The distance is exact: to the closest point of the mesh's triangles (polygons
+    fan-triangulated from their first corner), through a BVH. The sign comes from the
+    generalized winding number ``w`` (``sign="winding"``, the default: inside where
+    ``|w| > 1/2``, so meshes with holes, several components or self-intersections still
+    get a sensible inside) or from the angle-weighted pseudonormal at the closest point
+    (``sign="pseudonormal"``: only for closed, consistently oriented meshes).
+
+    Parameters
+    ----------
+    mesh : Mesh or (vertices, faces)
+        The mesh.
+    points : array-like (n, 3)
+        The query points (float64, finite).
+    sign : {"winding", "pseudonormal"}
+        How the sign is decided.
+    exact : bool
+        Exact winding numbers (the sum of every triangle's solid angle, O(faces) per
+        point) instead of the fast hierarchical approximation of Barill et al. 2018.
+    beta : float
+        The fast approximation's accuracy parameter (>= 1; libigl's default 2, its error
+        falling like beta**-3).
+    threads : int
+        Worker threads, 0 for all the machine has. The results do not depend on it.
+
+    Returns
+    -------
+    dict
+        ``distance`` (n,) float64 (signed), ``winding_number`` (n,) float64,
+        ``closest`` (n, 3) float64 (the closest point of the mesh), ``face`` (n,) int64
+        (the polygon it lies on, in file order).
+
+    Raises
+    ------
+    InputError
+        Points not of shape (n, 3) or not finite, a mesh without triangles, a bad sign or
+        ``beta``.
+    """
+    return _egregium.signed_distance(
+        mesh, points, str(sign), bool(exact), float(beta), int(threads)
+    )
+
+
+def winding_number(mesh, points, exact=False, *, beta=2.0, threads=0):
+    """The generalized winding number of a mesh at each point: the solid angle its
+    (oriented) triangles subtend over 4 pi; 1 inside and 0 outside a closed outward
+    surface, in between near holes.
+
+    Parameters
+    ----------
+    mesh : Mesh or (vertices, faces)
+        The mesh (polygons fan-triangulated from their first corner).
+    points : array-like (n, 3)
+        The query points (float64, finite).
+    exact : bool
+        The exact sum of solid angles (van Oosterom-Strackee; O(faces) per point) instead
+        of the fast hierarchical approximation (Barill et al. 2018).
+    beta : float
+        The fast approximation's accuracy parameter (>= 1, default 2 as libigl).
+    threads : int
+        Worker threads, 0 for all.
+
+    Returns
+    -------
+    numpy.ndarray
         (n,) float64.
 
     Raises
@@ -911,6 +874,63 @@ def rbf_surface(points, normals, *, kernel="linear", epsilon=1.0, radius=1.0, de
         ``beta``.
     """
     return _egregium.winding_number(mesh, points, bool(exact), float(beta), int(threads))
+
+
+# ---------------------------------------------------------------------------------------
+# Morphable models
+
+
+def _paths(inputs):
+    import os
+
+    if isinstance(inputs, (str, bytes, os.PathLike)):
+        return [inputs]
+    return list(inputs)
+
+
+def morph_build(inputs, output, *, align="none", components=None, variance=None, weights=None):
+    """Build a morphable model from meshes in dense correspondence and write it as ``.npz``
+    (as ``egregium morph build FILES_OR_DIR... -o OUTPUT [--align A] [--components K |
+    --variance F] --json``).
+
+    Every mesh must have the first one's vertex count and faces (same corners, same
+    order). The shapes are aligned (``"none"``, ``"rigid"`` or ``"similarity"``:
+    generalized Procrustes to 1e-14 of the mean's size; with similarity the mean has unit
+    RMS radius), then PCA gives the mean, the orthonormal modes and the σ's (standard
+    deviations along the modes, divisor n − 1, as scikit-learn's ``explained_variance_``).
+    Each mode's entry of largest magnitude is positive.
+
+    The file opens with ``numpy.load`` alone: ``mean`` (3N,), ``basis`` (3N, k) with rows
+    interleaved ``x1 y1 z1 x2 ...``, ``sigma`` (k,), ``explained_variance_ratio``,
+    ``faces`` (m, 3) (or ``polygon_offsets`` and ``polygon_indices``), ``weights``,
+    ``alignment``, ``alignment_target``, ...; a shape is
+    ``mean + basis @ (b * sigma)``.
+
+    Parameters
+    ----------
+    inputs : str, os.PathLike or a list of them
+        Mesh files, or folders whose mesh files are taken in name order.
+    output : str or os.PathLike
+        The model file to write (replaced if it exists).
+    align : {"none", "rigid", "similarity"}
+    components : int, optional
+        Keep the first K components (default: all with non-zero variance).
+    variance : float, optional
+        Keep the fewest components whose cumulative explained-variance ratio exceeds it.
+    weights : array-like (N,), optional
+        Per-vertex weights >= 0 (0 ignores a vertex in the alignment and the PCA, e.g. a
+        boundary band); the CLI's ``--weights``.
+
+    Returns
+    -------
+    dict
+        ``n_samples``, ``n_vertices``, ``n_components``, ``sigma``,
+        ``explained_variance_ratio``, ``compactness`` (float64 arrays), ``alignment``
+        (``method``, ``iterations``, ``residual``).
+
+    Raises
+    ------
+    FileError
         A file cannot be read or the model cannot be written.
     InputError
         Different connectivity (the message names the file and the first difference),

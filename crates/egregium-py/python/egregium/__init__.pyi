@@ -232,6 +232,8 @@ def rbf_surface(
     degree: int = 1,
     smoothing: float = 0.0,
 ) -> Rbf: ...
+
+
 def signed_distance(
     mesh: _MeshLike,
     points: npt.ArrayLike,
@@ -249,6 +251,8 @@ def winding_number(
     beta: float = 2.0,
     threads: int = 0,
 ) -> _F64: ...
+
+
 from typing import overload  # noqa: E402  (the morph section is appended last)
 
 def morph_build(
