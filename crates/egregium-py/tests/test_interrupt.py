@@ -11,6 +11,9 @@ import egregium
 
 
 def test_ctrl_c_interrupts_a_long_call(spot):
+    # Python's own SIGINT handler, even where the test runner was started with SIGINT
+    # ignored (a background job of a non-interactive shell)
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     # 150 eigenpairs of spot take seconds; the signal comes after 0.2 s
     timer = threading.Timer(0.2, lambda: signal.raise_signal(signal.SIGINT))
     start = time.perf_counter()
@@ -21,6 +24,7 @@ def test_ctrl_c_interrupts_a_long_call(spot):
     finally:
         timer.cancel()
         timer.join()
+        signal.signal(signal.SIGINT, previous)
     assert time.perf_counter() - start < 1.0
     # the package works on (the abandoned call runs to its end on its own thread)
     values, vectors = egregium.spectrum(spot, 3)
