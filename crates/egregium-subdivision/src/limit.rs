@@ -34,16 +34,28 @@ use crate::subdivide::{LoopWeights, Scheme, loop_beta};
 use crate::tags::{Corner, Crease};
 use crate::topology::{EdgeTable, Faces};
 
-/// The limit positions of the vertices of one level.
+/// What is sharp in one level: its crease and corner tags and the vertices made corners.
+#[derive(Clone, Copy)]
+pub(crate) struct Sharp<'a> {
+    pub creases: &'a [Crease],
+    pub corners: &'a [Corner],
+    pub forced: &'a [u32],
+}
+
+/// The limit positions of the vertices of one level (`t`: its edges).
 pub(crate) fn limit_positions(
     p: &[[f64; 3]],
     faces: &Faces<'_>,
-    creases: &[Crease],
-    corners: &[Corner],
-    forced: &[u32],
+    t: &EdgeTable,
+    tags: &Sharp<'_>,
     scheme: Scheme,
     weights: LoopWeights,
 ) -> Result<Vec<[f64; 3]>, Error> {
+    let Sharp {
+        creases,
+        corners,
+        forced,
+    } = *tags;
     if matches!(scheme, Scheme::Bilinear | Scheme::Midpoint) {
         return Ok(p.to_vec());
     }
@@ -60,7 +72,6 @@ pub(crate) fn limit_positions(
         )));
     }
     let nv = p.len();
-    let t = EdgeTable::new(faces, nv);
     let mut sharp: Vec<bool> = (0..t.n_edges())
         .map(|e| t.is_topologically_sharp(e))
         .collect();
@@ -120,7 +131,7 @@ pub(crate) fn limit_positions(
     let darts: Vec<usize> = (0..nv)
         .filter(|&v| !corner[v] && counts[v][1] == 1 && counts[v][0] > 1)
         .collect();
-    let dart_rings = rings(faces, &darts, &t, &sharp, scheme)?;
+    let dart_rings = rings(faces, &darts, t, &sharp, scheme)?;
     let mut masks: std::collections::BTreeMap<usize, Vec<f64>> = Default::default();
     let mut next_dart = 0;
     for v in 0..nv {
@@ -163,22 +174,25 @@ pub(crate) fn limit_positions(
     Ok(out)
 }
 
-/// The limit normals of one level's vertices (control positions `p`): unit vectors at
+/// The limit normals of one level's vertices (control positions `p`, edges `t`): unit vectors at
 /// smooth interior vertices, `[NaN; 3]` elsewhere (see the [module](self) docs).
 pub(crate) fn limit_normals(
     p: &[[f64; 3]],
     faces: &Faces<'_>,
-    creases: &[Crease],
-    corners: &[Corner],
-    forced: &[u32],
+    t: &EdgeTable,
+    tags: &Sharp<'_>,
     scheme: Scheme,
 ) -> Vec<[f64; 3]> {
+    let Sharp {
+        creases,
+        corners,
+        forced,
+    } = *tags;
     let nv = p.len();
     let nan = [f64::NAN; 3];
     if !matches!(scheme, Scheme::Loop | Scheme::CatmullClark) {
         return vec![nan; nv];
     }
-    let t = EdgeTable::new(faces, nv);
     let mut smooth = vec![true; nv];
     for (e, &[a, b]) in t.verts.iter().enumerate() {
         if t.is_topologically_sharp(e) {
@@ -227,19 +241,9 @@ pub(crate) fn limit_normals(
                 return nan;
             }
             let n = s.len();
-            let (mut ring, mut opposite) = (Vec::with_capacity(n), Vec::with_capacity(n));
-            let mut u = s[0][0];
-            for _ in 0..n {
-                let Some(side) = s.iter().find(|x| x[0] == u) else {
-                    return nan;
-                };
-                ring.push(u);
-                opposite.push(side[1]);
-                u = side[2];
-            }
-            if u != ring[0] {
+            let Some((ring, opposite)) = fan(s, s[0][0]) else {
                 return nan;
-            }
+            };
             let (mut t1, mut t2) = ([0.0; 3], [0.0; 3]);
             let nf = n as f64;
             let angle = |i: usize| 2.0 * std::f64::consts::PI * i as f64 / nf;
@@ -320,7 +324,6 @@ fn rings(
     let mut out = Vec::with_capacity(darts.len());
     for (i, &v) in darts.iter().enumerate() {
         let s = &sides[i];
-        let n = s.len();
         // the sharp neighbour
         let start = s
             .iter()
@@ -331,26 +334,30 @@ fn rings(
                 "vertex {v} (a dart) has no single cycle of faces around it"
             ))
         };
-        let Some(mut u) = start else {
-            return Err(bad());
-        };
-        let (mut ring, mut opposite) = (Vec::with_capacity(n), Vec::with_capacity(n));
-        for _ in 0..n {
-            // the face whose side after v is u goes on to the neighbour before v in it
-            let side = s.iter().find(|x| x[0] == u).ok_or_else(bad)?;
-            ring.push(u);
-            opposite.push(side[1]);
-            u = side[2];
-        }
-        if u != ring[0] {
-            return Err(bad());
-        }
+        let (mut ring, opposite) = start.and_then(|u| fan(s, u)).ok_or_else(bad)?;
         if scheme == Scheme::CatmullClark {
             ring.extend(opposite);
         }
         out.push(ring);
     }
     Ok(out)
+}
+
+/// The ring of a vertex from the sides `[after v, opposite corner, before v]` of its faces,
+/// walked from neighbour `start` (the face whose side after v is u goes on to the neighbour
+/// before v in it): the neighbours in order and the faces' opposite corners; `None` unless
+/// the faces make one closed fan.
+fn fan(sides: &[[u32; 3]], start: u32) -> Option<(Vec<u32>, Vec<u32>)> {
+    let n = sides.len();
+    let (mut ring, mut opposite) = (Vec::with_capacity(n), Vec::with_capacity(n));
+    let mut u = start;
+    for _ in 0..n {
+        let side = sides.iter().find(|x| x[0] == u)?;
+        ring.push(u);
+        opposite.push(side[1]);
+        u = side[2];
+    }
+    (u == start).then_some((ring, opposite))
 }
 
 /// The limit mask of a dart of valence `n` whose sharp edge goes to ring vertex 0: weights

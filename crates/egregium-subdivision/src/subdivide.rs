@@ -345,20 +345,19 @@ pub fn subdivide_with_tags(
     }
     let mut limit_normals = Vec::new();
     if opts.positions == Positions::Limit {
-        limit_normals = crate::limit::limit_normals(
-            &level.positions,
-            &level.faces,
-            &level.creases,
-            &level.corners,
-            &level.forced,
-            scheme,
-        );
+        let t = EdgeTable::new(&level.faces, level.positions.len());
+        let sharp = crate::limit::Sharp {
+            creases: &level.creases,
+            corners: &level.corners,
+            forced: &level.forced,
+        };
+        limit_normals =
+            crate::limit::limit_normals(&level.positions, &level.faces, &t, &sharp, scheme);
         let limit = crate::limit::limit_positions(
             &level.positions,
             &level.faces,
-            &level.creases,
-            &level.corners,
-            &level.forced,
+            &t,
+            &sharp,
             scheme,
             opts.loop_weights,
         )?;

@@ -50,13 +50,7 @@ pub fn depth_from_mesh(
             std::array::from_fn(|r| m[r][0] * p[0] + m[r][1] * p[1] + m[r][2] * p[2] + m[r][3])
         })
         .collect();
-    let mut triangles = Vec::new();
-    for w in soup.offsets.windows(2) {
-        let f = &soup.indices[w[0] as usize..w[1] as usize];
-        for k in 1..f.len().saturating_sub(1) {
-            triangles.push([f[0], f[k], f[k + 1]]);
-        }
-    }
+    let (triangles, _) = soup.fan_triangles();
     if triangles.is_empty() {
         return Err(Error::Empty("the mesh has no face to see".into()));
     }
